@@ -129,6 +129,23 @@ impl Solution {
     }
 }
 
+/// The residual r(u, λ) = K e4 − λ M e4 of an exact condition on the assembled model (the
+/// equations the numeric solver polishes and confirms its roots on) and the size of its terms.
+/// For least squares: the residual of condition (i).
+pub fn condition_residual(condition: Condition, a: &Assembled, lambda: f64) -> (Vector6<f64>, f64) {
+    exact::residual(condition, a, lambda)
+}
+
+/// The roll columns (K e4, M e4) of the condition's stiffness and inertia: λ_TRA of a design
+/// that is not decoupled is the projection K e4 · M e4 / |M e4|² (for M e4 ∥ e4 the Rayleigh
+/// quotient of the TRA roll).
+pub fn roll_columns(condition: Condition, a: &Assembled) -> (Vector6<f64>, Vector6<f64>) {
+    (
+        exact::stiffness_column(condition, a),
+        exact::mass_column(condition, a),
+    )
+}
+
 /// Roots a solve found but returns no design for: the "complex roots" flag of a solve that has
 /// real ones as well.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]

@@ -26,7 +26,7 @@ use crate::design::printed_frame;
 
 const ROLL: usize = 3;
 
-fn stiffness_column(condition: Condition, a: &Assembled) -> Vector6<f64> {
+pub(super) fn stiffness_column(condition: Condition, a: &Assembled) -> Vector6<f64> {
     match condition {
         Condition::Frame(FrameCondition::Derived) => a.k_g2().column(ROLL).into_owned(),
         Condition::Frame(FrameCondition::Printed) => printed_frame::column(a),
@@ -34,7 +34,7 @@ fn stiffness_column(condition: Condition, a: &Assembled) -> Vector6<f64> {
     }
 }
 
-fn mass_column(condition: Condition, a: &Assembled) -> Vector6<f64> {
+pub(super) fn mass_column(condition: Condition, a: &Assembled) -> Vector6<f64> {
     match condition {
         Condition::Frame(FrameCondition::Derived) => a.m_g2.column(ROLL).into_owned(),
         Condition::Frame(FrameCondition::Printed) => printed_frame::mass_column(a),
@@ -44,7 +44,7 @@ fn mass_column(condition: Condition, a: &Assembled) -> Vector6<f64> {
 
 /// The solved condition and the size of its terms: for the model's conditions the ground truth
 /// of `conditions`, for the printed frame condition the print's own equations.
-fn residual(condition: Condition, a: &Assembled, lambda: f64) -> (Vector6<f64>, f64) {
+pub(super) fn residual(condition: Condition, a: &Assembled, lambda: f64) -> (Vector6<f64>, f64) {
     match condition {
         Condition::Frame(FrameCondition::Derived) => {
             (frame_condition(a, lambda), frame_condition_scale(a, lambda))

@@ -1,0 +1,135 @@
+//! Any named design parameter (a location γ, a principal stiffness, a mounting-plane angle, an
+//! inertia entry: the names of `sweep --vary`) read and set on a design in γ, in place. Mounts
+//! keep their γ, so their locations in Γ_TRA stay put; an inertia entry of the powertrain then
+//! turns Γ_TRA (Eq. 3) and the mounts with it, which is what "holding the layout" means for the
+//! decoupling conditions, written in Γ_TRA.
+
+use crate::design::parameters::{GammaDesign, MountSet};
+use crate::model::{MountElement, MountOrientation, RigidBody};
+use crate::sweep::parameter::{Body, InertiaEntry, SweepParameter};
+
+fn element(design: &GammaDesign, set: MountSet, mount: usize) -> Option<&MountElement> {
+    design.element(set, mount)
+}
+
+fn element_mut(design: &mut GammaDesign, set: MountSet, mount: usize) -> Option<&mut MountElement> {
+    match set {
+        MountSet::Powertrain => design
+            .base
+            .powertrain_mounts
+            .get_mut(mount)
+            .map(|m| &mut m.element),
+        MountSet::Frame => design
+            .base
+            .frame_mounts
+            .get_mut(mount)
+            .map(|m| &mut m.element),
+    }
+}
+
+fn body(design: &GammaDesign, b: Body) -> &RigidBody {
+    match b {
+        Body::Powertrain => &design.base.powertrain,
+        Body::Frame => &design.base.frame,
+    }
+}
+
+/// Products of inertia enter the Eq. (2b) matrix negated.
+fn inertia_sign(e: InertiaEntry) -> f64 {
+    if e.is_moment() { 1.0 } else { -1.0 }
+}
+
+/// The design's value of `p` (γ, N/m, degrees, kg·m²); `None` when the design has no such
+/// parameter (no such mount, or an angle of a mount aligned with the inertial axes).
+pub fn get(design: &GammaDesign, p: SweepParameter) -> Option<f64> {
+    match p {
+        SweepParameter::Gamma(g) => design.get(g),
+        SweepParameter::Stiffness(k) => design.get(k),
+        SweepParameter::Angle { set, mount } => match element(design, set, mount)?.orientation {
+            MountOrientation::MountingPlane { phi_x_rad } => Some(phi_x_rad.to_degrees()),
+            MountOrientation::EulerTra { phi_rad } => Some(phi_rad.x.to_degrees()),
+            MountOrientation::Inertial => None,
+        },
+        SweepParameter::Inertia(e) => {
+            Some(inertia_sign(e) * body(design, e.body).inertia_kg_m2[(e.row, e.col)])
+        }
+    }
+}
+
+/// Sets `p` to `value` in the units of [`get`]; `None` where [`get`] has none.
+pub fn set(design: &mut GammaDesign, p: SweepParameter, value: f64) -> Option<()> {
+    match p {
+        SweepParameter::Gamma(g) => design.set(g, value),
+        SweepParameter::Stiffness(k) => design.set(k, value),
+        SweepParameter::Angle { set, mount } => {
+            match &mut element_mut(design, set, mount)?.orientation {
+                MountOrientation::MountingPlane { phi_x_rad } => *phi_x_rad = value.to_radians(),
+                MountOrientation::EulerTra { phi_rad } => phi_rad.x = value.to_radians(),
+                MountOrientation::Inertial => return None,
+            }
+            Some(())
+        }
+        SweepParameter::Inertia(e) => {
+            let body = match e.body {
+                Body::Powertrain => &mut design.base.powertrain,
+                Body::Frame => &mut design.base.frame,
+            };
+            let entry = inertia_sign(e) * value;
+            body.inertia_kg_m2[(e.row, e.col)] = entry;
+            body.inertia_kg_m2[(e.col, e.row)] = entry;
+            Some(())
+        }
+    }
+}
+
+/// Every parameter of `design` by name: γ, principal stiffnesses and angles of each mount of
+/// both sets, and the six inertia entries of each body.
+pub fn all(design: &GammaDesign) -> Vec<SweepParameter> {
+    use crate::design::parameters::{GammaParameter, PrincipalStiffness};
+    let mut out = Vec::new();
+    for set in [MountSet::Powertrain, MountSet::Frame] {
+        for mount in 0..design.gammas(set).len() {
+            for axis in 0..3 {
+                out.push(SweepParameter::Gamma(GammaParameter { set, mount, axis }));
+            }
+            for axis in 0..3 {
+                out.push(SweepParameter::Stiffness(PrincipalStiffness {
+                    set,
+                    mount,
+                    axis,
+                }));
+            }
+            out.push(SweepParameter::Angle { set, mount });
+        }
+    }
+    for b in [Body::Powertrain, Body::Frame] {
+        for (row, col) in [(0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)] {
+            out.push(SweepParameter::Inertia(InertiaEntry { body: b, row, col }));
+        }
+    }
+    out.retain(|p| get(design, *p).is_some());
+    out
+}
+
+/// Whether the decoupling residual K e4 − λ M e4 is a polynomial of degree ≤ 2 in `p` alone
+/// (Eq. 9: Eᵀ K E quadratic in one mount's location; Eq. 5: K_mi linear in its principal
+/// stiffnesses), so that a central difference gives its derivative exactly. Angles enter
+/// through sines and cosines, inertia entries through Γ_TRA (Eq. 3).
+pub fn residual_is_quadratic(p: SweepParameter) -> bool {
+    matches!(p, SweepParameter::Gamma(_) | SweepParameter::Stiffness(_))
+}
+
+/// A step for differences in `p`: a thousandth of its size, with a floor in its own unit (γ of
+/// order one, a tenth of a degree, a thousandth of the body's largest moment for a product).
+pub fn step(design: &GammaDesign, p: SweepParameter, value: f64) -> f64 {
+    let floor = match p {
+        SweepParameter::Gamma(_) => 1.0,
+        SweepParameter::Stiffness(_) => 1.0,
+        SweepParameter::Angle { .. } => 100.0,
+        SweepParameter::Inertia(e) => {
+            let m = body(design, e.body).inertia_kg_m2;
+            m[(0, 0)].max(m[(1, 1)]).max(m[(2, 2)])
+        }
+    };
+    1e-3 * value.abs().max(floor)
+}
