@@ -16,6 +16,7 @@ pub mod loaded;
 pub mod modes;
 mod ordered;
 mod saved_design;
+mod sensitivity;
 pub mod solution;
 pub mod solve;
 pub mod sweep;

@@ -19,6 +19,7 @@ use crate::kernels::{self, KernelInfo};
 use super::error::CliError;
 use super::loaded::Loaded;
 use super::saved_design;
+use super::sensitivity::{self, SensitivityReport};
 use super::solution::{self, SolutionReport, SolvedBy};
 use super::table::Table;
 use super::values;
@@ -72,6 +73,10 @@ pub struct SolveArgs {
     /// The root --save-design writes: 0 is the lowest Ω_TRA (as in the sweep's `root` column).
     #[arg(long, value_name = "K", requires = "save_design")]
     pub root: Option<usize>,
+    /// Per root, ∂Ω_TRA/∂p, the elasticity p/Ω ∂Ω/∂p and ∂(solved)/∂p for every fixed
+    /// parameter, by implicit differentiation of the condition on the assembled model.
+    #[arg(long, conflicts_with = "family")]
+    pub sensitivity: bool,
 }
 
 fn preset_number(s: &str) -> Result<u32, String> {
@@ -156,6 +161,9 @@ pub struct SolveReport {
     pub solutions: Vec<SolutionReport>,
     /// The design file written by --save-design, else null.
     pub saved_design: Option<PathBuf>,
+    /// With --sensitivity: the method and, per root, the derivatives; absent otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sensitivity: Option<SensitivityReport>,
     /// The solved layout of each root, in the order of `solutions`.
     #[serde(skip)]
     pub layouts: Vec<Design>,
@@ -323,6 +331,10 @@ pub fn run(loaded: &Loaded, args: &SolveArgs) -> Result<SolveReport, CliError> {
         what: what.clone(),
         source,
     })?;
+    let sensitivity = args
+        .sensitivity
+        .then(|| sensitivity::report(&design, &selection, &solved.solutions))
+        .transpose()?;
     let solutions = solved
         .solutions
         .iter()
@@ -369,6 +381,7 @@ pub fn run(loaded: &Loaded, args: &SolveArgs) -> Result<SolveReport, CliError> {
         family: (!args.family.is_empty()).then(|| args.family.clone()),
         solutions,
         saved_design,
+        sensitivity,
         layouts,
         set: solution::solved_set(&selection),
     })
@@ -395,6 +408,9 @@ pub fn render(r: &SolveReport) -> String {
         ));
     }
     out.push_str(&solution::render(&r.solutions, r.set));
+    if let Some(s) = &r.sensitivity {
+        out.push_str(&sensitivity::render(s));
+    }
     if let Some(path) = &r.saved_design {
         out.push_str(&format!("wrote {}\n", path.display()));
     }
