@@ -68,3 +68,100 @@ fn least_squares_sensitivities_are_refused_naming_the_flag() {
         &["--sensitivity", "least-squares"],
     );
 }
+
+/// For tolerances small enough that the responses are linear over them, the first-order spread
+/// (the linearisation at the nominal design) and the Monte Carlo spread of the same uniform
+/// distributions agree; 2000 samples estimate a standard deviation to about 1.6 % (1/√(2N)).
+#[test]
+fn first_order_and_monte_carlo_tolerance_statistics_agree_for_small_tolerances() {
+    let dir = tempfile::tempdir().unwrap();
+    let r = json(
+        dir.path(),
+        &[
+            "tolerance",
+            "--preset",
+            "2",
+            "--tol",
+            "gy_m*=±0.0005",
+            "--tol",
+            "k*_m*=+-0.1%",
+            "--samples",
+            "2000",
+            "--seed",
+            "3",
+            "--plot",
+            "tol.png",
+            "--json",
+        ],
+    );
+    let names: Vec<&str> = r["tolerances"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|t| t["name"].as_str().unwrap())
+        .collect();
+    // Four γy of the powertrain mounts (solved ones included) and their twelve stiffnesses.
+    assert_eq!(names.len(), 16, "{names:?}");
+    assert!(
+        names
+            .iter()
+            .all(|n| n.starts_with("gy_m") || n.contains("_m"))
+    );
+    assert!(!names.iter().any(|n| n.contains("_b")), "{names:?}");
+    for key in ["omega_hz", "roll_energy_fraction"] {
+        let s = &r[key];
+        let (fo, mc) = (&s["first_order"], &s["monte_carlo"]);
+        let ratio = mc["std"].as_f64().unwrap() / fo["std"].as_f64().unwrap();
+        assert!((ratio - 1.0).abs() <= 0.06, "{key}: std ratio {ratio}");
+        let standard_error = fo["std"].as_f64().unwrap() / 2000f64.sqrt();
+        let offset = (mc["mean"].as_f64().unwrap() - fo["mean"].as_f64().unwrap()).abs();
+        assert!(
+            offset <= 4.0 * standard_error,
+            "{key}: mean off by {offset}"
+        );
+    }
+    let residual = &r["residual"];
+    let ratio = residual["monte_carlo"]["rms"].as_f64().unwrap()
+        / residual["first_order"]["std"].as_f64().unwrap();
+    assert!((ratio - 1.0).abs() <= 0.06, "residual RMS ratio {ratio}");
+    assert!(residual["nominal"].as_f64().unwrap() <= 1e-9);
+    let png = std::fs::read(dir.path().join("tol.png")).unwrap();
+    assert_eq!(&png[1..4], b"PNG");
+}
+
+#[test]
+fn bad_tolerances_are_refused_naming_the_flag_and_reason() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let base = ["tolerance", "--preset", "2"];
+    let with = |extra: &[&'static str]| -> Vec<&'static str> {
+        base.iter().chain(extra).copied().collect()
+    };
+    refused(
+        d,
+        &with(&["--tol", "gq_m9=±1"]),
+        &["--tol", "gq_m9", "matches no parameter"],
+    );
+    refused(d, &with(&["--tol", "gy_m3=0.1"]), &["--tol", "±"]);
+    refused(d, &with(&["--tol", "kz_m2=±150%"]), &["--tol", "positive"]);
+    refused(
+        d,
+        &with(&["--tol", "gy_m*=±0.1", "--tol", "gy_m3=±1"]),
+        &["--tol", "gy_m3", "both"],
+    );
+    refused(
+        d,
+        &with(&["--tol", "gy_m3=±0.1", "--samples", "1"]),
+        &["--samples"],
+    );
+    refused(
+        d,
+        &with(&["--tol", "gy_m3=±0.1", "--plot", "tol.svg"]),
+        &["tol.svg", ".png"],
+    );
+    refused(
+        d,
+        &with(&["--tol", "gy_m3=±0.1", "--root", "7"]),
+        &["--root"],
+    );
+}

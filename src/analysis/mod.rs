@@ -7,3 +7,4 @@ pub mod engine_orders;
 pub mod frame_condition;
 pub mod frf;
 pub mod modal;
+pub mod tolerance;

@@ -22,6 +22,7 @@ pub mod solve;
 pub mod sweep;
 mod sweep_merge;
 mod table;
+mod tolerance;
 mod tour;
 pub mod values;
 mod zero_hz;
@@ -78,6 +79,9 @@ enum Command {
     /// Solve a selection of mount locations γ (a paper preset, or a condition and the γ to solve)
     /// on --design: every real root with λ_TRA > 0, confirmed on the assembled model.
     Solve(solve::SolveArgs),
+    /// A solved layout built with tolerances: Ω_TRA, the coupled roll's θx energy fraction and
+    /// the condition residual, first order and Monte Carlo side by side.
+    Tolerance(tolerance::ToleranceArgs),
     /// Frame inertia (or τ) that aligns the frame's TRA with the powertrain's (Eq. 30, B7–B9).
     Align(align::AlignArgs),
     /// Powertrain–frame coupling (coupling matrix D): per-frequency measures, the domain of
@@ -132,6 +136,9 @@ fn register_paths(cli: &Cli) {
             args.save_design
                 .iter()
                 .for_each(|p| output("--save-design", p));
+        }
+        Some(Command::Tolerance(args)) => {
+            args.plot.iter().for_each(|p| output("--plot", p));
         }
         Some(Command::Example(args)) => {
             output("--out-dir", &args.out_dir);
@@ -297,6 +304,10 @@ fn report(cli: &Cli, code: &mut u8) -> Result<String, CliError> {
         Some(Command::Solve(args)) => {
             let r = solve::run(&loaded::load(design)?, args)?;
             output(json, &r, solve::render)
+        }
+        Some(Command::Tolerance(args)) => {
+            let r = tolerance::run(&loaded::load(design)?, args)?;
+            output(json, &r, tolerance::render)
         }
         Some(Command::Align(args)) => {
             let r = align::run(&loaded::load(design)?, args)?;

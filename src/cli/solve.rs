@@ -79,7 +79,7 @@ pub struct SolveArgs {
     pub sensitivity: bool,
 }
 
-fn preset_number(s: &str) -> Result<u32, String> {
+pub(super) fn preset_number(s: &str) -> Result<u32, String> {
     match s.trim() {
         "2" => Ok(2),
         "3" => Ok(3),
@@ -304,7 +304,12 @@ fn named_kernel(name: &str) -> Result<&'static KernelInfo, CliError> {
     })
 }
 
-pub fn run(loaded: &Loaded, args: &SolveArgs) -> Result<SolveReport, CliError> {
+/// The selection of `args` on `loaded`, solved: the design before solving (with --fix), the
+/// selection, the solutions and the description used in messages.
+pub(super) fn solve_selection(
+    loaded: &Loaded,
+    args: &SolveArgs,
+) -> Result<(GammaDesign, Selection, Solved, String), CliError> {
     let kernel = args.kernel.as_deref().map(named_kernel).transpose()?;
     let Preset {
         mut design,
@@ -331,6 +336,12 @@ pub fn run(loaded: &Loaded, args: &SolveArgs) -> Result<SolveReport, CliError> {
         what: what.clone(),
         source,
     })?;
+    Ok((design, selection, solved, what))
+}
+
+pub fn run(loaded: &Loaded, args: &SolveArgs) -> Result<SolveReport, CliError> {
+    let (design, selection, solved, what) = solve_selection(loaded, args)?;
+    let names: Vec<String> = selection.solved.iter().map(|p| p.to_string()).collect();
     let sensitivity = args
         .sensitivity
         .then(|| sensitivity::report(&design, &selection, &solved.solutions))

@@ -14,3 +14,4 @@ pub mod sweep_csv;
 pub mod sweep_file;
 pub mod sweep_parquet;
 pub mod sweep_plot;
+pub mod tolerance_plot;
