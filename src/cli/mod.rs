@@ -14,6 +14,7 @@ mod finite;
 pub mod frf;
 pub mod loaded;
 pub mod modes;
+mod optimize;
 mod ordered;
 mod saved_design;
 mod sensitivity;
@@ -82,6 +83,9 @@ enum Command {
     /// A solved layout built with tolerances: Ω_TRA, the coupled roll's θx energy fraction and
     /// the condition residual, first order and Monte Carlo side by side.
     Tolerance(tolerance::ToleranceArgs),
+    /// Choose fixed parameters within --vary ranges for the best feasible solved design (the
+    /// coupled roll's purity, or an FRF peak), optionally with Ω_TRA in a band.
+    Optimize(optimize::OptimizeArgs),
     /// Frame inertia (or τ) that aligns the frame's TRA with the powertrain's (Eq. 30, B7–B9).
     Align(align::AlignArgs),
     /// Powertrain–frame coupling (coupling matrix D): per-frequency measures, the domain of
@@ -139,6 +143,11 @@ fn register_paths(cli: &Cli) {
         }
         Some(Command::Tolerance(args)) => {
             args.plot.iter().for_each(|p| output("--plot", p));
+        }
+        Some(Command::Optimize(args)) => {
+            args.save_design
+                .iter()
+                .for_each(|p| output("--save-design", p));
         }
         Some(Command::Example(args)) => {
             output("--out-dir", &args.out_dir);
@@ -308,6 +317,11 @@ fn report(cli: &Cli, code: &mut u8) -> Result<String, CliError> {
         Some(Command::Tolerance(args)) => {
             let r = tolerance::run(&loaded::load(design)?, args)?;
             output(json, &r, tolerance::render)
+        }
+        Some(Command::Optimize(args)) => {
+            let loaded = design.map(|p| loaded::load(Some(p))).transpose()?;
+            let r = optimize::run(args, loaded.as_ref())?;
+            output(json, &r, optimize::render)
         }
         Some(Command::Align(args)) => {
             let r = align::run(&loaded::load(design)?, args)?;

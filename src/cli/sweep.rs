@@ -135,7 +135,7 @@ fn flag(flag: &'static str, reason: impl ToString) -> CliError {
     }
 }
 
-fn parse_bounds(text: &str) -> Result<(f64, f64), CliError> {
+pub(super) fn parse_bounds(text: &str) -> Result<(f64, f64), CliError> {
     let parts: Vec<&str> = text.split(':').collect();
     let number = |s: &str| super::values::finite(s).map_err(|e| flag("--bounds", e));
     match parts[..] {
@@ -158,7 +158,7 @@ const CALIBRATION_DESIGNS: u64 = 256;
 
 /// The plausible magnitude of a swept value (`design_file::plausible`), so that no grid step
 /// overflows and no design leaves the ranges a design file may have.
-fn check_axis_range(axis: &Axis) -> Result<(), CliError> {
+pub(super) fn check_axis_range(axis: &Axis) -> Result<(), CliError> {
     use crate::design_file::plausible;
     let check = |v: f64| -> Result<f64, String> {
         match axis.parameter {
@@ -245,7 +245,7 @@ fn guard(args: &SweepArgs, e: &Estimate) -> Result<(), CliError> {
     Ok(())
 }
 
-fn plan(args: &SweepArgs, design: Option<&Loaded>) -> Result<Plan, CliError> {
+pub(super) fn plan(args: &SweepArgs, design: Option<&Loaded>) -> Result<Plan, CliError> {
     let plan = match (&args.kernel, args.preset) {
         (_, Some(n)) => {
             if design.is_some() {

@@ -8,6 +8,7 @@ pub mod evaluator;
 pub mod feasibility;
 pub mod kernel_evaluator;
 pub mod numeric_evaluator;
+pub mod optimize;
 pub mod parameter;
 pub mod part;
 pub mod plane;

@@ -1,0 +1,308 @@
+//! `rollaxis optimize`: fixed parameters chosen within `--vary` ranges for the best feasible
+//! solved design (`sweep::optimize`): a short Latin-hypercube sweep, then bounded Nelder–Mead
+//! from its best designs.
+
+use std::path::PathBuf;
+
+use clap::Args;
+use serde::Serialize;
+
+use crate::design::numeric::Condition;
+use crate::design::parameters::Unknown;
+use crate::sweep::feasibility::Feasibility;
+use crate::sweep::optimize::{self, Candidate, Objective, Problem, Settings};
+use crate::sweep::parameter::SweepParameter;
+use crate::sweep::space::Axis;
+
+use super::error::CliError;
+use super::loaded::Loaded;
+use super::ordered::OrderedMap;
+use super::saved_design;
+use super::sweep::{self, SweepArgs};
+use super::values;
+
+#[derive(Debug, Args)]
+pub struct OptimizeArgs {
+    /// A preset selection, as `sweep --preset` (2, 3 or 4).
+    #[arg(long, value_name = "N", conflicts_with_all = ["kernel", "condition", "solved"])]
+    pub preset: Option<u8>,
+    /// A generated kernel by name, as `sweep --kernel`.
+    #[arg(long, value_name = "NAME", conflicts_with_all = ["condition", "solved"])]
+    pub kernel: Option<String>,
+    /// The condition, as `sweep --condition`.
+    #[arg(long, value_parser = super::solve::condition_name)]
+    pub condition: Option<Condition>,
+    /// The unknowns to solve, as `sweep --solved`.
+    #[arg(long, value_name = "NAMES", value_delimiter = ',')]
+    pub solved: Vec<Unknown>,
+    /// A fixed γ or stiffness, as `sweep --fix` (repeatable).
+    #[arg(long = "fix", value_name = "NAME=VALUE", value_parser = values::assignment::<Unknown>)]
+    pub fix: Vec<(Unknown, f64)>,
+    /// Solve every candidate with the numeric solver.
+    #[arg(long)]
+    pub numeric: bool,
+    /// A parameter to choose and its range, `name=lo:hi` (repeatable; names as `sweep --vary`).
+    #[arg(long, value_name = "NAME=LO:HI", required = true, allow_hyphen_values = true)]
+    pub vary: Vec<String>,
+    /// score (maximise the coupled roll's θx energy fraction) or peak:DOF (minimise the FRF peak
+    /// of eps_x … theta_z in dB under the frf defaults).
+    #[arg(long, value_name = "score|peak:DOF", default_value = "score")]
+    pub objective: Objective,
+    /// Only roots with Ω_TRA in lo:hi Hz count.
+    #[arg(long, value_name = "LO:HI", allow_hyphen_values = true)]
+    pub omega_band_hz: Option<String>,
+    /// Range of acceptable solved γ, as `sweep --bounds`.
+    #[arg(long, value_name = "LO:HI", allow_hyphen_values = true)]
+    pub bounds: Option<String>,
+    /// Latin-hypercube designs of the first sweep.
+    #[arg(long, value_name = "N", default_value_t = 256)]
+    pub sweep_designs: u64,
+    /// Nelder–Mead runs, from the best distinct designs of the sweep.
+    #[arg(long, value_name = "K", default_value_t = 4)]
+    pub starts: usize,
+    /// Iterations per Nelder–Mead run.
+    #[arg(long, value_name = "N", default_value_t = 80)]
+    pub max_iterations: u64,
+    /// Seed of the first sweep.
+    #[arg(long, value_name = "S", default_value_t = 0)]
+    pub seed: u64,
+    /// Write the best design (its solved root in place) as a design file.
+    #[arg(long, value_name = "FILE.toml")]
+    pub save_design: Option<PathBuf>,
+}
+
+#[derive(Debug, Serialize)]
+pub struct CandidateReport {
+    pub values: OrderedMap<f64>,
+    pub root: usize,
+    pub omega_hz: f64,
+    pub lambda: f64,
+    pub solved: OrderedMap<f64>,
+    pub objective: f64,
+}
+
+#[derive(Debug, Serialize)]
+pub struct RunReport {
+    pub start_objective: f64,
+    pub best_objective: f64,
+    pub iterations: u64,
+    pub evaluations: u64,
+}
+
+#[derive(Debug, Serialize)]
+pub struct OptimizeReport {
+    pub design: String,
+    pub solver: String,
+    pub objective: String,
+    /// Whether the objective is maximised (score) or minimised (a peak).
+    pub maximise: bool,
+    pub omega_band_hz: Option<(f64, f64)>,
+    pub bounds: Option<(f64, f64)>,
+    pub method: &'static str,
+    pub sweep_designs: u64,
+    pub sweep_feasible: u64,
+    pub best_of_sweep: CandidateReport,
+    pub runs: Vec<RunReport>,
+    /// Designs solved and judged: the sweep's and every run's.
+    pub evaluations: u64,
+    pub best: CandidateReport,
+    pub saved_design: Option<PathBuf>,
+}
+
+const METHOD: &str = "Latin-hypercube sweep, then bounded Nelder–Mead (argmin) from its best \
+                      designs; a candidate's value is its best feasible root's";
+
+fn flag(flag: &'static str, reason: String) -> CliError {
+    CliError::Flag { flag, reason }
+}
+
+/// `--omega-band-hz lo:hi`: finite, 0 ≤ lo < hi.
+fn band(text: &str) -> Result<(f64, f64), CliError> {
+    let (lo, hi) = text
+        .split_once(':')
+        .ok_or_else(|| flag("--omega-band-hz", format!("expected lo:hi in Hz, got `{text}`")))?;
+    let number = |s: &str| values::finite(s).map_err(|e| flag("--omega-band-hz", e));
+    let (lo, hi) = (number(lo)?, number(hi)?);
+    if lo < 0.0 {
+        return Err(flag("--omega-band-hz", format!("{lo} Hz is negative")));
+    }
+    if lo >= hi {
+        return Err(flag(
+            "--omega-band-hz",
+            format!("empty band {lo}:{hi} (lo must be below hi)"),
+        ));
+    }
+    Ok((lo, hi))
+}
+
+fn candidate(names: &[String], solved: &[String], c: &Candidate) -> CandidateReport {
+    let pairs = |n: &[String], v: &[f64]| {
+        OrderedMap(n.iter().cloned().zip(v.iter().copied()).collect())
+    };
+    CandidateReport {
+        values: pairs(names, &c.values),
+        root: c.root,
+        omega_hz: c.omega_hz(),
+        lambda: c.lambda,
+        solved: pairs(solved, &c.solved),
+        objective: c.objective,
+    }
+}
+
+pub fn run(args: &OptimizeArgs, design: Option<&Loaded>) -> Result<OptimizeReport, CliError> {
+    let axes: Vec<Axis> = args
+        .vary
+        .iter()
+        .map(|s| s.parse::<Axis>())
+        .collect::<Result<_, _>>()
+        .map_err(|e| CliError::Sweep(e.to_string()))?;
+    if let Some(a) = axes.iter().find(|a| a.count.is_some()) {
+        return Err(flag(
+            "--vary",
+            format!("`{}`: give a range name=lo:hi, not a grid", a.parameter),
+        ));
+    }
+    if let Some(a) = axes.iter().find(|a| !(a.lo < a.hi)) {
+        return Err(flag(
+            "--vary",
+            format!("`{}`: empty range {}:{} (lo must be below hi)", a.parameter, a.lo, a.hi),
+        ));
+    }
+    axes.iter().try_for_each(sweep::check_axis_range)?;
+    let band_hz = args.omega_band_hz.as_deref().map(band).transpose()?;
+    let bounds = args.bounds.as_deref().map(sweep::parse_bounds).transpose()?;
+    for (name, v, lo) in [
+        ("--sweep-designs", args.sweep_designs, 1),
+        ("--starts", args.starts as u64, 1),
+        ("--max-iterations", args.max_iterations, 1),
+    ] {
+        if v < lo || v > 10_000_000 {
+            return Err(flag(name, format!("{v} is out of range: 1 … 10000000")));
+        }
+    }
+    let sweep_args = SweepArgs {
+        kernel: args.kernel.clone(),
+        preset: args.preset,
+        condition: args.condition,
+        solved: args.solved.clone(),
+        fix: args.fix.clone(),
+        numeric: args.numeric,
+        ..SweepArgs::default()
+    };
+    let plan = sweep::plan(&sweep_args, design)?;
+    let swept: Vec<SweepParameter> = axes.iter().map(|a| a.parameter).collect();
+    let variation = plan
+        .variation(swept.clone())
+        .map_err(|e| CliError::Sweep(e.to_string()))?;
+    let evaluator = plan
+        .evaluator(args.numeric, &variation)
+        .map_err(|e| CliError::Sweep(e.to_string()))?;
+    let feasibility = Feasibility::new(&plan.design, &swept, evaluator.solved(), bounds)
+        .map_err(|e| CliError::Sweep(e.to_string()))?;
+    let problem = Problem::new(
+        evaluator.as_ref(),
+        &variation,
+        &feasibility,
+        &axes,
+        args.objective,
+        band_hz,
+    );
+    let settings = Settings {
+        sweep_designs: args.sweep_designs,
+        seed: args.seed,
+        starts: args.starts,
+        max_iterations: args.max_iterations,
+        ..Settings::default()
+    };
+    let outcome =
+        optimize::optimize(&problem, &settings).map_err(|e| flag("--vary", e.to_string()))?;
+    let names: Vec<String> = swept.iter().map(|p| p.to_string()).collect();
+    let solved: Vec<String> = evaluator.solved().iter().map(|p| p.to_string()).collect();
+    let saved_design = args
+        .save_design
+        .as_deref()
+        .map(|path| {
+            let best = &outcome.best;
+            let Some(layout) = problem.design(&best.values, &best.solved) else {
+                unreachable!("the best candidate's design was built when it was judged")
+            };
+            let label = format!("{} optimised for {}", plan.origin, args.objective);
+            saved_design::save(
+                path,
+                &saved_design::root_design(&label, best.root, &layout),
+                &plan.origin,
+            )
+        })
+        .transpose()?;
+    Ok(OptimizeReport {
+        design: plan.origin.clone(),
+        solver: evaluator.name().to_string(),
+        objective: args.objective.to_string(),
+        maximise: args.objective.maximises(),
+        omega_band_hz: band_hz,
+        bounds,
+        method: METHOD,
+        sweep_designs: outcome.sweep_designs,
+        sweep_feasible: outcome.sweep_feasible,
+        best_of_sweep: candidate(&names, &solved, &outcome.best_of_sweep),
+        runs: outcome
+            .runs
+            .iter()
+            .map(|r| RunReport {
+                start_objective: r.start.objective,
+                best_objective: r.best.objective,
+                iterations: r.iterations,
+                evaluations: r.evaluations,
+            })
+            .collect(),
+        evaluations: outcome.evaluations,
+        best: candidate(&names, &solved, &outcome.best),
+        saved_design,
+    })
+}
+
+fn render_candidate(c: &CandidateReport) -> String {
+    let list = |m: &OrderedMap<f64>| {
+        m.0.iter()
+            .map(|(n, v)| format!("{n} = {v:.6}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    format!(
+        "  {}\n  root {}: Ω_TRA = {:.4} Hz, solved {}\n",
+        list(&c.values),
+        c.root,
+        c.omega_hz,
+        list(&c.solved)
+    )
+}
+
+pub fn render(r: &OptimizeReport) -> String {
+    let sense = if r.maximise { "maximised" } else { "minimised" };
+    let mut out = format!(
+        "{}: {} {sense} with {} ({})\n",
+        r.design, r.objective, r.solver, r.method
+    );
+    if let Some((lo, hi)) = r.omega_band_hz {
+        out.push_str(&format!("Ω_TRA band {lo}–{hi} Hz\n"));
+    }
+    out.push_str(&format!(
+        "first sweep: {} designs, {} with a feasible root; best {} = {:.6}\n",
+        r.sweep_designs, r.sweep_feasible, r.objective, r.best_of_sweep.objective
+    ));
+    for (k, run) in r.runs.iter().enumerate() {
+        out.push_str(&format!(
+            "run {k}: {:.6} → {:.6} in {} iterations, {} evaluations\n",
+            run.start_objective, run.best_objective, run.iterations, run.evaluations
+        ));
+    }
+    out.push_str(&format!(
+        "best {} = {:.6} after {} evaluations:\n",
+        r.objective, r.best.objective, r.evaluations
+    ));
+    out.push_str(&render_candidate(&r.best));
+    if let Some(p) = &r.saved_design {
+        out.push_str(&format!("wrote {}\n", p.display()));
+    }
+    out
+}

@@ -1,0 +1,428 @@
+//! Choosing fixed parameters within their ranges so that a solved design is best: the roots of
+//! each candidate come from the sweep's evaluator (kernel or numeric solver), each root is judged
+//! as the sweep judges it (`--bounds`, mounts outside the body) and, with a band, by Ω_TRA; the
+//! candidate's value is its best feasible root's objective. Multi-start: a short Latin-hypercube
+//! sweep of the box, then bounded Nelder–Mead (argmin) from its best designs. Nelder–Mead, not a
+//! gradient method: the best feasible root switches between roots and the feasibility flags make
+//! the objective piecewise, and the score's gradient would need eigenvector derivatives of the
+//! 12-DOF problem; the sensitivities of `design::sensitivity` are not used here.
+
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use argmin::core::{CostFunction, Error, Executor, State};
+use argmin::solver::neldermead::NelderMead;
+use rayon::prelude::*;
+
+use crate::analysis::frf::{self, FrfSettings};
+use crate::assembly::assemble;
+use crate::design::parameters::GammaDesign;
+use crate::sweep::evaluator::{DesignEvaluator, Root};
+use crate::sweep::feasibility::Feasibility;
+use crate::sweep::score::roll_energy_fraction;
+use crate::sweep::space::{Axis, DesignSpace, Sampling};
+use crate::sweep::variation::Variation;
+
+/// The DOF names of q_g1 in Γ_TRA, as in the FRF's CSV header.
+pub const DOFS: [&str; 6] = ["eps_x", "eps_y", "eps_z", "theta_x", "theta_y", "theta_z"];
+
+/// What is optimised.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Objective {
+    /// Maximise the θx energy fraction of the coupled roll mode (`sweep --score`).
+    Score,
+    /// Minimise the peak in dB (re 1 mm, 1 deg) of one DOF of the FRF of the coupled model under
+    /// the `frf` defaults (1 N·m about x', 0–70 Hz, 701 points).
+    Peak(usize),
+}
+
+impl std::str::FromStr for Objective {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        let s = s.trim();
+        if s == "score" {
+            return Ok(Objective::Score);
+        }
+        if let Some(dof) = s.strip_prefix("peak:")
+            && let Some(i) = DOFS.iter().position(|d| *d == dof)
+        {
+            return Ok(Objective::Peak(i));
+        }
+        Err(format!(
+            "`{s}` is not an objective (available: score, peak:{})",
+            DOFS.join(", peak:")
+        ))
+    }
+}
+
+impl std::fmt::Display for Objective {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Objective::Score => write!(f, "score"),
+            Objective::Peak(i) => write!(f, "peak:{}", DOFS[*i]),
+        }
+    }
+}
+
+impl Objective {
+    /// Whether larger values are better.
+    pub fn maximises(self) -> bool {
+        self == Objective::Score
+    }
+
+    fn value(self, design: &GammaDesign) -> Option<f64> {
+        match self {
+            Objective::Score => roll_energy_fraction(design),
+            Objective::Peak(dof) => {
+                let spectrum = frf::modal_superposition(
+                    &assemble(&design.system()),
+                    &FrfSettings::default(),
+                );
+                let peak = spectrum
+                    .magnitude_db()
+                    .iter()
+                    .map(|m| m[dof])
+                    .fold(f64::NEG_INFINITY, f64::max);
+                peak.is_finite().then_some(peak)
+            }
+        }
+    }
+}
+
+/// A judged candidate: the swept values and its best feasible root.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Candidate {
+    pub values: Vec<f64>,
+    /// 0 = the lowest root of the design.
+    pub root: usize,
+    pub lambda: f64,
+    pub solved: Vec<f64>,
+    /// The objective in its own sense (score, or dB).
+    pub objective: f64,
+}
+
+impl Candidate {
+    pub fn omega_hz(&self) -> f64 {
+        self.lambda.sqrt() / (2.0 * std::f64::consts::PI)
+    }
+}
+
+pub struct Problem<'a> {
+    pub evaluator: &'a dyn DesignEvaluator,
+    pub variation: &'a Variation,
+    pub feasibility: &'a Feasibility,
+    pub axes: &'a [Axis],
+    pub objective: Objective,
+    /// Ω_TRA of the chosen root must lie in [lo, hi] Hz.
+    pub band_hz: Option<(f64, f64)>,
+    evaluations: AtomicU64,
+}
+
+/// Costs of candidates outside the box or without a feasible root: above any objective, and
+/// growing with the distance to the box so that the simplex is pushed back into it.
+const INFEASIBLE: f64 = 1e6;
+
+impl<'a> Problem<'a> {
+    pub fn new(
+        evaluator: &'a dyn DesignEvaluator,
+        variation: &'a Variation,
+        feasibility: &'a Feasibility,
+        axes: &'a [Axis],
+        objective: Objective,
+        band_hz: Option<(f64, f64)>,
+    ) -> Self {
+        Self {
+            evaluator,
+            variation,
+            feasibility,
+            axes,
+            objective,
+            band_hz,
+            evaluations: AtomicU64::new(0),
+        }
+    }
+
+    /// Designs solved and judged so far.
+    pub fn evaluations(&self) -> u64 {
+        self.evaluations.load(Ordering::Relaxed)
+    }
+
+    /// The design of `values` with the solved values of a root in place.
+    pub fn design(&self, values: &[f64], solved: &[f64]) -> Option<GammaDesign> {
+        let mut design = self.variation.design(values).ok()?;
+        for (p, v) in self.evaluator.solved().iter().zip(solved) {
+            design.set(*p, *v);
+        }
+        Some(design)
+    }
+
+    /// The best feasible root of the design of `values` (inside the box), if any.
+    pub fn judge(&self, values: &[f64]) -> Option<Candidate> {
+        self.evaluations.fetch_add(1, Ordering::Relaxed);
+        let mut roots: Vec<Root> = Vec::new();
+        self.evaluator.evaluate(values, &mut roots);
+        if roots.is_empty() {
+            return None;
+        }
+        let own;
+        let feasibility = if self.variation.changes_inertia() {
+            own = self
+                .feasibility
+                .for_design(&self.variation.design(values).ok()?)
+                .ok()?;
+            &own
+        } else {
+            self.feasibility
+        };
+        let n = self.evaluator.solved().len();
+        let mut scratch = Vec::new();
+        let mut best: Option<Candidate> = None;
+        for (k, root) in roots.iter().enumerate() {
+            let solved = &root.solved_gamma[..n];
+            let facts = feasibility.facts(values, solved, &mut scratch);
+            let omega = root.lambda_rad2_per_s2.sqrt() / (2.0 * std::f64::consts::PI);
+            let in_band = self
+                .band_hz
+                .is_none_or(|(lo, hi)| (lo..=hi).contains(&omega));
+            if !(facts.in_bounds && facts.outside_body && in_band) {
+                continue;
+            }
+            let Some(objective) = self
+                .design(values, solved)
+                .and_then(|d| self.objective.value(&d))
+            else {
+                continue;
+            };
+            let better = best.as_ref().is_none_or(|b| {
+                if self.objective.maximises() {
+                    objective > b.objective
+                } else {
+                    objective < b.objective
+                }
+            });
+            if better {
+                best = Some(Candidate {
+                    values: values.to_vec(),
+                    root: k,
+                    lambda: root.lambda_rad2_per_s2,
+                    solved: solved.to_vec(),
+                    objective,
+                });
+            }
+        }
+        best
+    }
+
+    /// Distance outside the box, in units of each axis' width.
+    fn outside(&self, values: &[f64]) -> f64 {
+        self.axes
+            .iter()
+            .zip(values)
+            .map(|(a, v)| ((a.lo - v).max(v - a.hi).max(0.0)) / (a.hi - a.lo).max(f64::MIN_POSITIVE))
+            .sum()
+    }
+
+    /// What Nelder–Mead minimises: the objective (negated when it is maximised), or a penalty.
+    fn minimised(&self, values: &[f64]) -> f64 {
+        let outside = self.outside(values);
+        if outside > 0.0 {
+            return INFEASIBLE * (1.0 + outside);
+        }
+        match self.judge(values) {
+            Some(c) if self.objective.maximises() => -c.objective,
+            Some(c) => c.objective,
+            None => INFEASIBLE,
+        }
+    }
+}
+
+/// One run's cost function, counting its own evaluations (runs go in parallel).
+struct Cost<'p, 'a> {
+    problem: &'p Problem<'a>,
+    calls: &'p AtomicU64,
+}
+
+impl CostFunction for Cost<'_, '_> {
+    type Param = Vec<f64>;
+    type Output = f64;
+
+    fn cost(&self, values: &Self::Param) -> Result<f64, Error> {
+        self.calls.fetch_add(1, Ordering::Relaxed);
+        Ok(self.problem.minimised(values))
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Settings {
+    /// Latin-hypercube designs of the first sweep.
+    pub sweep_designs: u64,
+    pub seed: u64,
+    /// Nelder–Mead runs, from the best distinct designs of the sweep.
+    pub starts: usize,
+    /// Iterations per run.
+    pub max_iterations: u64,
+    /// The first simplex: the start and one step of this fraction of each axis' width.
+    pub simplex_fraction: f64,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Self {
+            sweep_designs: 256,
+            seed: 0,
+            starts: 4,
+            max_iterations: 80,
+            simplex_fraction: 0.05,
+        }
+    }
+}
+
+/// One Nelder–Mead run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Run {
+    pub start: Candidate,
+    pub best: Candidate,
+    pub iterations: u64,
+    pub evaluations: u64,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Outcome {
+    /// The best of all runs (never worse than the best start).
+    pub best: Candidate,
+    pub best_of_sweep: Candidate,
+    pub sweep_designs: u64,
+    pub sweep_feasible: u64,
+    pub runs: Vec<Run>,
+    /// Every design solved: the sweep's and the runs'.
+    pub evaluations: u64,
+}
+
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum OptimizeError {
+    #[error(
+        "none of the {designs} designs of the first sweep has a feasible root{}: widen --vary, \
+         --bounds or --omega-band-hz, or sweep more designs (--sweep-designs)",
+        if *banded { " in the Ω_TRA band" } else { "" }
+    )]
+    NoFeasibleStart { designs: u64, banded: bool },
+    #[error("{0}")]
+    Space(String),
+}
+
+fn better(objective: Objective, a: &Candidate, b: &Candidate) -> bool {
+    if objective.maximises() {
+        a.objective > b.objective
+    } else {
+        a.objective < b.objective
+    }
+}
+
+/// The first simplex at `x`: one vertex per axis a step of `fraction` of its width away, towards
+/// the inside of the box.
+fn simplex(axes: &[Axis], x: &[f64], fraction: f64) -> Vec<Vec<f64>> {
+    let mut out = vec![x.to_vec()];
+    for (j, a) in axes.iter().enumerate() {
+        let step = fraction * (a.hi - a.lo);
+        let mut v = x.to_vec();
+        v[j] = if x[j] + step <= a.hi { x[j] + step } else { x[j] - step };
+        out.push(v);
+    }
+    out
+}
+
+pub fn optimize(problem: &Problem<'_>, settings: &Settings) -> Result<Outcome, OptimizeError> {
+    let axes: Vec<Axis> = problem
+        .axes
+        .iter()
+        .map(|a| Axis {
+            count: None,
+            ..a.clone()
+        })
+        .collect();
+    let space = DesignSpace::new(
+        axes,
+        Sampling::LatinHypercube {
+            count: settings.sweep_designs,
+            seed: settings.seed,
+        },
+    )
+    .map_err(|e| OptimizeError::Space(e.to_string()))?;
+    let dims = problem.axes.len();
+    let mut found: Vec<Candidate> = (0..settings.sweep_designs)
+        .into_par_iter()
+        .filter_map(|i| {
+            let mut values = vec![0.0; dims];
+            space.values(i, &mut values);
+            problem.judge(&values)
+        })
+        .collect();
+    let sweep_feasible = found.len() as u64;
+    found.sort_by(|a, b| {
+        if better(problem.objective, a, b) {
+            std::cmp::Ordering::Less
+        } else if better(problem.objective, b, a) {
+            std::cmp::Ordering::Greater
+        } else {
+            std::cmp::Ordering::Equal
+        }
+    });
+    let Some(best_of_sweep) = found.first().cloned() else {
+        return Err(OptimizeError::NoFeasibleStart {
+            designs: settings.sweep_designs,
+            banded: problem.band_hz.is_some(),
+        });
+    };
+    let starts: Vec<Candidate> = found.into_iter().take(settings.starts).collect();
+    let runs: Vec<Run> = starts
+        .par_iter()
+        .map(|start| {
+            let calls = AtomicU64::new(0);
+            let cost = Cost {
+                problem,
+                calls: &calls,
+            };
+            let solver = NelderMead::new(simplex(problem.axes, &start.values, settings.simplex_fraction))
+                .with_sd_tolerance(1e-12)
+                .unwrap_or_else(|_| unreachable!("a positive tolerance is accepted"));
+            let result = Executor::new(cost, solver)
+                .configure(|s| s.max_iters(settings.max_iterations))
+                .run();
+            let (end, iterations) = match result {
+                Ok(r) => (
+                    r.state().get_best_param().cloned(),
+                    r.state().get_iter(),
+                ),
+                Err(_) => (None, 0),
+            };
+            let best = end
+                .and_then(|x: Vec<f64>| problem.judge(&x))
+                .filter(|c| !better(problem.objective, start, c))
+                .unwrap_or_else(|| start.clone());
+            Run {
+                start: start.clone(),
+                best,
+                iterations,
+                evaluations: calls.load(Ordering::Relaxed) + 1,
+            }
+        })
+        .collect();
+    let best = runs
+        .iter()
+        .map(|r| &r.best)
+        .fold(best_of_sweep.clone(), |b, c| {
+            if better(problem.objective, c, &b) {
+                c.clone()
+            } else {
+                b
+            }
+        });
+    Ok(Outcome {
+        best,
+        best_of_sweep,
+        sweep_designs: settings.sweep_designs,
+        sweep_feasible,
+        runs,
+        evaluations: problem.evaluations(),
+    })
+}
