@@ -165,3 +165,125 @@ fn bad_tolerances_are_refused_naming_the_flag_and_reason() {
         &["--root"],
     );
 }
+
+/// The optimiser's best design is feasible (checked again from the design file it writes: the
+/// condition holds there, its roll mode has the reported θx share, Ω_TRA is in the band), and
+/// never worse than the best design of the sweep it started from.
+#[test]
+fn optimize_returns_a_feasible_design_not_worse_than_its_best_start() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let r = json(
+        d,
+        &[
+            "optimize",
+            "--preset",
+            "2",
+            "--vary",
+            "gy_m3=0.5:1.0",
+            "--vary",
+            "gz_m3=0.6:1.2",
+            "--omega-band-hz",
+            "30:36",
+            "--bounds",
+            "-1.5:1.5",
+            "--sweep-designs",
+            "32",
+            "--starts",
+            "2",
+            "--max-iterations",
+            "25",
+            "--save-design",
+            "best.toml",
+            "--json",
+        ],
+    );
+    let best = &r["best"];
+    let objective = best["objective"].as_f64().unwrap();
+    assert!(objective >= r["best_of_sweep"]["objective"].as_f64().unwrap());
+    for run in r["runs"].as_array().unwrap() {
+        assert!(
+            run["best_objective"].as_f64().unwrap() >= run["start_objective"].as_f64().unwrap()
+        );
+    }
+    let omega = best["omega_hz"].as_f64().unwrap();
+    assert!((30.0..=36.0).contains(&omega), "{omega}");
+    for (name, v) in best["values"].as_object().unwrap() {
+        let v = v.as_f64().unwrap();
+        let (lo, hi) = if name == "gy_m3" {
+            (0.5, 1.0)
+        } else {
+            (0.6, 1.2)
+        };
+        assert!((lo..=hi).contains(&v), "{name} = {v}");
+    }
+    for (_, v) in best["solved"].as_object().unwrap() {
+        assert!(v.as_f64().unwrap().abs() <= 1.5);
+    }
+    let evaluations = r["evaluations"].as_u64().unwrap();
+    let run_evaluations: u64 = r["runs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|run| run["evaluations"].as_u64().unwrap())
+        .sum();
+    assert_eq!(evaluations, 32 + run_evaluations);
+    // The saved layout, read back: decoupled (16a), its λ_TRA the reported one, its coupled roll
+    // mode as pure as the score says.
+    let check = json(d, &["check", "--design", "best.toml", "--json"]);
+    let tra = check["tra_frequency_hz"].as_f64().unwrap();
+    assert!((tra - omega).abs() <= 1e-6 * omega, "{tra} vs {omega}");
+    let modes = json(d, &["modes", "--design", "best.toml", "--json"]);
+    let share = modes["modes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|m| m["energy_distribution"]["g1.theta_x"].as_f64().unwrap())
+        .fold(0.0, f64::max);
+    assert!(
+        (share / 100.0 - objective).abs() <= 1e-6,
+        "{share} vs {objective}"
+    );
+}
+
+#[test]
+fn bad_optimize_input_is_refused_naming_the_flag() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let base = ["optimize", "--preset", "2", "--vary", "gy_m3=0.5:1.0"];
+    let with = |extra: &[&'static str]| -> Vec<&'static str> {
+        base.iter().chain(extra).copied().collect()
+    };
+    refused(
+        d,
+        &with(&["--objective", "purity"]),
+        &["--objective", "purity", "available"],
+    );
+    refused(
+        d,
+        &with(&["--objective", "peak:eps_w"]),
+        &["--objective", "peak:eps_y"],
+    );
+    refused(
+        d,
+        &with(&["--omega-band-hz", "40:30"]),
+        &["--omega-band-hz", "empty band"],
+    );
+    refused(
+        d,
+        &with(&["--omega-band-hz", "30"]),
+        &["--omega-band-hz", "lo:hi"],
+    );
+    refused(d, &with(&["--vary", "gz_m3=1.2:0.6"]), &["--vary", "gz_m3"]);
+    refused(
+        d,
+        &with(&["--vary", "gz_m3=0.6:1.2:5"]),
+        &["--vary", "grid"],
+    );
+    refused(d, &with(&["--sweep-designs", "0"]), &["--sweep-designs"]);
+    refused(
+        d,
+        &with(&["--omega-band-hz", "1000:2000"]),
+        &["--vary", "Ω_TRA band"],
+    );
+}

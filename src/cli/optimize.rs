@@ -42,7 +42,12 @@ pub struct OptimizeArgs {
     #[arg(long)]
     pub numeric: bool,
     /// A parameter to choose and its range, `name=lo:hi` (repeatable; names as `sweep --vary`).
-    #[arg(long, value_name = "NAME=LO:HI", required = true, allow_hyphen_values = true)]
+    #[arg(
+        long,
+        value_name = "NAME=LO:HI",
+        required = true,
+        allow_hyphen_values = true
+    )]
     pub vary: Vec<String>,
     /// score (maximise the coupled roll's θx energy fraction) or peak:DOF (minimise the FRF peak
     /// of eps_x … theta_z in dB under the frf defaults).
@@ -118,9 +123,12 @@ fn flag(flag: &'static str, reason: String) -> CliError {
 
 /// `--omega-band-hz lo:hi`: finite, 0 ≤ lo < hi.
 fn band(text: &str) -> Result<(f64, f64), CliError> {
-    let (lo, hi) = text
-        .split_once(':')
-        .ok_or_else(|| flag("--omega-band-hz", format!("expected lo:hi in Hz, got `{text}`")))?;
+    let (lo, hi) = text.split_once(':').ok_or_else(|| {
+        flag(
+            "--omega-band-hz",
+            format!("expected lo:hi in Hz, got `{text}`"),
+        )
+    })?;
     let number = |s: &str| values::finite(s).map_err(|e| flag("--omega-band-hz", e));
     let (lo, hi) = (number(lo)?, number(hi)?);
     if lo < 0.0 {
@@ -136,9 +144,8 @@ fn band(text: &str) -> Result<(f64, f64), CliError> {
 }
 
 fn candidate(names: &[String], solved: &[String], c: &Candidate) -> CandidateReport {
-    let pairs = |n: &[String], v: &[f64]| {
-        OrderedMap(n.iter().cloned().zip(v.iter().copied()).collect())
-    };
+    let pairs =
+        |n: &[String], v: &[f64]| OrderedMap(n.iter().cloned().zip(v.iter().copied()).collect());
     CandidateReport {
         values: pairs(names, &c.values),
         root: c.root,
@@ -165,12 +172,19 @@ pub fn run(args: &OptimizeArgs, design: Option<&Loaded>) -> Result<OptimizeRepor
     if let Some(a) = axes.iter().find(|a| !(a.lo < a.hi)) {
         return Err(flag(
             "--vary",
-            format!("`{}`: empty range {}:{} (lo must be below hi)", a.parameter, a.lo, a.hi),
+            format!(
+                "`{}`: empty range {}:{} (lo must be below hi)",
+                a.parameter, a.lo, a.hi
+            ),
         ));
     }
     axes.iter().try_for_each(sweep::check_axis_range)?;
     let band_hz = args.omega_band_hz.as_deref().map(band).transpose()?;
-    let bounds = args.bounds.as_deref().map(sweep::parse_bounds).transpose()?;
+    let bounds = args
+        .bounds
+        .as_deref()
+        .map(sweep::parse_bounds)
+        .transpose()?;
     for (name, v, lo) in [
         ("--sweep-designs", args.sweep_designs, 1),
         ("--starts", args.starts as u64, 1),

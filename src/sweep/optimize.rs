@@ -74,10 +74,8 @@ impl Objective {
         match self {
             Objective::Score => roll_energy_fraction(design),
             Objective::Peak(dof) => {
-                let spectrum = frf::modal_superposition(
-                    &assemble(&design.system()),
-                    &FrfSettings::default(),
-                );
+                let spectrum =
+                    frf::modal_superposition(&assemble(&design.system()), &FrfSettings::default());
                 let peak = spectrum
                     .magnitude_db()
                     .iter()
@@ -218,25 +216,16 @@ impl<'a> Problem<'a> {
         self.axes
             .iter()
             .zip(values)
-            .map(|(a, v)| ((a.lo - v).max(v - a.hi).max(0.0)) / (a.hi - a.lo).max(f64::MIN_POSITIVE))
+            .map(|(a, v)| {
+                ((a.lo - v).max(v - a.hi).max(0.0)) / (a.hi - a.lo).max(f64::MIN_POSITIVE)
+            })
             .sum()
-    }
-
-    /// What Nelder–Mead minimises: the objective (negated when it is maximised), or a penalty.
-    fn minimised(&self, values: &[f64]) -> f64 {
-        let outside = self.outside(values);
-        if outside > 0.0 {
-            return INFEASIBLE * (1.0 + outside);
-        }
-        match self.judge(values) {
-            Some(c) if self.objective.maximises() => -c.objective,
-            Some(c) => c.objective,
-            None => INFEASIBLE,
-        }
     }
 }
 
-/// One run's cost function, counting its own evaluations (runs go in parallel).
+/// One run's cost function: the objective (negated when it is maximised), or a penalty outside
+/// the box (no design is solved there) and for a design without a feasible root. It counts the
+/// designs it solves (runs go in parallel).
 struct Cost<'p, 'a> {
     problem: &'p Problem<'a>,
     calls: &'p AtomicU64,
@@ -247,8 +236,16 @@ impl CostFunction for Cost<'_, '_> {
     type Output = f64;
 
     fn cost(&self, values: &Self::Param) -> Result<f64, Error> {
+        let outside = self.problem.outside(values);
+        if outside > 0.0 {
+            return Ok(INFEASIBLE * (1.0 + outside));
+        }
         self.calls.fetch_add(1, Ordering::Relaxed);
-        Ok(self.problem.minimised(values))
+        Ok(match self.problem.judge(values) {
+            Some(c) if self.problem.objective.maximises() => -c.objective,
+            Some(c) => c.objective,
+            None => INFEASIBLE,
+        })
     }
 }
 
@@ -325,7 +322,11 @@ fn simplex(axes: &[Axis], x: &[f64], fraction: f64) -> Vec<Vec<f64>> {
     for (j, a) in axes.iter().enumerate() {
         let step = fraction * (a.hi - a.lo);
         let mut v = x.to_vec();
-        v[j] = if x[j] + step <= a.hi { x[j] + step } else { x[j] - step };
+        v[j] = if x[j] + step <= a.hi {
+            x[j] + step
+        } else {
+            x[j] - step
+        };
         out.push(v);
     }
     out
@@ -382,17 +383,18 @@ pub fn optimize(problem: &Problem<'_>, settings: &Settings) -> Result<Outcome, O
                 problem,
                 calls: &calls,
             };
-            let solver = NelderMead::new(simplex(problem.axes, &start.values, settings.simplex_fraction))
-                .with_sd_tolerance(1e-12)
-                .unwrap_or_else(|_| unreachable!("a positive tolerance is accepted"));
+            let solver = NelderMead::new(simplex(
+                problem.axes,
+                &start.values,
+                settings.simplex_fraction,
+            ))
+            .with_sd_tolerance(1e-12)
+            .unwrap_or_else(|_| unreachable!("a positive tolerance is accepted"));
             let result = Executor::new(cost, solver)
                 .configure(|s| s.max_iters(settings.max_iterations))
                 .run();
             let (end, iterations) = match result {
-                Ok(r) => (
-                    r.state().get_best_param().cloned(),
-                    r.state().get_iter(),
-                ),
+                Ok(r) => (r.state().get_best_param().cloned(), r.state().get_iter()),
                 Err(_) => (None, 0),
             };
             let best = end
