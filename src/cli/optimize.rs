@@ -169,7 +169,7 @@ pub fn run(args: &OptimizeArgs, design: Option<&Loaded>) -> Result<OptimizeRepor
             format!("`{}`: give a range name=lo:hi, not a grid", a.parameter),
         ));
     }
-    if let Some(a) = axes.iter().find(|a| !(a.lo < a.hi)) {
+    if let Some(a) = axes.iter().find(|a| a.lo >= a.hi) {
         return Err(flag(
             "--vary",
             format!(

@@ -53,7 +53,7 @@ fn histogram<DB: DrawingBackend>(
     } else {
         hi = hi.max(fo.std);
     }
-    if !(hi > lo) {
+    if hi <= lo {
         (lo, hi) = (lo - 0.5, lo + 0.5);
     }
     let width = (hi - lo) / BINS as f64;
