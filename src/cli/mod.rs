@@ -17,6 +17,7 @@ pub mod modes;
 mod optimize;
 mod ordered;
 mod saved_design;
+mod selection_flags;
 mod sensitivity;
 pub mod solution;
 pub mod solve;

@@ -7,8 +7,6 @@ use std::path::PathBuf;
 use clap::Args;
 use serde::Serialize;
 
-use crate::design::numeric::Condition;
-use crate::design::parameters::Unknown;
 use crate::sweep::feasibility::Feasibility;
 use crate::sweep::optimize::{self, Candidate, Objective, Problem, Settings};
 use crate::sweep::parameter::SweepParameter;
@@ -18,29 +16,14 @@ use super::error::CliError;
 use super::loaded::Loaded;
 use super::ordered::OrderedMap;
 use super::saved_design;
+use super::selection_flags::SelectionFlags;
 use super::sweep::{self, SweepArgs};
 use super::values;
 
 #[derive(Debug, Args)]
 pub struct OptimizeArgs {
-    /// A preset selection, as `sweep --preset` (2, 3 or 4).
-    #[arg(long, value_name = "N", conflicts_with_all = ["kernel", "condition", "solved"])]
-    pub preset: Option<u8>,
-    /// A generated kernel by name, as `sweep --kernel`.
-    #[arg(long, value_name = "NAME", conflicts_with_all = ["condition", "solved"])]
-    pub kernel: Option<String>,
-    /// The condition, as `sweep --condition`.
-    #[arg(long, value_parser = super::solve::condition_name)]
-    pub condition: Option<Condition>,
-    /// The unknowns to solve, as `sweep --solved`.
-    #[arg(long, value_name = "NAMES", value_delimiter = ',')]
-    pub solved: Vec<Unknown>,
-    /// A fixed γ or stiffness, as `sweep --fix` (repeatable).
-    #[arg(long = "fix", value_name = "NAME=VALUE", value_parser = values::assignment::<Unknown>)]
-    pub fix: Vec<(Unknown, f64)>,
-    /// Solve every candidate with the numeric solver.
-    #[arg(long)]
-    pub numeric: bool,
+    #[command(flatten)]
+    pub selection: SelectionFlags,
     /// A parameter to choose and its range, `name=lo:hi` (repeatable; names as `sweep --vary`).
     #[arg(
         long,
@@ -194,13 +177,26 @@ pub fn run(args: &OptimizeArgs, design: Option<&Loaded>) -> Result<OptimizeRepor
             return Err(flag(name, format!("{v} is out of range: 1 … 10000000")));
         }
     }
+    let flags = &args.selection;
+    if flags.preset.is_some() && !flags.fix.is_empty() {
+        return Err(flag(
+            "--fix",
+            "a preset fixes its own values; use --condition with --solved to fix others".into(),
+        ));
+    }
+    if flags.condition.is_some() != !flags.solved.is_empty() {
+        return Err(flag(
+            "--condition",
+            "--condition and --solved go together".into(),
+        ));
+    }
     let sweep_args = SweepArgs {
-        kernel: args.kernel.clone(),
-        preset: args.preset,
-        condition: args.condition,
-        solved: args.solved.clone(),
-        fix: args.fix.clone(),
-        numeric: args.numeric,
+        kernel: flags.kernel.clone(),
+        preset: flags.preset.and_then(|n| u8::try_from(n).ok()),
+        condition: flags.condition,
+        solved: flags.solved.clone(),
+        fix: flags.fix.clone(),
+        numeric: flags.numeric,
         ..SweepArgs::default()
     };
     let plan = sweep::plan(&sweep_args, design)?;
@@ -209,7 +205,7 @@ pub fn run(args: &OptimizeArgs, design: Option<&Loaded>) -> Result<OptimizeRepor
         .variation(swept.clone())
         .map_err(|e| CliError::Sweep(e.to_string()))?;
     let evaluator = plan
-        .evaluator(args.numeric, &variation)
+        .evaluator(flags.numeric, &variation)
         .map_err(|e| CliError::Sweep(e.to_string()))?;
     let feasibility = Feasibility::new(&plan.design, &swept, evaluator.solved(), bounds)
         .map_err(|e| CliError::Sweep(e.to_string()))?;

@@ -403,6 +403,11 @@ fn check_plot(path: &std::path::Path, space: &DesignSpace) -> Result<(), CliErro
              (--vary a=lo:hi:n --vary b=lo:hi:m, no --random or --lhs)",
         ));
     }
+    check_png(path)
+}
+
+/// A plot destination: a `.png` name that is not a directory.
+pub(super) fn check_png(path: &std::path::Path) -> Result<(), CliError> {
     let png = path
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("png"));

@@ -8,42 +8,24 @@ use serde::Serialize;
 
 use crate::analysis::tolerance::{self, ResponseStudy, Study, ToleranceSpec};
 use crate::design::numeric::{Condition, FrameCondition};
-use crate::design::parameters::Unknown;
-use crate::output::atomic::{OutputError, Staged};
+use crate::output::atomic::Staged;
 use crate::output::tolerance_plot::{self, Panel};
 
 use super::error::CliError;
 use super::loaded::Loaded;
+use super::selection_flags::SelectionFlags;
 use super::solve::{self, SolveArgs};
 use super::table::Table;
-use super::values;
 
 const MAX_SAMPLES: u64 = 10_000_000;
 
 #[derive(Debug, Args)]
 pub struct ToleranceArgs {
-    /// The selection, as `solve --preset`: 2, 3 or 4.
-    #[arg(long, value_name = "N", value_parser = solve::preset_number,
-          conflicts_with_all = ["condition", "solved", "kernel"])]
-    pub preset: Option<u32>,
-    /// A generated kernel by name, as `solve --kernel`.
-    #[arg(long, value_name = "NAME", conflicts_with_all = ["condition", "solved"])]
-    pub kernel: Option<String>,
-    /// The condition, as `solve --condition` (powertrain or frame).
-    #[arg(long, value_parser = solve::condition_name)]
-    pub condition: Option<Condition>,
+    #[command(flatten)]
+    pub selection: SelectionFlags,
     /// The reading of the frame condition, as `solve --frame-condition`.
     #[arg(long, value_name = "derived|printed", value_parser = solve::frame_condition_name)]
     pub frame_condition: Option<FrameCondition>,
-    /// The unknowns to solve, as `solve --solved`.
-    #[arg(long, value_name = "NAMES", value_delimiter = ',')]
-    pub solved: Vec<Unknown>,
-    /// A fixed γ or stiffness, as `solve --fix` (repeatable).
-    #[arg(long = "fix", value_name = "NAME=VALUE", value_parser = values::assignment::<Unknown>)]
-    pub fix: Vec<(Unknown, f64)>,
-    /// Solve with the numeric solver even where a kernel exists.
-    #[arg(long)]
-    pub numeric: bool,
     /// The root that is built: 0 is the lowest Ω_TRA.
     #[arg(long, value_name = "K", default_value_t = 0)]
     pub root: usize,
@@ -143,19 +125,6 @@ fn response(s: &ResponseStudy) -> ResponseReport {
     }
 }
 
-fn check_plot(path: &std::path::Path) -> Result<(), CliError> {
-    let png = path
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("png"));
-    if !png {
-        return Err(OutputError::new(path, "the plot file name must end in .png").into());
-    }
-    if path.is_dir() {
-        return Err(OutputError::new(path, "it is a directory").into());
-    }
-    Ok(())
-}
-
 fn plot(path: &std::path::Path, title: &str, study: &Study) -> Result<PathBuf, CliError> {
     let panels = [
         Panel {
@@ -187,16 +156,17 @@ pub fn run(loaded: &Loaded, args: &ToleranceArgs) -> Result<ToleranceReport, Cli
         ));
     }
     if let Some(path) = &args.plot {
-        check_plot(path)?;
+        super::sweep::check_png(path)?;
     }
+    let flags = &args.selection;
     let solve_args = SolveArgs {
-        preset: args.preset,
-        kernel: args.kernel.clone(),
-        condition: args.condition,
+        preset: flags.preset,
+        kernel: flags.kernel.clone(),
+        condition: flags.condition,
         frame_condition: args.frame_condition,
-        solved: args.solved.clone(),
-        fix: args.fix.clone(),
-        numeric: args.numeric,
+        solved: flags.solved.clone(),
+        fix: flags.fix.clone(),
+        numeric: flags.numeric,
         ..SolveArgs::default()
     };
     let (_, selection, solved, _) = solve::solve_selection(loaded, &solve_args)?;
