@@ -140,12 +140,7 @@ fn candidate(names: &[String], solved: &[String], c: &Candidate) -> CandidateRep
 }
 
 pub fn run(args: &OptimizeArgs, design: Option<&Loaded>) -> Result<OptimizeReport, CliError> {
-    let axes: Vec<Axis> = args
-        .vary
-        .iter()
-        .map(|s| s.parse::<Axis>())
-        .collect::<Result<_, _>>()
-        .map_err(|e| CliError::Sweep(e.to_string()))?;
+    let axes: Vec<Axis> = sweep::axes(&args.vary)?;
     if let Some(a) = axes.iter().find(|a| a.count.is_some()) {
         return Err(flag(
             "--vary",
@@ -161,7 +156,6 @@ pub fn run(args: &OptimizeArgs, design: Option<&Loaded>) -> Result<OptimizeRepor
             ),
         ));
     }
-    axes.iter().try_for_each(sweep::check_axis_range)?;
     let band_hz = args.omega_band_hz.as_deref().map(band).transpose()?;
     let bounds = args
         .bounds

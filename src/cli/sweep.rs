@@ -158,7 +158,7 @@ const CALIBRATION_DESIGNS: u64 = 256;
 
 /// The plausible magnitude of a swept value (`design_file::plausible`), so that no grid step
 /// overflows and no design leaves the ranges a design file may have.
-pub(super) fn check_axis_range(axis: &Axis) -> Result<(), CliError> {
+fn check_axis_range(axis: &Axis) -> Result<(), CliError> {
     use crate::design_file::plausible;
     let check = |v: f64| -> Result<f64, String> {
         match axis.parameter {
@@ -453,14 +453,19 @@ struct Prepared {
     top_by: Option<RankBy>,
 }
 
-fn prepare(args: &SweepArgs, design: Option<&Loaded>) -> Result<Prepared, CliError> {
-    let axes: Vec<Axis> = args
-        .vary
+/// The `--vary` axes, each within the plausible range of its parameter.
+pub(super) fn axes(vary: &[String]) -> Result<Vec<Axis>, CliError> {
+    let axes: Vec<Axis> = vary
         .iter()
         .map(|s| s.parse::<Axis>())
         .collect::<Result<_, _>>()
         .map_err(|e| CliError::Sweep(e.to_string()))?;
     axes.iter().try_for_each(check_axis_range)?;
+    Ok(axes)
+}
+
+fn prepare(args: &SweepArgs, design: Option<&Loaded>) -> Result<Prepared, CliError> {
+    let axes = axes(&args.vary)?;
     let sampling = match (args.random, args.lhs) {
         (Some(count), _) => Sampling::Random {
             count,

@@ -174,6 +174,55 @@ fn d_residual(
     Ok((value, method, difference(&f, value, h, method)))
 }
 
+/// The linearised root: [∂F/∂u ∂F/∂λ] with its columns scaled to their typical size (so that
+/// the rank and the condition number do not depend on units: γ ≈ 1, N/m, rad²/s²), factorised
+/// once for every parameter. Whoever supplies the columns — the assembled model here, generated
+/// sensitivity kernels later — gets the same solve.
+pub struct LinearisedRoot {
+    svd: nalgebra::SVD<f64, nalgebra::Dyn, nalgebra::Dyn>,
+    scale: DVector<f64>,
+    pub condition_number: f64,
+}
+
+impl LinearisedRoot {
+    /// `jacobian` holds ∂F/∂u_j · scale_j in column j and ∂F/∂λ · scale_n in the last.
+    pub fn new(
+        condition: Condition,
+        jacobian: DMatrix<f64>,
+        scale: DVector<f64>,
+    ) -> Result<Self, SensitivityError> {
+        let unknowns = jacobian.ncols();
+        let svd = jacobian.svd(true, true);
+        let largest = svd.singular_values.max();
+        let smallest = svd.singular_values.min();
+        let rank = svd
+            .singular_values
+            .iter()
+            .filter(|s| **s > 1e-10 * largest)
+            .count();
+        if rank < unknowns {
+            return Err(SensitivityError::NotIsolated {
+                condition: condition.name(),
+                rank,
+                unknowns,
+            });
+        }
+        Ok(Self {
+            svd,
+            scale,
+            condition_number: largest / smallest,
+        })
+    }
+
+    /// ∂(u, λ)/∂p from ∂F/∂p: the least-squares solution of the consistent system.
+    pub fn derivative(&self, d_residual: &DVector<f64>) -> DVector<f64> {
+        match self.svd.solve(&(-d_residual), 0.0) {
+            Ok(y) => y.component_mul(&self.scale),
+            Err(_) => unreachable!("the SVD was computed with both U and Vᵀ"),
+        }
+    }
+}
+
 /// The sensitivities of the root (`design` with the solved values in place, `lambda`) of
 /// `selection` with respect to `parameters`.
 pub fn at_root(
@@ -187,8 +236,6 @@ pub fn at_root(
         return Err(SensitivityError::LeastSquares);
     }
     let n = selection.solved.len();
-    // [∂F/∂u ∂F/∂λ] with the columns scaled to their typical size, so that the rank and the
-    // condition number do not depend on units (γ ≈ 1, N/m, rad²/s²).
     let mut jacobian = DMatrix::<f64>::zeros(6, n + 1);
     let mut scale = DVector::<f64>::zeros(n + 1);
     for (j, u) in selection.solved.iter().enumerate() {
@@ -202,29 +249,11 @@ pub fn at_root(
     let (_, m) = roll_columns(condition, &assemble(&design.system()));
     scale[n] = lambda.abs();
     jacobian.set_column(n, &(-m * scale[n]));
-    let svd = jacobian.svd(true, true);
-    let largest = svd.singular_values.max();
-    let smallest = svd.singular_values.min();
-    let rank = svd
-        .singular_values
-        .iter()
-        .filter(|s| **s > 1e-10 * largest)
-        .count();
-    if rank < n + 1 {
-        return Err(SensitivityError::NotIsolated {
-            condition: condition.name(),
-            rank,
-            unknowns: n + 1,
-        });
-    }
+    let root = LinearisedRoot::new(condition, jacobian, scale)?;
     let mut out = Vec::with_capacity(parameters.len());
     for p in parameters {
         let (value, method, column) = d_residual(condition, design, lambda, *p)?;
-        let y = match svd.solve(&(-column), 0.0) {
-            Ok(y) => y,
-            Err(_) => unreachable!("the SVD was computed with both U and Vᵀ"),
-        };
-        let x = y.component_mul(&scale);
+        let x = root.derivative(&column);
         out.push(ParameterSensitivity {
             parameter: *p,
             value,
@@ -242,7 +271,7 @@ pub fn at_root(
     });
     Ok(RootSensitivity {
         lambda,
-        condition_number: largest / smallest,
+        condition_number: root.condition_number,
         parameters: out,
     })
 }
