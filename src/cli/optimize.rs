@@ -43,13 +43,13 @@ pub struct OptimizeArgs {
     #[arg(long, value_name = "LO:HI", allow_hyphen_values = true)]
     pub bounds: Option<String>,
     /// Latin-hypercube designs of the first sweep.
-    #[arg(long, value_name = "N", default_value_t = 256)]
+    #[arg(long, value_name = "N", default_value_t = 1000)]
     pub sweep_designs: u64,
     /// Nelder–Mead runs, from the best distinct designs of the sweep.
-    #[arg(long, value_name = "K", default_value_t = 4)]
+    #[arg(long, value_name = "K", default_value_t = 8)]
     pub starts: usize,
     /// Iterations per Nelder–Mead run.
-    #[arg(long, value_name = "N", default_value_t = 80)]
+    #[arg(long, value_name = "N", default_value_t = 150)]
     pub max_iterations: u64,
     /// Seed of the first sweep.
     #[arg(long, value_name = "S", default_value_t = 0)]

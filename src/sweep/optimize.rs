@@ -260,16 +260,20 @@ pub struct Settings {
     pub max_iterations: u64,
     /// The first simplex: the start and one step of this fraction of each axis' width.
     pub simplex_fraction: f64,
+    /// Starts are at least this far apart (Euclidean, in units of each axis' width), so that
+    /// the runs explore different basins rather than one cluster of good designs.
+    pub start_separation: f64,
 }
 
 impl Default for Settings {
     fn default() -> Self {
         Self {
-            sweep_designs: 256,
+            sweep_designs: 1000,
             seed: 0,
-            starts: 4,
-            max_iterations: 80,
+            starts: 8,
+            max_iterations: 150,
             simplex_fraction: 0.05,
+            start_separation: 0.2,
         }
     }
 }
@@ -313,6 +317,35 @@ fn better(objective: Objective, a: &Candidate, b: &Candidate) -> bool {
     } else {
         a.objective < b.objective
     }
+}
+
+/// The best `count` of `ranked` (best first) that lie `separation` apart, filled up with the
+/// next best when too few do.
+fn distinct(
+    axes: &[Axis],
+    ranked: Vec<Candidate>,
+    count: usize,
+    separation: f64,
+) -> Vec<Candidate> {
+    let distance = |a: &Candidate, b: &Candidate| {
+        axes.iter()
+            .zip(a.values.iter().zip(&b.values))
+            .map(|(axis, (x, y))| ((x - y) / (axis.hi - axis.lo)).powi(2))
+            .sum::<f64>()
+            .sqrt()
+    };
+    let mut chosen: Vec<Candidate> = Vec::with_capacity(count);
+    let mut rest = Vec::new();
+    for c in ranked {
+        if chosen.len() < count && chosen.iter().all(|s| distance(s, &c) >= separation) {
+            chosen.push(c);
+        } else {
+            rest.push(c);
+        }
+    }
+    let missing = count.saturating_sub(chosen.len());
+    chosen.extend(rest.into_iter().take(missing));
+    chosen
 }
 
 /// The first simplex at `x`: one vertex per axis a step of `fraction` of its width away, towards
@@ -374,7 +407,12 @@ pub fn optimize(problem: &Problem<'_>, settings: &Settings) -> Result<Outcome, O
             banded: problem.band_hz.is_some(),
         });
     };
-    let starts: Vec<Candidate> = found.into_iter().take(settings.starts).collect();
+    let starts = distinct(
+        problem.axes,
+        found,
+        settings.starts,
+        settings.start_separation,
+    );
     let runs: Vec<Run> = starts
         .par_iter()
         .map(|start| {
