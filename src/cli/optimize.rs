@@ -178,7 +178,7 @@ pub fn run(args: &OptimizeArgs, design: Option<&Loaded>) -> Result<OptimizeRepor
             "a preset fixes its own values; use --condition with --solved to fix others".into(),
         ));
     }
-    if flags.condition.is_some() != !flags.solved.is_empty() {
+    if flags.condition.is_some() == flags.solved.is_empty() {
         return Err(flag(
             "--condition",
             "--condition and --solved go together".into(),
