@@ -309,7 +309,7 @@ impl GammaDesign {
         }
     }
 
-    fn element_mut(&mut self, set: MountSet, mount: usize) -> Option<&mut MountElement> {
+    pub fn element_mut(&mut self, set: MountSet, mount: usize) -> Option<&mut MountElement> {
         match set {
             MountSet::Powertrain => self
                 .base

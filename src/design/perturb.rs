@@ -5,27 +5,8 @@
 //! decoupling conditions, written in Γ_TRA.
 
 use crate::design::parameters::{GammaDesign, MountSet};
-use crate::model::{MountElement, MountOrientation, RigidBody};
+use crate::model::{MountOrientation, RigidBody};
 use crate::sweep::parameter::{Body, InertiaEntry, SweepParameter};
-
-fn element(design: &GammaDesign, set: MountSet, mount: usize) -> Option<&MountElement> {
-    design.element(set, mount)
-}
-
-fn element_mut(design: &mut GammaDesign, set: MountSet, mount: usize) -> Option<&mut MountElement> {
-    match set {
-        MountSet::Powertrain => design
-            .base
-            .powertrain_mounts
-            .get_mut(mount)
-            .map(|m| &mut m.element),
-        MountSet::Frame => design
-            .base
-            .frame_mounts
-            .get_mut(mount)
-            .map(|m| &mut m.element),
-    }
-}
 
 fn body(design: &GammaDesign, b: Body) -> &RigidBody {
     match b {
@@ -45,7 +26,7 @@ pub fn get(design: &GammaDesign, p: SweepParameter) -> Option<f64> {
     match p {
         SweepParameter::Gamma(g) => design.get(g),
         SweepParameter::Stiffness(k) => design.get(k),
-        SweepParameter::Angle { set, mount } => match element(design, set, mount)?.orientation {
+        SweepParameter::Angle { set, mount } => match design.element(set, mount)?.orientation {
             MountOrientation::MountingPlane { phi_x_rad } => Some(phi_x_rad.to_degrees()),
             MountOrientation::EulerTra { phi_rad } => Some(phi_rad.x.to_degrees()),
             MountOrientation::Inertial => None,
@@ -62,7 +43,7 @@ pub fn set(design: &mut GammaDesign, p: SweepParameter, value: f64) -> Option<()
         SweepParameter::Gamma(g) => design.set(g, value),
         SweepParameter::Stiffness(k) => design.set(k, value),
         SweepParameter::Angle { set, mount } => {
-            match &mut element_mut(design, set, mount)?.orientation {
+            match &mut design.element_mut(set, mount)?.orientation {
                 MountOrientation::MountingPlane { phi_x_rad } => *phi_x_rad = value.to_radians(),
                 MountOrientation::EulerTra { phi_rad } => phi_rad.x = value.to_radians(),
                 MountOrientation::Inertial => return None,
