@@ -151,6 +151,11 @@ fn bad_tolerances_are_refused_naming_the_flag_and_reason() {
     );
     refused(
         d,
+        &with(&["--tol", "iy1_kg_m2=±90%", "--samples", "50"]),
+        &["--tol", "Eq. 19"],
+    );
+    refused(
+        d,
         &with(&["--tol", "gy_m3=±0.1", "--samples", "1"]),
         &["--samples"],
     );

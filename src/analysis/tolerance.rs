@@ -24,6 +24,7 @@ use crate::design::numeric::{Condition, condition_residual, roll_columns};
 use crate::design::parameters::GammaDesign;
 use crate::design::perturb;
 use crate::design::sensitivity::{Method, difference};
+use crate::sweep::feasibility::prism_lengths_m;
 use crate::sweep::parameter::SweepParameter;
 use crate::sweep::random;
 use crate::sweep::score::roll_energy_fraction;
@@ -62,6 +63,12 @@ pub enum ToleranceError {
         first: String,
         second: String,
     },
+    #[error(
+        "Monte Carlo sample {sample} has an inertia matrix that no rigid body has (not positive \
+         definite, or a moment above the sum of the other two, Eq. 19): narrow the inertia \
+         tolerances"
+    )]
+    Unphysical { sample: u64 },
     #[error("`{text}`: {parameter} ± {width} leaves the range of the parameter ({reason})")]
     Range {
         text: String,
@@ -330,7 +337,7 @@ pub fn study(
     tolerances: Vec<Tolerance>,
     samples: u64,
     seed: u64,
-) -> Study {
+) -> Result<Study, ToleranceError> {
     let nominal = responses(condition, design);
     let (_, r0) = roll_state(condition, design);
     let mut var_omega = 0.0;
@@ -353,10 +360,20 @@ pub fn study(
         mean_square_residual += g.rows(2, 6).norm_squared() * sigma2;
     }
     let key = random::stream_key(seed, 0x7015);
+    // Collected in order, so that the sample an error names is the first one, on any thread count.
     let drawn: Vec<Responses> = (0..samples)
         .into_par_iter()
-        .map(|i| responses(condition, &sample(design, &tolerances, key, i)))
-        .collect();
+        .map(|i| {
+            let built = sample(design, &tolerances, key, i);
+            if physical(&built) {
+                Ok(responses(condition, &built))
+            } else {
+                Err(ToleranceError::Unphysical { sample: i })
+            }
+        })
+        .collect::<Vec<_>>()
+        .into_iter()
+        .collect::<Result<_, _>>()?;
     let study_of = |nominal: f64, first_order: Spread, values: Vec<f64>| {
         let (monte_carlo, monte_carlo_rms) = spread(&values);
         ResponseStudy {
@@ -367,7 +384,7 @@ pub fn study(
             samples: values,
         }
     };
-    Study {
+    Ok(Study {
         omega_hz: study_of(
             nominal.omega_hz,
             Spread {
@@ -393,7 +410,14 @@ pub fn study(
             drawn.iter().map(|r| r.residual).collect(),
         ),
         tolerances,
-    }
+    })
+}
+
+/// Both bodies' inertia positive definite, with moments some rigid body has (Eq. 19).
+fn physical(design: &GammaDesign) -> bool {
+    [&design.base.powertrain, &design.base.frame]
+        .iter()
+        .all(|b| b.inertia_kg_m2.cholesky().is_some() && prism_lengths_m(b).is_some())
 }
 
 #[cfg(test)]

@@ -196,7 +196,8 @@ pub fn run(loaded: &Loaded, args: &ToleranceArgs) -> Result<ToleranceReport, Cli
         tolerances,
         args.samples,
         args.seed,
-    );
+    )
+    .map_err(|e| flag("--tol", e.to_string()))?;
     let all_finite = [&study.omega_hz, &study.roll_fraction, &study.residual]
         .iter()
         .all(|s| {
