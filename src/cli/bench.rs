@@ -68,14 +68,21 @@ pub fn render(r: &BenchReport) -> String {
             format!("{speedup:.0}×"),
         ]);
     }
-    t.row([
-        format!("sweep, {} designs [designs/s]", r.sweep_designs),
-        format!("{:.3e}", r.sweep_designs_per_s),
-    ]);
-    if let Some(efficiency) = r.sweep_efficiency {
+    for case in &r.sweep_cases {
+        let efficiency = match (case.efficiency, case.cpu_efficiency) {
+            (Some(e), Some(c)) => format!(
+                ", {:.0} % of threads × batched kernel; kernel {:.0} % of its CPU time",
+                100.0 * e,
+                100.0 * c
+            ),
+            _ => String::new(),
+        };
         t.row([
-            "sweep / (threads × batched kernel)".to_string(),
-            format!("{:.0} %", 100.0 * efficiency),
+            format!(
+                "sweep {}, {} designs, {} threads [designs/s]",
+                case.name, case.designs, case.threads
+            ),
+            format!("{:.3e}{efficiency}", case.designs_per_s),
         ]);
     }
     format!(

@@ -83,9 +83,9 @@ impl Encoder {
         &self.schema
     }
 
-    pub fn encode(&self, rows: &RowBuffer) -> Result<Encoded, String> {
+    pub fn encode(&self, rows: RowBuffer) -> Result<Encoded, String> {
         match self.format {
-            Format::Csv => Ok(Encoded::Csv(sweep_csv::encode(rows))),
+            Format::Csv => Ok(Encoded::Csv(sweep_csv::encode(&rows))),
             Format::Parquet => sweep_parquet::encode(&self.schema, rows)
                 .map(Encoded::Parquet)
                 .map_err(|e| e.to_string()),

@@ -64,36 +64,41 @@ pub fn properties(columns: &Columns, metadata: &[(String, String)]) -> WriterPro
         .build()
 }
 
-pub fn encode(schema: &SchemaRef, rows: &RowBuffer) -> Result<RecordBatch, ArrowError> {
-    let roots = || Some(NullBuffer::from(rows.has_root.clone()));
-    let float = |values: &[f64]| -> ArrayRef {
-        Arc::new(Float64Array::new(values.to_vec().into(), roots()))
+/// The columns move into the arrays (no copy); the validity of the root columns is built once.
+pub fn encode(schema: &SchemaRef, rows: RowBuffer) -> Result<RecordBatch, ArrowError> {
+    let roots = NullBuffer::from(rows.has_root.as_slice());
+    let float = |values: Vec<f64>| -> ArrayRef {
+        Arc::new(Float64Array::new(values.into(), Some(roots.clone())))
     };
-    let boolean =
-        |values: &[bool]| -> ArrayRef { Arc::new(BooleanArray::new(values.into(), roots())) };
-    let mut arrays: Vec<ArrayRef> = vec![Arc::new(UInt64Array::from(rows.design.clone()))];
+    let boolean = |values: &[bool]| -> ArrayRef {
+        Arc::new(BooleanArray::new(values.into(), Some(roots.clone())))
+    };
+    let mut arrays: Vec<ArrayRef> = vec![Arc::new(UInt64Array::from(rows.design))];
     arrays.extend(
         rows.swept
-            .iter()
-            .map(|c| Arc::new(Float64Array::from(c.clone())) as ArrayRef),
+            .into_iter()
+            .map(|c| Arc::new(Float64Array::from(c)) as ArrayRef),
     );
-    arrays.push(Arc::new(UInt8Array::new(rows.root.clone().into(), roots())));
+    arrays.push(Arc::new(UInt8Array::new(
+        rows.root.into(),
+        Some(roots.clone()),
+    )));
     arrays.push(Arc::new(StringArray::from_iter_values(
         rows.status.iter().map(|s| s.name()),
     )));
-    arrays.push(float(&rows.lambda_rad2_per_s2));
-    arrays.push(float(&rows.omega_hz));
+    arrays.push(float(rows.lambda_rad2_per_s2));
+    arrays.push(float(rows.omega_hz));
     arrays.extend(
         rows.solved_gamma
-            .iter()
-            .chain(&rows.solved_gamma_inertial)
-            .map(|c| float(c)),
+            .into_iter()
+            .chain(rows.solved_gamma_inertial)
+            .map(float),
     );
     arrays.push(boolean(&rows.in_bounds));
     arrays.push(boolean(&rows.outside_body));
     arrays.push(boolean(&rows.feasible));
     if schema.fields().len() > arrays.len() {
-        arrays.push(Arc::new(Float64Array::from(rows.score.clone())));
+        arrays.push(Arc::new(Float64Array::from(rows.score)));
     }
     RecordBatch::try_new(schema.clone(), arrays)
 }

@@ -3,18 +3,21 @@
 //! repetition on a shared machine does not move the result.
 
 use std::hint::black_box;
+use std::ops::Range;
 use std::time::Instant;
 
 use serde::Serialize;
 
 use crate::kernels::{BatchFn, BatchOutput, DesignStatus, InstructionSet, KernelError, KernelInfo};
+use crate::output::sweep_file::{Encoder, Format};
 use crate::sweep::design_rows::RowMaker;
 use crate::sweep::evaluator::{DesignEvaluator, MAX_SOLVED, Root};
 use crate::sweep::feasibility::Feasibility;
 use crate::sweep::kernel_evaluator::{KernelEvaluator, MAX_INPUTS};
 use crate::sweep::numeric_evaluator::NumericEvaluator;
 use crate::sweep::parameter::SweepParameter;
-use crate::sweep::run::{Options, Outcome, Sweep};
+use crate::sweep::rows::Columns;
+use crate::sweep::run::{Options, Outcome, OutputPlan, Sweep};
 use crate::sweep::setup::{self, PlanError};
 use crate::sweep::space::{Axis, DesignSpace, Sampling};
 use crate::sweep::top::RankBy;
@@ -52,15 +55,38 @@ pub struct BenchReport {
     pub template_ns_per_design: Option<f64>,
     /// numeric / template on the same designs, both measured in this run.
     pub template_speedup_over_numeric: Option<f64>,
+    /// The `lhs_top` case of `sweep_cases`: its designs and median rate.
     pub sweep_designs: u64,
     pub sweep_designs_per_s: f64,
     /// sweep_designs_per_s / (threads × 1e9 / batched_ns_per_design): the share of the batched
     /// kernel's throughput on every thread that the sweep keeps; `None` without a batched kernel.
     pub sweep_efficiency: Option<f64>,
+    /// The direct-path sweeps of the same designs, each the median of its repetitions:
+    /// `lhs_top` (the sweep above), `random_top`, `grid_top`, `lhs_parquet` (rows zstd-encoded
+    /// into a Parquet file) and `lhs_top_one_thread` (one thread against one kernel thread, the
+    /// ratio that other load on the machine moves least).
+    pub sweep_cases: Vec<SweepCase>,
     pub threads: usize,
     pub designs: usize,
     pub numeric_designs: usize,
     pub repetitions: usize,
+}
+
+/// One timed sweep of [`BenchReport::sweep_cases`].
+#[derive(Debug, Clone, Serialize)]
+pub struct SweepCase {
+    pub name: &'static str,
+    pub designs: u64,
+    pub threads: usize,
+    pub designs_per_s: f64,
+    /// designs_per_s / (threads × 1e9 / batched_ns_per_design).
+    pub efficiency: Option<f64>,
+    /// CPU time of the process (every thread, user and system) per design.
+    pub cpu_ns_per_design: f64,
+    /// batched_ns_per_design / cpu_ns_per_design: the kernel's share of the CPU time the sweep
+    /// takes, which other load on a shared machine does not move (it takes wall time, not CPU
+    /// time, from the sweep's threads).
+    pub cpu_efficiency: Option<f64>,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -103,6 +129,8 @@ pub struct BenchSettings {
     pub numeric_designs: usize,
     pub repetitions: usize,
     pub sweep_designs: u64,
+    /// Parts of each sweep case timed one by one (the median counts).
+    pub sweep_repetitions: usize,
 }
 
 impl Default for BenchSettings {
@@ -112,6 +140,7 @@ impl Default for BenchSettings {
             numeric_designs: 8,
             repetitions: 15,
             sweep_designs: 2_000_000,
+            sweep_repetitions: 16,
         }
     }
 }
@@ -121,13 +150,26 @@ fn setup_error(e: impl std::fmt::Display) -> BenchError {
 }
 
 fn space(count: u64) -> Result<DesignSpace, BenchError> {
-    let axes: Vec<Axis> = AXES
+    sampled_space(Sampling::LatinHypercube { count, seed: 1 })
+}
+
+/// The benchmark's axes sampled as `sampling` (a grid gets about `count` points).
+fn sampled_space(sampling: Sampling) -> Result<DesignSpace, BenchError> {
+    let mut axes: Vec<Axis> = AXES
         .iter()
         .map(|s| s.parse())
         .collect::<Result<_, _>>()
         .map_err(setup_error)?;
-    DesignSpace::new(axes, Sampling::LatinHypercube { count, seed: 1 }).map_err(setup_error)
+    if let Sampling::Grid = sampling {
+        for a in &mut axes {
+            a.count = Some(GRID_POINTS_PER_AXIS);
+        }
+    }
+    DesignSpace::new(axes, sampling).map_err(setup_error)
 }
+
+/// 38⁴ ≈ 2.1 · 10⁶ grid designs, the size of the default sampled sweeps.
+const GRID_POINTS_PER_AXIS: u64 = 38;
 
 /// The benchmark's designs, prepared once for every measured path: the swept values, the
 /// scalar kernel's flat inputs and the same inputs as batched columns. `rollaxis bench` and the
@@ -239,6 +281,17 @@ impl BenchCase {
     /// summary, on all cores.
     pub fn sweep(&self, count: u64) -> Result<Outcome, BenchError> {
         let space = space(count)?;
+        self.sweep_space(&space, 0..space.len(), None)
+    }
+
+    /// A sweep of designs `range` of `space` with a `--top 100` summary, its rows written to
+    /// `output` if given.
+    fn sweep_space(
+        &self,
+        space: &DesignSpace,
+        range: Range<u64>,
+        output: Option<OutputPlan<'_>>,
+    ) -> Result<Outcome, BenchError> {
         let feasibility = Feasibility::new(
             &self.plan.design,
             self.variation.swept(),
@@ -250,16 +303,125 @@ impl BenchCase {
         let sweep = Sweep {
             evaluator: &self.evaluator,
             rows: &rows,
-            space: &space,
-            range: 0..space.len(),
+            space,
+            range,
         };
         let options = Options {
             top: Some((100, RankBy::Omega)),
             progress: false,
             time_limit: None,
         };
-        sweep.run(&options, None).map_err(setup_error)
+        sweep.run(&options, output).map_err(setup_error)
     }
+
+    /// The median rate of one sweep case over `repetitions` consecutive parts of `space` (as
+    /// the kernel's time is a median of short runs: a part that other load on the machine
+    /// preempted does not move it), and the designs swept.
+    fn sweep_case(
+        &self,
+        name: &'static str,
+        space: &DesignSpace,
+        parquet: bool,
+        repetitions: usize,
+    ) -> Result<CaseTiming, BenchError> {
+        let directory = tempfile::tempdir().map_err(setup_error)?;
+        let destination = directory.path().join("bench.parquet");
+        let parts = repetitions.max(1) as u64;
+        let mut rates = Vec::new();
+        let mut cpu_ns = Vec::new();
+        let mut designs = 0;
+        for part in 0..parts {
+            let range = space.len() * part / parts..space.len() * (part + 1) / parts;
+            let output = parquet.then(|| OutputPlan {
+                destination: &destination,
+                encoder: Encoder::new(Format::Parquet, self.columns()),
+                resume: false,
+                restart: true,
+                fingerprint: name.to_string(),
+            });
+            let cpu_start = process_cpu_ns();
+            let outcome = self.sweep_space(space, range, output)?;
+            let done = outcome.designs_done as f64;
+            cpu_ns.push((process_cpu_ns() - cpu_start) / done);
+            designs += outcome.designs_done;
+            rates.push(done / outcome.elapsed.as_secs_f64());
+            if parquet {
+                std::fs::remove_file(&destination).map_err(setup_error)?;
+            }
+        }
+        Ok(CaseTiming {
+            designs_per_s: median(rates),
+            cpu_ns_per_design: median(cpu_ns),
+            designs,
+        })
+    }
+
+    fn columns(&self) -> Columns {
+        Columns {
+            swept: self.variation.swept().to_vec(),
+            solved: self.evaluator.solved().to_vec(),
+            score: false,
+        }
+    }
+
+    /// Every case of [`BenchReport::sweep_cases`]; the first is `lhs_top`.
+    fn sweep_cases(
+        &self,
+        settings: &BenchSettings,
+        batched_ns: Option<f64>,
+    ) -> Result<Vec<SweepCase>, BenchError> {
+        let count = settings.sweep_designs;
+        let lhs = space(count)?;
+        let random = sampled_space(Sampling::Random { count, seed: 1 })?;
+        let grid = sampled_space(Sampling::Grid)?;
+        let parquet = space(count.div_ceil(4))?;
+        let repetitions = settings.sweep_repetitions;
+        let threads = rayon::current_num_threads();
+        let one_thread = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .map_err(setup_error)?;
+        let cases: [(&'static str, &DesignSpace, bool, usize); 5] = [
+            ("lhs_top", &lhs, false, threads),
+            ("random_top", &random, false, threads),
+            ("grid_top", &grid, false, threads),
+            ("lhs_parquet", &parquet, true, threads),
+            ("lhs_top_one_thread", &lhs, false, 1),
+        ];
+        cases
+            .into_iter()
+            .map(|(name, space, parquet, threads)| {
+                let timing = if threads == 1 {
+                    one_thread.install(|| self.sweep_case(name, space, parquet, repetitions))?
+                } else {
+                    self.sweep_case(name, space, parquet, repetitions)?
+                };
+                let rate = timing.designs_per_s;
+                Ok(SweepCase {
+                    name,
+                    designs: timing.designs,
+                    threads,
+                    designs_per_s: rate,
+                    efficiency: batched_ns.map(|b| rate / (threads as f64 * 1e9 / b)),
+                    cpu_ns_per_design: timing.cpu_ns_per_design,
+                    cpu_efficiency: batched_ns.map(|b| b / timing.cpu_ns_per_design),
+                })
+            })
+            .collect()
+    }
+}
+
+/// Medians of one sweep case's parts.
+struct CaseTiming {
+    designs_per_s: f64,
+    cpu_ns_per_design: f64,
+    designs: u64,
+}
+
+/// CPU time of this process so far (all threads).
+fn process_cpu_ns() -> f64 {
+    let t = rustix::time::clock_gettime(rustix::time::ClockId::ProcessCPUTime);
+    t.tv_sec as f64 * 1e9 + t.tv_nsec as f64
 }
 
 /// The tilted-mount Example II template kernel and the numeric solver on the same random designs
@@ -329,8 +491,9 @@ pub fn run(settings: &BenchSettings) -> Result<BenchReport, BenchError> {
         })
         .collect();
     let numeric_ns = median(numeric_times);
-    let outcome = case.sweep(settings.sweep_designs)?;
-    let sweep_designs_per_s = outcome.designs_done as f64 / outcome.elapsed.as_secs_f64();
+    let sweep_cases = case.sweep_cases(settings, batched_ns)?;
+    let lhs_top = &sweep_cases[0];
+    let sweep_designs_per_s = lhs_top.designs_per_s;
     let threads = rayon::current_num_threads();
     let template = template_timing(settings)?;
     Ok(BenchReport {
@@ -345,9 +508,10 @@ pub fn run(settings: &BenchSettings) -> Result<BenchReport, BenchError> {
         template_kernel: template.as_ref().map(|t| t.0.clone()),
         template_ns_per_design: template.as_ref().map(|t| t.1),
         template_speedup_over_numeric: template.as_ref().map(|t| t.2 / t.1),
-        sweep_designs: outcome.designs_done,
+        sweep_designs: lhs_top.designs,
         sweep_designs_per_s,
-        sweep_efficiency: batched_ns.map(|b| sweep_designs_per_s / (threads as f64 * 1e9 / b)),
+        sweep_efficiency: lhs_top.efficiency,
+        sweep_cases,
         threads,
         designs: n,
         numeric_designs: numeric_count,

@@ -1,8 +1,6 @@
 //! From one solved design to its rows: feasibility, γ', the optional score, the `--top` offer and
 //! the tallies, shared by every evaluator.
 
-use std::borrow::Cow;
-
 use serde::{Deserialize, Serialize};
 
 use crate::design::parameters::{GammaDesign, GammaParameter};
@@ -55,11 +53,13 @@ pub struct RowMaker {
     score: bool,
 }
 
-/// What the rows of one design with roots are judged on.
-struct Judged<'a> {
-    feasibility: Cow<'a, Feasibility>,
+/// What the rows of one design with roots are judged on. Boxed: a design is large, and this is
+/// moved once per design, where the common case (neither box) must cost nothing.
+struct Judged {
+    /// The design's own judgement, when a swept inertia moves it; else the base design's.
+    feasibility: Option<Box<Feasibility>>,
     /// The design with the swept values, when the score needs it.
-    design: Option<GammaDesign>,
+    design: Option<Box<GammaDesign>>,
 }
 
 impl RowMaker {
@@ -82,27 +82,27 @@ impl RowMaker {
         self.score
     }
 
-    fn judge(&self, swept_values: &[f64]) -> Result<Judged<'_>, Status> {
+    fn judge(&self, swept_values: &[f64]) -> Result<Judged, Status> {
         let per_design = self.variation.changes_inertia();
         if !per_design && !self.score {
             return Ok(Judged {
-                feasibility: Cow::Borrowed(&self.feasibility),
+                feasibility: None,
                 design: None,
             });
         }
         let design = self.variation.design(swept_values)?;
         let feasibility = if per_design {
-            Cow::Owned(
+            Some(Box::new(
                 self.feasibility
                     .for_design(&design)
                     .map_err(|_| Status::NotApplicable)?,
-            )
+            ))
         } else {
-            Cow::Borrowed(&self.feasibility)
+            None
         };
         Ok(Judged {
             feasibility,
-            design: self.score.then_some(design),
+            design: self.score.then(|| Box::new(design)),
         })
     }
 
@@ -114,14 +114,13 @@ impl RowMaker {
         roll_energy_fraction(&design)
     }
 
-    /// Records design `index`; `gamma` is scratch space.
+    /// Records design `index`.
     pub fn record(
         &self,
         index: u64,
         swept_values: &[f64],
         status: Status,
         roots: &[Root],
-        gamma: &mut Vec<f64>,
         sinks: &mut Sinks<'_>,
     ) {
         // A design with roots always reports `Roots`; evaluators leave `out` empty otherwise.
@@ -145,9 +144,11 @@ impl RowMaker {
             return;
         };
         let solved_count = self.solved.len();
+        let feasibility = judged.feasibility.as_deref().unwrap_or(&self.feasibility);
+        let others_outside = feasibility.design_facts(swept_values);
         for (i, root) in roots.iter().enumerate() {
             let solved_gamma = &root.solved_gamma[..solved_count];
-            let facts = judged.feasibility.facts(swept_values, solved_gamma, gamma);
+            let facts = feasibility.root_facts(swept_values, others_outside, solved_gamma);
             let values = RootValues {
                 index: u8::try_from(i).unwrap_or(u8::MAX),
                 lambda_rad2_per_s2: root.lambda_rad2_per_s2,

@@ -168,6 +168,16 @@ impl Direct {
         for &(i, input, scale) in &self.locations {
             write(input, scale * values[i]);
         }
+        self.write_mounts(kernel, values, write)
+    }
+
+    /// The stiffness part of [`Direct::write_swept`]: the entries of every swept mount's K_mi.
+    fn write_mounts(
+        &self,
+        kernel: &'static KernelInfo,
+        values: &[f64],
+        mut write: impl FnMut(usize, f64),
+    ) -> bool {
         for m in &self.mounts {
             let mut element = m.element;
             for &(i, p) in &m.changes {
@@ -285,28 +295,24 @@ impl KernelEvaluator {
             return Status::ComplexRoots;
         }
         for (lambda, positions) in solution.roots() {
-            push_positive_root(lambda, positions.iter().copied(), solved_scale_m, out);
+            let gamma = positions.iter().zip(solved_scale_m).map(|(r, s)| r / s);
+            push_positive_root(lambda, gamma, out);
         }
         status_of_roots(out)
     }
 }
 
-/// Keeps a root with λ > 0 (a vibration mode), its locations as γ.
-fn push_positive_root(
-    lambda: f64,
-    positions_m: impl Iterator<Item = f64>,
-    solved_scale_m: &[f64],
-    out: &mut Vec<Root>,
-) {
+/// Keeps a root with λ > 0 (a vibration mode) with its solved γ (r divided by r/γ).
+fn push_positive_root(lambda: f64, solved_gamma: impl Iterator<Item = f64>, out: &mut Vec<Root>) {
     if lambda > 0.0 {
-        let mut solved_gamma = [0.0; MAX_SOLVED];
-        for (j, (r, scale)) in positions_m.zip(solved_scale_m).enumerate() {
-            solved_gamma[j] = r / scale;
-        }
-        out.push(Root {
+        let mut root = Root {
             lambda_rad2_per_s2: lambda,
-            solved_gamma,
-        });
+            solved_gamma: [0.0; MAX_SOLVED],
+        };
+        for (slot, g) in root.solved_gamma.iter_mut().zip(solved_gamma) {
+            *slot = g;
+        }
+        out.push(root);
     }
 }
 

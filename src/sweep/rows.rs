@@ -105,12 +105,27 @@ pub struct RowBuffer {
 }
 
 impl RowBuffer {
-    pub fn new(columns: &Columns) -> Self {
+    /// Room for `rows` rows in every column.
+    pub fn with_capacity(columns: &Columns, rows: usize) -> Self {
+        let column = || Vec::with_capacity(rows);
         Self {
-            swept: vec![Vec::new(); columns.swept.len()],
-            solved_gamma: vec![Vec::new(); columns.solved.len()],
-            solved_gamma_inertial: vec![Vec::new(); columns.solved.len()],
-            ..Self::default()
+            design: Vec::with_capacity(rows),
+            swept: (0..columns.swept.len()).map(|_| column()).collect(),
+            has_root: Vec::with_capacity(rows),
+            root: Vec::with_capacity(rows),
+            status: Vec::with_capacity(rows),
+            lambda_rad2_per_s2: column(),
+            omega_hz: column(),
+            solved_gamma: (0..columns.solved.len()).map(|_| column()).collect(),
+            solved_gamma_inertial: (0..columns.solved.len()).map(|_| column()).collect(),
+            in_bounds: Vec::with_capacity(rows),
+            outside_body: Vec::with_capacity(rows),
+            feasible: Vec::with_capacity(rows),
+            score: if columns.score {
+                Vec::with_capacity(rows)
+            } else {
+                Vec::new()
+            },
         }
     }
 

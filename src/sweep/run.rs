@@ -115,13 +115,14 @@ impl Sweep<'_> {
         &self,
         designs: Range<u64>,
         encoder: Option<&Encoder>,
-        top: Option<(usize, RankBy)>,
+        top: Option<&TopK>,
     ) -> Result<ChunkOut, String> {
         let columns = self.columns();
-        let mut rows = encoder.map(|_| RowBuffer::new(&columns));
-        let mut top = top.map(|(k, by)| TopK::new(k, by));
+        // Two roots per design at most for the closed-form kernels: no regrowth of the columns.
+        let capacity = 2 * (designs.end - designs.start) as usize;
+        let mut rows = encoder.map(|_| RowBuffer::with_capacity(&columns, capacity));
+        let mut top = top.cloned();
         let mut tally = Tally::default();
-        let mut gamma = Vec::new();
         self.evaluator
             .evaluate_designs(self.space, designs, &mut |index, swept, status, roots| {
                 let mut sinks = Sinks {
@@ -129,11 +130,10 @@ impl Sweep<'_> {
                     top: top.as_mut(),
                     tally: &mut tally,
                 };
-                self.rows
-                    .record(index, swept, status, roots, &mut gamma, &mut sinks);
+                self.rows.record(index, swept, status, roots, &mut sinks);
             });
         let encoded = match (encoder, rows) {
-            (Some(e), Some(r)) => Some(e.encode(&r)?),
+            (Some(e), Some(r)) => Some(e.encode(r)?),
             _ => None,
         };
         Ok(ChunkOut {
@@ -199,54 +199,92 @@ impl Sweep<'_> {
         let threads = rayon::current_num_threads() as u64;
         let batch_designs = CHUNK_DESIGNS * CHUNKS_PER_THREAD * threads;
         let encoder = output.as_ref().map(|p| &p.encoder);
-        let mut stopped_early = false;
         let mut last_checkpoint = Instant::now();
         let interrupted = interruption_flag();
-        while next < self.range.end {
-            let batch_end = next.saturating_add(batch_designs).min(self.range.end);
-            let chunks: Vec<Range<u64>> = (next..batch_end)
-                .step_by(CHUNK_DESIGNS as usize)
-                .map(|s| s..(s + CHUNK_DESIGNS).min(batch_end))
-                .collect();
-            let outs: Vec<Result<ChunkOut, String>> = chunks
-                .into_par_iter()
-                .map(|c| self.chunk(c, encoder, options.top))
-                .collect();
-            for out in outs {
-                let out = out.map_err(|reason| RunError::Encode {
-                    path: output
-                        .as_ref()
-                        .map(|p| p.destination.to_path_buf())
-                        .unwrap_or_default(),
-                    reason,
-                })?;
-                summary.tally.add(&out.tally);
-                if let (Some(all), Some(part)) = (summary.top.as_mut(), out.top) {
-                    all.merge(part);
-                }
-                if let (Some(f), Some(encoded)) = (file.as_mut(), out.encoded) {
-                    f.write(encoded)?;
-                }
-            }
-            next = batch_end;
-            let stop = next < self.range.end
-                && (options
-                    .time_limit
-                    .is_some_and(|limit| start.elapsed() >= limit)
-                    || interrupted.load(Ordering::Relaxed));
-            if let (Some(f), Some(plan)) = (file.as_mut(), &output)
-                && (stop || last_checkpoint.elapsed() >= CHECKPOINT_INTERVAL)
-                && next < self.range.end
-            {
-                f.checkpoint(&plan.fingerprint, next - self.range.start, &summary)?;
-                last_checkpoint = Instant::now();
-            }
-            progress.set_position(next - self.range.start);
-            if stop {
-                stopped_early = true;
+        let destination = || {
+            output
+                .as_ref()
+                .map(|p| p.destination.to_path_buf())
+                .unwrap_or_default()
+        };
+        // Batch k is computed while batch k − 1 is written (its zstd pages are the costly part
+        // of a Parquet sweep): the writing worker joins the computation when it is done.
+        // `written` is where the file, the summary and a checkpoint stand.
+        let mut written = next;
+        let mut pending: Option<(u64, Vec<Result<ChunkOut, String>>)> = None;
+        let mut stop = false;
+        loop {
+            // Checked before each batch but the first, as an unpipelined sweep checks after it.
+            stop = stop
+                || (next > resumed_at
+                    && next < self.range.end
+                    && (options
+                        .time_limit
+                        .is_some_and(|limit| start.elapsed() >= limit)
+                        || interrupted.load(Ordering::Relaxed)));
+            let batch = (!stop && next < self.range.end)
+                .then(|| next..next.saturating_add(batch_designs).min(self.range.end));
+            if batch.is_none() && pending.is_none() {
                 break;
             }
+            // Roots that cannot enter the list as it stands are turned away in the chunks.
+            let so_far = summary.top.as_ref().map(TopK::for_part_of);
+            let (absorbed, computed) = rayon::join(
+                || -> Result<Option<u64>, RunError> {
+                    let Some((end, outs)) = pending.take() else {
+                        return Ok(None);
+                    };
+                    for out in outs {
+                        let out = out.map_err(|reason| RunError::Encode {
+                            path: destination(),
+                            reason,
+                        })?;
+                        summary.tally.add(&out.tally);
+                        if let (Some(all), Some(part)) = (summary.top.as_mut(), out.top) {
+                            all.merge(part);
+                        }
+                        if let (Some(f), Some(encoded)) = (file.as_mut(), out.encoded) {
+                            f.write(encoded)?;
+                        }
+                    }
+                    Ok(Some(end))
+                },
+                || {
+                    batch.clone().map(|b| {
+                        let chunks: Vec<Range<u64>> = b
+                            .clone()
+                            .step_by(CHUNK_DESIGNS as usize)
+                            .map(|s| s..(s + CHUNK_DESIGNS).min(b.end))
+                            .collect();
+                        let outs: Vec<Result<ChunkOut, String>> = chunks
+                            .into_par_iter()
+                            .map(|c| self.chunk(c, encoder, so_far.as_ref()))
+                            .collect();
+                        (b.end, outs)
+                    })
+                },
+            );
+            if let Some(end) = computed.as_ref().map(|c| c.0) {
+                next = end;
+            }
+            pending = computed;
+            let Some(end) = absorbed? else {
+                continue;
+            };
+            written = end;
+            // A stop still writes the batch computed meanwhile, then checkpoints there.
+            let last = stop && pending.is_none();
+            if let (Some(f), Some(plan)) = (file.as_mut(), &output)
+                && (last || last_checkpoint.elapsed() >= CHECKPOINT_INTERVAL)
+                && written < self.range.end
+            {
+                f.checkpoint(&plan.fingerprint, written - self.range.start, &summary)?;
+                last_checkpoint = Instant::now();
+            }
+            progress.set_position(written - self.range.start);
         }
+        let stopped_early = written < self.range.end;
+        let next = written;
         progress.finish_and_clear();
         let written = match file {
             Some(f) if !stopped_early => Some(f.finish()?),

@@ -6,7 +6,7 @@ use std::fmt;
 use std::str::FromStr;
 
 use crate::sweep::parameter::SweepParameter;
-use crate::sweep::random::{Permutation, stream_key, unit};
+use crate::sweep::random::{Permutation, Walk, stream_key, unit, units};
 
 /// One swept parameter: `name=lo:hi` (random, Latin hypercube) or `name=lo:hi:count` (grid).
 #[derive(Debug, Clone, PartialEq)]
@@ -224,11 +224,7 @@ impl DesignSpace {
                     let n = a.count.unwrap_or(1);
                     let k = rest % n;
                     rest /= n;
-                    *v = if n == 1 {
-                        a.lo
-                    } else {
-                        a.lo + (a.hi - a.lo) * (k as f64 / (n - 1) as f64)
-                    };
+                    *v = grid_point(a, k);
                 }
             }
             Sampling::Random { .. } => {
@@ -247,24 +243,77 @@ impl DesignSpace {
     }
 }
 
+/// Point `k` of a grid axis: both ends included.
+fn grid_point(axis: &Axis, k: u64) -> f64 {
+    match axis.count.unwrap_or(1) {
+        1 => axis.lo,
+        n => axis.lo + (axis.hi - axis.lo) * (k as f64 / (n - 1) as f64),
+    }
+}
+
+/// Scratch space of [`DesignSpace::values_block`].
+#[derive(Debug, Default)]
+pub struct BlockScratch {
+    /// Grid digits, or Latin-hypercube strata.
+    integers: Vec<u64>,
+    units: Vec<f64>,
+    walk: Walk,
+}
+
 impl DesignSpace {
-    /// The axis values of designs `first`, `first + 1`, … into `out`, one design after the other
-    /// (each what `values` gives; `out` holds a whole number of designs). `strata` is scratch
-    /// space: a Latin hypercube permutes a block of indices at a time.
-    pub fn values_block(&self, first: u64, out: &mut [f64], strata: &mut Vec<u64>) {
-        let n_axes = self.axes.len();
-        let Sampling::LatinHypercube { count, .. } = self.sampling else {
-            for (j, values) in out.chunks_exact_mut(n_axes).enumerate() {
-                self.values(first + j as u64, values);
-            }
+    /// The axis values of designs `first`, `first + 1`, … as columns: axis d of design
+    /// `first + j` at `out[d * len + j]`, `len = out.len() / axes` (each what `values` gives).
+    /// A grid counts its points up like an odometer instead of dividing the index per design;
+    /// random and Latin-hypercube samples are drawn a column at a time, several per register.
+    pub fn values_block(&self, first: u64, out: &mut [f64], scratch: &mut BlockScratch) {
+        let len = out.len() / self.axes.len();
+        if len == 0 {
             return;
-        };
-        strata.resize(out.len() / n_axes, 0);
-        for (d, a) in self.axes.iter().enumerate() {
-            self.permutations[d].apply_block(first, strata);
-            for (j, (values, stratum)) in out.chunks_exact_mut(n_axes).zip(&*strata).enumerate() {
-                let u = unit(self.keys[d], first + j as u64);
-                values[d] = a.lo + (a.hi - a.lo) * ((*stratum as f64 + u) / count as f64);
+        }
+        match self.sampling {
+            Sampling::Grid => {
+                let digits = &mut scratch.integers;
+                digits.clear();
+                let mut rest = first;
+                for a in self.axes.iter().rev() {
+                    let n = a.count.unwrap_or(1);
+                    digits.push(rest % n);
+                    rest /= n;
+                }
+                digits.reverse();
+                for j in 0..len {
+                    for (d, a) in self.axes.iter().enumerate() {
+                        out[d * len + j] = grid_point(a, digits[d]);
+                    }
+                    for (digit, a) in digits.iter_mut().zip(&self.axes).rev() {
+                        *digit += 1;
+                        if *digit < a.count.unwrap_or(1) {
+                            break;
+                        }
+                        *digit = 0;
+                    }
+                }
+            }
+            Sampling::Random { .. } => {
+                for ((column, a), key) in out.chunks_exact_mut(len).zip(&self.axes).zip(&self.keys)
+                {
+                    units(*key, first, column);
+                    for v in column.iter_mut() {
+                        *v = a.lo + (a.hi - a.lo) * *v;
+                    }
+                }
+            }
+            Sampling::LatinHypercube { count, .. } => {
+                let strata = &mut scratch.integers;
+                strata.resize(len, 0);
+                scratch.units.resize(len, 0.0);
+                for (d, (column, a)) in out.chunks_exact_mut(len).zip(&self.axes).enumerate() {
+                    self.permutations[d].apply_block(first, strata, &mut scratch.walk);
+                    units(self.keys[d], first, &mut scratch.units);
+                    for ((v, stratum), u) in column.iter_mut().zip(&*strata).zip(&scratch.units) {
+                        *v = a.lo + (a.hi - a.lo) * ((*stratum as f64 + u) / count as f64);
+                    }
+                }
             }
         }
     }
@@ -343,11 +392,17 @@ mod tests {
             };
             let space = DesignSpace::new(axes(specs), sampling).expect("space");
             let mut block = vec![0.0; 2 * 130];
-            space.values_block(370, &mut block, &mut Vec::new());
+            space.values_block(370, &mut block, &mut BlockScratch::default());
             let mut v = [0.0; 2];
-            for (j, values) in block.chunks_exact(2).enumerate() {
+            for j in 0..130 {
                 space.values(370 + j as u64, &mut v);
-                assert_eq!(values, v, "{sampling}: design {}", 370 + j);
+                let column = [block[j], block[130 + j]];
+                assert_eq!(
+                    column.map(f64::to_bits),
+                    v.map(f64::to_bits),
+                    "{sampling}: design {}",
+                    370 + j
+                );
             }
         }
     }

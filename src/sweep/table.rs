@@ -29,12 +29,12 @@ impl Sweep<'_> {
             .step_by(CHUNK_DESIGNS as usize)
             .map(|s| s..(s + CHUNK_DESIGNS).min(self.range.end))
             .collect();
+        let mut ranked = top.map(|(k, by)| TopK::new(k, by));
         let outs = chunks
             .into_par_iter()
-            .map(|c| self.chunk(c, Some(&encoder), top))
+            .map(|c| self.chunk(c, Some(&encoder), ranked.as_ref()))
             .collect::<Result<Vec<_>, _>>()?;
         let mut batches = Vec::with_capacity(outs.len());
-        let mut ranked = top.map(|(k, by)| TopK::new(k, by));
         for out in outs {
             if let Some(Encoded::Parquet(batch)) = out.encoded {
                 batches.push(

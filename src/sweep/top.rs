@@ -39,6 +39,10 @@ pub struct TopK {
     pub by: RankBy,
     /// Best first, at most `k`.
     pub entries: Vec<Ranked>,
+    /// A key above this cannot make the sweep's list (a full list elsewhere is better): such
+    /// roots are turned away before their row is built. Set on the lists of chunks only.
+    #[serde(skip)]
+    cutoff: Option<f64>,
 }
 
 impl TopK {
@@ -47,6 +51,17 @@ impl TopK {
             k,
             by,
             entries: Vec::new(),
+            cutoff: None,
+        }
+    }
+
+    /// An empty list for part of the designs whose roots compete with `whole`'s: only keys
+    /// that can still enter `whole` are kept.
+    pub fn for_part_of(whole: &TopK) -> Self {
+        let full = whole.k > 0 && whole.entries.len() == whole.k;
+        Self {
+            cutoff: whole.entries.last().filter(|_| full).map(|worst| worst.key),
+            ..Self::new(whole.k, whole.by)
         }
     }
 
@@ -64,6 +79,12 @@ impl TopK {
     /// Whether a row with this key and position would enter the list: checked before the row is
     /// built, so that almost every root costs one comparison.
     fn admits(&self, key: f64, design: u64, root: u8) -> bool {
+        if self
+            .cutoff
+            .is_some_and(|c| key.total_cmp(&c) == Ordering::Greater)
+        {
+            return false;
+        }
         match self.entries.last() {
             _ if self.k == 0 => false,
             Some(worst) if self.entries.len() == self.k => match key.total_cmp(&worst.key) {

@@ -8,7 +8,7 @@ use std::ops::Range;
 use super::{Direct, KernelEvaluator, MAX_INPUTS, push_positive_root, status_of_roots};
 use crate::kernels::{BatchFn, BatchOutput, DesignStatus};
 use crate::sweep::evaluator::{MAX_SOLVED, Record, Root, Status, evaluate_one_by_one};
-use crate::sweep::space::DesignSpace;
+use crate::sweep::space::{BlockScratch, DesignSpace};
 
 /// Designs per kernel call: enough to amortise the call and fill every lane, small enough that
 /// the columns of a block stay in the L1/L2 caches.
@@ -17,6 +17,7 @@ const BLOCK_DESIGNS: usize = 128;
 /// The column buffers of one block, allocated once per range of designs.
 struct Block {
     columns: Vec<f64>,
+    /// The swept values as columns of the block's length.
     swept: Vec<f64>,
     applicable: [bool; BLOCK_DESIGNS],
     lambda: Vec<f64>,
@@ -36,34 +37,46 @@ impl KernelEvaluator {
         let n_inputs = direct.template.len();
         let n_swept = self.variation.swept().len();
         let n_solved = self.solved.len();
+        // The inputs that no swept value reaches keep the base design's value in every block.
+        let mut columns = vec![0.0; n_inputs * BLOCK_DESIGNS];
+        for (column, value) in columns
+            .chunks_exact_mut(BLOCK_DESIGNS)
+            .zip(&direct.template)
+        {
+            column.fill(*value);
+        }
         let mut block = Block {
-            columns: vec![0.0; n_inputs * BLOCK_DESIGNS],
+            columns,
             swept: vec![0.0; n_swept * BLOCK_DESIGNS],
             applicable: [false; BLOCK_DESIGNS],
             lambda: vec![0.0; 2 * BLOCK_DESIGNS],
             positions: vec![0.0; 2 * MAX_SOLVED * BLOCK_DESIGNS],
             status: [DesignStatus::default(); BLOCK_DESIGNS],
         };
+        let mut values = vec![0.0; n_swept];
         let mut roots = Vec::new();
-        let mut strata = Vec::new();
+        let mut scratch = BlockScratch::default();
         let mut start = designs.start;
         while start < designs.end {
             let end = designs.end.min(start + BLOCK_DESIGNS as u64);
             let len = (end - start) as usize;
-            for (column, value) in block
-                .columns
-                .chunks_exact_mut(BLOCK_DESIGNS)
-                .zip(&direct.template)
-            {
-                column[..len].fill(*value);
+            let swept = &mut block.swept[..len * n_swept];
+            space.values_block(start, swept, &mut scratch);
+            // Swept values are columns too: a location's input is one scaled column.
+            for &(i, input, scale) in &direct.locations {
+                let column = &mut block.columns[input * BLOCK_DESIGNS..][..len];
+                for (x, v) in column.iter_mut().zip(&swept[i * len..(i + 1) * len]) {
+                    *x = scale * v;
+                }
             }
-            space.values_block(start, &mut block.swept[..len * n_swept], &mut strata);
             for d in 0..len {
-                let swept = &block.swept[d * n_swept..(d + 1) * n_swept];
-                let columns = &mut block.columns;
-                block.applicable[d] = direct.write_swept(self.kernel, swept, |input, value| {
-                    columns[input * BLOCK_DESIGNS + d] = value;
-                });
+                block.applicable[d] = direct.mounts.is_empty() || {
+                    gather(swept, len, d, &mut values);
+                    let columns = &mut block.columns;
+                    direct.write_mounts(self.kernel, &values, |input, value| {
+                        columns[input * BLOCK_DESIGNS + d] = value;
+                    })
+                };
             }
             let columns: [&[f64]; MAX_INPUTS] = std::array::from_fn(|i| {
                 block
@@ -83,34 +96,51 @@ impl KernelEvaluator {
                 start = end;
                 continue;
             }
+            // r → γ for every root slot of the block at once, a column per division.
+            for (column, scale) in block.positions[..2 * n_solved * len]
+                .chunks_exact_mut(len)
+                .zip(direct.solved_scale_m.iter().cycle())
+            {
+                for r in column.iter_mut() {
+                    *r /= scale;
+                }
+            }
             for d in 0..len {
                 roots.clear();
                 let status = if block.applicable[d] {
-                    let positions = &block.positions;
+                    let gamma = &block.positions;
                     read_design(
                         block.status[d],
                         |r| block.lambda[r * len + d],
-                        |r, j| positions[(r * n_solved + j) * len + d],
-                        &direct.solved_scale_m,
+                        |r, j| gamma[(r * n_solved + j) * len + d],
+                        n_solved,
                         &mut roots,
                     )
                 } else {
                     Status::NotApplicable
                 };
-                let swept = &block.swept[d * n_swept..(d + 1) * n_swept];
-                record(start + d as u64, swept, status, &roots);
+                gather(&block.swept[..len * n_swept], len, d, &mut values);
+                record(start + d as u64, &values, status, &roots);
             }
             start = end;
         }
     }
 }
 
-/// One design of a batched call, read as `KernelEvaluator::solve` reads a scalar solution.
+/// The swept values of design `d` of a block held as columns of length `len`.
+fn gather(columns: &[f64], len: usize, d: usize, values: &mut [f64]) {
+    for (v, column) in values.iter_mut().zip(columns.chunks_exact(len)) {
+        *v = column[d];
+    }
+}
+
+/// One design of a batched call, read as `KernelEvaluator::solve` reads a scalar solution;
+/// `gamma(r, j)` is solved γ j of root r.
 fn read_design(
     status: DesignStatus,
     lambda: impl Fn(usize) -> f64,
-    position_m: impl Fn(usize, usize) -> f64,
-    solved_scale_m: &[f64],
+    gamma: impl Fn(usize, usize) -> f64,
+    n_solved: usize,
     out: &mut Vec<Root>,
 ) -> Status {
     if status.non_finite_input() || status.singular() {
@@ -120,8 +150,7 @@ fn read_design(
         return Status::ComplexRoots;
     }
     for r in 0..status.n_roots() {
-        let positions = (0..solved_scale_m.len()).map(|j| position_m(r, j));
-        push_positive_root(lambda(r), positions, solved_scale_m, out);
+        push_positive_root(lambda(r), (0..n_solved).map(|j| gamma(r, j)), out);
     }
     status_of_roots(out)
 }
