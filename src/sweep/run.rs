@@ -1,7 +1,7 @@
 //! The sweep driver: designs in fixed-size chunks, chunks in parallel (rayon) in batches, each
-//! batch written in design order before the next starts. Chunk boundaries depend only on the
+//! batch written in design order while the next is computed. Chunk boundaries depend only on the
 //! design indices, never on the thread count, so the output is the same on any machine; memory
-//! holds one batch, whatever the number of designs.
+//! holds two batches, whatever the number of designs.
 
 use std::io::IsTerminal;
 use std::ops::Range;
