@@ -279,14 +279,85 @@ fn bench_refuses_a_design_and_a_zero_count() {
 }
 
 #[test]
-fn bounds_check_the_values_a_preset_fixes() {
+fn bounds_check_every_fixed_value() {
     let dir = tempfile::tempdir().expect("tempdir");
+    let d = dir.path();
     refused(
-        dir.path(),
+        d,
         &["solve", "--preset", "2", "--bounds", "0:0.5"],
         &["--bounds", "preset 2"],
     );
-    ok(dir.path(), &["solve", "--preset", "2", "--bounds", "-3:3"]);
+    ok(d, &["solve", "--preset", "2", "--bounds", "-3:3"]);
+    // A selection on a design file: its own γ are the fixed values, named with the file.
+    write_design(d, "d.toml", &default_design());
+    let selection = [
+        "solve",
+        "--design",
+        "d.toml",
+        "--condition",
+        "powertrain",
+        "--solved",
+        "gy_m2,gy_m4,gz_m2,gz_m4",
+        "--bounds",
+    ];
+    let err = refused(
+        d,
+        &[&selection[..], &["0:0.5"]].concat(),
+        &["--bounds", "d.toml"],
+    );
+    assert!(err.contains("is outside --bounds 0:0.5"), "{err}");
+    ok(d, &[&selection[..], &["-20:20"]].concat());
+    refused(
+        d,
+        &[
+            "solve",
+            "--design",
+            "d.toml",
+            "--kernel",
+            "cond_i_odd_mounts_n4",
+            "--bounds",
+            "-1:1",
+        ],
+        &["--bounds", "d.toml"],
+    );
+}
+
+#[test]
+fn numbers_in_messages_are_short() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let d = dir.path();
+    // Shortest round-trip printing would give 0.30000000000000004 and 1 followed by 300 zeros.
+    let err = refused(
+        d,
+        &[
+            "solve",
+            "--preset",
+            "2",
+            "--fix",
+            "gy_m3=0.30000000000000004",
+            "--bounds",
+            "0:0.1",
+        ],
+        &["--fix", "gy_m3 = 0.3 "],
+    );
+    assert!(!err.contains("0.30000000000000004"), "{err}");
+    refused(
+        d,
+        &[
+            "frf",
+            "--f-min-hz",
+            "1e5",
+            "--f-max-hz",
+            "1.0000000000000002e4",
+        ],
+        &["--f-max-hz", "(100000 Hz), got 10000 Hz"],
+    );
+    let err = refused(
+        d,
+        &["solve", "--preset", "2", "--fix", "kz_m2_n_per_m=-1e300"],
+        &["--fix", "-1e300"],
+    );
+    assert!(err.len() < 200, "{err}");
 }
 
 #[test]
@@ -470,6 +541,66 @@ fn huge_sweeps_need_yes() {
         ],
         &["--yes", "estimated time"],
     );
+}
+
+/// Unmounts the file system it names when dropped, also when the test fails.
+struct Mounted(std::path::PathBuf);
+
+impl Drop for Mounted {
+    fn drop(&mut self) {
+        let _ = Command::new("umount").arg(&self.0).status();
+    }
+}
+
+/// A 1 MiB tmpfs at `path`, when this process may mount one (root or CAP_SYS_ADMIN).
+fn small_file_system(path: &Path) -> Option<Mounted> {
+    fs::create_dir(path).expect("mount point");
+    let status = Command::new("mount")
+        .args(["-t", "tmpfs", "-o", "size=1M", "tmpfs"])
+        .arg(path)
+        .stderr(Stdio::null())
+        .status();
+    status
+        .is_ok_and(|s| s.success())
+        .then(|| Mounted(path.to_path_buf()))
+}
+
+#[test]
+fn an_output_larger_than_its_file_system_is_refused() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let small = dir.path().join("small");
+    let Some(_mounted) = small_file_system(&small) else {
+        // The decision itself is unit-tested with an injected free space (cli::sweep).
+        eprintln!("skipped: cannot mount a tmpfs here");
+        return;
+    };
+    let grid = |n: &str| {
+        [
+            "sweep",
+            "--preset",
+            "2",
+            "--vary",
+            "gy_m3=0.5:1.0:100",
+            "--vary",
+        ]
+        .map(String::from)
+        .into_iter()
+        .chain([format!("gz_m3=0.6:1.2:{n}"), "--out".into(), "s.csv".into()])
+        .collect::<Vec<String>>()
+    };
+    // 2·10⁴ designs of two roots each: megabytes of CSV for a 1 MiB file system.
+    let big = grid("200");
+    let big: Vec<&str> = big.iter().map(String::as_str).collect();
+    refused(
+        &small,
+        &big,
+        &["--out", "s.csv", "bytes free on its file system"],
+    );
+    // 100 designs fit, and are written there.
+    let fits = grid("1");
+    let fits: Vec<&str> = fits.iter().map(String::as_str).collect();
+    ok(&small, &fits);
+    assert!(small.join("s.csv").is_file());
 }
 
 #[test]

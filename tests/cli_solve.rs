@@ -329,24 +329,15 @@ fn solve_flags_gamma_outside_the_bounds_and_keeps_the_contract() {
     check_solutions(&free["solutions"], 4);
     assert!(free["solutions"][0]["outside_bounds"].is_null());
     assert_eq!(free["solutions"][0]["gamma_tra"]["y"][2], 0.8);
-    // Bounds around the lowest root's solved values flag nothing there and something elsewhere.
-    let solved = &free["solutions"][0]["solved"];
-    let values: Vec<f64> = ["gy_m2", "gy_m4", "gz_m2", "gz_m4"]
+    // Bounds around the lowest root's γ (solved and fixed: `--bounds` refuses a fixed value
+    // outside the range) flag nothing there.
+    let gamma = &free["solutions"][0]["gamma_tra"];
+    let values: Vec<f64> = ["x", "y", "z"]
         .iter()
-        .map(|n| solved[n].as_f64().expect("value"))
+        .flat_map(|axis| f64s(&gamma[axis]).into_iter().skip(1))
         .collect();
-    let lo = values
-        .iter()
-        .copied()
-        .fold(f64::INFINITY, f64::min)
-        .min(0.8)
-        - 1e-6;
-    let hi = values
-        .iter()
-        .copied()
-        .fold(f64::NEG_INFINITY, f64::max)
-        .max(0.8)
-        + 1e-6;
+    let lo = values.iter().copied().fold(f64::INFINITY, f64::min) - 1e-6;
+    let hi = values.iter().copied().fold(f64::NEG_INFINITY, f64::max) + 1e-6;
     let bounds = format!("{lo}:{hi}");
     let mut with_bounds = args.to_vec();
     with_bounds.extend(["--bounds", &bounds]);

@@ -13,6 +13,7 @@ use nalgebra::Vector6;
 use crate::analysis::coupling::{PartitionedDynamicStiffness, relative};
 use crate::analysis::frf::{self, Complex64, dynamic_stiffness};
 use crate::assembly::Assembled;
+use crate::design_file::plausible::short;
 
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum EngineError {
@@ -20,13 +21,13 @@ pub enum EngineError {
     Cylinders,
     #[error("strokes: must be 2 or 4, got {0}")]
     Strokes(u32),
-    #[error("rpm: must be positive and finite, got {0}")]
+    #[error("rpm: must be positive and finite, got {}", short(*.0))]
     Rpm(f64),
     #[error("points: a run-up needs at least 2 points, got {0}")]
     Points(usize),
-    #[error("harmonics[{index}].multiple: must be positive and finite, got {value}")]
+    #[error("harmonics[{index}].multiple: must be positive and finite, got {}", short(*.value))]
     Multiple { index: usize, value: f64 },
-    #[error("harmonics[{index}].torque_n_m: must be finite, got {value}")]
+    #[error("harmonics[{index}].torque_n_m: must be finite, got {}", short(*.value))]
     Torque { index: usize, value: f64 },
 }
 

@@ -6,6 +6,7 @@ use clap::Args;
 use serde::Serialize;
 
 use crate::design::alignment::{AlignedFrame, Alignment, AlignmentUnknown, Inertia};
+use crate::design_file::plausible::short;
 use crate::model::YAxisChoice;
 use crate::transform::TraFrame;
 
@@ -141,7 +142,8 @@ pub fn run(loaded: &Loaded, args: &AlignArgs) -> Result<AlignmentReport, CliErro
         );
         if moment && *v <= 0.0 {
             return Err(fix_error(format!(
-                "{u} = {v} is out of range: a moment of inertia must be positive (kg·m²)"
+                "{u} = {} is out of range: a moment of inertia must be positive (kg·m²)",
+                short(*v)
             )));
         }
         // The design file's plausible range: beyond it (1e308) the (B7)–(B9) coefficients

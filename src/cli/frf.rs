@@ -8,6 +8,7 @@ use clap::Args;
 use serde::Serialize;
 
 use crate::analysis::frf::{self, FrfSettings, Spectrum};
+use crate::design_file::plausible::short;
 use crate::output::atomic::{self, Staged};
 use crate::output::{frf_csv, frf_plot};
 
@@ -61,7 +62,8 @@ impl GridArgs {
                 flag: "--f-max-hz",
                 reason: format!(
                     "must be above --f-min-hz ({} Hz), got {} Hz",
-                    self.f_min_hz, self.f_max_hz
+                    short(self.f_min_hz),
+                    short(self.f_max_hz)
                 ),
             });
         }

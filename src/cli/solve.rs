@@ -14,6 +14,7 @@ use crate::design::parameters::{GammaDesign, GammaParameter, MountSet, Unknown};
 use crate::design::presets::{self, Preset};
 use crate::design::solver::{self, SolveError, Solved};
 use crate::design_file::Design;
+use crate::design_file::plausible::short;
 use crate::kernels::{self, KernelInfo};
 
 use super::error::CliError;
@@ -238,7 +239,10 @@ pub(super) fn apply_fixes(
         if matches!(p, Unknown::Stiffness(_)) && *v <= 0.0 {
             return Err(flag(
                 "--fix",
-                format!("{p} = {v} is out of range: a stiffness must be positive"),
+                format!(
+                    "{p} = {} is out of range: a stiffness must be positive",
+                    short(*v)
+                ),
             ));
         }
         if let Some((lo, hi)) = bounds
@@ -247,7 +251,12 @@ pub(super) fn apply_fixes(
         {
             return Err(flag(
                 "--fix",
-                format!("{p} = {v} is out of range: outside --bounds {lo}:{hi}"),
+                format!(
+                    "{p} = {} is out of range: outside --bounds {}:{}",
+                    short(*v),
+                    short(lo),
+                    short(hi)
+                ),
             ));
         }
         if design.set(*p, *v).is_none() {
@@ -260,11 +269,11 @@ pub(super) fn apply_fixes(
     Ok(())
 }
 
-/// `--bounds` refuses fixed values outside the range, the preset's as much as `--fix`'s: every γ
-/// of the solved mount set that is not solved (the first mount is the reference, γ = 1 by
-/// definition, Eq. 25).
-fn check_preset_bounds(
-    preset: u32,
+/// `--bounds` refuses fixed values outside the range, wherever they come from (a preset, the
+/// design file, `--fix`): every γ of the solved mount set that is not solved (the first mount is
+/// the reference, γ = 1 by definition, Eq. 25). `source` says where the values were fixed.
+fn check_fixed_bounds(
+    source: &str,
     design: &GammaDesign,
     selection: &Selection,
     (lo, hi): (f64, f64),
@@ -279,8 +288,11 @@ fn check_preset_bounds(
                 return Err(flag(
                     "--bounds",
                     format!(
-                        "{p} = {v} (fixed by preset {preset}) is outside --bounds {lo}:{hi}; \
-                         widen the range or --fix {p} inside it"
+                        "{p} = {} (fixed by {source}) is outside --bounds {}:{}; \
+                         widen the range or --fix {p} inside it",
+                        short(v),
+                        short(lo),
+                        short(hi)
                     ),
                 ));
             }
@@ -303,8 +315,12 @@ pub fn run(loaded: &Loaded, args: &SolveArgs) -> Result<SolveReport, CliError> {
         selection,
     } = with_frame_condition(selection(loaded, args, kernel)?, args, kernel)?;
     apply_fixes(&mut design, &selection, &args.fix, args.bounds)?;
-    if let (Some(n), Some(bounds)) = (args.preset, args.bounds) {
-        check_preset_bounds(n, &design, &selection, bounds)?;
+    if let Some(bounds) = args.bounds {
+        let source = match args.preset {
+            Some(n) => format!("preset {n}"),
+            None => loaded.origin.clone(),
+        };
+        check_fixed_bounds(&source, &design, &selection, bounds)?;
     }
     let names: Vec<String> = selection.solved.iter().map(|p| p.to_string()).collect();
     let what = format!(

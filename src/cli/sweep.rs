@@ -14,6 +14,7 @@ use serde::Serialize;
 use crate::design;
 use crate::design::numeric::{Condition, Selection};
 use crate::design::parameters::{GammaParameter, Unknown};
+use crate::design_file::plausible::short;
 use crate::model::System;
 use crate::output::atomic::{OutputError, Staged};
 use crate::output::sweep_file::{Encoder, Format};
@@ -142,7 +143,10 @@ fn parse_bounds(text: &str) -> Result<(f64, f64), CliError> {
         [lo, hi] => {
             let (lo, hi) = (number(lo)?, number(hi)?);
             if lo > hi {
-                return Err(flag("--bounds", format!("empty range {lo}:{hi} (lo > hi)")));
+                return Err(flag(
+                    "--bounds",
+                    format!("empty range {}:{} (lo > hi)", short(lo), short(hi)),
+                ));
             }
             Ok((lo, hi))
         }
@@ -206,9 +210,24 @@ fn free_bytes(path: &Path) -> Option<f64> {
     Some(stat.f_bavail as f64 * stat.f_frsize as f64)
 }
 
+/// Refuses an output estimated at `output_bytes` on a file system with `free` bytes left: it
+/// would fill the disk and fail late, after hours of work.
+fn check_fits(path: &Path, output_bytes: f64, free: f64, described: &str) -> Result<(), CliError> {
+    if output_bytes > free {
+        return Err(flag(
+            "--out",
+            format!(
+                "{}: {described}, more than the {} bytes free on its file system",
+                path.display(),
+                short(free)
+            ),
+        ));
+    }
+    Ok(())
+}
+
 /// Refuses a run that cannot fit on its disk, or (without `--yes`) one that is very large.
 fn guard(args: &SweepArgs, e: &Estimate) -> Result<(), CliError> {
-    use crate::design_file::plausible::short;
     let described = format!(
         "{} designs, estimated output {}, estimated time {} s",
         e.designs,
@@ -218,16 +237,8 @@ fn guard(args: &SweepArgs, e: &Estimate) -> Result<(), CliError> {
     );
     if let (Some(path), Some(bytes)) = (&args.out, e.output_bytes)
         && let Some(free) = free_bytes(path)
-        && bytes > free
     {
-        return Err(flag(
-            "--out",
-            format!(
-                "{}: {described}, more than the {} bytes free on its file system",
-                path.display(),
-                short(free)
-            ),
-        ));
+        check_fits(path, bytes, free, &described)?;
     }
     if !args.yes && (e.designs > MAX_DESIGNS_WITHOUT_YES || e.time_s > MAX_SECONDS_WITHOUT_YES) {
         return Err(flag(
@@ -774,4 +785,24 @@ pub fn render_counts(
         "rows {rows}, real roots {roots}, feasible roots {feasible_roots}\ndesigns by status: {}\n",
         statuses.join(", ")
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The decision behind the free-space refusal, with the free space injected (the binary
+    /// test on a small tmpfs needs the right to mount one).
+    #[test]
+    fn an_output_larger_than_the_free_space_is_refused() {
+        let path = Path::new("out/s.parquet");
+        let refused = check_fits(path, 2.5e6, 1.048576e6, "10000 designs")
+            .expect_err("2.5 MB does not fit in 1 MiB");
+        let message = refused.to_string();
+        assert!(message.contains("--out"), "{message}");
+        assert!(message.contains("out/s.parquet"), "{message}");
+        assert!(message.contains("1.04858e6 bytes free"), "{message}");
+        assert!(check_fits(path, 1.0e6, 1.048576e6, "4000 designs").is_ok());
+        assert!(check_fits(path, 1.048576e6, 1.048576e6, "exactly").is_ok());
+    }
 }

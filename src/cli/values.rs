@@ -1,7 +1,7 @@
 //! Parsers for numeric flags: clap reports their errors with the flag's name, so each one only
 //! has to say why a value is refused.
 
-use crate::design_file::plausible;
+use crate::design_file::plausible::{self, short};
 
 /// A finite number (clap's own f64 parser lets `NaN` and `inf` through).
 pub fn finite(s: &str) -> Result<f64, String> {
@@ -21,7 +21,7 @@ pub fn non_negative(s: &str) -> Result<f64, String> {
     if v >= 0.0 {
         Ok(v)
     } else {
-        Err(format!("must not be negative, got {v}"))
+        Err(format!("must not be negative, got {}", short(v)))
     }
 }
 
@@ -30,7 +30,7 @@ pub fn positive(s: &str) -> Result<f64, String> {
     if v > 0.0 {
         Ok(v)
     } else {
-        Err(format!("must be positive, got {v}"))
+        Err(format!("must be positive, got {}", short(v)))
     }
 }
 
@@ -49,7 +49,13 @@ pub fn torque_n_m(s: &str) -> Result<f64, String> {
     plausible::TORQUE_N_M
         .check(v.abs())
         .map(|_| v)
-        .map_err(|e| if v < 0.0 { format!("|{v}|: {e}") } else { e })
+        .map_err(|e| {
+            if v < 0.0 {
+                format!("|{}|: {e}", short(v))
+            } else {
+                e
+            }
+        })
 }
 
 /// A frequency in the plausible range.
@@ -117,7 +123,9 @@ pub fn bounds(s: &str) -> Result<(f64, f64), String> {
         Ok((lo, hi))
     } else {
         Err(format!(
-            "the lower bound {lo} must be below the upper bound {hi}"
+            "the lower bound {} must be below the upper bound {}",
+            short(lo),
+            short(hi)
         ))
     }
 }

@@ -7,6 +7,7 @@ use nalgebra::{Matrix3, Vector3};
 
 use crate::design::layout::sign_pattern;
 use crate::design::parameters::{GammaDesign, GammaParameter, MountSet};
+use crate::design_file::plausible::short;
 use crate::model::RigidBody;
 use crate::sweep::evaluator::MAX_SOLVED;
 use crate::sweep::parameter::SweepParameter;
@@ -36,7 +37,7 @@ pub enum FeasibilityError {
     NoPrism { body: &'static str },
     #[error("the reference location r_0 has a zero inertial component: γ' is undefined")]
     ZeroReference,
-    #[error("--bounds: lo must not exceed hi, got {lo}:{hi}")]
+    #[error("--bounds: lo must not exceed hi, got {}:{}", short(*.lo), short(*.hi))]
     Bounds { lo: f64, hi: f64 },
 }
 

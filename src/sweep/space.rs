@@ -5,6 +5,7 @@
 use std::fmt;
 use std::str::FromStr;
 
+use crate::design_file::plausible::short;
 use crate::sweep::parameter::SweepParameter;
 use crate::sweep::random::{Permutation, stream_key, unit};
 
@@ -66,11 +67,12 @@ impl FromStr for Axis {
         }
         if parameter.must_be_positive() && lo <= 0.0 {
             return Err(err(&format!(
-                "{} must be positive; the range starts at {lo}",
+                "{} must be positive; the range starts at {}",
                 match parameter {
                     SweepParameter::Stiffness(_) => "a stiffness",
                     _ => "a moment of inertia",
-                }
+                },
+                short(lo)
             )));
         }
         let count = match parts.get(2) {
