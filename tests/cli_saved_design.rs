@@ -167,7 +167,43 @@ fn bad_save_requests_are_refused() {
             "--save-design",
             "mine.toml",
         ],
-        &["mine.toml", "input"],
+        &["--save-design", "--design mine.toml", "input"],
+    );
+    // A hard link is the same file under another name: refused too, the input intact.
+    std::fs::hard_link(d.join("mine.toml"), d.join("alias.toml")).expect("link");
+    std::fs::copy(d.join("mine.toml"), d.join("example2_root0.toml")).expect("copy");
+    refused(
+        d,
+        &[
+            "example",
+            "2",
+            "--design",
+            "example2_root0.toml",
+            "--save-designs",
+            ".",
+            "--out-dir",
+            "out",
+        ],
+        &["--save-designs", "--design example2_root0.toml"],
+    );
+    refused(
+        d,
+        &[
+            "solve",
+            "--design",
+            "mine.toml",
+            "--condition",
+            "powertrain",
+            "--solved",
+            "gy_m2,gy_m4,gz_m2,gz_m4",
+            "--save-design",
+            "alias.toml",
+        ],
+        &["--save-design", "--design mine.toml"],
+    );
+    assert_eq!(
+        std::fs::read_to_string(d.join("alias.toml")).expect("read"),
+        rollaxis::design_file::DEFAULT_DESIGN_TOML
     );
     std::fs::create_dir(d.join("sub")).expect("dir");
     refused(

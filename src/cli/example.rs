@@ -409,26 +409,45 @@ pub struct FigureReport {
     pub designs: Vec<String>,
 }
 
+/// A directory this run created: removed again (it is still empty then) when the run fails
+/// before its files are written, so a refused run leaves nothing behind.
+struct NewDir(Option<PathBuf>);
+
+impl NewDir {
+    fn keep(mut self) {
+        self.0 = None;
+    }
+}
+
+impl Drop for NewDir {
+    fn drop(&mut self) {
+        if let Some(dir) = &self.0 {
+            let _ = std::fs::remove_dir(dir);
+        }
+    }
+}
+
 /// An output directory (`--out-dir`, `--save-designs`) is created (one level: its parent must
 /// exist, as for any output path) once everything is computed.
-fn prepare_out_dir(flag: &'static str, out_dir: &Path) -> Result<(), CliError> {
+fn prepare_out_dir(flag: &'static str, out_dir: &Path) -> Result<NewDir, CliError> {
     let refuse = |reason: String| CliError::Flag {
         flag,
         reason: format!("{}: {reason}", out_dir.display()),
     };
     match std::fs::metadata(out_dir) {
-        Ok(m) if m.is_dir() => Ok(()),
+        Ok(m) if m.is_dir() => Ok(NewDir(None)),
         Ok(_) => Err(refuse(
             "exists and is not a directory; name a directory for the files".to_string(),
         )),
-        Err(_) => std::fs::create_dir(out_dir).map_err(|e| {
-            refuse(match e.kind() {
+        Err(_) => match std::fs::create_dir(out_dir) {
+            Ok(()) => Ok(NewDir(Some(out_dir.to_path_buf()))),
+            Err(e) => Err(refuse(match e.kind() {
                 std::io::ErrorKind::NotFound => {
                     "its parent directory does not exist (create it first)".to_string()
                 }
                 _ => format!("cannot create the directory: {e}"),
-            })
-        }),
+            })),
+        },
     }
 }
 
@@ -520,22 +539,25 @@ pub fn run(
                 }))
                 .collect::<Result<Vec<_>, _>>()?
         };
-    prepare_out_dir("--out-dir", out_dir)?;
-    let staged_designs = match save_designs {
+    let new_out_dir = prepare_out_dir("--out-dir", out_dir)?;
+    let (new_designs_dir, staged_designs) = match save_designs {
         Some(dir) => {
-            prepare_out_dir("--save-designs", dir)?;
-            worked
+            let new_dir = prepare_out_dir("--save-designs", dir)?;
+            let staged = worked
                 .saved
                 .iter()
                 .map(|(stem, design)| {
                     saved_design::stage(&dir.join(format!("{stem}.toml")), design, &base.origin)
                 })
-                .collect::<Result<Vec<_>, _>>()?
+                .collect::<Result<Vec<_>, _>>()?;
+            (new_dir, staged)
         }
-        None => Vec::new(),
+        None => (NewDir(None), Vec::new()),
     };
     let written = frf::write_files(&csvs, &plots, &settings)?;
     let saved_designs = atomic::commit_all(staged_designs)?;
+    new_out_dir.keep();
+    new_designs_dir.keep();
     let figures = worked
         .figures
         .iter()

@@ -6,16 +6,14 @@ use std::path::{Path, PathBuf};
 
 use crate::design::parameters::GammaDesign;
 use crate::design_file::{self, Design};
-use crate::output::atomic::{OutputError, Staged};
+use crate::output::atomic::Staged;
 
 use super::error::CliError;
 
 /// A design file staged beside `path`, committed by the caller once every output is ready.
-/// `origin` is the design it was solved from: never overwritten by its own solution.
+/// `origin` is the design it was solved from; like every output, the file is refused when it is
+/// an input of the run (`output::destination`: same device and inode, naming both flags).
 pub fn stage(path: &Path, design: &Design, origin: &str) -> Result<Staged, CliError> {
-    if same_file(path, Path::new(origin)) {
-        return Err(OutputError::new(path, "it is the input design; choose another file").into());
-    }
     let text = format!(
         "# Written by rollaxis {}: {}, solved on {origin}.\n{}",
         env!("CARGO_PKG_VERSION"),
@@ -28,13 +26,6 @@ pub fn stage(path: &Path, design: &Design, origin: &str) -> Result<Staged, CliEr
         .write_all(text.as_bytes())
         .map_err(|e| staged.error(e))?;
     Ok(staged)
-}
-
-fn same_file(a: &Path, b: &Path) -> bool {
-    match (a.canonicalize(), b.canonicalize()) {
-        (Ok(a), Ok(b)) => a == b,
-        _ => false,
-    }
 }
 
 /// Writes one solved layout now.
