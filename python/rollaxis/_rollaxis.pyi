@@ -44,10 +44,13 @@ class Kernel:
     def __call__(
         self,
         columns: Optional[Mapping[str, npt.NDArray[np.float64]]] = None,
+        *,
+        out: Optional[Dict[str, np.ndarray]] = None,
         **kwargs: npt.NDArray[np.float64],
     ) -> Dict[str, np.ndarray]:
         """lambda_rad2_per_s2 (2, n), positions_m (2, len(outputs), n), n_roots (n,),
-        complex_roots, singular, non_finite_input (n,)."""
+        complex_roots, singular, non_finite_input (n,); on every core, GIL released.
+        out: the dict of an earlier call for n designs, overwritten in place and returned."""
 
 def modes(design: Optional[Design] = None) -> Dict[str, Any]:
     """frequencies_hz (12,), energy_distribution (12, 12) in %, shapes (12, 12), dof,
@@ -71,6 +74,7 @@ def solve(
     kernel: Optional[str] = None,
     bounds: Optional[Tuple[float, float]] = None,
     family: Optional[Sequence[float]] = None,
+    numeric: bool = False,
 ) -> Dict[str, Any]:
     """The report of `rollaxis solve --json`; each solution also has `design`: a Design."""
 

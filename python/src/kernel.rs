@@ -1,13 +1,16 @@
 //! `kernels()` and `kernel(name)`: the generated closed-form kernels on numpy columns, the
 //! batched structure-of-arrays entry point running with the GIL released.
 
-use numpy::{IntoPyArray, PyArray1, PyArrayMethods, PyReadonlyArray1};
+use numpy::{
+    PyArray1, PyArray2, PyArray3, PyArrayMethods, PyReadonlyArray1, PyUntypedArrayMethods,
+};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use rollaxis::cli::solve;
-use rollaxis::kernels::{BatchOutput, DesignStatus, KERNELS, KernelInfo};
+use rollaxis::kernels::{KERNELS, KernelInfo};
 
+use crate::batch;
 use crate::design::Design;
 use crate::errors::cli_error;
 
@@ -50,43 +53,92 @@ pub fn kernel(name: &str) -> PyResult<Kernel> {
 /// Returns a dict of numpy arrays: `lambda_rad2_per_s2` (2, n): λ_TRA of root r of design d at
 /// [r, d], ascending, 0 where the root does not exist; `positions_m` (2, len(outputs), n): the
 /// solved locations in metres (Γ_TRA, in the order of `outputs`); `n_roots` (n,) uint8 (real
-/// roots, 0–2); `complex_roots`, `singular`, `non_finite_input` (n,) bool.
+/// roots, 0–2); `complex_roots`, `singular`, `non_finite_input` (n,) bool. The designs run in
+/// chunks on every core (RAYON_NUM_THREADS sets how many) with the GIL released.
+///
+/// `out=`: the dict an earlier call returned for as many designs; its arrays are overwritten in
+/// place and it is returned (no new memory on repeated calls over batches of designs).
 #[pyclass(module = "rollaxis", frozen)]
 pub struct Kernel {
     info: &'static KernelInfo,
 }
 
-/// The raw outputs of n designs, in the layout of `BatchOutput`.
-struct Outputs {
-    lambda: Vec<f64>,
-    positions: Vec<f64>,
-    status: Vec<DesignStatus>,
+/// The arrays a call writes: new ones, or those of an earlier result (`out=`).
+struct Outputs<'py> {
+    lambda: Bound<'py, PyArray2<f64>>,
+    positions: Bound<'py, PyArray3<f64>>,
+    n_roots: Bound<'py, PyArray1<u8>>,
+    /// complex_roots, singular, non_finite_input.
+    flags: [Bound<'py, PyArray1<bool>>; 3],
 }
 
-fn run(info: &'static KernelInfo, columns: &[&[f64]], n: usize) -> Result<Outputs, String> {
-    let solved = info.solved.len();
-    let mut out = Outputs {
-        lambda: vec![0.0; 2 * n],
-        positions: vec![0.0; 2 * solved * n],
-        status: vec![DesignStatus::default(); n],
-    };
-    let Some(batch) = info.eval_batch else {
-        return Err(format!(
-            "kernel `{}` has no batched entry point (least-squares kernels are solved by \
-             `rollaxis.solve(kernel=...)`)",
-            info.name
-        ));
-    };
-    batch(
-        columns,
-        &mut BatchOutput {
-            lambda_rad2_per_s2: &mut out.lambda,
-            positions_m: &mut out.positions,
-            status: &mut out.status,
-        },
-    )
-    .map_err(|e| e.to_string())?;
-    Ok(out)
+const FLAGS: [&str; 3] = ["complex_roots", "singular", "non_finite_input"];
+
+/// `out[key]` as an array of type `A` with `shape`, or a `ValueError` naming the key.
+fn output_array<'py, A: pyo3::type_object::PyTypeCheck>(
+    out: &Bound<'py, PyDict>,
+    key: &str,
+    shape: &[usize],
+) -> PyResult<Bound<'py, A>>
+where
+    Bound<'py, A>: PyUntypedArrayMethods<'py>,
+{
+    let wrong = |why: String| PyValueError::new_err(format!("out[`{key}`]: {why}"));
+    let item = out
+        .get_item(key)?
+        .ok_or_else(|| wrong("missing (pass the dict an earlier call returned)".into()))?;
+    let array = item
+        .cast_into::<A>()
+        .map_err(|_| wrong("not a numpy array of the result's dtype".into()))?;
+    if array.shape() != shape || !array.is_c_contiguous() {
+        return Err(wrong(format!(
+            "expected a C-contiguous array of shape {shape:?}, got shape {:?}",
+            array.shape()
+        )));
+    }
+    Ok(array)
+}
+
+/// The error of an `out=` array that overlaps an input column or another output (numpy's
+/// borrow checker found it).
+fn overlap(key: &'static str) -> impl Fn(numpy::BorrowError) -> PyErr {
+    move |_| {
+        PyValueError::new_err(format!(
+            "out[`{key}`]: overlaps an input column or another output"
+        ))
+    }
+}
+
+impl<'py> Outputs<'py> {
+    /// New arrays; numpy's allocator asks for huge pages on large ones. Every entry is written
+    /// by `batch::run` before Python sees them.
+    fn new(py: Python<'py>, n: usize, solved: usize) -> Self {
+        // SAFETY: uninitialised arrays, fully written before they are returned (batch::run).
+        unsafe {
+            Self {
+                lambda: PyArray2::new(py, [2, n], false),
+                positions: PyArray3::new(py, [2, solved, n], false),
+                n_roots: PyArray1::new(py, n, false),
+                flags: std::array::from_fn(|_| PyArray1::new(py, n, false)),
+            }
+        }
+    }
+
+    /// The arrays of an earlier result for the same number of designs, overwritten in place:
+    /// no new memory for the operating system to zero on a repeated call.
+    fn given(out: &Bound<'py, PyDict>, n: usize, solved: usize) -> PyResult<Self> {
+        let [c, s, f] = FLAGS;
+        Ok(Self {
+            lambda: output_array(out, "lambda_rad2_per_s2", &[2, n])?,
+            positions: output_array(out, "positions_m", &[2, solved, n])?,
+            n_roots: output_array(out, "n_roots", &[n])?,
+            flags: [
+                output_array(out, c, &[n])?,
+                output_array(out, s, &[n])?,
+                output_array(out, f, &[n])?,
+            ],
+        })
+    }
 }
 
 #[pymethods]
@@ -124,11 +176,12 @@ impl Kernel {
         Ok(self.info.inputs.iter().copied().zip(values).collect())
     }
 
-    #[pyo3(signature = (columns = None, **kwargs))]
+    #[pyo3(signature = (columns = None, *, out = None, **kwargs))]
     fn __call__<'py>(
         &self,
         py: Python<'py>,
         columns: Option<&Bound<'py, PyDict>>,
+        out: Option<&Bound<'py, PyDict>>,
         kwargs: Option<&Bound<'py, PyDict>>,
     ) -> PyResult<Bound<'py, PyDict>> {
         let given = PyDict::new(py);
@@ -187,31 +240,56 @@ impl Kernel {
             )));
         }
         let info = self.info;
-        let out = py
-            .detach(|| run(info, &slices, n))
-            .map_err(PyValueError::new_err)?;
-        let solved = info.solved.len();
-        let d = PyDict::new(py);
-        d.set_item(
-            "lambda_rad2_per_s2",
-            out.lambda.into_pyarray(py).reshape([2, n])?,
-        )?;
-        d.set_item(
-            "positions_m",
-            out.positions.into_pyarray(py).reshape([2, solved, n])?,
-        )?;
-        let flags = |f: fn(DesignStatus) -> bool| -> Bound<'py, PyArray1<bool>> {
-            out.status
-                .iter()
-                .map(|s| f(*s))
-                .collect::<Vec<_>>()
-                .into_pyarray(py)
+        let Some(batch) = info.eval_batch else {
+            return Err(PyValueError::new_err(format!(
+                "kernel `{}` has no batched entry point (least-squares kernels are solved by \
+                 `rollaxis.solve(kernel=...)`)",
+                info.name
+            )));
         };
-        let roots: Vec<u8> = out.status.iter().map(|s| s.n_roots() as u8).collect();
-        d.set_item("n_roots", roots.into_pyarray(py))?;
-        d.set_item("complex_roots", flags(DesignStatus::complex_roots))?;
-        d.set_item("singular", flags(DesignStatus::singular))?;
-        d.set_item("non_finite_input", flags(DesignStatus::non_finite_input))?;
+        let solved = info.solved.len();
+        let outputs = match out {
+            Some(given) => Outputs::given(given, n, solved)?,
+            None => Outputs::new(py, n, solved),
+        };
+        {
+            // Safe views: numpy's borrow checker refuses an output that overlaps an input
+            // column or another output, so the kernel never reads what it writes.
+            let mut lambda =
+                (outputs.lambda.try_readwrite()).map_err(overlap("lambda_rad2_per_s2"))?;
+            let mut positions =
+                (outputs.positions.try_readwrite()).map_err(overlap("positions_m"))?;
+            let mut n_roots = (outputs.n_roots.try_readwrite()).map_err(overlap("n_roots"))?;
+            let [c, s, f] = FLAGS;
+            let [complex, sing, non_finite] = &outputs.flags;
+            let mut complex_roots = complex.try_readwrite().map_err(overlap(c))?;
+            let mut singular = sing.try_readwrite().map_err(overlap(s))?;
+            let mut non_finite_input = non_finite.try_readwrite().map_err(overlap(f))?;
+            let rows = batch::Rows {
+                lambda: lambda.as_slice_mut()?,
+                positions: positions.as_slice_mut()?,
+                n_roots: n_roots.as_slice_mut()?,
+                complex_roots: complex_roots.as_slice_mut()?,
+                singular: singular.as_slice_mut()?,
+                non_finite_input: non_finite_input.as_slice_mut()?,
+            };
+            py.detach(|| batch::run(batch, &slices, n, rows))
+                .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        }
+        let d = match out {
+            Some(given) => given.clone(),
+            None => PyDict::new(py),
+        };
+        d.set_item("lambda_rad2_per_s2", outputs.lambda)?;
+        d.set_item("positions_m", outputs.positions)?;
+        d.set_item("n_roots", outputs.n_roots)?;
+        let [complex_roots, singular, non_finite_input] = outputs.flags;
+        for (key, flag) in FLAGS
+            .into_iter()
+            .zip([complex_roots, singular, non_finite_input])
+        {
+            d.set_item(key, flag)?;
+        }
         Ok(d)
     }
 }

@@ -4,6 +4,7 @@
 //! kernels on numpy columns with the GIL released.
 
 mod analysis;
+mod batch;
 mod design;
 mod errors;
 mod kernel;

@@ -9,6 +9,7 @@ use pyo3::types::{PyDict, PyList};
 use rollaxis::cli::solve::{self as cli_solve, SolveArgs};
 use rollaxis::design::numeric::Condition;
 use rollaxis::design::parameters::{Unknown, UnknownNameError};
+use rollaxis::design_file::plausible::short;
 
 use crate::design::Design;
 use crate::errors::cli_error;
@@ -38,14 +39,15 @@ fn condition(name: &str) -> PyResult<Condition> {
 /// names such as ["gy_m2", "gz_m4"], or stiffnesses such as "ky_m2_n_per_m"). `fix` sets γ or
 /// stiffnesses that are not solved ({"gy_m3": 0.8}),
 /// `bounds` = (lo, hi) flags solved γ outside the range, `family` picks another member of a
-/// least-squares family by its null-space coefficients.
+/// least-squares family by its null-space coefficients. `numeric=True` solves with the numeric
+/// solver even where a generated kernel exists (`solve --numeric`: `backend` is "numeric").
 ///
 /// Returns the dict of `rollaxis solve --json` (the same numbers): `solutions` ascending in
 /// Ω_TRA, each with `omega_hz`, `lambda`, `gamma_tra`, `positions_tra_m`, `residual_16a`, …, and
 /// `design`: the solved layout as a `Design`. Raises `ValueError` naming the refused input.
 #[pyfunction]
 #[pyo3(signature = (design = None, preset = None, condition = None, solved = None, fix = None,
-                    kernel = None, bounds = None, family = None))]
+                    kernel = None, bounds = None, family = None, numeric = false))]
 #[allow(clippy::too_many_arguments)]
 pub fn solve<'py>(
     py: Python<'py>,
@@ -57,6 +59,7 @@ pub fn solve<'py>(
     kernel: Option<String>,
     bounds: Option<(f64, f64)>,
     family: Option<Vec<f64>>,
+    numeric: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     if preset.is_some() && (condition.is_some() || solved.is_some() || kernel.is_some()) {
         return Err(PyValueError::new_err(
@@ -74,7 +77,9 @@ pub fn solve<'py>(
         && !(lo.is_finite() && hi.is_finite() && lo <= hi)
     {
         return Err(PyValueError::new_err(format!(
-            "bounds: expected finite lo <= hi, got ({lo}, {hi})"
+            "bounds: expected finite lo <= hi, got ({}, {})",
+            short(lo),
+            short(hi)
         )));
     }
     let args = SolveArgs {
@@ -93,6 +98,7 @@ pub fn solve<'py>(
             .collect::<PyResult<_>>()?,
         family: family.unwrap_or_default(),
         bounds,
+        numeric,
         ..SolveArgs::default()
     };
     let loaded = Design::loaded(design)?;

@@ -34,17 +34,75 @@ def test_kernel_on_one_design_equals_the_cli(name, cli_json):
 
 
 def test_batched_columns_equal_design_by_design_calls():
+    """The call runs in chunks of 2048 designs (python/src/batch.rs): designs on both sides of
+    each chunk boundary, and a NaN in a later chunk, land where they belong."""
     k = rollaxis.kernel("cond_i_example_ii_n4")
     base = dict(k.inputs_for())
     rng = np.random.default_rng(3)
-    n = 1001  # not a multiple of any lane width
+    n = 2 * 2048 + 5  # three chunks, the last not a multiple of any lane width
     columns = {name: v * rng.uniform(0.9, 1.1, n) for name, v in base.items()}
+    columns["kzz_m3"][4097] = np.nan
     batch = k(**columns)
-    for d in (0, 1, 500, n - 1):
+    assert batch["non_finite_input"].nonzero()[0].tolist() == [4097]
+    for d in (0, 1, 2047, 2048, 4095, 4096, 4097, n - 1):
         one = k({name: c[d : d + 1] for name, c in columns.items()})
         assert np.array_equal(one["lambda_rad2_per_s2"][:, 0], batch["lambda_rad2_per_s2"][:, d])
         assert np.array_equal(one["positions_m"][:, :, 0], batch["positions_m"][:, :, d])
-        assert one["n_roots"][0] == batch["n_roots"][d]
+        for key in ("n_roots", "complex_roots", "singular", "non_finite_input"):
+            assert one[key][0] == batch[key][d], key
+
+
+def test_out_reuses_an_earlier_result_in_place():
+    k = rollaxis.kernel("cond_i_example_ii_n4")
+    rng = np.random.default_rng(5)
+    first = {name: v * rng.uniform(0.9, 1.1, 3000) for name, v in k.inputs_for()}
+    second = {name: v * rng.uniform(0.9, 1.1, 3000) for name, v in k.inputs_for()}
+    out = k(first)
+    fresh = k(second)
+    again = k(second, out=out)
+    assert again is out
+    for key, value in fresh.items():
+        assert np.array_equal(again[key], value), key
+
+
+@pytest.mark.parametrize(
+    "mutate, words",
+    [
+        (lambda o, c: o.pop("positions_m"), ["positions_m", "missing"]),
+        (lambda o, c: o.update(n_roots=np.zeros(3, np.uint8)), ["n_roots", "shape"]),
+        (lambda o, c: o.update(singular=np.zeros(4)), ["singular", "dtype"]),
+        (lambda o, c: o.update(singular=o["complex_roots"]), ["singular", "overlaps"]),
+    ],
+)
+def test_bad_out_arrays_are_refused_by_name(mutate, words):
+    k = rollaxis.kernel("cond_i_example_ii_n4")
+    columns = {name: np.full(4, v) for name, v in k.inputs_for()}
+    out = k(columns)
+    mutate(out, columns)
+    with pytest.raises(ValueError) as raised:
+        k(columns, out=out)
+    for w in words:
+        assert w in str(raised.value)
+
+
+def test_an_out_array_over_an_input_is_refused():
+    k = rollaxis.kernel("cond_i_example_ii_n4")
+    columns = {name: np.full(4, v) for name, v in k.inputs_for()}
+    out = k(columns)
+    shared = np.empty((2, 4))
+    shared[0] = columns["kyy_m1"]
+    columns["kyy_m1"] = shared[0]
+    out["lambda_rad2_per_s2"] = shared
+    with pytest.raises(ValueError, match="lambda_rad2_per_s2.*overlaps"):
+        k(columns, out=out)
+
+
+def test_no_designs_give_empty_outputs():
+    k = rollaxis.kernel("cond_i_example_ii_n4")
+    out = k({name: np.empty(0) for name in k.inputs})
+    assert out["lambda_rad2_per_s2"].shape == (2, 0)
+    assert out["positions_m"].shape == (2, len(k.outputs), 0)
+    assert out["n_roots"].shape == (0,)
 
 
 def test_a_non_finite_input_is_flagged_not_solved():

@@ -16,8 +16,9 @@ SELECTIONS = [
         dict(condition="powertrain", solved=["gy_m2", "gy_m4", "gz_m2", "gz_m4"], fix={"gy_m3": 0.8}),
         ["--condition", "powertrain", "--solved", "gy_m2,gy_m4,gz_m2,gz_m4", "--fix", "gy_m3=0.8"],
     ),
-    (dict(kernel="cond_i_odd_mounts_n4", bounds=(-1.0, 1.0)), ["--kernel", "cond_i_odd_mounts_n4", "--bounds", "-1:1"]),
+    (dict(kernel="cond_i_odd_mounts_n4", bounds=(-1.5, 1.5)), ["--kernel", "cond_i_odd_mounts_n4", "--bounds", "-1.5:1.5"]),
     (dict(preset=3, family=[0.1, -0.2, 0.0]), ["--preset", "3", "--family", "0.1,-0.2,0"]),
+    (dict(preset=2, numeric=True), ["--preset", "2", "--numeric"]),
 ]
 
 
