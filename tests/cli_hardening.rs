@@ -603,6 +603,48 @@ fn an_output_larger_than_its_file_system_is_refused() {
     assert!(small.join("s.csv").is_file());
 }
 
+/// On a terminal (a pty from script(1)), stderr states the sweep's size before it starts and
+/// the progress bar shows its rate to three significant digits.
+#[test]
+fn a_terminal_sees_the_estimate_and_a_short_rate() {
+    if Command::new("script").arg("--version").output().is_err() {
+        eprintln!("skipped: no script(1) to give the sweep a terminal");
+        return;
+    }
+    let dir = tempfile::tempdir().expect("tempdir");
+    // Three progress updates (one per 32768 designs) with a rate measured between them.
+    let command = format!(
+        "'{}' sweep --preset 2 --vary gy_m3=0.5:1:256 --vary gz_m3=0.6:1.2:257 --top 1",
+        env!("CARGO_BIN_EXE_rollaxis")
+    );
+    let o = Command::new("script")
+        .args(["-qec", &command, "/dev/null"])
+        .current_dir(dir.path())
+        .output()
+        .expect("script runs");
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{text}");
+    assert!(
+        text.contains("sweep: 65792 designs, estimated output none, estimated time"),
+        "{text}"
+    );
+    // The bar reads `… 32,768/65,792 designs  RATE designs/s  ETA …`.
+    let rates: Vec<&str> = text
+        .split("designs  ")
+        .skip(1)
+        .filter_map(|after| after.split_once(" designs/s").map(|(rate, _)| rate))
+        .collect();
+    assert!(rates.iter().any(|r| r != &"0"), "a measured rate: {text}");
+    for rate in rates {
+        let digits: String = rate.chars().filter(char::is_ascii_digit).collect();
+        let significant = digits.trim_start_matches('0').trim_end_matches('0');
+        assert!(
+            significant.len() <= 3 && rate.parse::<f64>().is_ok(),
+            "rate `{rate}` in: {text}"
+        );
+    }
+}
+
 #[test]
 fn a_failing_stdout_is_an_error() {
     let dir = tempfile::tempdir().expect("tempdir");
