@@ -261,6 +261,13 @@ fn a_free_powertrain_is_named_as_the_free_body() {
         err.contains("g1.theta"),
         "the free rotations are named: {err}"
     );
+    for command in [
+        &["coupling", "--design", "one.toml"][..],
+        &["example", "1", "--design", "one.toml", "--out-dir", "o"],
+    ] {
+        let err = refused(d, command, &["--f-min-hz", "powertrain is not held"]);
+        assert!(!err.contains("frame is not held"), "{err}");
+    }
 }
 
 #[test]
