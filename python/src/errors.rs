@@ -14,8 +14,17 @@ create_exception!(
     "A design file or text was refused; the message names the field and the reason."
 );
 
+/// The CLI's message, but a path that cannot be read is named as the `path` argument, not as
+/// the command-line flags that give it there.
 pub fn design_error(e: design_file::DesignError) -> PyErr {
-    DesignError::new_err(e.to_string())
+    use design_file::DesignError as E;
+    DesignError::new_err(match e {
+        E::Read { origin, source } => {
+            format!("path {origin}: cannot read the design file: {source}")
+        }
+        E::NotADesignFile { origin, reason } => format!("path {origin}: {reason}"),
+        other => other.to_string(),
+    })
 }
 
 pub fn cli_error(e: CliError) -> PyErr {

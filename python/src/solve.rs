@@ -38,7 +38,8 @@ fn condition(name: &str) -> PyResult<Condition> {
 /// see `kernels()`), or `condition` ("powertrain", "frame", "least-squares") with `solved` (γ
 /// names such as ["gy_m2", "gz_m4"], or stiffnesses such as "ky_m2_n_per_m"). `fix` sets γ or
 /// stiffnesses that are not solved ({"gy_m3": 0.8}),
-/// `bounds` = (lo, hi) flags solved γ outside the range, `family` picks another member of a
+/// `bounds` = (lo, hi) refuses fixed γ of the solved mount set outside the range (from the
+/// preset, the design or `fix`) and flags solved ones outside it, `family` picks another member of a
 /// least-squares family by its null-space coefficients. `numeric=True` solves with the numeric
 /// solver even where a generated kernel exists (`solve --numeric`: `backend` is "numeric").
 ///

@@ -122,7 +122,11 @@ def test_design_errors_name_the_field_as_the_cli_does(edit, field, tmp_path, cli
 
 
 def test_missing_file_and_syntax_errors(tmp_path):
-    with pytest.raises(rollaxis.DesignError, match="cannot read"):
+    with pytest.raises(rollaxis.DesignError, match="cannot read") as raised:
         rollaxis.Design.load(tmp_path / "absent.toml")
+    # Named as the argument, not as the CLI's flags.
+    assert str(raised.value).startswith("path ") and "--design" not in str(raised.value)
+    with pytest.raises(rollaxis.DesignError, match="path .*not a regular file"):
+        rollaxis.Design.load(tmp_path)
     with pytest.raises(rollaxis.DesignError, match="<text>"):
         rollaxis.Design.from_toml("name = ")

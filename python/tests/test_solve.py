@@ -63,6 +63,7 @@ def test_solved_designs_reproduce_their_root(tmp_path, cli_json):
         (dict(condition="powertrain"), ["--solved"]),
         (dict(preset=2, fix={"gy_m2": 0.5}), ["gy_m2", "solved"]),
         (dict(kernel="no_such_kernel"), ["no_such_kernel"]),
+        (dict(preset=2, bounds=(0.0, 0.5)), ["bounds", "gx_m2 = 1 (fixed by preset 2)"]),
     ],
 )
 def test_bad_selections_raise_value_error_naming_them(kwargs, words):
