@@ -16,8 +16,9 @@ SELECTIONS = [
         dict(condition="powertrain", solved=["gy_m2", "gy_m4", "gz_m2", "gz_m4"], fix={"gy_m3": 0.8}),
         ["--condition", "powertrain", "--solved", "gy_m2,gy_m4,gz_m2,gz_m4", "--fix", "gy_m3=0.8"],
     ),
-    (dict(kernel="cond_i_odd_mounts_n4", bounds=(-1.0, 1.0)), ["--kernel", "cond_i_odd_mounts_n4", "--bounds", "-1:1"]),
+    (dict(kernel="cond_i_odd_mounts_n4", bounds=(-1.5, 1.5)), ["--kernel", "cond_i_odd_mounts_n4", "--bounds", "-1.5:1.5"]),
     (dict(preset=3, family=[0.1, -0.2, 0.0]), ["--preset", "3", "--family", "0.1,-0.2,0"]),
+    (dict(preset=2, numeric=True), ["--preset", "2", "--numeric"]),
 ]
 
 
@@ -62,6 +63,7 @@ def test_solved_designs_reproduce_their_root(tmp_path, cli_json):
         (dict(condition="powertrain"), ["--solved"]),
         (dict(preset=2, fix={"gy_m2": 0.5}), ["gy_m2", "solved"]),
         (dict(kernel="no_such_kernel"), ["no_such_kernel"]),
+        (dict(preset=2, bounds=(0.0, 0.5)), ["bounds", "gx_m2 = 1 (fixed by preset 2)"]),
     ],
 )
 def test_bad_selections_raise_value_error_naming_them(kwargs, words):
