@@ -173,11 +173,11 @@ impl<'a> Problem<'a> {
             self.feasibility
         };
         let n = self.evaluator.solved().len();
-        let mut scratch = Vec::new();
+        let others_outside = feasibility.design_facts(values);
         let mut best: Option<Candidate> = None;
         for (k, root) in roots.iter().enumerate() {
             let solved = &root.solved_gamma[..n];
-            let facts = feasibility.facts(values, solved, &mut scratch);
+            let facts = feasibility.root_facts(values, others_outside, solved);
             let omega = root.lambda_rad2_per_s2.sqrt() / (2.0 * std::f64::consts::PI);
             let in_band = self
                 .band_hz
