@@ -662,6 +662,38 @@ fn solve_numeric_agrees_with_the_kernel_on_example_ii() {
 
 /// Every γ of the lowest Example II root fixed, its powertrain stiffnesses of mounts 2 and 4
 /// solved: the design's own stiffnesses (the embedded design's) are the one root.
+/// A kernel answers in its own order of unknowns; the report must name each value by the user's.
+#[test]
+fn a_kernel_names_its_values_in_the_order_the_user_gave() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let solve = |extra: &[&str]| {
+        let mut args = vec![
+            "solve",
+            "--condition",
+            "powertrain",
+            "--solved",
+            "gz_m4,gy_m2,gz_m2,gy_m4",
+            "--json",
+        ];
+        args.extend(extra);
+        json(dir.path(), &args)
+    };
+    let (kernel, numeric) = (solve(&[]), solve(&["--numeric"]));
+    assert_eq!(kernel["backend"], "cond_i_example_ii_n4");
+    let (k, n) = (lambdas_and_solved(&kernel), lambdas_and_solved(&numeric));
+    assert_eq!(k.len(), n.len());
+    for ((_, sk), (_, sn)) in k.iter().zip(&n) {
+        let mut by_name: Vec<_> = sn.clone();
+        by_name.sort_by(|a, b| a.0.cmp(&b.0));
+        let mut ours: Vec<_> = sk.clone();
+        ours.sort_by(|a, b| a.0.cmp(&b.0));
+        for ((a, x), (b, y)) in ours.iter().zip(&by_name) {
+            assert_eq!(a, b);
+            assert!((x - y).abs() <= 1e-9 * y.abs().max(1.0), "{a}: {x} vs {y}");
+        }
+    }
+}
+
 #[test]
 fn stiffness_unknowns_give_back_the_stiffness_of_the_decoupled_design() {
     let dir = tempfile::tempdir().expect("tempdir");
@@ -739,8 +771,25 @@ fn tilted_mounts_refuse_an_overdetermined_selection_and_solve_a_square_one() {
             "6 independent equations for 5 unknowns",
         ],
     );
-    let v = json(dir.path(), &with("gy_m1,gy_m2,gy_m4,gz_m2,gz_m4"));
-    assert_eq!(v["backend"], "numeric");
+    let five = with("gy_m1,gy_m2,gy_m4,gz_m2,gz_m4");
+    let v = json(dir.path(), &five);
+    // The template kernel answers (its action form separates the roots although ry_m1 takes one
+    // value at all four of this mirrored design), confirmed by the numeric solver.
+    assert_eq!(v["backend"], "cond_i_general_plane_n4", "{v}");
+    assert!(v["kernel_skipped"].is_null(), "{v}");
+    assert!(v["cross_check"].as_f64().is_some_and(|d| d <= 1e-9), "{v}");
+    let forced: Vec<&str> = five.iter().copied().chain(["--numeric"]).collect();
+    let numeric = json(dir.path(), &forced);
+    assert_eq!(numeric["backend"], "numeric");
+    let (k, n) = (lambdas_and_solved(&v), lambdas_and_solved(&numeric));
+    assert_eq!(k.len(), n.len(), "{v} {numeric}");
+    for ((lk, sk), (ln, sn)) in k.iter().zip(&n) {
+        assert!((lk - ln).abs() <= 1e-8 * ln, "{lk} vs {ln}");
+        for ((a, x), (b, y)) in sk.iter().zip(sn) {
+            assert_eq!(a, b);
+            assert!((x - y).abs() <= 1e-8 * y.abs().max(1.0), "{a}: {x} vs {y}");
+        }
+    }
     let real = v["solutions"].as_array().expect("solutions").len() as u64
         + v["discarded_roots"]["non_positive"]
             .as_u64()

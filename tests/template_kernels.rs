@@ -3,7 +3,11 @@
 //! designs check the Gröbner analysis, the template, its code and the numeric solver against each
 //! other; every template root must zero the condition on the assembled matrices.
 
+mod common;
+
 use rollaxis::design::kernel::{self, KernelApplyError};
+use rollaxis::design::numeric;
+use rollaxis::design::parameters::GammaDesign;
 use rollaxis::design::solver;
 use rollaxis::design::template_check::{Degeneracy, Lcg, compare, random_design};
 use rollaxis::kernels;
@@ -95,4 +99,51 @@ fn the_solver_picks_the_template_kernel_and_the_numeric_solver_confirms_it() {
         assert_eq!(solved.backend.name(), info.name);
         assert!(solved.cross_check.is_some_and(|d| d <= 1e-9));
     }
+}
+
+/// Issue 9's tilted design: (30°, 12°, 5°) on mounts 1 and 3, the mirrored angles on 2 and 4.
+fn tilted() -> GammaDesign {
+    let mut system = common::table1_like();
+    for (i, m) in system.powertrain_mounts.iter_mut().enumerate() {
+        let sign = if i % 2 == 0 { 1.0 } else { -1.0 };
+        m.element.orientation = MountOrientation::EulerTra {
+            phi_rad: nalgebra::Vector3::new(30.0f64, 12.0, 5.0).map(|d| sign * d.to_radians()),
+        };
+    }
+    GammaDesign::from_system(system).expect("γ defined")
+}
+
+/// The mirrored mounts give ry_m1 one value at every root, so a single action unknown ry_m1 has a
+/// fourfold eigenvalue and no eigenvectors to read; the kernel's two-unknown action form must
+/// still return exactly the numeric solver's real roots.
+#[test]
+fn the_tilted_design_of_issue_9_gets_the_numeric_solvers_roots_from_its_template_kernel() {
+    let design = tilted();
+    let info = kernels::find_template("cond_i_general_plane_n4").expect("generated");
+    let reference = numeric::solve(&design, &kernel::template_selection_of(info)).expect("roots");
+    assert_eq!(reference.len(), 2, "{reference:?}");
+    let gy_m1 = reference[0].solved[0];
+    assert!(
+        reference
+            .iter()
+            .all(|r| (r.solved[0] - gy_m1).abs() <= 1e-9 * gy_m1.abs()),
+        "ry_m1 is one value at the real roots: {reference:?}"
+    );
+    let found = kernel::template_roots(&design, info).expect("the template answers");
+    assert_eq!(found.solutions.len(), reference.len(), "{found:?}");
+    for (t, r) in found.solutions.iter().zip(&reference) {
+        assert!(
+            (t.lambda - r.lambda).abs() <= 1e-8 * r.lambda,
+            "{} vs {}",
+            t.lambda,
+            r.lambda
+        );
+        for (x, y) in t.solved.iter().zip(&r.solved) {
+            assert!((x - y).abs() <= 1e-8 * y.abs().max(1.0), "{x} vs {y}");
+        }
+        assert!(t.max_residual <= 1e-9, "{}", t.max_residual);
+    }
+    assert_eq!(found.discarded.complex, 2);
+    let c = compare(&design, info);
+    assert!(!c.failed && c.refused.is_none(), "{c:?}");
 }

@@ -66,7 +66,7 @@ pub fn template_kernel(spec: &KernelSpec, refusal: Refusal) -> Result<TemplateSe
             note_suffix(spec)
         ),
         format!(
-            "No closed form ({}). The {} equations {} have {} solutions over C generically (Gröbner basis over Z_p, grevlex, checked over several primes and instances); template {}×{} (shifted equations × monomials: {} excessive, {} reducible, {} basis), action unknown {}.",
+            "No closed form ({}). The {} equations {} have {} solutions over C generically (Gröbner basis over Z_p, grevlex, checked over several primes and instances); template {}×{} (shifted equations × monomials: {} excessive, {} reducible, {} basis), action: a fixed linear form of every unknown.",
             refusal.reason,
             plan.system.equations.len(),
             plan.system
@@ -81,9 +81,8 @@ pub fn template_kernel(spec: &KernelSpec, refusal: Refusal) -> Result<TemplateSe
             t.excessive.len(),
             t.reducible.len(),
             t.basis.len(),
-            plan.system.unknowns[t.action]
         ),
-        "Non-dimensionalised (lengths by the largest fixed location, λ by k L²/I), filled, eliminated by LU with partial pivoting; the real eigenvalues of the action matrix give the roots, eigenvectors the unknowns; each real root gets two Newton steps on the selection's own equations and is kept only if its residual vanishes.".to_string(),
+        "Non-dimensionalised (lengths by the largest fixed location, λ by k L²/I), filled, eliminated by LU with partial pivoting; the action matrix is a fixed linear form of the multiplication matrices of every unknown (one unknown may take the same value at every solution), its real eigenvalues give the real roots, its eigenvectors the unknowns; each real root gets two Newton steps on the selection's own equations and is kept only if its residual vanishes.".to_string(),
         format!("Fixed: {}.", selection.fixed.join(", ")),
         format!("Solved: {}, λ.", spec.solved.join(", ")),
         format!(

@@ -519,15 +519,18 @@ fn section_templates(out: &mut String, templates: &[TemplateSelection]) {
          random instances over Z_p (p = 32003, 1000003, 2147483629; two instances each, the same \
          zero pattern of K_mi as real designs) give the generic solution count and the standard \
          monomials (quotient basis); all instances must agree. The template multiplies the \
-         equations by monomials until the reducible monomials (action unknown × basis, and every \
+         equations by monomials until the reducible monomials (every unknown × basis, and every \
          unknown not in the basis) are pivots after the excessive ones; rows are pruned greedily \
-         and the result is checked on the other instances. Selections without a finite answer \
+         and the result is checked on the other instances. The action matrix is a fixed linear form of \
+         the multiplication matrices of all unknowns: a single action unknown fails on designs \
+         where it takes one value at every solution (the mirrored tilted mounts of issue 9 fix \
+         ry_m1). Selections without a finite answer \
          are refused in Section 3 with the dimension and free unknowns, or with the count of \
          independent equations. Numerical stability: `generated/STABILITY.md` \
          (`cargo xtask stability`).\n\n",
     );
     out.push_str(
-        "| kernel | solved | no closed form because | solutions | basis | action | template |\n|---|---|---|---|---|---|---|\n",
+        "| kernel | solved | no closed form because | solutions | basis | template |\n|---|---|---|---|---|---|\n",
     );
     for t in templates {
         let names = &t.plan.system.unknowns;
@@ -543,13 +546,12 @@ fn section_templates(out: &mut String, templates: &[TemplateSelection]) {
             .collect();
         let _ = writeln!(
             out,
-            "| `{}` | {}, λ | {} | {} | {} | {} | {}×{} ({} excessive, {} reducible, {} basis) |",
+            "| `{}` | {}, λ | {} | {} | {} | {}×{} ({} excessive, {} reducible, {} basis) |",
             t.spec.name,
             t.spec.solved.join(", "),
             t.refusal.reason,
             t.plan.solutions(),
             basis.join(", "),
-            names[t.plan.template.action],
             t.plan.template.rows.len(),
             t.plan.template.columns().len(),
             t.plan.template.excessive.len(),

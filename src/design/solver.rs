@@ -3,6 +3,7 @@
 //! both, so that every kernel answer shown to a user has been confirmed by the model.
 
 use crate::design::kernel::{self, KernelApplyError};
+use crate::design::null_space;
 use crate::design::numeric::{
     self, Condition, Discarded, FrameCondition, NumericError, Roots, Selection, Solution,
 };
@@ -122,30 +123,61 @@ pub fn solve(
     }
     let Some(info) = kernel::find_for(selection, n_mounts) else {
         if let Some(template) = kernel::find_template_for(selection, n_mounts) {
-            return solve_with_template(design, template, cross_check).or_else(|e| match e {
-                SolveError::Kernel(
-                    reason @ (KernelApplyError::NotMountingPlane { .. }
-                    | KernelApplyError::TemplateSingular(_)),
-                ) => Ok(numeric_only(
-                    numeric::roots(design, selection)?,
-                    Some(reason),
-                )),
-                other => Err(other),
-            });
+            let kernel_order = kernel::template_selection_of(template);
+            return solve_with_template(design, template, cross_check)
+                .map(|s| in_order_of(s, &kernel_order, selection))
+                .or_else(|e| match e {
+                    SolveError::Kernel(
+                        reason @ (KernelApplyError::NotMountingPlane { .. }
+                        | KernelApplyError::TemplateSingular(_)),
+                    ) => Ok(numeric_only(
+                        numeric::roots(design, selection)?,
+                        Some(reason),
+                    )),
+                    other => Err(other),
+                });
         }
         return Ok(numeric_only(numeric::roots(design, selection)?, None));
     };
-    solve_with(design, info, cross_check).or_else(|e| match e {
-        SolveError::Kernel(
-            reason @ (KernelApplyError::NotMountingPlane { .. }
-            | KernelApplyError::PowertrainColumnRow1 { .. }),
-        )
-        | SolveError::KernelSingular { kernel: reason, .. } => Ok(numeric_only(
-            numeric::roots(design, selection)?,
-            Some(reason),
-        )),
-        other => Err(other),
-    })
+    let kernel_order = kernel::selection_of(info);
+    solve_with(design, info, cross_check)
+        .map(|s| in_order_of(s, &kernel_order, selection))
+        .or_else(|e| match e {
+            SolveError::Kernel(
+                reason @ (KernelApplyError::NotMountingPlane { .. }
+                | KernelApplyError::PowertrainColumnRow1 { .. }),
+            )
+            | SolveError::KernelSingular { kernel: reason, .. } => Ok(numeric_only(
+                numeric::roots(design, selection)?,
+                Some(reason),
+            )),
+            other => Err(other),
+        })
+}
+
+/// A kernel reports the solved values in its own order; the caller's selection may name the
+/// same unknowns in another.
+fn in_order_of(mut solved: Solved, kernel_order: &Selection, selection: &Selection) -> Solved {
+    let at: Vec<usize> = selection
+        .solved
+        .iter()
+        .map(|u| {
+            kernel_order
+                .solved
+                .iter()
+                .position(|k| k == u)
+                .expect("a matching kernel solves the same unknowns")
+        })
+        .collect();
+    let permute = |v: &[f64]| -> Vec<f64> { at.iter().map(|&i| v[i]).collect() };
+    for s in &mut solved.solutions {
+        s.solved = permute(&s.solved);
+        if !s.null_space.is_empty() {
+            let rows: Vec<Vec<f64>> = s.null_space.iter().map(|r| permute(r)).collect();
+            s.null_space = null_space::canonical(&rows);
+        }
+    }
+    solved
 }
 
 /// Solves `selection` with the numeric solver alone, whether or not a kernel was generated for it

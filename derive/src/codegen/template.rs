@@ -91,11 +91,15 @@ pub fn kernel(plan: &TemplatePlan, meta: &TemplateMeta) -> Result<TemplateKernel
             }
         }
     }
-    let action_unit: Monomial = (0..n).map(|j| u32::from(j == t.action)).collect();
-    let action = t
-        .basis
+    // Per action unknown i: x_i · basis j in the basis (the multiplication matrix of x_i).
+    let multiplication = t
+        .actions
         .iter()
-        .map(|b| reduced(&times(&action_unit, b), plan))
+        .flat_map(|&i| {
+            let unit: Monomial = (0..n).map(|j| u32::from(j == i)).collect();
+            t.basis.iter().map(move |b| times(&unit, b))
+        })
+        .map(|m| reduced(&m, plan))
         .collect::<Result<Vec<_>, _>>()?;
     let readout = (0..n)
         .map(|k| reduced(&(0..n).map(|j| u32::from(j == k)).collect(), plan))
@@ -118,6 +122,7 @@ pub fn kernel(plan: &TemplatePlan, meta: &TemplateMeta) -> Result<TemplateKernel
     let lengths = pick(&|n| meta.fixed.iter().any(|f| f == n));
     let stiffness = pick(&|n| n.starts_with('k') && !n.ends_with("_g2m"));
     let inertia = pick(&|n| n.starts_with('i'));
+    let action_names = t.actions.iter().map(|&i| system.unknowns[i].as_str());
     let np = index(meta.inputs.len());
     let nc = index(coefficients.len());
     let fn_ident = ident(meta.name);
@@ -162,7 +167,7 @@ pub fn kernel(plan: &TemplatePlan, meta: &TemplateMeta) -> Result<TemplateKernel
             n_elim: #n_elim,
             n_reducible: #n_red,
             fill: &[#(#fill),*],
-            action: &[#(#action),*],
+            multiplication: &[#(#multiplication),*],
             readout: &[#(#readout),*],
             length_inputs: &[#(#lengths),*],
             stiffness_inputs: &[#(#stiffness),*],
@@ -177,7 +182,6 @@ pub fn kernel(plan: &TemplatePlan, meta: &TemplateMeta) -> Result<TemplateKernel
     let solved = meta.solved;
     let inputs: Vec<&String> = meta.inputs.iter().map(|i| &i.name).collect();
     let solutions = index(plan.solutions());
-    let action_name = &system.unknowns[t.action];
     let registry_entry = quote! {
         TemplateInfo {
             name: #name,
@@ -189,7 +193,7 @@ pub fn kernel(plan: &TemplatePlan, meta: &TemplateMeta) -> Result<TemplateKernel
             inputs: &[#(#inputs),*],
             solutions: #solutions,
             template_size: (#n_rows, #n_cols),
-            action: #action_name,
+            actions: &[#(#action_names),*],
             eval: #fn_ident,
         }
     };

@@ -1,9 +1,17 @@
 //! The elimination template of a finite selection (Kukelova et al., ECCV 2008): the equations
 //! multiplied by monomials (shifts) so that, after Gaussian elimination of the columns
-//! "excessive | reducible", every reducible monomial (the action unknown times a basis monomial,
-//! and every unknown itself, when not in the basis) is a linear combination of the basis
-//! monomials modulo the ideal. Found on one random instance over Z_p, pruned greedily (a row
-//! stays only if the template fails without it), checked on instances over the other primes.
+//! "excessive | reducible", every reducible monomial (every unknown times a basis monomial, and
+//! every unknown itself, when not in the basis) is a linear combination of the basis monomials
+//! modulo the ideal. Found on one random instance over Z_p, pruned greedily (a row stays only if
+//! the template fails without it), checked on instances over the other primes.
+//!
+//! Why two action unknowns and not one: a design may give one unknown the same value at every
+//! solution (the mirrored tilted mounts of issue 9 fix ry_m1 at all four), and then the
+//! multiplication matrix of that unknown is a multiple of the identity, whose eigenvectors say
+//! nothing. The kernel acts with a fixed linear form of two unknowns instead (the pair with the
+//! smallest template), which separates the solutions unless both unknowns coincide at two of
+//! them; the multiplication matrices of all unknowns would be safer still but more than double
+//! the template (169×173 against 70×74 for the tilted four-mount selection).
 
 use super::field::{Field, PRIMES, Rng, pivot_columns};
 use super::ideal::{grevlex, monomials_of_degree};
@@ -12,8 +20,9 @@ use super::system::{Instance, Monomial, PolySystem};
 /// A template: rows are shifted equations, columns `excessive ++ reducible ++ basis`.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Template {
-    /// Index of the action unknown in `PolySystem::unknowns`.
-    pub action: usize,
+    /// Indices in `PolySystem::unknowns` of the unknowns whose multiplication matrices the
+    /// template gives (the action form combines them).
+    pub actions: Vec<usize>,
     pub basis: Vec<Monomial>,
     pub reducible: Vec<Monomial>,
     /// Excessive monomials kept: each is a pivot of the elimination.
@@ -44,12 +53,12 @@ fn unit(n: usize, i: usize) -> Monomial {
     (0..n).map(|j| u32::from(j == i)).collect()
 }
 
-/// The monomials that must be expressed in the basis for action unknown `action`.
-fn reducible_for(n: usize, basis: &[Monomial], action: usize) -> Vec<Monomial> {
-    let a = unit(n, action);
-    let mut r: Vec<Monomial> = basis
+/// The monomials that must be expressed in the basis: every action unknown times every basis
+/// monomial (the multiplication matrices), and every unknown (the read-out).
+fn reducible_for(n: usize, basis: &[Monomial], actions: &[usize]) -> Vec<Monomial> {
+    let mut r: Vec<Monomial> = actions
         .iter()
-        .map(|b| times(&a, b))
+        .flat_map(|&i| basis.iter().map(move |b| times(&unit(n, i), b)))
         .chain((0..n).map(|i| unit(n, i)))
         .filter(|m| !basis.contains(m))
         .collect();
@@ -86,7 +95,7 @@ fn try_rows(
     rows: &[(usize, Monomial)],
     basis: &[Monomial],
     reducible: &[Monomial],
-    action: usize,
+    actions: &[usize],
 ) -> Option<Template> {
     let mut excessive: Vec<Monomial> = rows
         .iter()
@@ -110,7 +119,7 @@ fn try_rows(
         .map(|&c| excessive[c].clone())
         .collect();
     Some(Template {
-        action,
+        actions: actions.to_vec(),
         basis: basis.to_vec(),
         reducible: reducible.to_vec(),
         excessive: kept,
@@ -120,26 +129,26 @@ fn try_rows(
 
 /// Whether `t` works on `instance`: the same rows give the same kept columns.
 fn holds(f: Field, instance: &Instance, t: &Template) -> bool {
-    try_rows(f, instance, &t.rows, &t.basis, &t.reducible, t.action).as_ref() == Some(t)
+    try_rows(f, instance, &t.rows, &t.basis, &t.reducible, &t.actions).as_ref() == Some(t)
 }
 
-/// The smallest template found for `action`, from shifts up to total degree `max_degree`.
-fn template_for(
+/// The template from every shift up to the lowest total degree that works (up to +3), unpruned.
+fn unpruned(
     system: &PolySystem,
     basis: &[Monomial],
-    action: usize,
+    actions: &[usize],
     instance: &Instance,
     f: Field,
 ) -> Option<Template> {
     let n = system.n_unknowns();
-    let reducible = reducible_for(n, basis, action);
+    let reducible = reducible_for(n, basis, actions);
     let top = reducible
         .iter()
         .map(|m| m.iter().sum::<u32>())
         .chain(system.equations.iter().map(|e| e.degree()))
         .max()
         .unwrap_or(1);
-    for degree in top..=top + 3 {
+    (top..=top + 3).find_map(|degree| {
         let rows: Vec<(usize, Monomial)> = system
             .equations
             .iter()
@@ -151,42 +160,57 @@ fn template_for(
                     .map(move |s| (i, s))
             })
             .collect();
-        let Some(mut best) = try_rows(f, instance, &rows, basis, &reducible, action) else {
-            continue;
-        };
-        // Greedy pruning, in blocks first: a row (block) goes if the template holds without it.
-        for block in [16usize, 4, 1] {
-            let mut end = best.rows.len();
-            while end > 0 {
-                let start = end.saturating_sub(block);
-                let mut trial = best.rows.clone();
-                trial.drain(start..end);
-                if let Some(t) = try_rows(f, instance, &trial, basis, &reducible, action) {
-                    best = t;
-                }
-                end = start;
-            }
-        }
-        return Some(best);
-    }
-    None
+        try_rows(f, instance, &rows, basis, &reducible, actions)
+    })
 }
 
-/// The template of a finite selection: every unknown tried as the action, the smallest
-/// template kept (ties: the first unknown), checked on instances over every prime.
+/// Greedy pruning, in blocks first: a row (block) goes if the template holds without it.
+fn pruned(mut best: Template, instance: &Instance, f: Field) -> Template {
+    for block in [16usize, 4, 1] {
+        let mut end = best.rows.len();
+        while end > 0 {
+            let start = end.saturating_sub(block);
+            let mut trial = best.rows.clone();
+            trial.drain(start..end);
+            if let Some(t) = try_rows(
+                f,
+                instance,
+                &trial,
+                &best.basis,
+                &best.reducible,
+                &best.actions,
+            ) {
+                best = t;
+            }
+            end = start;
+        }
+    }
+    best
+}
+
+/// Pairs of action unknowns pruned: the smallest unpruned templates (pruning is the expensive
+/// step of `cargo xtask gen`).
+const PRUNED_CANDIDATES: usize = 3;
+
+/// The template of a finite selection: of every pair of unknowns as the actions, the
+/// [`PRUNED_CANDIDATES`] with the smallest unpruned templates are pruned and the smallest result
+/// kept (ties: the first pair); checked on instances over every prime.
 pub fn build(system: &PolySystem, basis: &[Monomial], seed: u64) -> Result<Template, String> {
     let f = Field { p: PRIMES[1] };
     let mut rng = Rng(seed);
     let instance = system.instance(f, &mut rng);
-    let mut best: Option<Template> = None;
-    for action in 0..system.n_unknowns() {
-        if let Some(t) = template_for(system, basis, action, &instance, f) {
-            let size = |t: &Template| t.rows.len() * t.columns().len();
-            if best.as_ref().is_none_or(|b| size(&t) < size(b)) {
-                best = Some(t);
-            }
-        }
-    }
+    let n = system.n_unknowns();
+    let size = |t: &Template| t.rows.len() * t.columns().len();
+    let mut candidates: Vec<Template> = (0..n)
+        .flat_map(|a| (a + 1..n).map(move |b| [a, b]))
+        .filter_map(|pair| unpruned(system, basis, &pair, &instance, f))
+        .collect();
+    candidates.sort_by_key(size);
+    let best = candidates
+        .into_iter()
+        .take(PRUNED_CANDIDATES)
+        .map(|t| pruned(t, &instance, f))
+        .min_by_key(size);
     let t = best.ok_or("no elimination template up to shifts of degree +3")?;
     for p in PRIMES {
         let g = Field { p };
