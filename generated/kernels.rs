@@ -719,6 +719,202 @@ pub static TEMPLATE_KERNELS: &[TemplateInfo] = &[
         actions: &["ry_b1", "ry_b2"],
         eval: frame_general_plane_n4,
     },
+    TemplateInfo {
+        name: "cond_i_stiffness_m2_m4_n4",
+        problem: Problem::ConditionI,
+        n_mounts: 4,
+        general_plane: false,
+        fixed: &[
+            "rx_m1",
+            "ry_m1",
+            "rz_m1",
+            "rx_m2",
+            "ry_m2",
+            "rz_m2",
+            "rx_m3",
+            "ry_m3",
+            "rz_m3",
+            "rx_m4",
+            "ry_m4",
+            "rz_m4",
+        ],
+        solved: &["ky_m2", "kz_m2", "ky_m4", "kz_m4"],
+        inputs: &[
+            "kyy_m1",
+            "kzz_m1",
+            "kyz_m1",
+            "dkyy_dky_m2",
+            "dkzz_dky_m2",
+            "dkyz_dky_m2",
+            "dkyy_dkz_m2",
+            "dkzz_dkz_m2",
+            "dkyz_dkz_m2",
+            "kyy_m3",
+            "kzz_m3",
+            "kyz_m3",
+            "dkyy_dky_m4",
+            "dkzz_dky_m4",
+            "dkyz_dky_m4",
+            "dkyy_dkz_m4",
+            "dkzz_dkz_m4",
+            "dkyz_dkz_m4",
+            "rx_m1",
+            "ry_m1",
+            "rz_m1",
+            "rx_m2",
+            "ry_m2",
+            "rz_m2",
+            "rx_m3",
+            "ry_m3",
+            "rz_m3",
+            "rx_m4",
+            "ry_m4",
+            "rz_m4",
+            "ix_g1",
+            "ixy_g1",
+            "ixz_g1",
+        ],
+        solutions: 1,
+        template_size: (5, 6),
+        actions: &["ky_m2", "kz_m2"],
+        eval: cond_i_stiffness_m2_m4_n4,
+    },
+    TemplateInfo {
+        name: "cond_i_general_plane_stiffness_m2_m4_n4",
+        problem: Problem::ConditionI,
+        n_mounts: 4,
+        general_plane: true,
+        fixed: &[
+            "rx_m1",
+            "ry_m1",
+            "rz_m1",
+            "rx_m2",
+            "ry_m2",
+            "rz_m2",
+            "rx_m3",
+            "ry_m3",
+            "rz_m3",
+            "rx_m4",
+            "ry_m4",
+            "rz_m4",
+        ],
+        solved: &["kx_m2", "ky_m2", "kz_m2", "ky_m4", "kz_m4"],
+        inputs: &[
+            "kyy_m1",
+            "kzz_m1",
+            "kxy_m1",
+            "kxz_m1",
+            "kyz_m1",
+            "dkyy_dkx_m2",
+            "dkzz_dkx_m2",
+            "dkxy_dkx_m2",
+            "dkxz_dkx_m2",
+            "dkyz_dkx_m2",
+            "dkyy_dky_m2",
+            "dkzz_dky_m2",
+            "dkxy_dky_m2",
+            "dkxz_dky_m2",
+            "dkyz_dky_m2",
+            "dkyy_dkz_m2",
+            "dkzz_dkz_m2",
+            "dkxy_dkz_m2",
+            "dkxz_dkz_m2",
+            "dkyz_dkz_m2",
+            "kyy_m3",
+            "kzz_m3",
+            "kxy_m3",
+            "kxz_m3",
+            "kyz_m3",
+            "kx_m4",
+            "dkyy_dkx_m4",
+            "dkzz_dkx_m4",
+            "dkxy_dkx_m4",
+            "dkxz_dkx_m4",
+            "dkyz_dkx_m4",
+            "dkyy_dky_m4",
+            "dkzz_dky_m4",
+            "dkxy_dky_m4",
+            "dkxz_dky_m4",
+            "dkyz_dky_m4",
+            "dkyy_dkz_m4",
+            "dkzz_dkz_m4",
+            "dkxy_dkz_m4",
+            "dkxz_dkz_m4",
+            "dkyz_dkz_m4",
+            "rx_m1",
+            "ry_m1",
+            "rz_m1",
+            "rx_m2",
+            "ry_m2",
+            "rz_m2",
+            "rx_m3",
+            "ry_m3",
+            "rz_m3",
+            "rx_m4",
+            "ry_m4",
+            "rz_m4",
+            "ix_g1",
+            "ixy_g1",
+            "ixz_g1",
+        ],
+        solutions: 1,
+        template_size: (6, 7),
+        actions: &["kx_m2", "ky_m2"],
+        eval: cond_i_general_plane_stiffness_m2_m4_n4,
+    },
+    TemplateInfo {
+        name: "cond_i_mixed_stiffness_location_n4",
+        problem: Problem::ConditionI,
+        n_mounts: 4,
+        general_plane: false,
+        fixed: &[
+            "rx_m1",
+            "ry_m1",
+            "rz_m1",
+            "rx_m2",
+            "rx_m3",
+            "ry_m3",
+            "rz_m3",
+            "rx_m4",
+            "ry_m4",
+            "rz_m4",
+        ],
+        solved: &["ry_m2", "rz_m2", "ky_m4", "kz_m4"],
+        inputs: &[
+            "kyy_m1",
+            "kzz_m1",
+            "kyz_m1",
+            "kyy_m2",
+            "kzz_m2",
+            "kyz_m2",
+            "kyy_m3",
+            "kzz_m3",
+            "kyz_m3",
+            "dkyy_dky_m4",
+            "dkzz_dky_m4",
+            "dkyz_dky_m4",
+            "dkyy_dkz_m4",
+            "dkzz_dkz_m4",
+            "dkyz_dkz_m4",
+            "rx_m1",
+            "ry_m1",
+            "rz_m1",
+            "rx_m2",
+            "rx_m3",
+            "ry_m3",
+            "rz_m3",
+            "rx_m4",
+            "ry_m4",
+            "rz_m4",
+            "ix_g1",
+            "ixy_g1",
+            "ixz_g1",
+        ],
+        solutions: 2,
+        template_size: (18, 20),
+        actions: &["ry_m2", "rz_m2"],
+        eval: cond_i_mixed_stiffness_location_n4,
+    },
 ];
 /// Every generated TRA alignment kernel (Eqs. 30a–c), for dispatch by name.
 pub static ALIGNMENT_KERNELS: &[AlignmentInfo] = &[
@@ -7113,6 +7309,904 @@ static FRAME_GENERAL_PLANE_N4_TABLES: TemplateTables = TemplateTables {
     ],
     inertia_inputs: &[27, 28, 29],
 };
+/// Condition (i), Eq. (16a) for 4 powertrain mounts (Mounting plane) — principal stiffnesses of mounts 2 and 4, every location fixed (linear in k'' and λ) — elimination-template kernel.
+///
+/// No closed form (principal stiffnesses are solved (the closed-form kernels take location unknowns only)). The 5 equations (17b), (17c), (17d), (17e), (17f) have 1 solutions over C generically (Gröbner basis over Z_p, grevlex, checked over several primes and instances); template 5×6 (shifted equations × monomials: 0 excessive, 5 reducible, 1 basis), action: a fixed linear form of every unknown.
+///
+/// Non-dimensionalised (lengths by the largest fixed location, λ by k L²/I), filled, eliminated by LU with partial pivoting; the action matrix is a fixed linear form of the multiplication matrices of every unknown (one unknown may take the same value at every solution), its real eigenvalues give the real roots, its eigenvectors the unknowns; each real root gets two Newton steps on the selection's own equations and is kept only if its residual vanishes.
+///
+/// Fixed: rx_m1, ry_m1, rz_m1, rx_m2, ry_m2, rz_m2, rx_m3, ry_m3, rz_m3, rx_m4, ry_m4, rz_m4.
+///
+/// Solved: ky_m2, kz_m2, ky_m4, kz_m4, λ.
+///
+/// Inputs in order: kyy_m1 [N/m], kzz_m1 [N/m], kyz_m1 [N/m], dkyy_dky_m2 [1], dkzz_dky_m2 [1], dkyz_dky_m2 [1], dkyy_dkz_m2 [1], dkzz_dkz_m2 [1], dkyz_dkz_m2 [1], kyy_m3 [N/m], kzz_m3 [N/m], kyz_m3 [N/m], dkyy_dky_m4 [1], dkzz_dky_m4 [1], dkyz_dky_m4 [1], dkyy_dkz_m4 [1], dkzz_dkz_m4 [1], dkyz_dkz_m4 [1], rx_m1 [m], ry_m1 [m], rz_m1 [m], rx_m2 [m], ry_m2 [m], rz_m2 [m], rx_m3 [m], ry_m3 [m], rz_m3 [m], rx_m4 [m], ry_m4 [m], rz_m4 [m], ix_g1 [kg·m²], ixy_g1 [kg·m²], ixz_g1 [kg·m²].
+pub fn cond_i_stiffness_m2_m4_n4(
+    inputs: &[f64],
+) -> Result<TemplateSolution, KernelError> {
+    let p = check_inputs::<33>(inputs)?;
+    let raw = cond_i_stiffness_m2_m4_n4_coefficients(&p);
+    Ok(solve_template(&COND_I_STIFFNESS_M2_M4_N4_TABLES, &p, &raw))
+}
+fn cond_i_stiffness_m2_m4_n4_coefficients(p: &[f64; 33]) -> [f64; 28] {
+    let mut o = [0.0_f64; 28];
+    let mut t = [0.0_f64; 31];
+    o[0] = p[2] * p[19];
+    t[1] = p[11] * p[25];
+    o[25] = p[0] * p[20];
+    o[10] = p[9] * p[26];
+    o[1] = o[25] + o[10];
+    o[1] = -(o[1]);
+    o[0] = o[0] + t[1] + o[1];
+    o[1] = p[17] * p[28];
+    t[5] = -(p[29]);
+    o[2] = p[15] * t[5];
+    o[1] = o[1] + o[2];
+    o[2] = p[14] * p[28];
+    o[3] = p[12] * t[5];
+    o[2] = o[2] + o[3];
+    o[3] = p[8] * p[22];
+    t[8] = -(p[23]);
+    o[4] = p[6] * t[8];
+    o[3] = o[3] + o[4];
+    o[4] = p[5] * p[22];
+    o[11] = p[3] * t[8];
+    o[4] = o[4] + o[11];
+    o[11] = p[1] * p[19];
+    o[16] = p[10] * p[25];
+    o[20] = p[2] * p[20];
+    o[5] = p[11] * p[26];
+    o[5] = o[20] + o[5];
+    o[5] = -(o[5]);
+    o[5] = o[11] + o[16] + o[5];
+    o[18] = p[16] * p[28];
+    o[6] = p[17] * t[5];
+    o[6] = o[18] + o[6];
+    o[19] = p[13] * p[28];
+    o[7] = p[14] * t[5];
+    o[7] = o[19] + o[7];
+    o[24] = p[7] * p[22];
+    o[8] = p[8] * t[8];
+    o[8] = o[24] + o[8];
+    o[27] = p[4] * p[22];
+    o[9] = p[5] * t[8];
+    o[9] = o[27] + o[9];
+    o[26] = p[20] * p[20];
+    o[26] = p[0] * o[26];
+    o[12] = (-2.0) * o[20];
+    o[11] = o[11] + o[12];
+    o[12] = p[19] * o[11];
+    o[11] = p[25] * p[25];
+    o[11] = p[10] * o[11];
+    o[13] = (-2.0) * t[1];
+    o[10] = o[10] + o[13];
+    o[13] = p[26] * o[10];
+    o[10] = o[26] + o[12] + o[11] + o[13];
+    o[11] = -(p[30]);
+    o[26] = p[29] * (-2.0);
+    o[12] = p[17] * o[26];
+    o[13] = o[18] + o[12];
+    o[12] = p[28] * o[13];
+    o[13] = p[29] * p[29];
+    o[14] = p[15] * o[13];
+    o[12] = o[12] + o[14];
+    o[14] = p[14] * o[26];
+    o[26] = o[19] + o[14];
+    o[14] = p[28] * o[26];
+    o[26] = p[12] * o[13];
+    o[13] = o[14] + o[26];
+    o[26] = p[23] * (-2.0);
+    o[14] = p[8] * o[26];
+    o[14] = o[24] + o[14];
+    o[14] = p[22] * o[14];
+    o[15] = p[23] * p[23];
+    o[22] = p[6] * o[15];
+    o[14] = o[14] + o[22];
+    o[22] = p[5] * o[26];
+    o[26] = o[27] + o[22];
+    o[22] = p[22] * o[26];
+    o[26] = p[3] * o[15];
+    o[15] = o[22] + o[26];
+    o[26] = p[18] * o[20];
+    o[22] = p[24] * p[26];
+    o[20] = p[11] * o[22];
+    t[28] = p[18] * p[19];
+    o[21] = p[1] * t[28];
+    o[16] = p[24] * o[16];
+    o[16] = o[21] + o[16];
+    o[21] = -(o[16]);
+    o[16] = o[26] + o[20] + o[21];
+    o[20] = -(p[27]);
+    o[26] = o[18] * o[20];
+    o[21] = p[27] * p[29];
+    o[18] = p[17] * o[21];
+    o[18] = o[26] + o[18];
+    o[26] = o[19] * o[20];
+    o[20] = p[14] * o[21];
+    o[19] = o[26] + o[20];
+    o[21] = -(p[21]);
+    o[20] = o[24] * o[21];
+    o[26] = p[21] * p[23];
+    o[24] = p[8] * o[26];
+    o[20] = o[20] + o[24];
+    o[24] = o[27] * o[21];
+    o[27] = p[5] * o[26];
+    o[21] = o[24] + o[27];
+    o[26] = p[2] * t[28];
+    o[24] = p[24] * t[1];
+    o[27] = p[18] * o[25];
+    t[28] = p[9] * o[22];
+    t[1] = o[27] + t[28];
+    o[25] = -(t[1]);
+    o[22] = o[26] + o[24] + o[25];
+    o[27] = p[27] * p[28];
+    t[28] = p[17] * o[27];
+    t[1] = p[27] * t[5];
+    o[25] = p[15] * t[1];
+    o[24] = t[28] + o[25];
+    o[26] = p[14] * o[27];
+    t[5] = p[12] * t[1];
+    o[25] = o[26] + t[5];
+    t[28] = p[21] * p[22];
+    o[27] = p[8] * t[28];
+    t[1] = p[21] * t[8];
+    t[5] = p[6] * t[1];
+    o[26] = o[27] + t[5];
+    t[8] = p[5] * t[28];
+    t[5] = p[3] * t[1];
+    o[27] = t[8] + t[5];
+    o[17] = p[31];
+    o[23] = p[32];
+    o
+}
+static COND_I_STIFFNESS_M2_M4_N4_TABLES: TemplateTables = TemplateTables {
+    unknowns: &[
+        UnknownKind::Stiffness,
+        UnknownKind::Stiffness,
+        UnknownKind::Stiffness,
+        UnknownKind::Stiffness,
+        UnknownKind::Lambda,
+    ],
+    term_equation: &[
+        0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 2, 2, 2, 2, 2, 2, 3, 3, 3, 3, 3, 3, 4, 4, 4, 4, 4,
+        4,
+    ],
+    term_exponents: &[
+        [0, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 1, 0, 0, 0, 0],
+        [0, 0, 1, 0, 0, 0, 0, 0],
+        [0, 1, 0, 0, 0, 0, 0, 0],
+        [1, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 1, 0, 0, 0, 0],
+        [0, 0, 1, 0, 0, 0, 0, 0],
+        [0, 1, 0, 0, 0, 0, 0, 0],
+        [1, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 1, 0, 0, 0],
+        [0, 0, 0, 1, 0, 0, 0, 0],
+        [0, 0, 1, 0, 0, 0, 0, 0],
+        [0, 1, 0, 0, 0, 0, 0, 0],
+        [1, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 1, 0, 0, 0],
+        [0, 0, 0, 1, 0, 0, 0, 0],
+        [0, 0, 1, 0, 0, 0, 0, 0],
+        [0, 1, 0, 0, 0, 0, 0, 0],
+        [1, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 1, 0, 0, 0],
+        [0, 0, 0, 1, 0, 0, 0, 0],
+        [0, 0, 1, 0, 0, 0, 0, 0],
+        [0, 1, 0, 0, 0, 0, 0, 0],
+        [1, 0, 0, 0, 0, 0, 0, 0],
+    ],
+    n_equations: 5,
+    n_rows: 5,
+    n_cols: 6,
+    n_elim: 5,
+    n_reducible: 5,
+    fill: &[
+        (0, 5, 0),
+        (0, 3, 1),
+        (0, 2, 2),
+        (0, 1, 3),
+        (0, 0, 4),
+        (1, 5, 5),
+        (1, 3, 6),
+        (1, 2, 7),
+        (1, 1, 8),
+        (1, 0, 9),
+        (2, 5, 10),
+        (2, 4, 11),
+        (2, 3, 12),
+        (2, 2, 13),
+        (2, 1, 14),
+        (2, 0, 15),
+        (3, 5, 16),
+        (3, 4, 17),
+        (3, 3, 18),
+        (3, 2, 19),
+        (3, 1, 20),
+        (3, 0, 21),
+        (4, 5, 22),
+        (4, 4, 23),
+        (4, 3, 24),
+        (4, 2, 25),
+        (4, 1, 26),
+        (4, 0, 27),
+    ],
+    multiplication: &[Reduced::Reducible(0), Reduced::Reducible(1)],
+    readout: &[
+        Reduced::Reducible(0),
+        Reduced::Reducible(1),
+        Reduced::Reducible(2),
+        Reduced::Reducible(3),
+        Reduced::Reducible(4),
+    ],
+    length_inputs: &[18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29],
+    stiffness_inputs: &[0, 1, 2, 9, 10, 11],
+    inertia_inputs: &[30, 31, 32],
+};
+/// Condition (i), Eq. (16a) for 4 powertrain mounts (General plane) — tilted mounts, principal stiffnesses of mounts 2 and 4 (k''_x of mount 4 fixed) — elimination-template kernel.
+///
+/// No closed form (principal stiffnesses are solved (the closed-form kernels take location unknowns only)). The 6 equations (17a), (17b), (17c), (17d), (17e), (17f) have 1 solutions over C generically (Gröbner basis over Z_p, grevlex, checked over several primes and instances); template 6×7 (shifted equations × monomials: 0 excessive, 6 reducible, 1 basis), action: a fixed linear form of every unknown.
+///
+/// Non-dimensionalised (lengths by the largest fixed location, λ by k L²/I), filled, eliminated by LU with partial pivoting; the action matrix is a fixed linear form of the multiplication matrices of every unknown (one unknown may take the same value at every solution), its real eigenvalues give the real roots, its eigenvectors the unknowns; each real root gets two Newton steps on the selection's own equations and is kept only if its residual vanishes.
+///
+/// Fixed: rx_m1, ry_m1, rz_m1, rx_m2, ry_m2, rz_m2, rx_m3, ry_m3, rz_m3, rx_m4, ry_m4, rz_m4.
+///
+/// Solved: kx_m2, ky_m2, kz_m2, ky_m4, kz_m4, λ.
+///
+/// Inputs in order: kyy_m1 [N/m], kzz_m1 [N/m], kxy_m1 [N/m], kxz_m1 [N/m], kyz_m1 [N/m], dkyy_dkx_m2 [1], dkzz_dkx_m2 [1], dkxy_dkx_m2 [1], dkxz_dkx_m2 [1], dkyz_dkx_m2 [1], dkyy_dky_m2 [1], dkzz_dky_m2 [1], dkxy_dky_m2 [1], dkxz_dky_m2 [1], dkyz_dky_m2 [1], dkyy_dkz_m2 [1], dkzz_dkz_m2 [1], dkxy_dkz_m2 [1], dkxz_dkz_m2 [1], dkyz_dkz_m2 [1], kyy_m3 [N/m], kzz_m3 [N/m], kxy_m3 [N/m], kxz_m3 [N/m], kyz_m3 [N/m], kx_m4 [N/m], dkyy_dkx_m4 [1], dkzz_dkx_m4 [1], dkxy_dkx_m4 [1], dkxz_dkx_m4 [1], dkyz_dkx_m4 [1], dkyy_dky_m4 [1], dkzz_dky_m4 [1], dkxy_dky_m4 [1], dkxz_dky_m4 [1], dkyz_dky_m4 [1], dkyy_dkz_m4 [1], dkzz_dkz_m4 [1], dkxy_dkz_m4 [1], dkxz_dkz_m4 [1], dkyz_dkz_m4 [1], rx_m1 [m], ry_m1 [m], rz_m1 [m], rx_m2 [m], ry_m2 [m], rz_m2 [m], rx_m3 [m], ry_m3 [m], rz_m3 [m], rx_m4 [m], ry_m4 [m], rz_m4 [m], ix_g1 [kg·m²], ixy_g1 [kg·m²], ixz_g1 [kg·m²].
+pub fn cond_i_general_plane_stiffness_m2_m4_n4(
+    inputs: &[f64],
+) -> Result<TemplateSolution, KernelError> {
+    let p = check_inputs::<56>(inputs)?;
+    let raw = cond_i_general_plane_stiffness_m2_m4_n4_coefficients(&p);
+    Ok(solve_template(&COND_I_GENERAL_PLANE_STIFFNESS_M2_M4_N4_TABLES, &p, &raw))
+}
+fn cond_i_general_plane_stiffness_m2_m4_n4_coefficients(p: &[f64; 56]) -> [f64; 39] {
+    let mut o = [0.0_f64; 39];
+    let mut t = [0.0_f64; 52];
+    t[0] = p[3] * p[42];
+    o[34] = p[23] * p[48];
+    o[18] = p[25] * p[51];
+    o[35] = p[29] * o[18];
+    o[36] = p[2] * p[43];
+    t[5] = p[22] * p[49];
+    t[6] = p[25] * p[52];
+    o[32] = p[28] * t[6];
+    o[0] = o[36] + t[5] + o[32];
+    o[0] = -(o[0]);
+    o[0] = t[0] + o[34] + o[35] + o[0];
+    o[1] = p[39] * p[51];
+    t[10] = -(p[52]);
+    t[11] = p[38] * t[10];
+    o[1] = o[1] + t[11];
+    o[2] = p[34] * p[51];
+    t[13] = p[33] * t[10];
+    o[2] = o[2] + t[13];
+    o[3] = p[18] * p[45];
+    o[37] = -(p[46]);
+    o[30] = p[17] * o[37];
+    o[3] = o[3] + o[30];
+    o[4] = p[13] * p[45];
+    o[31] = p[12] * o[37];
+    o[4] = o[4] + o[31];
+    o[5] = p[8] * p[45];
+    t[20] = p[7] * o[37];
+    o[5] = o[5] + t[20];
+    o[6] = p[4] * p[42];
+    o[8] = p[24] * p[48];
+    o[9] = p[30] * o[18];
+    t[24] = p[0] * p[43];
+    t[25] = p[20] * p[49];
+    t[26] = p[26] * t[6];
+    o[7] = t[24] + t[25] + t[26];
+    o[7] = -(o[7]);
+    o[6] = o[6] + o[8] + o[9] + o[7];
+    o[8] = p[40] * p[51];
+    o[9] = p[36] * t[10];
+    o[7] = o[8] + o[9];
+    o[8] = p[35] * p[51];
+    o[9] = p[31] * t[10];
+    o[8] = o[8] + o[9];
+    o[9] = p[19] * p[45];
+    o[10] = p[15] * o[37];
+    o[9] = o[9] + o[10];
+    o[10] = p[14] * p[45];
+    o[11] = p[10] * o[37];
+    o[10] = o[10] + o[11];
+    o[11] = p[9] * p[45];
+    o[19] = p[5] * o[37];
+    o[11] = o[11] + o[19];
+    o[19] = p[1] * p[42];
+    t[31] = p[21] * p[48];
+    o[18] = p[27] * o[18];
+    o[24] = p[4] * p[43];
+    o[25] = p[24] * p[49];
+    o[21] = p[30] * t[6];
+    o[12] = o[24] + o[25] + o[21];
+    o[12] = -(o[12]);
+    o[12] = o[19] + t[31] + o[18] + o[12];
+    o[20] = p[37] * p[51];
+    o[13] = p[40] * t[10];
+    o[13] = o[20] + o[13];
+    t[38] = p[32] * p[51];
+    o[14] = p[35] * t[10];
+    o[14] = t[38] + o[14];
+    o[22] = p[16] * p[45];
+    o[15] = p[19] * o[37];
+    o[15] = o[22] + o[15];
+    o[23] = p[11] * p[45];
+    o[16] = p[14] * o[37];
+    o[16] = o[23] + o[16];
+    o[28] = p[6] * p[45];
+    o[17] = p[9] * o[37];
+    o[17] = o[28] + o[17];
+    o[27] = p[43] * p[43];
+    o[27] = p[0] * o[27];
+    o[24] = (-2.0) * o[24];
+    o[19] = o[19] + o[24];
+    o[24] = p[42] * o[19];
+    o[19] = p[49] * p[49];
+    o[19] = p[20] * o[19];
+    o[25] = (-2.0) * o[25];
+    t[31] = t[31] + o[25];
+    o[25] = p[48] * t[31];
+    t[31] = (-2.0) * o[21];
+    o[21] = o[18] + t[31];
+    o[18] = p[51] * o[21];
+    t[31] = p[52] * p[52];
+    o[21] = p[25] * p[26] * t[31];
+    o[18] = o[27] + o[24] + o[19] + o[25] + o[18] + o[21];
+    o[19] = -(p[53]);
+    o[24] = p[52] * (-2.0);
+    o[25] = p[40] * o[24];
+    o[21] = o[20] + o[25];
+    o[27] = p[51] * o[21];
+    o[25] = p[36] * t[31];
+    o[20] = o[27] + o[25];
+    o[21] = p[35] * o[24];
+    o[25] = t[38] + o[21];
+    o[27] = p[51] * o[25];
+    o[24] = p[31] * t[31];
+    o[21] = o[27] + o[24];
+    t[38] = p[46] * (-2.0);
+    o[25] = p[19] * t[38];
+    t[31] = o[22] + o[25];
+    o[24] = p[45] * t[31];
+    o[27] = p[46] * p[46];
+    o[25] = p[15] * o[27];
+    o[22] = o[24] + o[25];
+    t[31] = p[14] * t[38];
+    o[24] = o[23] + t[31];
+    o[25] = p[45] * o[24];
+    t[31] = p[10] * o[27];
+    o[23] = o[25] + t[31];
+    o[24] = p[9] * t[38];
+    t[31] = o[28] + o[24];
+    o[25] = p[45] * t[31];
+    t[38] = p[5] * o[27];
+    o[24] = o[25] + t[38];
+    o[28] = -(p[1] * p[41]);
+    t[31] = p[3] * p[43];
+    o[27] = o[28] + t[31];
+    o[25] = p[42] * o[27];
+    t[38] = -(o[36]);
+    t[31] = p[4] * p[41];
+    o[28] = t[38] + t[31];
+    o[27] = p[43] * o[28];
+    t[38] = -(p[21] * p[47]);
+    o[28] = p[23] * p[49];
+    t[38] = t[38] + o[28];
+    o[28] = p[48] * t[38];
+    t[38] = -(t[5]);
+    t[47] = p[24] * p[47];
+    t[38] = t[38] + t[47];
+    t[38] = p[49] * t[38];
+    t[48] = -(p[50]);
+    o[29] = p[25] * p[27] * t[48];
+    t[6] = p[29] * t[6];
+    t[6] = o[29] + t[6];
+    o[29] = p[51] * t[6];
+    t[6] = p[25] * p[30] * p[50];
+    o[38] = p[25] * p[28] * t[10];
+    o[38] = t[6] + o[38];
+    o[38] = p[52] * o[38];
+    o[25] = o[25] + o[27] + o[28] + t[38] + o[29] + o[38];
+    t[38] = p[37] * t[48];
+    o[28] = p[39] * p[52];
+    o[27] = t[38] + o[28];
+    o[29] = p[51] * o[27];
+    o[38] = p[40] * p[50];
+    t[38] = t[11] + o[38];
+    o[28] = p[52] * t[38];
+    o[27] = o[29] + o[28];
+    t[11] = p[32] * t[48];
+    t[38] = p[34] * p[52];
+    o[28] = t[11] + t[38];
+    o[29] = p[51] * o[28];
+    t[48] = p[35] * p[50];
+    t[11] = t[13] + t[48];
+    t[38] = p[52] * t[11];
+    o[28] = o[29] + t[38];
+    t[13] = -(p[44]);
+    t[11] = p[16] * t[13];
+    t[38] = p[18] * p[46];
+    o[29] = t[11] + t[38];
+    t[11] = p[45] * o[29];
+    t[38] = p[19] * p[44];
+    o[29] = o[30] + t[38];
+    o[30] = p[46] * o[29];
+    o[29] = t[11] + o[30];
+    t[11] = p[11] * t[13];
+    o[30] = p[13] * p[46];
+    t[11] = t[11] + o[30];
+    o[30] = p[45] * t[11];
+    t[11] = p[14] * p[44];
+    o[31] = o[31] + t[11];
+    o[31] = p[46] * o[31];
+    o[30] = o[30] + o[31];
+    o[31] = p[6] * t[13];
+    t[13] = p[8] * p[46];
+    t[13] = o[31] + t[13];
+    o[31] = p[45] * t[13];
+    t[13] = p[9] * p[44];
+    t[20] = t[20] + t[13];
+    t[20] = p[46] * t[20];
+    o[31] = o[31] + t[20];
+    t[20] = -(t[0]);
+    t[0] = o[36] + t[31] + t[20];
+    o[36] = p[42] * t[0];
+    t[20] = -(o[34]);
+    t[31] = t[5] + t[47] + t[20];
+    t[0] = p[48] * t[31];
+    o[34] = -(o[35]);
+    t[5] = o[32] + t[6] + o[34];
+    t[20] = p[51] * t[5];
+    t[47] = p[41] * t[24];
+    t[31] = p[47] * t[25];
+    o[35] = p[50] * t[26];
+    o[34] = t[47] + t[31] + o[35];
+    t[6] = -(o[34]);
+    o[32] = o[36] + t[0] + t[20] + t[6];
+    t[5] = p[50] * t[10];
+    t[24] = p[36] * t[5];
+    t[25] = -(p[51]);
+    t[26] = p[39] * t[25];
+    o[35] = p[38] * p[52];
+    t[31] = o[38] + t[26] + o[35];
+    t[47] = p[51] * t[31];
+    o[34] = t[24] + t[47];
+    t[0] = p[31] * t[5];
+    o[36] = p[34] * t[25];
+    t[6] = p[33] * p[52];
+    t[20] = t[48] + o[36] + t[6];
+    t[10] = p[51] * t[20];
+    o[35] = t[0] + t[10];
+    t[26] = p[44] * o[37];
+    o[38] = p[15] * t[26];
+    t[31] = -(p[45]);
+    t[24] = p[18] * t[31];
+    t[47] = p[17] * p[46];
+    t[5] = t[38] + t[24] + t[47];
+    t[25] = p[45] * t[5];
+    o[36] = o[38] + t[25];
+    t[6] = p[10] * t[26];
+    t[48] = p[13] * t[31];
+    t[20] = p[12] * p[46];
+    t[0] = t[11] + t[48] + t[20];
+    t[10] = p[45] * t[0];
+    o[37] = t[6] + t[10];
+    t[24] = p[5] * t[26];
+    t[38] = p[8] * t[31];
+    t[47] = p[7] * p[46];
+    t[5] = t[13] + t[38] + t[47];
+    t[25] = p[45] * t[5];
+    o[38] = t[24] + t[25];
+    o[26] = p[54];
+    o[33] = p[55];
+    o
+}
+static COND_I_GENERAL_PLANE_STIFFNESS_M2_M4_N4_TABLES: TemplateTables = TemplateTables {
+    unknowns: &[
+        UnknownKind::Stiffness,
+        UnknownKind::Stiffness,
+        UnknownKind::Stiffness,
+        UnknownKind::Stiffness,
+        UnknownKind::Stiffness,
+        UnknownKind::Lambda,
+    ],
+    term_equation: &[
+        0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 2, 2, 2, 2, 2, 2, 3, 3, 3, 3, 3, 3, 3, 4, 4,
+        4, 4, 4, 4, 4, 5, 5, 5, 5, 5, 5, 5,
+    ],
+    term_exponents: &[
+        [0, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 1, 0, 0, 0],
+        [0, 0, 0, 1, 0, 0, 0, 0],
+        [0, 0, 1, 0, 0, 0, 0, 0],
+        [0, 1, 0, 0, 0, 0, 0, 0],
+        [1, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 1, 0, 0, 0],
+        [0, 0, 0, 1, 0, 0, 0, 0],
+        [0, 0, 1, 0, 0, 0, 0, 0],
+        [0, 1, 0, 0, 0, 0, 0, 0],
+        [1, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 1, 0, 0, 0],
+        [0, 0, 0, 1, 0, 0, 0, 0],
+        [0, 0, 1, 0, 0, 0, 0, 0],
+        [0, 1, 0, 0, 0, 0, 0, 0],
+        [1, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 0, 1, 0, 0],
+        [0, 0, 0, 0, 1, 0, 0, 0],
+        [0, 0, 0, 1, 0, 0, 0, 0],
+        [0, 0, 1, 0, 0, 0, 0, 0],
+        [0, 1, 0, 0, 0, 0, 0, 0],
+        [1, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 0, 1, 0, 0],
+        [0, 0, 0, 0, 1, 0, 0, 0],
+        [0, 0, 0, 1, 0, 0, 0, 0],
+        [0, 0, 1, 0, 0, 0, 0, 0],
+        [0, 1, 0, 0, 0, 0, 0, 0],
+        [1, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 0, 1, 0, 0],
+        [0, 0, 0, 0, 1, 0, 0, 0],
+        [0, 0, 0, 1, 0, 0, 0, 0],
+        [0, 0, 1, 0, 0, 0, 0, 0],
+        [0, 1, 0, 0, 0, 0, 0, 0],
+        [1, 0, 0, 0, 0, 0, 0, 0],
+    ],
+    n_equations: 6,
+    n_rows: 6,
+    n_cols: 7,
+    n_elim: 6,
+    n_reducible: 6,
+    fill: &[
+        (0, 6, 0),
+        (0, 4, 1),
+        (0, 3, 2),
+        (0, 2, 3),
+        (0, 1, 4),
+        (0, 0, 5),
+        (1, 6, 6),
+        (1, 4, 7),
+        (1, 3, 8),
+        (1, 2, 9),
+        (1, 1, 10),
+        (1, 0, 11),
+        (2, 6, 12),
+        (2, 4, 13),
+        (2, 3, 14),
+        (2, 2, 15),
+        (2, 1, 16),
+        (2, 0, 17),
+        (3, 6, 18),
+        (3, 5, 19),
+        (3, 4, 20),
+        (3, 3, 21),
+        (3, 2, 22),
+        (3, 1, 23),
+        (3, 0, 24),
+        (4, 6, 25),
+        (4, 5, 26),
+        (4, 4, 27),
+        (4, 3, 28),
+        (4, 2, 29),
+        (4, 1, 30),
+        (4, 0, 31),
+        (5, 6, 32),
+        (5, 5, 33),
+        (5, 4, 34),
+        (5, 3, 35),
+        (5, 2, 36),
+        (5, 1, 37),
+        (5, 0, 38),
+    ],
+    multiplication: &[Reduced::Reducible(0), Reduced::Reducible(1)],
+    readout: &[
+        Reduced::Reducible(0),
+        Reduced::Reducible(1),
+        Reduced::Reducible(2),
+        Reduced::Reducible(3),
+        Reduced::Reducible(4),
+        Reduced::Reducible(5),
+    ],
+    length_inputs: &[41, 42, 43, 44, 45, 46, 47, 48, 49, 50, 51, 52],
+    stiffness_inputs: &[0, 1, 2, 3, 4, 20, 21, 22, 23, 24, 25],
+    inertia_inputs: &[53, 54, 55],
+};
+/// Condition (i), Eq. (16a) for 4 powertrain mounts (Mounting plane) — location of mount 2 and principal stiffnesses of mount 4: k''·r products — elimination-template kernel.
+///
+/// No closed form (principal stiffnesses are solved (the closed-form kernels take location unknowns only)). The 5 equations (17b), (17c), (17d), (17e), (17f) have 2 solutions over C generically (Gröbner basis over Z_p, grevlex, checked over several primes and instances); template 18×20 (shifted equations × monomials: 12 excessive, 6 reducible, 2 basis), action: a fixed linear form of every unknown.
+///
+/// Non-dimensionalised (lengths by the largest fixed location, λ by k L²/I), filled, eliminated by LU with partial pivoting; the action matrix is a fixed linear form of the multiplication matrices of every unknown (one unknown may take the same value at every solution), its real eigenvalues give the real roots, its eigenvectors the unknowns; each real root gets two Newton steps on the selection's own equations and is kept only if its residual vanishes.
+///
+/// Fixed: rx_m1, ry_m1, rz_m1, rx_m2, rx_m3, ry_m3, rz_m3, rx_m4, ry_m4, rz_m4.
+///
+/// Solved: ry_m2, rz_m2, ky_m4, kz_m4, λ.
+///
+/// Inputs in order: kyy_m1 [N/m], kzz_m1 [N/m], kyz_m1 [N/m], kyy_m2 [N/m], kzz_m2 [N/m], kyz_m2 [N/m], kyy_m3 [N/m], kzz_m3 [N/m], kyz_m3 [N/m], dkyy_dky_m4 [1], dkzz_dky_m4 [1], dkyz_dky_m4 [1], dkyy_dkz_m4 [1], dkzz_dkz_m4 [1], dkyz_dkz_m4 [1], rx_m1 [m], ry_m1 [m], rz_m1 [m], rx_m2 [m], rx_m3 [m], ry_m3 [m], rz_m3 [m], rx_m4 [m], ry_m4 [m], rz_m4 [m], ix_g1 [kg·m²], ixy_g1 [kg·m²], ixz_g1 [kg·m²].
+pub fn cond_i_mixed_stiffness_location_n4(
+    inputs: &[f64],
+) -> Result<TemplateSolution, KernelError> {
+    let p = check_inputs::<28>(inputs)?;
+    let raw = cond_i_mixed_stiffness_location_n4_coefficients(&p);
+    Ok(solve_template(&COND_I_MIXED_STIFFNESS_LOCATION_N4_TABLES, &p, &raw))
+}
+fn cond_i_mixed_stiffness_location_n4_coefficients(p: &[f64; 28]) -> [f64; 29] {
+    let mut o = [0.0_f64; 29];
+    let mut t = [0.0_f64; 25];
+    o[0] = p[2] * p[16];
+    o[1] = p[8] * p[20];
+    o[23] = p[0] * p[17];
+    o[27] = p[6] * p[21];
+    o[25] = o[23] + o[27];
+    o[25] = -(o[25]);
+    o[0] = o[0] + o[1] + o[25];
+    o[1] = p[14] * p[23];
+    o[25] = -(p[24]);
+    o[2] = p[12] * o[25];
+    o[1] = o[1] + o[2];
+    o[2] = p[11] * p[23];
+    o[3] = p[9] * o[25];
+    o[2] = o[2] + o[3];
+    o[3] = -(p[3]);
+    o[11] = p[1] * p[16];
+    o[10] = p[7] * p[20];
+    t[9] = p[2] * p[17];
+    t[10] = p[8] * p[21];
+    o[5] = t[9] + t[10];
+    o[5] = -(o[5]);
+    o[5] = o[11] + o[10] + o[5];
+    o[19] = p[13] * p[23];
+    o[6] = p[14] * o[25];
+    o[6] = o[19] + o[6];
+    o[20] = p[10] * p[23];
+    o[7] = p[11] * o[25];
+    o[7] = o[20] + o[7];
+    o[8] = -(p[5]);
+    o[15] = p[17] * p[17];
+    o[15] = p[0] * o[15];
+    o[12] = (-2.0) * t[9];
+    o[11] = o[11] + o[12];
+    o[12] = p[16] * o[11];
+    o[11] = p[21] * p[21];
+    o[11] = p[6] * o[11];
+    o[13] = (-2.0) * t[10];
+    o[10] = o[10] + o[13];
+    o[13] = p[20] * o[10];
+    o[10] = o[15] + o[12] + o[11] + o[13];
+    o[11] = -(p[25]);
+    o[15] = p[24] * (-2.0);
+    o[12] = p[14] * o[15];
+    o[13] = o[19] + o[12];
+    o[12] = p[23] * o[13];
+    o[13] = p[24] * p[24];
+    o[22] = p[12] * o[13];
+    o[12] = o[12] + o[22];
+    o[22] = p[11] * o[15];
+    o[15] = o[20] + o[22];
+    o[22] = p[23] * o[15];
+    o[15] = p[9] * o[13];
+    o[13] = o[22] + o[15];
+    o[15] = p[5] * (-2.0);
+    o[22] = p[15] * t[9];
+    t[9] = p[19] * t[10];
+    t[10] = p[15] * p[16];
+    o[17] = p[1] * t[10];
+    o[26] = p[19] * p[20];
+    o[21] = p[7] * o[26];
+    o[17] = o[17] + o[21];
+    o[21] = -(o[17]);
+    o[17] = o[22] + t[9] + o[21];
+    t[9] = -(p[22]);
+    o[22] = o[19] * t[9];
+    o[21] = p[22] * p[24];
+    o[19] = p[14] * o[21];
+    o[19] = o[22] + o[19];
+    o[22] = o[20] * t[9];
+    t[9] = p[11] * o[21];
+    o[20] = o[22] + t[9];
+    o[21] = p[5] * p[18];
+    t[9] = -(p[18]);
+    o[22] = p[4] * t[9];
+    t[10] = p[2] * t[10];
+    o[26] = p[8] * o[26];
+    o[23] = p[15] * o[23];
+    o[27] = p[19] * o[27];
+    o[23] = o[23] + o[27];
+    o[27] = -(o[23]);
+    o[23] = t[10] + o[26] + o[27];
+    o[27] = p[22] * p[23];
+    t[10] = p[14] * o[27];
+    o[26] = p[22] * o[25];
+    o[25] = p[12] * o[26];
+    o[25] = t[10] + o[25];
+    t[10] = p[11] * o[27];
+    o[27] = p[9] * o[26];
+    o[26] = t[10] + o[27];
+    o[27] = p[3] * t[9];
+    o[4] = p[5];
+    o[9] = p[4];
+    o[14] = p[3];
+    o[16] = p[4];
+    o[18] = p[26];
+    o[24] = p[27];
+    o[28] = o[21];
+    o
+}
+static COND_I_MIXED_STIFFNESS_LOCATION_N4_TABLES: TemplateTables = TemplateTables {
+    unknowns: &[
+        UnknownKind::Length,
+        UnknownKind::Length,
+        UnknownKind::Stiffness,
+        UnknownKind::Stiffness,
+        UnknownKind::Lambda,
+    ],
+    term_equation: &[
+        0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 2, 2, 2, 2, 2, 2, 2, 3, 3, 3, 3, 3, 3, 4, 4, 4, 4,
+        4, 4,
+    ],
+    term_exponents: &[
+        [0, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 1, 0, 0, 0, 0],
+        [0, 0, 1, 0, 0, 0, 0, 0],
+        [0, 1, 0, 0, 0, 0, 0, 0],
+        [1, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 1, 0, 0, 0, 0],
+        [0, 0, 1, 0, 0, 0, 0, 0],
+        [0, 1, 0, 0, 0, 0, 0, 0],
+        [1, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 1, 0, 0, 0],
+        [0, 0, 0, 1, 0, 0, 0, 0],
+        [0, 0, 1, 0, 0, 0, 0, 0],
+        [0, 2, 0, 0, 0, 0, 0, 0],
+        [1, 1, 0, 0, 0, 0, 0, 0],
+        [2, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 1, 0, 0, 0],
+        [0, 0, 0, 1, 0, 0, 0, 0],
+        [0, 0, 1, 0, 0, 0, 0, 0],
+        [0, 1, 0, 0, 0, 0, 0, 0],
+        [1, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 1, 0, 0, 0],
+        [0, 0, 0, 1, 0, 0, 0, 0],
+        [0, 0, 1, 0, 0, 0, 0, 0],
+        [0, 1, 0, 0, 0, 0, 0, 0],
+        [1, 0, 0, 0, 0, 0, 0, 0],
+    ],
+    n_equations: 5,
+    n_rows: 18,
+    n_cols: 20,
+    n_elim: 18,
+    n_reducible: 6,
+    fill: &[
+        (0, 14, 0),
+        (0, 6, 1),
+        (0, 3, 2),
+        (0, 1, 3),
+        (0, 0, 4),
+        (1, 15, 0),
+        (1, 7, 1),
+        (1, 4, 2),
+        (1, 2, 3),
+        (1, 1, 4),
+        (2, 16, 0),
+        (2, 8, 1),
+        (2, 5, 2),
+        (2, 4, 3),
+        (2, 3, 4),
+        (3, 17, 0),
+        (3, 9, 1),
+        (3, 8, 2),
+        (3, 7, 3),
+        (3, 6, 4),
+        (4, 19, 0),
+        (4, 11, 1),
+        (4, 10, 2),
+        (4, 13, 3),
+        (4, 12, 4),
+        (5, 18, 5),
+        (5, 17, 6),
+        (5, 16, 7),
+        (5, 15, 8),
+        (5, 14, 9),
+        (6, 14, 5),
+        (6, 6, 6),
+        (6, 3, 7),
+        (6, 1, 8),
+        (6, 0, 9),
+        (7, 15, 5),
+        (7, 7, 6),
+        (7, 4, 7),
+        (7, 2, 8),
+        (7, 1, 9),
+        (8, 16, 5),
+        (8, 8, 6),
+        (8, 5, 7),
+        (8, 4, 8),
+        (8, 3, 9),
+        (9, 17, 5),
+        (9, 9, 6),
+        (9, 8, 7),
+        (9, 7, 8),
+        (9, 6, 9),
+        (10, 19, 5),
+        (10, 11, 6),
+        (10, 10, 7),
+        (10, 13, 8),
+        (10, 12, 9),
+        (11, 18, 10),
+        (11, 19, 11),
+        (11, 17, 12),
+        (11, 16, 13),
+        (11, 2, 14),
+        (11, 1, 15),
+        (11, 0, 16),
+        (12, 18, 17),
+        (12, 19, 18),
+        (12, 17, 19),
+        (12, 16, 20),
+        (12, 15, 21),
+        (12, 14, 22),
+        (13, 14, 17),
+        (13, 12, 18),
+        (13, 6, 19),
+        (13, 3, 20),
+        (13, 1, 21),
+        (13, 0, 22),
+        (14, 15, 17),
+        (14, 13, 18),
+        (14, 7, 19),
+        (14, 4, 20),
+        (14, 2, 21),
+        (14, 1, 22),
+        (15, 15, 23),
+        (15, 13, 24),
+        (15, 7, 25),
+        (15, 4, 26),
+        (15, 2, 27),
+        (15, 1, 28),
+        (16, 16, 23),
+        (16, 10, 24),
+        (16, 8, 25),
+        (16, 5, 26),
+        (16, 4, 27),
+        (16, 3, 28),
+        (17, 17, 23),
+        (17, 11, 24),
+        (17, 9, 25),
+        (17, 8, 26),
+        (17, 7, 27),
+        (17, 6, 28),
+    ],
+    multiplication: &[
+        Reduced::Reducible(2),
+        Reduced::Reducible(0),
+        Reduced::Reducible(3),
+        Reduced::Reducible(1),
+    ],
+    readout: &[
+        Reduced::Reducible(2),
+        Reduced::Reducible(3),
+        Reduced::Reducible(4),
+        Reduced::Reducible(5),
+        Reduced::Basis(1),
+    ],
+    length_inputs: &[15, 16, 17, 18, 19, 20, 21, 22, 23, 24],
+    stiffness_inputs: &[0, 1, 2, 3, 4, 5, 6, 7, 8],
+    inertia_inputs: &[25, 26, 27],
+};
 /// TRA alignment (30a–c) = (B7–B9) solved for tau, ixy_g2_inertial, ixz_g2_inertial — the set {τ, I_x'y'_g2, I_x'z'_g2} of Section 6.1. Inputs in order (inertial coordinates, kg·m²): iy_g1_inertial, iz_g1_inertial, ixy_g1_inertial, ixz_g1_inertial, iyz_g1_inertial, iy_g2_inertial, iz_g2_inertial, iyz_g2_inertial. 1 solution branch(es), exact; a branch is reported when it is finite. Operation count: 27 (additions 8, multiplications 16, divisions 3).
 pub fn align_tau_ixy_ixz(inputs: &[f64; 8]) -> AlignmentSolution {
     align_tau_ixy_ixz_core(inputs)
@@ -8530,6 +9624,8 @@ pub enum UnknownKind {
     Length,
     /// λ in rad²/s²: scaled by k L² / I from the largest stiffness and inertia inputs.
     Lambda,
+    /// A principal stiffness in N/m: scaled by the largest stiffness input.
+    Stiffness,
 }
 
 /// A monomial of the template read in the quotient basis: a basis entry, or a reducible
@@ -8711,6 +9807,7 @@ fn solve_template(t: &TemplateTables, p: &[f64], raw: &[f64]) -> TemplateSolutio
         .map(|u| match u {
             UnknownKind::Length => length,
             UnknownKind::Lambda => lambda,
+            UnknownKind::Stiffness => Some(k).filter(|k| *k > 0.0).unwrap_or(1.0),
         })
         .collect();
     // Scaled coefficients, each equation normalised by its largest coefficient.

@@ -724,7 +724,8 @@ fn stiffness_unknowns_give_back_the_stiffness_of_the_decoupled_design() {
         args.extend(["--fix", f.as_str()]);
     }
     let v = json(dir.path(), &args);
-    assert_eq!(v["backend"], "numeric");
+    assert_eq!(v["backend"], "cond_i_stiffness_m2_m4_n4", "{v}");
+    assert!(v["cross_check"].as_f64().is_some_and(|d| d <= 1e-9), "{v}");
     let found = lambdas_and_solved(&v);
     assert_eq!(found.len(), 1, "{v}");
     let lambda = root["lambda"].as_f64().expect("λ");
@@ -744,6 +745,66 @@ fn stiffness_unknowns_give_back_the_stiffness_of_the_decoupled_design() {
             .expect("residual")
             <= 1e-9
     );
+}
+
+/// The lowest Example II root with the location of mount 2 and the stiffnesses of mount 4
+/// solved (the mixed template kernel, k''·r products): that root is among the kernel's roots.
+#[test]
+fn a_mixed_stiffness_and_location_selection_is_solved_by_its_template_kernel() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let ii = json(dir.path(), &["solve", "--preset", "2", "--json"]);
+    let root = &ii["solutions"][0];
+    let solved_gamma = ["gy_m2", "gz_m2"];
+    let mut fixes = Vec::new();
+    for (axis, values) in root["gamma_tra"].as_object().expect("γ") {
+        for (i, v) in f64s(values).iter().enumerate() {
+            let name = format!("g{axis}_m{}", i + 1);
+            if !solved_gamma.contains(&name.as_str()) {
+                fixes.push(format!("{name}={v:?}"));
+            }
+        }
+    }
+    let mut args = vec![
+        "solve",
+        "--condition",
+        "powertrain",
+        "--solved",
+        "gy_m2,gz_m2,ky_m4_n_per_m,kz_m4_n_per_m",
+        "--json",
+    ];
+    for f in &fixes {
+        args.extend(["--fix", f.as_str()]);
+    }
+    let v = json(dir.path(), &args);
+    assert_eq!(v["backend"], "cond_i_mixed_stiffness_location_n4", "{v}");
+    assert!(v["cross_check"].as_f64().is_some_and(|d| d <= 1e-9), "{v}");
+    let lambda = root["lambda"].as_f64().expect("λ");
+    let design = rollaxis::design::presets::example_i();
+    let own = |name: &str| {
+        design
+            .get(
+                name.parse::<rollaxis::design::parameters::Unknown>()
+                    .expect("name"),
+            )
+            .expect("exists")
+    };
+    let gamma = |axis: &str| root["gamma_tra"][axis][1].as_f64().expect("γ");
+    let found = lambdas_and_solved(&v);
+    let matching = found
+        .iter()
+        .find(|(l, _)| (l - lambda).abs() <= 1e-9 * lambda);
+    let (_, values) = matching.unwrap_or_else(|| panic!("Example II's root among {found:?}"));
+    for (name, value) in values {
+        let expected = match name.as_str() {
+            "gy_m2" => gamma("y"),
+            "gz_m2" => gamma("z"),
+            other => own(other),
+        };
+        assert!(
+            (value - expected).abs() <= 1e-8 * expected.abs().max(1.0),
+            "{name}: {value} vs {expected}"
+        );
+    }
 }
 
 #[test]

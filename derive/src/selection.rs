@@ -5,11 +5,12 @@ use symbolica::prelude::*;
 
 use crate::closed_form::{AffineSystem, Classification, Refusal, classify};
 use crate::codegen::meta::Input;
+use crate::principal::{in_principal_stiffness, principal_mount};
 use crate::problem::{ConditionSystem, frame_condition, powertrain_condition_i};
 use crate::spec::{KernelSpec, ProblemKind};
 use crate::symbols::{
     Axis, Body, InertiaEntry, STIFFNESS_ENTRIES, coupling_column_name, inertia_name, offset_name,
-    stiffness_name,
+    principal_direction_name, principal_name, stiffness_name,
 };
 
 /// A spec resolved against its derived equations.
@@ -27,15 +28,27 @@ impl Selection {
             }
             ProblemKind::Frame => frame_condition(spec.mounts, spec.plane),
         };
+        let mut system = system;
         let all = system.position_names();
+        let mut decomposed: Vec<usize> = Vec::new();
         for s in &spec.solved {
-            if !all.contains(s) {
-                return Err(format!(
-                    "kernel `{}`: `{s}` is not a location of this problem ({})",
-                    spec.name,
-                    all.join(", ")
-                ));
+            match principal_mount(s, system.set, spec.mounts) {
+                Some(i) if !decomposed.contains(&i) => decomposed.push(i),
+                Some(_) => {}
+                None if all.contains(s) => {}
+                None => {
+                    return Err(format!(
+                        "kernel `{}`: `{s}` is neither a location ({}) nor a principal stiffness \
+                         (kx_{}1, …) of this problem",
+                        spec.name,
+                        all.join(", "),
+                        system.set.letter()
+                    ));
+                }
             }
+        }
+        for i in decomposed {
+            system.equations = in_principal_stiffness(&system.equations, system.set, i, spec.plane);
         }
         let fixed = all
             .into_iter()
@@ -52,7 +65,21 @@ impl Selection {
         classify(&self.system.equations, &self.spec.solved)
     }
 
+    /// Whether some solved unknown is a principal stiffness (not a location).
+    pub fn solves_stiffness(&self) -> bool {
+        let positions = self.system.position_names();
+        self.spec.solved.iter().any(|s| !positions.contains(s))
+    }
+
     pub fn closed_form(&self) -> Result<AffineSystem, Refusal> {
+        if self.solves_stiffness() {
+            return Err(Refusal {
+                reason: "principal stiffnesses are solved (the closed-form kernels take \
+                         location unknowns only)"
+                    .to_string(),
+                blocking: vec![],
+            });
+        }
         match self.classify() {
             Classification::ClosedForm(plan) => Ok(*plan),
             Classification::Refused(r) => Err(r),
@@ -77,6 +104,19 @@ impl Selection {
                 let n = stiffness_name(e, m.set, m.index);
                 if appears(&n) {
                     names.push(n);
+                }
+            }
+            // A mount written in its principal stiffnesses: the fixed ones and the directions.
+            for a in Axis::ALL {
+                let n = principal_name(a, m.set, m.index);
+                if appears(&n) && !self.spec.solved.contains(&n) {
+                    names.push(n);
+                }
+                for e in STIFFNESS_ENTRIES {
+                    let n = principal_direction_name(e, a, m.set, m.index);
+                    if appears(&n) {
+                        names.push(n);
+                    }
                 }
             }
         }

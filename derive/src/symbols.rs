@@ -98,6 +98,17 @@ pub fn stiffness_name(entry: &str, set: MountSet, index: usize) -> String {
     format!("{entry}_{}{index}", set.letter())
 }
 
+/// `kx_m2`: principal stiffness k''_x of mount 2 (Eq. 5), N/m; a template unknown or an input.
+pub fn principal_name(axis: Axis, set: MountSet, index: usize) -> String {
+    format!("k{}_{}{index}", axis.letter(), set.letter())
+}
+
+/// `dkyz_dkx_m2`: ∂(K_m2)_yz / ∂k''_x = (ℜ e_x e_xᵀ ℜᵀ)_yz, the dimensionless direction in which
+/// one principal stiffness moves K_mi (Eq. 5: K_mi is linear in k'').
+pub fn principal_direction_name(entry: &str, axis: Axis, set: MountSet, index: usize) -> String {
+    format!("d{entry}_dk{}_{}{index}", axis.letter(), set.letter())
+}
+
 /// `ry_m2`: component of r_g1,mi (or r_g2,bi) in Γ_TRA, the kernel unknowns.
 pub fn position_name(axis: Axis, set: MountSet, index: usize) -> String {
     format!("r{}_{}{index}", axis.letter(), set.letter())

@@ -83,3 +83,27 @@ fn a_finite_selection_gets_an_order_ideal_basis_and_a_template_that_holds() {
     // least as many rows as eliminated columns.
     assert!(t.rows.len() >= t.n_elim());
 }
+
+/// K_mi is linear in the principal stiffnesses (Eq. 5) and λ multiplies the inertia only, so
+/// condition (i) is linear in (k'', λ): one solution.
+#[test]
+fn principal_stiffnesses_of_two_mounts_have_one_solution() {
+    let (s, solved) = selection(Plane::Mounting, 4, &["ky_m2", "kz_m2", "ky_m4", "kz_m4"]);
+    assert!(s.solves_stiffness() && s.closed_form().is_err());
+    let plan = template::plan(&s.system.equations, &solved).expect("finite selection");
+    assert_eq!(plan.solutions(), 1);
+    assert_eq!(plan.template.actions.len(), 2);
+}
+
+#[test]
+fn all_six_principal_stiffnesses_of_two_tilted_mounts_leave_one_free() {
+    let solved = ["kx_m2", "ky_m2", "kz_m2", "kx_m4", "ky_m4", "kz_m4"];
+    let (s, solved) = selection(Plane::General, 4, &solved);
+    assert_eq!(s.system.equations.len(), 6);
+    match template::plan(&s.system.equations, &solved) {
+        Err(NoTemplate::PositiveDimensional { dimension, free }) => {
+            assert_eq!((dimension, free.len()), (1, 1), "{free:?}");
+        }
+        other => panic!("expected a positive-dimensional refusal, got {other:?}"),
+    }
+}

@@ -4,14 +4,16 @@
 //! the numbers the numeric path sees; every root is then put back into the design and judged by
 //! the residuals of the assembled model, not by the kernel.
 
-use crate::assembly::{Assembled, assemble};
+use crate::assembly::{Assembled, assemble, mount_stiffness_tra};
 use crate::design::conditions::{
     condition_i, condition_i_scale, frame_condition, frame_condition_scale, least_squares_residuals,
 };
 use crate::design::layout::AXES;
 use crate::design::null_space;
 use crate::design::numeric::{Condition, Discarded, FrameCondition, Roots, Selection, Solution};
-use crate::design::parameters::{GammaDesign, GammaParameter, MountSet};
+use crate::design::parameters::{
+    GammaDesign, GammaParameter, MountSet, PrincipalStiffness, Unknown,
+};
 use crate::kernels::{self, KernelInfo, MAX_NULLITY, MAX_SOLVED, Problem, TemplateInfo};
 
 /// Why a kernel cannot be applied to a design.
@@ -150,14 +152,39 @@ impl Shape {
     }
 }
 
+/// A kernel principal-stiffness name (`kx_m2`, k''_x of mount 2 in N/m) as the unknown it is.
+pub fn principal_stiffness(name: &str) -> Option<PrincipalStiffness> {
+    PrincipalStiffness::parse(&format!("{name}_n_per_m"))
+}
+
+/// A kernel unknown name: a location (`ry_m2`) or a principal stiffness (`kx_m2`).
+fn kernel_unknown(name: &str) -> Option<Unknown> {
+    location_parameter(name)
+        .map(Unknown::Location)
+        .or_else(|| principal_stiffness(name).map(Unknown::Stiffness))
+}
+
 fn selection_for(problem: Problem, solved: &[&str]) -> Selection {
     Selection {
         condition: condition_of(problem),
-        solved: solved
-            .iter()
-            .filter_map(|n| location_parameter(n))
-            .collect(),
+        solved: solved.iter().filter_map(|n| kernel_unknown(n)).collect(),
     }
+}
+
+/// `dkyz_dkx_m2`: entry (y, z) of ∂K_m2/∂k''_x = ℜ e_x e_xᵀ ℜᵀ in Γ_TRA (Eq. 5), from the
+/// mount's own orientation.
+fn principal_direction(design: &GammaDesign, a: &Assembled, name: &str) -> Option<f64> {
+    let (stem, suffix) = name.rsplit_once('_')?;
+    let (entry, principal) = stem.strip_prefix('d')?.split_once("_dk")?;
+    let axis = match principal.as_bytes() {
+        [c] => axis(char::from(*c))?,
+        _ => return None,
+    };
+    let entry = stiffness_entry(&format!("{entry}_{suffix}"))?;
+    let mut element = *design.element(entry.set, entry.mount)?;
+    element.stiffness_n_per_m = nalgebra::Vector3::zeros();
+    element.stiffness_n_per_m[axis] = 1.0;
+    Some(mount_stiffness_tra(&element, &a.tra)[(entry.row, entry.col)])
 }
 
 /// The selection a kernel solves, in γ.
@@ -259,6 +286,12 @@ fn input_value(design: &GammaDesign, a: &Assembled, name: &str) -> Option<f64> {
         let [row, col] = digits[..] else { return None };
         return Some(a.k_g2_m[(row.checked_sub(1)?, col.checked_sub(1)?)]);
     }
+    if let Some(k) = principal_stiffness(name) {
+        return design.get(Unknown::Stiffness(k));
+    }
+    if stem.starts_with("dk") {
+        return principal_direction(design, a, name);
+    }
     let (set, mount) = MountSet::parse_mount(suffix)?;
     let count = design.gammas(set).len();
     if mount >= count {
@@ -299,7 +332,13 @@ fn accepts_stiffness(info: Shape, set: MountSet, mount: usize, k: &nalgebra::Mat
         info.inputs
             .contains(&format!("{entry}_{}{}", set.letter(), mount + 1).as_str())
     };
-    if takes("kxy") || takes("kxz") {
+    // A mount written in its principal stiffnesses takes K_mi's entries as directions `dkxy_dkx`.
+    let takes_direction = |entry: &str| {
+        ["x", "y", "z"]
+            .iter()
+            .any(|a| takes(&format!("d{entry}_dk{a}")))
+    };
+    if takes("kxy") || takes("kxz") || takes_direction("kxy") || takes_direction("kxz") {
         return true;
     }
     let scale = k.abs().max();
@@ -463,15 +502,16 @@ pub fn roots(design: &GammaDesign, info: &'static KernelInfo) -> Result<Roots, K
     })
 }
 
-/// The design with the solved locations `positions` (metres) in place, their γ, and its model.
+/// The design with the solved `values` in place (locations in metres, stiffnesses in N/m), the
+/// unknowns as the selection reports them (γ, N/m), and its model.
 fn place(
     design: &GammaDesign,
     selection: &Selection,
-    positions: &[f64],
+    values: &[f64],
 ) -> (GammaDesign, Vec<f64>, Assembled) {
     let mut candidate = design.clone();
-    let mut gammas = Vec::with_capacity(positions.len());
-    for (p, r) in selection.solved.iter().zip(positions) {
+    let mut gammas = Vec::with_capacity(values.len());
+    for (p, r) in selection.solved.iter().zip(values) {
         let gamma = r / design.metres_per_gamma(*p);
         candidate.set(*p, gamma);
         gammas.push(gamma);
@@ -505,12 +545,18 @@ pub fn template_roots(
     let selection = template_selection_of(info);
     let mut solutions = Vec::new();
     let mut non_positive = 0;
-    for (lambda, positions) in out.roots() {
-        if lambda <= 0.0 {
+    for (lambda, values) in out.roots() {
+        // A stiffness ≤ 0 is no mount, as λ ≤ 0 is no roll mode (the numeric solver's rule).
+        let no_mount = selection
+            .solved
+            .iter()
+            .zip(values)
+            .any(|(u, v)| matches!(u, Unknown::Stiffness(_)) && *v <= 0.0);
+        if lambda <= 0.0 || no_mount {
             non_positive += 1;
             continue;
         }
-        let (candidate, gammas, a) = place(design, &selection, positions);
+        let (candidate, gammas, a) = place(design, &selection, values);
         solutions.push(Solution {
             lambda,
             solved: gammas,

@@ -5,9 +5,9 @@ use nalgebra::Vector3;
 
 use crate::design::kernel::{self, KernelApplyError};
 use crate::design::numeric::{self, Solution};
-use crate::design::parameters::GammaDesign;
+use crate::design::parameters::{GammaDesign, MountSet, Unknown};
 use crate::design::presets;
-use crate::kernels::{Problem, TemplateInfo};
+use crate::kernels::{self, Problem, TemplateInfo};
 use crate::model::{FrameMount, MountElement, MountOrientation, PowertrainMount};
 
 /// A reproducible uniform generator, so that every run sees the same designs.
@@ -34,10 +34,57 @@ pub enum Degeneracy {
     SoftMount,
 }
 
+/// A random design for `info`. A kernel that solves principal stiffnesses gets one near a
+/// decoupled design (random stiffness only rarely decouples a random geometry, Eq. 16a): a
+/// random design decoupled by a location kernel of the same structure, its fixed γ then moved by
+/// up to 2 %, so that the design's own stiffness is near, not at, a root.
+pub fn random_design(info: &TemplateInfo, rng: &mut Lcg, degeneracy: Degeneracy) -> GammaDesign {
+    let solves_stiffness = kernel::template_selection_of(info)
+        .solved
+        .iter()
+        .any(|u| matches!(u, Unknown::Stiffness(_)));
+    if !solves_stiffness {
+        return random_geometry(info, rng, degeneracy);
+    }
+    let locator = kernels::TEMPLATE_KERNELS.iter().find(|k| {
+        k.problem == info.problem
+            && k.n_mounts == info.n_mounts
+            && k.general_plane == info.general_plane
+            && !kernel::template_selection_of(k)
+                .solved
+                .iter()
+                .any(|u| matches!(u, Unknown::Stiffness(_)))
+    });
+    let closed = kernels::KERNELS
+        .iter()
+        .find(|k| k.problem == info.problem && k.n_mounts == info.n_mounts);
+    let set = kernel::template_selection_of(info).solved[0].mount().0;
+    for _ in 0..100 {
+        let design = random_geometry(info, rng, degeneracy);
+        let decoupled = match (locator, closed) {
+            (Some(t), _) => kernel::template_roots(&design, t).map(|r| r.solutions),
+            (None, Some(k)) if !info.general_plane => kernel::solve(&design, k),
+            _ => break,
+        };
+        let Some(root) = decoupled.ok().and_then(|s| s.into_iter().next()) else {
+            continue;
+        };
+        let mut moved = root.design;
+        for g in match set {
+            MountSet::Powertrain => moved.powertrain_gamma.iter_mut(),
+            MountSet::Frame => moved.frame_gamma.iter_mut(),
+        } {
+            *g = g.map(|v| v * rng.uniform(0.98, 1.02));
+        }
+        return moved;
+    }
+    random_geometry(info, rng, degeneracy)
+}
+
 /// A design with the kernel's mount count, every mount different: Example I's element with its
 /// stiffness scaled by 0.5–2, principal axes tilted in three angles (general-plane kernels) or
 /// rotated about the TRA only (mounting-plane kernels), γ of every mount in 0.5–1.5.
-pub fn random_design(info: &TemplateInfo, rng: &mut Lcg, degeneracy: Degeneracy) -> GammaDesign {
+fn random_geometry(info: &TemplateInfo, rng: &mut Lcg, degeneracy: Degeneracy) -> GammaDesign {
     let mut design = presets::example_i();
     let n = info.n_mounts;
     let mut element = |mut e: MountElement| {

@@ -17,7 +17,9 @@ pub struct Input {
 impl Input {
     /// The unit suffix and a readable unit of the symbol `name`.
     pub fn for_symbol(name: &str) -> Input {
-        let unit = if name.starts_with("s_") || name.starts_with('r') {
+        let unit = if name.starts_with("dk") {
+            "1"
+        } else if name.starts_with("s_") || name.starts_with('r') {
             "m"
         } else if name.starts_with('i') {
             "kg_m2"
@@ -45,6 +47,7 @@ impl Input {
             "n" => "N",
             "n_m" => "N·m",
             "n_per_m" => "N/m",
+            "1" => "1",
             _ => "SI",
         }
     }

@@ -107,6 +107,8 @@ pub fn kernel(plan: &TemplatePlan, meta: &TemplateMeta) -> Result<TemplateKernel
     let kinds = system.unknowns.iter().map(|u| {
         if u == crate::symbols::LAMBDA {
             quote!(UnknownKind::Lambda)
+        } else if crate::principal::is_principal(u) {
+            quote!(UnknownKind::Stiffness)
         } else {
             quote!(UnknownKind::Length)
         }
