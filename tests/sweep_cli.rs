@@ -711,11 +711,42 @@ fn tilted_mounts_sweep_a_square_selection_numerically_and_refuse_the_others_up_f
         "--vary",
         "gz_m3=0.95:1.05:2",
     ];
-    refused(&five, &["no generated kernel", "--numeric"]);
+    let dir = tempfile::tempdir().expect("tempdir");
+    // The template kernel of the selection answers, by its name too, with the numeric
+    // solver's rows.
+    let mut by_selection = five.to_vec();
+    by_selection.extend(["--top", "10"]);
+    let template = json(dir.path(), &by_selection);
+    assert_eq!(template["solver"], "cond_i_general_plane_n4", "{template}");
+    let by_name = json(
+        dir.path(),
+        &[
+            "sweep",
+            "--design",
+            design,
+            "--kernel",
+            "cond_i_general_plane_n4",
+            "--vary",
+            "gz_m3=0.95:1.05:2",
+            "--top",
+            "10",
+        ],
+    );
+    assert_eq!(by_name["top"], template["top"]);
     let mut numeric = five.to_vec();
     numeric.extend(["--numeric", "--top", "10"]);
-    let dir = tempfile::tempdir().expect("tempdir");
     let v = json(dir.path(), &numeric);
+    let (t, n) = (top_roots(&template), top_roots(&v));
+    assert_eq!(t.len(), n.len(), "{template} {v}");
+    for ((dt, lt, st), (dn, ln, sn)) in t.iter().zip(&n) {
+        assert_eq!(dt, dn);
+        assert!((lt - ln).abs() <= 1e-8 * ln, "{lt} vs {ln}");
+        assert!(
+            st.iter()
+                .zip(sn)
+                .all(|(a, b)| (a - b).abs() <= 1e-8 * b.abs().max(1.0))
+        );
+    }
     assert_eq!(v["designs_by_status"]["roots"], 2, "{v}");
     let top = v["top"].as_array().expect("top");
     assert!(!top.is_empty());

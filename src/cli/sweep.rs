@@ -256,6 +256,28 @@ fn plan(args: &SweepArgs, design: Option<&Loaded>) -> Result<Plan, CliError> {
             }
             setup::preset(n)
         }
+        (Some(name), None) if crate::kernels::find(name).is_none() => {
+            match crate::kernels::find_template(name) {
+                Some(info) => {
+                    let selection = design::kernel::template_selection_of(info);
+                    let (system, origin) = fixed_system(args, design, &selection)?;
+                    setup::template_on(info, system, origin)
+                }
+                None => {
+                    let available = crate::kernels::KERNELS
+                        .iter()
+                        .map(|k| k.name)
+                        .chain(crate::kernels::TEMPLATE_KERNELS.iter().map(|k| k.name))
+                        .collect::<Vec<_>>()
+                        .join(", ");
+                    let unknown = design::kernel::KernelApplyError::Unknown {
+                        name: name.clone(),
+                        available,
+                    };
+                    return Err(CliError::Sweep(KernelSetupError::from(unknown).to_string()));
+                }
+            }
+        }
         (Some(name), None) => {
             let info = design::kernel::find(name)
                 .map_err(|e| CliError::Sweep(KernelSetupError::from(e).to_string()))?;

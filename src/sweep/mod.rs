@@ -20,5 +20,6 @@ pub mod setup;
 pub mod shard;
 pub mod space;
 pub mod table;
+pub mod template_evaluator;
 pub mod top;
 pub mod variation;

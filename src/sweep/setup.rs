@@ -6,12 +6,13 @@ use crate::design::numeric::{self, Selection};
 use crate::design::parameters::{GammaDesign, MountSet};
 use crate::design::presets;
 use crate::design_file;
-use crate::kernels::KernelInfo;
+use crate::kernels::{KernelInfo, TemplateInfo};
 use crate::model::{Position, System};
 use crate::sweep::evaluator::DesignEvaluator;
 use crate::sweep::kernel_evaluator::{KernelEvaluator, KernelSetupError};
 use crate::sweep::numeric_evaluator::{NumericEvaluator, NumericSetupError};
 use crate::sweep::parameter::SweepParameter;
+use crate::sweep::template_evaluator::TemplateEvaluator;
 use crate::sweep::variation::{Place, Variation, VariationError, rebuild};
 use crate::transform::TraFrame;
 
@@ -29,6 +30,9 @@ pub struct Plan {
     pub selection: Selection,
     /// The closed-form kernel for the selection, if one was generated.
     pub kernel: Option<&'static KernelInfo>,
+    /// Without a closed form: the elimination-template kernel for the selection, if one was
+    /// generated.
+    pub template: Option<&'static TemplateInfo>,
 }
 
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -129,7 +133,8 @@ pub fn preset(number: u8) -> Result<Plan, PlanError> {
             "Example {} preset",
             ["", "", "II", "III", "IV"][number as usize]
         ),
-        kernel: matching_kernel(&design, &selection),
+        kernel: design::kernel::find_for(&selection, designed_mounts(&design, &selection)),
+        template: None,
         source,
         place,
         design,
@@ -150,16 +155,34 @@ pub fn kernel_on(name: &str, system: System, origin: String) -> Result<Plan, Pla
         design,
         selection,
         kernel: Some(kernel),
+        template: None,
     })
 }
 
-/// The generated kernel for `selection` with the design's number of mounts in the designed set.
-fn matching_kernel(design: &GammaDesign, selection: &Selection) -> Option<&'static KernelInfo> {
-    let mounts = selection
+/// A named elimination-template kernel on a design, as [`kernel_on`].
+pub fn template_on(
+    info: &'static TemplateInfo,
+    system: System,
+    origin: String,
+) -> Result<Plan, PlanError> {
+    let design = rebuild(&system, as_described).ok_or(VariationError::NotInGamma)?;
+    Ok(Plan {
+        origin,
+        source: system,
+        place: as_described,
+        design,
+        selection: design::kernel::template_selection_of(info),
+        kernel: None,
+        template: Some(info),
+    })
+}
+
+/// The number of mounts in the set `selection` designs.
+fn designed_mounts(design: &GammaDesign, selection: &Selection) -> usize {
+    selection
         .solved
         .first()
-        .map_or(0, |p| design.gammas(p.mount().0).len());
-    design::kernel::find_for(selection, mounts)
+        .map_or(0, |p| design.gammas(p.mount().0).len())
 }
 
 /// A selection (`--condition`, `--solved`) on a design described in γ relative to its own first
@@ -170,11 +193,18 @@ pub fn selection_on(
     origin: String,
 ) -> Result<Plan, PlanError> {
     let design = rebuild(&system, as_described).ok_or(VariationError::NotInGamma)?;
+    let mounts = designed_mounts(&design, &selection);
+    let kernel = design::kernel::find_for(&selection, mounts);
+    let template = kernel
+        .is_none()
+        .then(|| design::kernel::find_template_for(&selection, mounts))
+        .flatten();
     Ok(Plan {
         origin,
         source: system,
         place: as_described,
-        kernel: matching_kernel(&design, &selection),
+        kernel,
+        template,
         design,
         selection,
     })
@@ -200,31 +230,38 @@ impl Plan {
         numeric: bool,
         variation: &Variation,
     ) -> Result<Box<dyn DesignEvaluator>, PlanError> {
-        match self.kernel {
-            Some(kernel) if !numeric => Ok(Box::new(KernelEvaluator::new(kernel, variation)?)),
-            None if !numeric => Err(PlanError::NoKernel {
+        match (self.kernel, self.template) {
+            (Some(kernel), _) if !numeric => Ok(Box::new(KernelEvaluator::new(kernel, variation)?)),
+            (None, Some(template)) if !numeric => {
+                self.check_selection()?;
+                Ok(Box::new(TemplateEvaluator::new(template, variation)?))
+            }
+            (None, None) if !numeric => Err(PlanError::NoKernel {
                 condition: self.selection.condition.name(),
                 solved: self.solved_names(),
                 mounts: self.design.gammas(self.set()).len(),
             }),
             _ => {
-                numeric::check(&self.design, &self.selection).map_err(|source| {
-                    PlanError::Selection {
-                        what: format!(
-                            "{}: {} condition, solving {}",
-                            self.origin,
-                            self.selection.condition.name(),
-                            self.solved_names()
-                        ),
-                        source,
-                    }
-                })?;
+                self.check_selection()?;
                 Ok(Box::new(NumericEvaluator::new(
                     variation,
                     self.selection.clone(),
                 )?))
             }
         }
+    }
+
+    /// An overdetermined or underdetermined selection is refused before the sweep starts.
+    fn check_selection(&self) -> Result<(), PlanError> {
+        numeric::check(&self.design, &self.selection).map_err(|source| PlanError::Selection {
+            what: format!(
+                "{}: {} condition, solving {}",
+                self.origin,
+                self.selection.condition.name(),
+                self.solved_names()
+            ),
+            source,
+        })
     }
 
     fn solved_names(&self) -> String {
