@@ -307,6 +307,14 @@ pub fn generate(spec_text: &str) -> Result<Vec<GeneratedFile>, String> {
                 ));
             }
             Err(refusal) => match crate::template::plan(&selection.system.equations, &r.solved) {
+                Ok(p) if r.unstable.is_some() => refused.push(RefusedSelection {
+                    spec: r.clone(),
+                    refusal,
+                    no_template: NoTemplate::Unstable {
+                        solutions: p.solutions(),
+                        reason: r.unstable.clone().unwrap_or_default(),
+                    },
+                }),
                 Ok(p) => {
                     return Err(format!(
                         "`{}` is listed as refused but has {} solutions: make it a kernel",

@@ -201,7 +201,11 @@ fn section_plane(out: &mut String, refused: &[RefusedSelection]) {
             r.spec.solved.join(", "),
             r.refusal.reason
         );
-        let _ = writeln!(out, "  - no finite answer either: {}", r.no_template);
+        let what = match r.no_template {
+            crate::template::NoTemplate::Unstable { .. } => "no template kernel either",
+            _ => "no finite answer either",
+        };
+        let _ = writeln!(out, "  - {what}: {}", r.no_template);
         for b in &r.refusal.blocking {
             let _ = writeln!(
                 out,

@@ -29,6 +29,10 @@ pub struct KernelSpec {
     /// Where the selection comes from, for the documentation.
     #[serde(default)]
     pub note: String,
+    /// In `[[refused]]` only: a selection with finitely many solutions whose template kernel
+    /// misses the stability targets of `cargo xtask stability`, and by how much.
+    #[serde(default)]
+    pub unstable: Option<String>,
 }
 
 /// A TRA alignment selection (Eqs. 30, B7–B9): three unknowns among τ and the frame inertia.

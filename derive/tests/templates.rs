@@ -16,6 +16,7 @@ fn selection(plane: Plane, mounts: usize, solved: &[&str]) -> (Selection, Vec<St
         plane,
         solved: solved.iter().map(|s| s.to_string()).collect(),
         note: String::new(),
+        unstable: None,
     };
     (Selection::new(&spec).unwrap(), spec.solved)
 }

@@ -1,7 +1,7 @@
 //! The numeric solver (`design::numeric::solve`) as a sweep evaluator: slow, general, and the
 //! independent reference that the kernels are measured and checked against.
 
-use crate::design::numeric::{self, NumericError, Selection};
+use crate::design::numeric::{self, NumericError, Selection, Solution};
 use crate::design::parameters::{GammaParameter, Unknown};
 use crate::sweep::evaluator::{
     DesignEvaluator, MAX_SOLVED, Root, Status, SweptSolved, check_swept,
@@ -53,6 +53,16 @@ impl NumericEvaluator {
     }
 }
 
+/// A solver's solution as a sweep row's root (its solved γ in the selection's order).
+pub(crate) fn root_of(s: &Solution) -> Root {
+    let mut solved_gamma = [0.0; MAX_SOLVED];
+    solved_gamma[..s.solved.len()].copy_from_slice(&s.solved);
+    Root {
+        lambda_rad2_per_s2: s.lambda,
+        solved_gamma,
+    }
+}
+
 impl DesignEvaluator for NumericEvaluator {
     fn name(&self) -> &str {
         "numeric"
@@ -75,14 +85,7 @@ impl DesignEvaluator for NumericEvaluator {
         match numeric::solve(&design, &self.selection) {
             Ok(solutions) => {
                 // The solver reports only converged roots with λ > 0, ascending in λ.
-                out.extend(solutions.iter().map(|s| {
-                    let mut solved_gamma = [0.0; MAX_SOLVED];
-                    solved_gamma[..s.solved.len()].copy_from_slice(&s.solved);
-                    Root {
-                        lambda_rad2_per_s2: s.lambda,
-                        solved_gamma,
-                    }
-                }));
+                out.extend(solutions.iter().map(root_of));
                 Status::Roots
             }
             Err(NumericError::NoRealRoot { non_positive, .. }) if non_positive > 0 => {

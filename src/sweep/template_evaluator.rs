@@ -5,8 +5,8 @@
 use crate::design::kernel::{self, KernelApplyError};
 use crate::design::parameters::GammaParameter;
 use crate::kernels::TemplateInfo;
-use crate::sweep::evaluator::{DesignEvaluator, MAX_SOLVED, Root, Status};
-use crate::sweep::numeric_evaluator::{NumericEvaluator, NumericSetupError};
+use crate::sweep::evaluator::{DesignEvaluator, Root, Status};
+use crate::sweep::numeric_evaluator::{NumericEvaluator, NumericSetupError, root_of};
 use crate::sweep::parameter::SweepParameter;
 use crate::sweep::variation::Variation;
 
@@ -52,14 +52,7 @@ impl DesignEvaluator for TemplateEvaluator {
         };
         match kernel::template_roots(&design, self.info) {
             Ok(roots) => {
-                out.extend(roots.solutions.iter().map(|s| {
-                    let mut solved_gamma = [0.0; MAX_SOLVED];
-                    solved_gamma[..s.solved.len()].copy_from_slice(&s.solved);
-                    Root {
-                        lambda_rad2_per_s2: s.lambda,
-                        solved_gamma,
-                    }
-                }));
+                out.extend(roots.solutions.iter().map(root_of));
                 Status::Roots
             }
             Err(KernelApplyError::NoPositiveRoot(_)) => Status::NoPositiveRoot,

@@ -31,8 +31,19 @@ impl TemplatePlan {
 /// Why a selection has no finite answer.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum NoTemplate {
-    PositiveDimensional { dimension: usize, free: Vec<String> },
-    Inconsistent { independent: usize, unknowns: usize },
+    PositiveDimensional {
+        dimension: usize,
+        free: Vec<String>,
+    },
+    Inconsistent {
+        independent: usize,
+        unknowns: usize,
+    },
+    /// Finitely many solutions, but the template kernel misses the stability targets.
+    Unstable {
+        solutions: usize,
+        reason: String,
+    },
     Failed(String),
 }
 
@@ -50,6 +61,11 @@ impl std::fmt::Display for NoTemplate {
             } => write!(
                 f,
                 "overdetermined: {independent} independent equations for {unknowns} unknowns (with λ) have no solution for generic inputs"
+            ),
+            NoTemplate::Unstable { solutions, reason } => write!(
+                f,
+                "{solutions} solutions, but the template kernel misses the stability targets \
+                 (median ≤ −12, p99 ≤ −8, failure rate ≤ 1e-4; generated/STABILITY.md): {reason}"
             ),
             NoTemplate::Failed(e) => write!(f, "{e}"),
         }
