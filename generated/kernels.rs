@@ -531,45 +531,8 @@ pub static TEMPLATE_KERNELS: &[TemplateInfo] = &[
         ],
         solutions: 4,
         template_size: (70, 74),
-        action: "ry_m1",
+        actions: &["ry_m1", "ry_m2"],
         eval: cond_i_general_plane_n4,
-    },
-    TemplateInfo {
-        name: "cond_i_same_mount_x_and_y_n4",
-        problem: Problem::ConditionI,
-        n_mounts: 4,
-        general_plane: false,
-        fixed: &["rx_m1", "ry_m1", "rz_m1", "rz_m2", "rx_m3", "ry_m3", "rz_m3", "rx_m4"],
-        solved: &["rx_m2", "ry_m2", "rz_m4", "ry_m4"],
-        inputs: &[
-            "kyy_m1",
-            "kzz_m1",
-            "kyz_m1",
-            "kyy_m2",
-            "kzz_m2",
-            "kyz_m2",
-            "kyy_m3",
-            "kzz_m3",
-            "kyz_m3",
-            "kyy_m4",
-            "kzz_m4",
-            "kyz_m4",
-            "rx_m1",
-            "ry_m1",
-            "rz_m1",
-            "rz_m2",
-            "rx_m3",
-            "ry_m3",
-            "rz_m3",
-            "rx_m4",
-            "ix_g1",
-            "ixy_g1",
-            "ixz_g1",
-        ],
-        solutions: 3,
-        template_size: (22, 25),
-        action: "rx_m2",
-        eval: cond_i_same_mount_x_and_y_n4,
     },
     TemplateInfo {
         name: "cond_i_general_plane_n3",
@@ -604,120 +567,204 @@ pub static TEMPLATE_KERNELS: &[TemplateInfo] = &[
         ],
         solutions: 4,
         template_size: (70, 74),
-        action: "ry_m1",
+        actions: &["ry_m1", "ry_m2"],
         eval: cond_i_general_plane_n3,
     },
     TemplateInfo {
-        name: "cond_i_general_plane_n5",
+        name: "cond_i_stiffness_m2_m4_n4",
         problem: Problem::ConditionI,
-        n_mounts: 5,
-        general_plane: true,
+        n_mounts: 4,
+        general_plane: false,
         fixed: &[
             "rx_m1",
+            "ry_m1",
             "rz_m1",
             "rx_m2",
+            "ry_m2",
+            "rz_m2",
             "rx_m3",
             "ry_m3",
             "rz_m3",
             "rx_m4",
-            "rx_m5",
-            "ry_m5",
-            "rz_m5",
+            "ry_m4",
+            "rz_m4",
         ],
-        solved: &["ry_m1", "ry_m2", "rz_m2", "ry_m4", "rz_m4"],
+        solved: &["ky_m2", "kz_m2", "ky_m4", "kz_m4"],
+        inputs: &[
+            "kyy_m1",
+            "kzz_m1",
+            "kyz_m1",
+            "dkyy_dky_m2",
+            "dkzz_dky_m2",
+            "dkyz_dky_m2",
+            "dkyy_dkz_m2",
+            "dkzz_dkz_m2",
+            "dkyz_dkz_m2",
+            "kyy_m3",
+            "kzz_m3",
+            "kyz_m3",
+            "dkyy_dky_m4",
+            "dkzz_dky_m4",
+            "dkyz_dky_m4",
+            "dkyy_dkz_m4",
+            "dkzz_dkz_m4",
+            "dkyz_dkz_m4",
+            "rx_m1",
+            "ry_m1",
+            "rz_m1",
+            "rx_m2",
+            "ry_m2",
+            "rz_m2",
+            "rx_m3",
+            "ry_m3",
+            "rz_m3",
+            "rx_m4",
+            "ry_m4",
+            "rz_m4",
+            "ix_g1",
+            "ixy_g1",
+            "ixz_g1",
+        ],
+        solutions: 1,
+        template_size: (5, 6),
+        actions: &["ky_m2", "kz_m2"],
+        eval: cond_i_stiffness_m2_m4_n4,
+    },
+    TemplateInfo {
+        name: "cond_i_general_plane_stiffness_m2_m4_n4",
+        problem: Problem::ConditionI,
+        n_mounts: 4,
+        general_plane: true,
+        fixed: &[
+            "rx_m1",
+            "ry_m1",
+            "rz_m1",
+            "rx_m2",
+            "ry_m2",
+            "rz_m2",
+            "rx_m3",
+            "ry_m3",
+            "rz_m3",
+            "rx_m4",
+            "ry_m4",
+            "rz_m4",
+        ],
+        solved: &["kx_m2", "ky_m2", "kz_m2", "ky_m4", "kz_m4"],
         inputs: &[
             "kyy_m1",
             "kzz_m1",
             "kxy_m1",
             "kxz_m1",
             "kyz_m1",
-            "kyy_m2",
-            "kzz_m2",
-            "kxy_m2",
-            "kxz_m2",
-            "kyz_m2",
+            "dkyy_dkx_m2",
+            "dkzz_dkx_m2",
+            "dkxy_dkx_m2",
+            "dkxz_dkx_m2",
+            "dkyz_dkx_m2",
+            "dkyy_dky_m2",
+            "dkzz_dky_m2",
+            "dkxy_dky_m2",
+            "dkxz_dky_m2",
+            "dkyz_dky_m2",
+            "dkyy_dkz_m2",
+            "dkzz_dkz_m2",
+            "dkxy_dkz_m2",
+            "dkxz_dkz_m2",
+            "dkyz_dkz_m2",
             "kyy_m3",
             "kzz_m3",
             "kxy_m3",
             "kxz_m3",
             "kyz_m3",
-            "kyy_m4",
-            "kzz_m4",
-            "kxy_m4",
-            "kxz_m4",
-            "kyz_m4",
-            "kyy_m5",
-            "kzz_m5",
-            "kxy_m5",
-            "kxz_m5",
-            "kyz_m5",
+            "kx_m4",
+            "dkyy_dkx_m4",
+            "dkzz_dkx_m4",
+            "dkxy_dkx_m4",
+            "dkxz_dkx_m4",
+            "dkyz_dkx_m4",
+            "dkyy_dky_m4",
+            "dkzz_dky_m4",
+            "dkxy_dky_m4",
+            "dkxz_dky_m4",
+            "dkyz_dky_m4",
+            "dkyy_dkz_m4",
+            "dkzz_dkz_m4",
+            "dkxy_dkz_m4",
+            "dkxz_dkz_m4",
+            "dkyz_dkz_m4",
             "rx_m1",
+            "ry_m1",
+            "rz_m1",
+            "rx_m2",
+            "ry_m2",
+            "rz_m2",
+            "rx_m3",
+            "ry_m3",
+            "rz_m3",
+            "rx_m4",
+            "ry_m4",
+            "rz_m4",
+            "ix_g1",
+            "ixy_g1",
+            "ixz_g1",
+        ],
+        solutions: 1,
+        template_size: (6, 7),
+        actions: &["kx_m2", "ky_m2"],
+        eval: cond_i_general_plane_stiffness_m2_m4_n4,
+    },
+    TemplateInfo {
+        name: "cond_i_mixed_stiffness_location_n4",
+        problem: Problem::ConditionI,
+        n_mounts: 4,
+        general_plane: false,
+        fixed: &[
+            "rx_m1",
+            "ry_m1",
             "rz_m1",
             "rx_m2",
             "rx_m3",
             "ry_m3",
             "rz_m3",
             "rx_m4",
-            "rx_m5",
-            "ry_m5",
-            "rz_m5",
+            "ry_m4",
+            "rz_m4",
+        ],
+        solved: &["ry_m2", "rz_m2", "ky_m4", "kz_m4"],
+        inputs: &[
+            "kyy_m1",
+            "kzz_m1",
+            "kyz_m1",
+            "kyy_m2",
+            "kzz_m2",
+            "kyz_m2",
+            "kyy_m3",
+            "kzz_m3",
+            "kyz_m3",
+            "dkyy_dky_m4",
+            "dkzz_dky_m4",
+            "dkyz_dky_m4",
+            "dkyy_dkz_m4",
+            "dkzz_dkz_m4",
+            "dkyz_dkz_m4",
+            "rx_m1",
+            "ry_m1",
+            "rz_m1",
+            "rx_m2",
+            "rx_m3",
+            "ry_m3",
+            "rz_m3",
+            "rx_m4",
+            "ry_m4",
+            "rz_m4",
             "ix_g1",
             "ixy_g1",
             "ixz_g1",
         ],
-        solutions: 4,
-        template_size: (70, 74),
-        action: "ry_m1",
-        eval: cond_i_general_plane_n5,
-    },
-    TemplateInfo {
-        name: "frame_general_plane_n4",
-        problem: Problem::Frame,
-        n_mounts: 4,
-        general_plane: true,
-        fixed: &["rx_b1", "rz_b1", "rx_b2", "rx_b3", "ry_b3", "rz_b3", "rx_b4"],
-        solved: &["ry_b1", "ry_b2", "rz_b2", "ry_b4", "rz_b4"],
-        inputs: &[
-            "kyy_b1",
-            "kzz_b1",
-            "kxy_b1",
-            "kxz_b1",
-            "kyz_b1",
-            "kyy_b2",
-            "kzz_b2",
-            "kxy_b2",
-            "kxz_b2",
-            "kyz_b2",
-            "kyy_b3",
-            "kzz_b3",
-            "kxy_b3",
-            "kxz_b3",
-            "kyz_b3",
-            "kyy_b4",
-            "kzz_b4",
-            "kxy_b4",
-            "kxz_b4",
-            "kyz_b4",
-            "rx_b1",
-            "rz_b1",
-            "rx_b2",
-            "rx_b3",
-            "ry_b3",
-            "rz_b3",
-            "rx_b4",
-            "ix_g2",
-            "ixy_g2",
-            "ixz_g2",
-            "k24_g2m",
-            "k34_g2m",
-            "k44_g2m",
-            "k54_g2m",
-            "k64_g2m",
-        ],
-        solutions: 4,
-        template_size: (70, 74),
-        action: "ry_b1",
-        eval: frame_general_plane_n4,
+        solutions: 2,
+        template_size: (18, 20),
+        actions: &["ry_m2", "rz_m2"],
+        eval: cond_i_mixed_stiffness_location_n4,
     },
 ];
 /// Every generated TRA alignment kernel (Eqs. 30a–c), for dispatch by name.
@@ -4101,9 +4148,9 @@ fn lu_solve_4<V: Lane>(lu: &Lu<V, 4>, b: &[V; 4]) -> [V; 4] {
 }
 /// Condition (i), Eq. (16a) for 4 powertrain mounts (General plane) — tilted mounts (fully populated K_mi): ry·rz and squares enter (17e) and (17f) — elimination-template kernel.
 ///
-/// No closed form (3 equations are nonlinear in the solved locations and at most one may be (keeping (17d) as the quadratic row)). The 6 equations (17a), (17b), (17c), (17d), (17e), (17f) have 4 solutions over C generically (Gröbner basis over Z_p, grevlex, checked over several primes and instances); template 70×74 (shifted equations × monomials: 64 excessive, 6 reducible, 4 basis), action unknown ry_m1.
+/// No closed form (3 equations are nonlinear in the solved locations and at most one may be (keeping (17d) as the quadratic row)). The 6 equations (17a), (17b), (17c), (17d), (17e), (17f) have 4 solutions over C generically (Gröbner basis over Z_p, grevlex, checked over several primes and instances); template 70×74 (shifted equations × monomials: 61 excessive, 9 reducible, 4 basis), action: a fixed linear form of every unknown.
 ///
-/// Non-dimensionalised (lengths by the largest fixed location, λ by k L²/I), filled, eliminated by LU with partial pivoting; the real eigenvalues of the action matrix give the roots, eigenvectors the unknowns; each real root gets two Newton steps on the selection's own equations and is kept only if its residual vanishes.
+/// Non-dimensionalised (lengths by the largest fixed location, λ by k L²/I), filled, eliminated by LU with partial pivoting; the action matrix is a fixed linear form of the multiplication matrices of every unknown (one unknown may take the same value at every solution), its real eigenvalues give the real roots, its eigenvectors the unknowns; each real root gets two Newton steps on the selection's own equations and is kept only if its residual vanishes.
 ///
 /// Fixed: rx_m1, rz_m1, rx_m2, rx_m3, ry_m3, rz_m3, rx_m4.
 ///
@@ -4286,7 +4333,7 @@ static COND_I_GENERAL_PLANE_N4_TABLES: TemplateTables = TemplateTables {
     n_rows: 70,
     n_cols: 74,
     n_elim: 70,
-    n_reducible: 6,
+    n_reducible: 9,
     fill: &[
         (0, 50, 0),
         (0, 23, 1),
@@ -4294,19 +4341,19 @@ static COND_I_GENERAL_PLANE_N4_TABLES: TemplateTables = TemplateTables {
         (0, 7, 3),
         (0, 5, 4),
         (0, 4, 5),
-        (1, 64, 0),
+        (1, 61, 0),
         (1, 26, 1),
         (1, 16, 2),
         (1, 13, 3),
         (1, 11, 4),
         (1, 10, 5),
-        (2, 65, 0),
+        (2, 63, 0),
         (2, 30, 1),
         (2, 26, 2),
         (2, 23, 3),
         (2, 21, 4),
         (2, 20, 5),
-        (3, 66, 0),
+        (3, 65, 0),
         (3, 44, 1),
         (3, 41, 2),
         (3, 38, 3),
@@ -4324,19 +4371,19 @@ static COND_I_GENERAL_PLANE_N4_TABLES: TemplateTables = TemplateTables {
         (5, 8, 3),
         (5, 6, 4),
         (5, 5, 5),
-        (6, 53, 0),
+        (6, 62, 0),
         (6, 27, 1),
         (6, 17, 2),
         (6, 14, 3),
         (6, 12, 4),
         (6, 11, 5),
-        (7, 56, 0),
+        (7, 64, 0),
         (7, 31, 1),
         (7, 27, 2),
         (7, 24, 3),
         (7, 22, 4),
         (7, 21, 5),
-        (8, 60, 0),
+        (8, 66, 0),
         (8, 45, 1),
         (8, 42, 2),
         (8, 39, 3),
@@ -4348,47 +4395,47 @@ static COND_I_GENERAL_PLANE_N4_TABLES: TemplateTables = TemplateTables {
         (9, 9, 3),
         (9, 8, 4),
         (9, 7, 5),
-        (10, 54, 0),
+        (10, 53, 0),
         (10, 28, 1),
         (10, 18, 2),
         (10, 15, 3),
         (10, 14, 4),
         (10, 13, 5),
-        (11, 57, 0),
+        (11, 55, 0),
         (11, 32, 1),
         (11, 28, 2),
         (11, 25, 3),
         (11, 24, 4),
         (11, 23, 5),
-        (12, 61, 0),
+        (12, 58, 0),
         (12, 46, 1),
         (12, 43, 2),
         (12, 40, 3),
         (12, 39, 4),
         (12, 38, 5),
-        (13, 55, 0),
+        (13, 54, 0),
         (13, 29, 1),
         (13, 19, 2),
         (13, 18, 3),
         (13, 17, 4),
         (13, 16, 5),
-        (14, 58, 0),
+        (14, 56, 0),
         (14, 33, 1),
         (14, 29, 2),
         (14, 28, 3),
         (14, 27, 4),
         (14, 26, 5),
-        (15, 62, 0),
+        (15, 59, 0),
         (15, 43, 3),
         (15, 42, 4),
         (15, 41, 5),
-        (16, 59, 0),
+        (16, 57, 0),
         (16, 34, 1),
         (16, 33, 2),
         (16, 32, 3),
         (16, 31, 4),
         (16, 30, 5),
-        (17, 63, 0),
+        (17, 60, 0),
         (17, 46, 3),
         (17, 45, 4),
         (17, 44, 5),
@@ -4399,41 +4446,41 @@ static COND_I_GENERAL_PLANE_N4_TABLES: TemplateTables = TemplateTables {
         (18, 68, 10),
         (18, 67, 11),
         (19, 67, 6),
-        (19, 65, 7),
-        (19, 64, 8),
+        (19, 63, 7),
+        (19, 61, 8),
         (19, 50, 9),
         (19, 48, 10),
         (19, 47, 11),
         (20, 68, 6),
-        (20, 56, 7),
-        (20, 53, 8),
+        (20, 64, 7),
+        (20, 62, 8),
         (20, 51, 9),
         (20, 49, 10),
         (20, 48, 11),
         (21, 69, 6),
-        (21, 57, 7),
-        (21, 54, 8),
+        (21, 55, 7),
+        (21, 53, 8),
         (21, 52, 9),
         (21, 51, 10),
         (21, 50, 11),
         (22, 73, 6),
-        (22, 58, 7),
-        (22, 55, 8),
-        (22, 54, 9),
-        (22, 53, 10),
-        (22, 64, 11),
+        (22, 56, 7),
+        (22, 54, 8),
+        (22, 53, 9),
+        (22, 62, 10),
+        (22, 61, 11),
         (23, 72, 6),
-        (23, 59, 7),
-        (23, 58, 8),
-        (23, 57, 9),
-        (23, 56, 10),
-        (23, 65, 11),
+        (23, 57, 7),
+        (23, 56, 8),
+        (23, 55, 9),
+        (23, 64, 10),
+        (23, 63, 11),
         (24, 71, 6),
-        (24, 63, 7),
-        (24, 62, 8),
-        (24, 61, 9),
-        (24, 60, 10),
-        (24, 66, 11),
+        (24, 60, 7),
+        (24, 59, 8),
+        (24, 58, 9),
+        (24, 66, 10),
+        (24, 65, 11),
         (25, 47, 6),
         (25, 20, 7),
         (25, 10, 8),
@@ -4452,19 +4499,19 @@ static COND_I_GENERAL_PLANE_N4_TABLES: TemplateTables = TemplateTables {
         (27, 7, 9),
         (27, 5, 10),
         (27, 4, 11),
-        (28, 64, 6),
+        (28, 61, 6),
         (28, 26, 7),
         (28, 16, 8),
         (28, 13, 9),
         (28, 11, 10),
         (28, 10, 11),
-        (29, 65, 6),
+        (29, 63, 6),
         (29, 30, 7),
         (29, 26, 8),
         (29, 23, 9),
         (29, 21, 10),
         (29, 20, 11),
-        (30, 66, 6),
+        (30, 65, 6),
         (30, 44, 7),
         (30, 41, 8),
         (30, 38, 9),
@@ -4482,19 +4529,19 @@ static COND_I_GENERAL_PLANE_N4_TABLES: TemplateTables = TemplateTables {
         (32, 8, 9),
         (32, 6, 10),
         (32, 5, 11),
-        (33, 53, 6),
+        (33, 62, 6),
         (33, 27, 7),
         (33, 17, 8),
         (33, 14, 9),
         (33, 12, 10),
         (33, 11, 11),
-        (34, 56, 6),
+        (34, 64, 6),
         (34, 31, 7),
         (34, 27, 8),
         (34, 24, 9),
         (34, 22, 10),
         (34, 21, 11),
-        (35, 60, 6),
+        (35, 66, 6),
         (35, 45, 7),
         (35, 42, 8),
         (35, 39, 9),
@@ -4506,47 +4553,47 @@ static COND_I_GENERAL_PLANE_N4_TABLES: TemplateTables = TemplateTables {
         (36, 9, 9),
         (36, 8, 10),
         (36, 7, 11),
-        (37, 54, 6),
+        (37, 53, 6),
         (37, 28, 7),
         (37, 18, 8),
         (37, 15, 9),
         (37, 14, 10),
         (37, 13, 11),
-        (38, 57, 6),
+        (38, 55, 6),
         (38, 32, 7),
         (38, 28, 8),
         (38, 25, 9),
         (38, 24, 10),
         (38, 23, 11),
-        (39, 61, 6),
+        (39, 58, 6),
         (39, 46, 7),
         (39, 43, 8),
         (39, 40, 9),
         (39, 39, 10),
         (39, 38, 11),
-        (40, 55, 6),
+        (40, 54, 6),
         (40, 29, 7),
         (40, 19, 8),
         (40, 18, 9),
         (40, 17, 10),
         (40, 16, 11),
-        (41, 58, 6),
+        (41, 56, 6),
         (41, 33, 7),
         (41, 29, 8),
         (41, 28, 9),
         (41, 27, 10),
         (41, 26, 11),
-        (42, 62, 6),
+        (42, 59, 6),
         (42, 43, 9),
         (42, 42, 10),
         (42, 41, 11),
-        (43, 59, 6),
+        (43, 57, 6),
         (43, 34, 7),
         (43, 33, 8),
         (43, 32, 9),
         (43, 31, 10),
         (43, 30, 11),
-        (44, 63, 6),
+        (44, 60, 6),
         (44, 46, 9),
         (44, 45, 10),
         (44, 44, 11),
@@ -4556,7 +4603,7 @@ static COND_I_GENERAL_PLANE_N4_TABLES: TemplateTables = TemplateTables {
         (45, 69, 15),
         (45, 68, 16),
         (45, 67, 17),
-        (46, 60, 12),
+        (46, 66, 12),
         (46, 45, 13),
         (46, 42, 14),
         (46, 39, 15),
@@ -4568,62 +4615,62 @@ static COND_I_GENERAL_PLANE_N4_TABLES: TemplateTables = TemplateTables {
         (47, 9, 15),
         (47, 8, 16),
         (47, 7, 17),
-        (48, 54, 12),
+        (48, 53, 12),
         (48, 28, 13),
         (48, 18, 14),
         (48, 15, 15),
         (48, 14, 16),
         (48, 13, 17),
-        (49, 57, 12),
+        (49, 55, 12),
         (49, 32, 13),
         (49, 28, 14),
         (49, 25, 15),
         (49, 24, 16),
         (49, 23, 17),
-        (50, 61, 12),
+        (50, 58, 12),
         (50, 46, 13),
         (50, 43, 14),
         (50, 40, 15),
         (50, 39, 16),
         (50, 38, 17),
-        (51, 55, 12),
+        (51, 54, 12),
         (51, 29, 13),
         (51, 19, 14),
         (51, 18, 15),
         (51, 17, 16),
         (51, 16, 17),
-        (52, 58, 12),
+        (52, 56, 12),
         (52, 33, 13),
         (52, 29, 14),
         (52, 28, 15),
         (52, 27, 16),
         (52, 26, 17),
-        (53, 62, 12),
+        (53, 59, 12),
         (53, 43, 15),
         (53, 42, 16),
         (53, 41, 17),
-        (54, 59, 12),
+        (54, 57, 12),
         (54, 34, 13),
         (54, 33, 14),
         (54, 32, 15),
         (54, 31, 16),
         (54, 30, 17),
-        (55, 63, 12),
+        (55, 60, 12),
         (55, 46, 15),
         (55, 45, 16),
         (55, 44, 17),
         (56, 70, 18),
         (56, 71, 19),
-        (56, 59, 20),
-        (56, 58, 21),
-        (56, 55, 22),
+        (56, 57, 20),
+        (56, 56, 21),
+        (56, 54, 22),
         (56, 52, 23),
         (56, 51, 24),
         (56, 49, 25),
         (56, 67, 26),
         (56, 47, 27),
         (57, 67, 18),
-        (57, 66, 19),
+        (57, 65, 19),
         (57, 30, 20),
         (57, 26, 21),
         (57, 16, 22),
@@ -4633,7 +4680,7 @@ static COND_I_GENERAL_PLANE_N4_TABLES: TemplateTables = TemplateTables {
         (57, 47, 26),
         (57, 0, 27),
         (58, 68, 18),
-        (58, 60, 19),
+        (58, 66, 19),
         (58, 31, 20),
         (58, 27, 21),
         (58, 17, 22),
@@ -4643,7 +4690,7 @@ static COND_I_GENERAL_PLANE_N4_TABLES: TemplateTables = TemplateTables {
         (58, 48, 26),
         (58, 1, 27),
         (59, 69, 18),
-        (59, 61, 19),
+        (59, 58, 19),
         (59, 32, 20),
         (59, 28, 21),
         (59, 18, 22),
@@ -4653,20 +4700,20 @@ static COND_I_GENERAL_PLANE_N4_TABLES: TemplateTables = TemplateTables {
         (59, 50, 26),
         (59, 4, 27),
         (60, 73, 18),
-        (60, 62, 19),
+        (60, 59, 19),
         (60, 33, 20),
         (60, 29, 21),
         (60, 19, 22),
         (60, 15, 23),
         (60, 14, 24),
         (60, 12, 25),
-        (60, 64, 26),
+        (60, 61, 26),
         (60, 10, 27),
         (61, 68, 28),
-        (61, 60, 29),
-        (61, 56, 30),
+        (61, 66, 29),
+        (61, 64, 30),
         (61, 31, 31),
-        (61, 53, 32),
+        (61, 62, 32),
         (61, 27, 33),
         (61, 51, 34),
         (61, 8, 35),
@@ -4674,10 +4721,10 @@ static COND_I_GENERAL_PLANE_N4_TABLES: TemplateTables = TemplateTables {
         (61, 6, 37),
         (61, 48, 38),
         (62, 69, 28),
-        (62, 61, 29),
-        (62, 57, 30),
+        (62, 58, 29),
+        (62, 55, 30),
         (62, 32, 31),
-        (62, 54, 32),
+        (62, 53, 32),
         (62, 28, 33),
         (62, 52, 34),
         (62, 9, 35),
@@ -4685,33 +4732,33 @@ static COND_I_GENERAL_PLANE_N4_TABLES: TemplateTables = TemplateTables {
         (62, 8, 37),
         (62, 50, 38),
         (63, 73, 28),
-        (63, 62, 29),
-        (63, 58, 30),
+        (63, 59, 29),
+        (63, 56, 30),
         (63, 33, 31),
-        (63, 55, 32),
+        (63, 54, 32),
         (63, 29, 33),
-        (63, 54, 34),
+        (63, 53, 34),
         (63, 15, 35),
-        (63, 53, 36),
+        (63, 62, 36),
         (63, 14, 37),
-        (63, 64, 38),
+        (63, 61, 38),
         (64, 72, 28),
-        (64, 63, 29),
-        (64, 59, 30),
+        (64, 60, 29),
+        (64, 57, 30),
         (64, 34, 31),
-        (64, 58, 32),
+        (64, 56, 32),
         (64, 33, 33),
-        (64, 57, 34),
+        (64, 55, 34),
         (64, 25, 35),
-        (64, 56, 36),
+        (64, 64, 36),
         (64, 24, 37),
-        (64, 65, 38),
+        (64, 63, 38),
         (65, 70, 39),
         (65, 71, 40),
         (65, 72, 41),
         (65, 73, 42),
-        (65, 58, 43),
-        (65, 55, 44),
+        (65, 56, 43),
+        (65, 54, 44),
         (65, 69, 45),
         (65, 68, 46),
         (65, 51, 47),
@@ -4719,9 +4766,9 @@ static COND_I_GENERAL_PLANE_N4_TABLES: TemplateTables = TemplateTables {
         (65, 67, 49),
         (65, 47, 50),
         (66, 67, 39),
-        (66, 66, 40),
-        (66, 65, 41),
-        (66, 64, 42),
+        (66, 65, 40),
+        (66, 63, 41),
+        (66, 61, 42),
         (66, 26, 43),
         (66, 16, 44),
         (66, 50, 45),
@@ -4731,9 +4778,9 @@ static COND_I_GENERAL_PLANE_N4_TABLES: TemplateTables = TemplateTables {
         (66, 47, 49),
         (66, 0, 50),
         (67, 68, 39),
-        (67, 60, 40),
-        (67, 56, 41),
-        (67, 53, 42),
+        (67, 66, 40),
+        (67, 64, 41),
+        (67, 62, 42),
         (67, 27, 43),
         (67, 17, 44),
         (67, 51, 45),
@@ -4743,9 +4790,9 @@ static COND_I_GENERAL_PLANE_N4_TABLES: TemplateTables = TemplateTables {
         (67, 48, 49),
         (67, 1, 50),
         (68, 69, 39),
-        (68, 61, 40),
-        (68, 57, 41),
-        (68, 54, 42),
+        (68, 58, 40),
+        (68, 55, 41),
+        (68, 53, 42),
         (68, 28, 43),
         (68, 18, 44),
         (68, 52, 45),
@@ -4755,28 +4802,32 @@ static COND_I_GENERAL_PLANE_N4_TABLES: TemplateTables = TemplateTables {
         (68, 50, 49),
         (68, 4, 50),
         (69, 73, 39),
-        (69, 62, 40),
-        (69, 58, 41),
-        (69, 55, 42),
+        (69, 59, 40),
+        (69, 56, 41),
+        (69, 54, 42),
         (69, 29, 43),
         (69, 19, 44),
-        (69, 54, 45),
-        (69, 53, 46),
+        (69, 53, 45),
+        (69, 62, 46),
         (69, 14, 47),
         (69, 12, 48),
-        (69, 64, 49),
+        (69, 61, 49),
         (69, 10, 50),
     ],
-    action: &[
-        Reduced::Reducible(3),
+    multiplication: &[
+        Reduced::Reducible(6),
+        Reduced::Reducible(4),
         Reduced::Reducible(2),
-        Reduced::Reducible(1),
         Reduced::Reducible(0),
+        Reduced::Reducible(7),
+        Reduced::Reducible(5),
+        Reduced::Reducible(3),
+        Reduced::Reducible(1),
     ],
     readout: &[
-        Reduced::Reducible(3),
-        Reduced::Reducible(4),
-        Reduced::Reducible(5),
+        Reduced::Reducible(6),
+        Reduced::Reducible(7),
+        Reduced::Reducible(8),
         Reduced::Basis(3),
         Reduced::Basis(2),
         Reduced::Basis(1),
@@ -4787,266 +4838,11 @@ static COND_I_GENERAL_PLANE_N4_TABLES: TemplateTables = TemplateTables {
     ],
     inertia_inputs: &[27, 28, 29],
 };
-/// Condition (i), Eq. (16a) for 4 powertrain mounts (Mounting plane) — rx and ry of the same mount multiply in (17e) and (17f) — elimination-template kernel.
-///
-/// No closed form (3 equations are nonlinear in the solved locations and at most one may be (keeping (17d) as the quadratic row)). The 5 equations (17b), (17c), (17d), (17e), (17f) have 3 solutions over C generically (Gröbner basis over Z_p, grevlex, checked over several primes and instances); template 22×25 (shifted equations × monomials: 17 excessive, 5 reducible, 3 basis), action unknown rx_m2.
-///
-/// Non-dimensionalised (lengths by the largest fixed location, λ by k L²/I), filled, eliminated by LU with partial pivoting; the real eigenvalues of the action matrix give the roots, eigenvectors the unknowns; each real root gets two Newton steps on the selection's own equations and is kept only if its residual vanishes.
-///
-/// Fixed: rx_m1, ry_m1, rz_m1, rz_m2, rx_m3, ry_m3, rz_m3, rx_m4.
-///
-/// Solved: rx_m2, ry_m2, rz_m4, ry_m4, λ.
-///
-/// Inputs in order: kyy_m1 [N/m], kzz_m1 [N/m], kyz_m1 [N/m], kyy_m2 [N/m], kzz_m2 [N/m], kyz_m2 [N/m], kyy_m3 [N/m], kzz_m3 [N/m], kyz_m3 [N/m], kyy_m4 [N/m], kzz_m4 [N/m], kyz_m4 [N/m], rx_m1 [m], ry_m1 [m], rz_m1 [m], rz_m2 [m], rx_m3 [m], ry_m3 [m], rz_m3 [m], rx_m4 [m], ix_g1 [kg·m²], ixy_g1 [kg·m²], ixz_g1 [kg·m²].
-pub fn cond_i_same_mount_x_and_y_n4(
-    inputs: &[f64],
-) -> Result<TemplateSolution, KernelError> {
-    let p = check_inputs::<23>(inputs)?;
-    let raw = cond_i_same_mount_x_and_y_n4_coefficients(&p);
-    Ok(solve_template(&COND_I_SAME_MOUNT_X_AND_Y_N4_TABLES, &p, &raw))
-}
-fn cond_i_same_mount_x_and_y_n4_coefficients(p: &[f64; 23]) -> [f64; 27] {
-    let mut o = [0.0_f64; 27];
-    let mut t = [0.0_f64; 20];
-    o[0] = p[2] * p[13];
-    o[24] = p[8] * p[17];
-    o[21] = p[0] * p[14];
-    t[3] = p[3] * p[15];
-    o[8] = p[6] * p[18];
-    o[2] = o[21] + t[3] + o[8];
-    o[2] = -(o[2]);
-    o[0] = o[0] + o[24] + o[2];
-    o[2] = -(p[9]);
-    o[9] = p[1] * p[13];
-    o[15] = p[7] * p[17];
-    t[8] = p[2] * p[14];
-    o[19] = p[5] * p[15];
-    o[4] = p[8] * p[18];
-    o[4] = t[8] + o[19] + o[4];
-    o[4] = -(o[4]);
-    o[4] = o[9] + o[15] + o[4];
-    o[6] = -(p[11]);
-    o[11] = p[14] * p[14];
-    o[11] = p[0] * o[11];
-    o[13] = (-2.0) * t[8];
-    o[9] = o[9] + o[13];
-    o[13] = p[13] * o[9];
-    o[9] = p[15] * p[15];
-    o[9] = p[3] * o[9];
-    o[17] = p[17] * p[17];
-    o[17] = p[7] * o[17];
-    o[25] = (-2.0) * o[24];
-    o[8] = o[8] + o[25];
-    o[25] = p[18] * o[8];
-    o[8] = o[11] + o[13] + o[9] + o[17] + o[25];
-    o[9] = -(p[20]);
-    o[11] = p[11] * (-2.0);
-    o[13] = (-2.0) * o[19];
-    o[17] = p[12] * t[8];
-    o[25] = p[16] * p[18];
-    t[8] = p[8] * o[25];
-    t[16] = p[12] * p[13];
-    o[18] = p[1] * t[16];
-    o[15] = p[16] * o[15];
-    o[15] = o[18] + o[15];
-    o[18] = -(o[15]);
-    o[15] = o[17] + t[8] + o[18];
-    t[8] = -(p[19]);
-    o[17] = p[10] * t[8];
-    o[18] = p[11] * p[19];
-    o[20] = -(p[4]);
-    t[16] = p[2] * t[16];
-    o[24] = p[16] * o[24];
-    o[21] = p[12] * o[21];
-    o[25] = p[6] * o[25];
-    o[21] = o[21] + o[25];
-    o[25] = -(o[21]);
-    o[21] = t[16] + o[24] + o[25];
-    o[24] = p[9] * t[8];
-    o[25] = -(t[3]);
-    o[1] = p[11];
-    o[3] = p[5];
-    o[5] = p[10];
-    o[7] = p[4];
-    o[10] = p[10];
-    o[12] = p[9];
-    o[14] = p[4];
-    o[16] = p[21];
-    o[22] = p[22];
-    o[23] = o[18];
-    o[26] = p[5];
-    o
-}
-static COND_I_SAME_MOUNT_X_AND_Y_N4_TABLES: TemplateTables = TemplateTables {
-    unknowns: &[
-        UnknownKind::Length,
-        UnknownKind::Length,
-        UnknownKind::Length,
-        UnknownKind::Length,
-        UnknownKind::Lambda,
-    ],
-    term_equation: &[
-        0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 2, 2, 2, 3, 3, 3, 3, 3, 3, 4, 4, 4, 4, 4, 4,
-    ],
-    term_exponents: &[
-        [0, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 1, 0, 0, 0, 0],
-        [0, 0, 1, 0, 0, 0, 0, 0],
-        [0, 1, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 1, 0, 0, 0, 0],
-        [0, 0, 1, 0, 0, 0, 0, 0],
-        [0, 1, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 1, 0, 0, 0],
-        [0, 0, 0, 2, 0, 0, 0, 0],
-        [0, 0, 1, 1, 0, 0, 0, 0],
-        [0, 0, 2, 0, 0, 0, 0, 0],
-        [0, 1, 0, 0, 0, 0, 0, 0],
-        [0, 2, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 1, 0, 0, 0],
-        [0, 0, 0, 1, 0, 0, 0, 0],
-        [0, 0, 1, 0, 0, 0, 0, 0],
-        [1, 0, 0, 0, 0, 0, 0, 0],
-        [1, 1, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 1, 0, 0, 0],
-        [0, 0, 0, 1, 0, 0, 0, 0],
-        [0, 0, 1, 0, 0, 0, 0, 0],
-        [1, 0, 0, 0, 0, 0, 0, 0],
-        [1, 1, 0, 0, 0, 0, 0, 0],
-    ],
-    n_equations: 5,
-    n_rows: 22,
-    n_cols: 25,
-    n_elim: 22,
-    n_reducible: 5,
-    fill: &[
-        (0, 22, 0),
-        (0, 24, 1),
-        (0, 21, 2),
-        (0, 20, 3),
-        (1, 19, 0),
-        (1, 17, 1),
-        (1, 8, 2),
-        (1, 6, 3),
-        (2, 20, 0),
-        (2, 11, 1),
-        (2, 9, 2),
-        (2, 7, 3),
-        (3, 21, 0),
-        (3, 12, 1),
-        (3, 10, 2),
-        (3, 9, 3),
-        (4, 24, 0),
-        (4, 13, 1),
-        (4, 12, 2),
-        (4, 11, 3),
-        (5, 23, 0),
-        (5, 16, 1),
-        (5, 15, 2),
-        (5, 14, 3),
-        (6, 6, 0),
-        (6, 3, 1),
-        (6, 1, 2),
-        (6, 0, 3),
-        (7, 8, 0),
-        (7, 4, 1),
-        (7, 2, 2),
-        (7, 1, 3),
-        (8, 17, 0),
-        (8, 5, 1),
-        (8, 4, 2),
-        (8, 3, 3),
-        (9, 22, 4),
-        (9, 24, 5),
-        (9, 21, 6),
-        (9, 20, 7),
-        (10, 19, 4),
-        (10, 17, 5),
-        (10, 8, 6),
-        (10, 6, 7),
-        (11, 20, 4),
-        (11, 11, 5),
-        (11, 9, 6),
-        (11, 7, 7),
-        (12, 6, 4),
-        (12, 3, 5),
-        (12, 1, 6),
-        (12, 0, 7),
-        (13, 8, 4),
-        (13, 4, 5),
-        (13, 2, 6),
-        (13, 1, 7),
-        (14, 22, 8),
-        (14, 23, 9),
-        (14, 13, 10),
-        (14, 12, 11),
-        (14, 10, 12),
-        (14, 20, 13),
-        (14, 7, 14),
-        (15, 19, 8),
-        (15, 18, 9),
-        (15, 5, 10),
-        (15, 4, 11),
-        (15, 2, 12),
-        (15, 6, 13),
-        (15, 0, 14),
-        (16, 22, 15),
-        (16, 23, 16),
-        (16, 24, 17),
-        (16, 21, 18),
-        (16, 19, 19),
-        (16, 6, 20),
-        (17, 20, 15),
-        (17, 14, 16),
-        (17, 11, 17),
-        (17, 9, 18),
-        (17, 6, 19),
-        (17, 0, 20),
-        (18, 21, 15),
-        (18, 15, 16),
-        (18, 12, 17),
-        (18, 10, 18),
-        (18, 8, 19),
-        (18, 1, 20),
-        (19, 20, 21),
-        (19, 14, 22),
-        (19, 11, 23),
-        (19, 9, 24),
-        (19, 6, 25),
-        (19, 0, 26),
-        (20, 21, 21),
-        (20, 15, 22),
-        (20, 12, 23),
-        (20, 10, 24),
-        (20, 8, 25),
-        (20, 1, 26),
-        (21, 24, 21),
-        (21, 16, 22),
-        (21, 13, 23),
-        (21, 12, 24),
-        (21, 17, 25),
-        (21, 3, 26),
-    ],
-    action: &[Reduced::Reducible(2), Reduced::Reducible(1), Reduced::Reducible(0)],
-    readout: &[
-        Reduced::Reducible(2),
-        Reduced::Reducible(3),
-        Reduced::Reducible(4),
-        Reduced::Basis(2),
-        Reduced::Basis(1),
-    ],
-    length_inputs: &[12, 13, 14, 15, 16, 17, 18, 19],
-    stiffness_inputs: &[0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11],
-    inertia_inputs: &[20, 21, 22],
-};
 /// Condition (i), Eq. (16a) for 3 powertrain mounts (General plane) — tilted mounts, three-point mounting — elimination-template kernel.
 ///
-/// No closed form (3 equations are nonlinear in the solved locations and at most one may be (keeping (17d) as the quadratic row)). The 6 equations (17a), (17b), (17c), (17d), (17e), (17f) have 4 solutions over C generically (Gröbner basis over Z_p, grevlex, checked over several primes and instances); template 70×74 (shifted equations × monomials: 64 excessive, 6 reducible, 4 basis), action unknown ry_m1.
+/// No closed form (3 equations are nonlinear in the solved locations and at most one may be (keeping (17d) as the quadratic row)). The 6 equations (17a), (17b), (17c), (17d), (17e), (17f) have 4 solutions over C generically (Gröbner basis over Z_p, grevlex, checked over several primes and instances); template 70×74 (shifted equations × monomials: 61 excessive, 9 reducible, 4 basis), action: a fixed linear form of every unknown.
 ///
-/// Non-dimensionalised (lengths by the largest fixed location, λ by k L²/I), filled, eliminated by LU with partial pivoting; the real eigenvalues of the action matrix give the roots, eigenvectors the unknowns; each real root gets two Newton steps on the selection's own equations and is kept only if its residual vanishes.
+/// Non-dimensionalised (lengths by the largest fixed location, λ by k L²/I), filled, eliminated by LU with partial pivoting; the action matrix is a fixed linear form of the multiplication matrices of every unknown (one unknown may take the same value at every solution), its real eigenvalues give the real roots, its eigenvectors the unknowns; each real root gets two Newton steps on the selection's own equations and is kept only if its residual vanishes.
 ///
 /// Fixed: rx_m1, rz_m1, rx_m2, rx_m3.
 ///
@@ -5192,7 +4988,7 @@ static COND_I_GENERAL_PLANE_N3_TABLES: TemplateTables = TemplateTables {
     n_rows: 70,
     n_cols: 74,
     n_elim: 70,
-    n_reducible: 6,
+    n_reducible: 9,
     fill: &[
         (0, 50, 0),
         (0, 23, 1),
@@ -5200,19 +4996,19 @@ static COND_I_GENERAL_PLANE_N3_TABLES: TemplateTables = TemplateTables {
         (0, 7, 3),
         (0, 5, 4),
         (0, 4, 5),
-        (1, 64, 0),
+        (1, 61, 0),
         (1, 26, 1),
         (1, 16, 2),
         (1, 13, 3),
         (1, 11, 4),
         (1, 10, 5),
-        (2, 65, 0),
+        (2, 63, 0),
         (2, 30, 1),
         (2, 26, 2),
         (2, 23, 3),
         (2, 21, 4),
         (2, 20, 5),
-        (3, 66, 0),
+        (3, 65, 0),
         (3, 44, 1),
         (3, 41, 2),
         (3, 38, 3),
@@ -5230,19 +5026,19 @@ static COND_I_GENERAL_PLANE_N3_TABLES: TemplateTables = TemplateTables {
         (5, 8, 3),
         (5, 6, 4),
         (5, 5, 5),
-        (6, 53, 0),
+        (6, 62, 0),
         (6, 27, 1),
         (6, 17, 2),
         (6, 14, 3),
         (6, 12, 4),
         (6, 11, 5),
-        (7, 56, 0),
+        (7, 64, 0),
         (7, 31, 1),
         (7, 27, 2),
         (7, 24, 3),
         (7, 22, 4),
         (7, 21, 5),
-        (8, 60, 0),
+        (8, 66, 0),
         (8, 45, 1),
         (8, 42, 2),
         (8, 39, 3),
@@ -5254,47 +5050,47 @@ static COND_I_GENERAL_PLANE_N3_TABLES: TemplateTables = TemplateTables {
         (9, 9, 3),
         (9, 8, 4),
         (9, 7, 5),
-        (10, 54, 0),
+        (10, 53, 0),
         (10, 28, 1),
         (10, 18, 2),
         (10, 15, 3),
         (10, 14, 4),
         (10, 13, 5),
-        (11, 57, 0),
+        (11, 55, 0),
         (11, 32, 1),
         (11, 28, 2),
         (11, 25, 3),
         (11, 24, 4),
         (11, 23, 5),
-        (12, 61, 0),
+        (12, 58, 0),
         (12, 46, 1),
         (12, 43, 2),
         (12, 40, 3),
         (12, 39, 4),
         (12, 38, 5),
-        (13, 55, 0),
+        (13, 54, 0),
         (13, 29, 1),
         (13, 19, 2),
         (13, 18, 3),
         (13, 17, 4),
         (13, 16, 5),
-        (14, 58, 0),
+        (14, 56, 0),
         (14, 33, 1),
         (14, 29, 2),
         (14, 28, 3),
         (14, 27, 4),
         (14, 26, 5),
-        (15, 62, 0),
+        (15, 59, 0),
         (15, 43, 3),
         (15, 42, 4),
         (15, 41, 5),
-        (16, 59, 0),
+        (16, 57, 0),
         (16, 34, 1),
         (16, 33, 2),
         (16, 32, 3),
         (16, 31, 4),
         (16, 30, 5),
-        (17, 63, 0),
+        (17, 60, 0),
         (17, 46, 3),
         (17, 45, 4),
         (17, 44, 5),
@@ -5305,41 +5101,41 @@ static COND_I_GENERAL_PLANE_N3_TABLES: TemplateTables = TemplateTables {
         (18, 68, 10),
         (18, 67, 11),
         (19, 67, 6),
-        (19, 65, 7),
-        (19, 64, 8),
+        (19, 63, 7),
+        (19, 61, 8),
         (19, 50, 9),
         (19, 48, 10),
         (19, 47, 11),
         (20, 68, 6),
-        (20, 56, 7),
-        (20, 53, 8),
+        (20, 64, 7),
+        (20, 62, 8),
         (20, 51, 9),
         (20, 49, 10),
         (20, 48, 11),
         (21, 69, 6),
-        (21, 57, 7),
-        (21, 54, 8),
+        (21, 55, 7),
+        (21, 53, 8),
         (21, 52, 9),
         (21, 51, 10),
         (21, 50, 11),
         (22, 73, 6),
-        (22, 58, 7),
-        (22, 55, 8),
-        (22, 54, 9),
-        (22, 53, 10),
-        (22, 64, 11),
+        (22, 56, 7),
+        (22, 54, 8),
+        (22, 53, 9),
+        (22, 62, 10),
+        (22, 61, 11),
         (23, 72, 6),
-        (23, 59, 7),
-        (23, 58, 8),
-        (23, 57, 9),
-        (23, 56, 10),
-        (23, 65, 11),
+        (23, 57, 7),
+        (23, 56, 8),
+        (23, 55, 9),
+        (23, 64, 10),
+        (23, 63, 11),
         (24, 71, 6),
-        (24, 63, 7),
-        (24, 62, 8),
-        (24, 61, 9),
-        (24, 60, 10),
-        (24, 66, 11),
+        (24, 60, 7),
+        (24, 59, 8),
+        (24, 58, 9),
+        (24, 66, 10),
+        (24, 65, 11),
         (25, 47, 6),
         (25, 20, 7),
         (25, 10, 8),
@@ -5358,19 +5154,19 @@ static COND_I_GENERAL_PLANE_N3_TABLES: TemplateTables = TemplateTables {
         (27, 7, 9),
         (27, 5, 10),
         (27, 4, 11),
-        (28, 64, 6),
+        (28, 61, 6),
         (28, 26, 7),
         (28, 16, 8),
         (28, 13, 9),
         (28, 11, 10),
         (28, 10, 11),
-        (29, 65, 6),
+        (29, 63, 6),
         (29, 30, 7),
         (29, 26, 8),
         (29, 23, 9),
         (29, 21, 10),
         (29, 20, 11),
-        (30, 66, 6),
+        (30, 65, 6),
         (30, 44, 7),
         (30, 41, 8),
         (30, 38, 9),
@@ -5388,19 +5184,19 @@ static COND_I_GENERAL_PLANE_N3_TABLES: TemplateTables = TemplateTables {
         (32, 8, 9),
         (32, 6, 10),
         (32, 5, 11),
-        (33, 53, 6),
+        (33, 62, 6),
         (33, 27, 7),
         (33, 17, 8),
         (33, 14, 9),
         (33, 12, 10),
         (33, 11, 11),
-        (34, 56, 6),
+        (34, 64, 6),
         (34, 31, 7),
         (34, 27, 8),
         (34, 24, 9),
         (34, 22, 10),
         (34, 21, 11),
-        (35, 60, 6),
+        (35, 66, 6),
         (35, 45, 7),
         (35, 42, 8),
         (35, 39, 9),
@@ -5412,47 +5208,47 @@ static COND_I_GENERAL_PLANE_N3_TABLES: TemplateTables = TemplateTables {
         (36, 9, 9),
         (36, 8, 10),
         (36, 7, 11),
-        (37, 54, 6),
+        (37, 53, 6),
         (37, 28, 7),
         (37, 18, 8),
         (37, 15, 9),
         (37, 14, 10),
         (37, 13, 11),
-        (38, 57, 6),
+        (38, 55, 6),
         (38, 32, 7),
         (38, 28, 8),
         (38, 25, 9),
         (38, 24, 10),
         (38, 23, 11),
-        (39, 61, 6),
+        (39, 58, 6),
         (39, 46, 7),
         (39, 43, 8),
         (39, 40, 9),
         (39, 39, 10),
         (39, 38, 11),
-        (40, 55, 6),
+        (40, 54, 6),
         (40, 29, 7),
         (40, 19, 8),
         (40, 18, 9),
         (40, 17, 10),
         (40, 16, 11),
-        (41, 58, 6),
+        (41, 56, 6),
         (41, 33, 7),
         (41, 29, 8),
         (41, 28, 9),
         (41, 27, 10),
         (41, 26, 11),
-        (42, 62, 6),
+        (42, 59, 6),
         (42, 43, 9),
         (42, 42, 10),
         (42, 41, 11),
-        (43, 59, 6),
+        (43, 57, 6),
         (43, 34, 7),
         (43, 33, 8),
         (43, 32, 9),
         (43, 31, 10),
         (43, 30, 11),
-        (44, 63, 6),
+        (44, 60, 6),
         (44, 46, 9),
         (44, 45, 10),
         (44, 44, 11),
@@ -5462,7 +5258,7 @@ static COND_I_GENERAL_PLANE_N3_TABLES: TemplateTables = TemplateTables {
         (45, 69, 15),
         (45, 68, 16),
         (45, 67, 17),
-        (46, 60, 12),
+        (46, 66, 12),
         (46, 45, 13),
         (46, 42, 14),
         (46, 39, 15),
@@ -5474,62 +5270,62 @@ static COND_I_GENERAL_PLANE_N3_TABLES: TemplateTables = TemplateTables {
         (47, 9, 15),
         (47, 8, 16),
         (47, 7, 17),
-        (48, 54, 12),
+        (48, 53, 12),
         (48, 28, 13),
         (48, 18, 14),
         (48, 15, 15),
         (48, 14, 16),
         (48, 13, 17),
-        (49, 57, 12),
+        (49, 55, 12),
         (49, 32, 13),
         (49, 28, 14),
         (49, 25, 15),
         (49, 24, 16),
         (49, 23, 17),
-        (50, 61, 12),
+        (50, 58, 12),
         (50, 46, 13),
         (50, 43, 14),
         (50, 40, 15),
         (50, 39, 16),
         (50, 38, 17),
-        (51, 55, 12),
+        (51, 54, 12),
         (51, 29, 13),
         (51, 19, 14),
         (51, 18, 15),
         (51, 17, 16),
         (51, 16, 17),
-        (52, 58, 12),
+        (52, 56, 12),
         (52, 33, 13),
         (52, 29, 14),
         (52, 28, 15),
         (52, 27, 16),
         (52, 26, 17),
-        (53, 62, 12),
+        (53, 59, 12),
         (53, 43, 15),
         (53, 42, 16),
         (53, 41, 17),
-        (54, 59, 12),
+        (54, 57, 12),
         (54, 34, 13),
         (54, 33, 14),
         (54, 32, 15),
         (54, 31, 16),
         (54, 30, 17),
-        (55, 63, 12),
+        (55, 60, 12),
         (55, 46, 15),
         (55, 45, 16),
         (55, 44, 17),
         (56, 70, 18),
         (56, 71, 19),
-        (56, 59, 20),
-        (56, 58, 21),
-        (56, 55, 22),
+        (56, 57, 20),
+        (56, 56, 21),
+        (56, 54, 22),
         (56, 52, 23),
         (56, 51, 24),
         (56, 49, 25),
         (56, 67, 26),
         (56, 47, 27),
         (57, 67, 18),
-        (57, 66, 19),
+        (57, 65, 19),
         (57, 30, 20),
         (57, 26, 21),
         (57, 16, 22),
@@ -5539,7 +5335,7 @@ static COND_I_GENERAL_PLANE_N3_TABLES: TemplateTables = TemplateTables {
         (57, 47, 26),
         (57, 0, 27),
         (58, 68, 18),
-        (58, 60, 19),
+        (58, 66, 19),
         (58, 31, 20),
         (58, 27, 21),
         (58, 17, 22),
@@ -5549,7 +5345,7 @@ static COND_I_GENERAL_PLANE_N3_TABLES: TemplateTables = TemplateTables {
         (58, 48, 26),
         (58, 1, 27),
         (59, 69, 18),
-        (59, 61, 19),
+        (59, 58, 19),
         (59, 32, 20),
         (59, 28, 21),
         (59, 18, 22),
@@ -5559,20 +5355,20 @@ static COND_I_GENERAL_PLANE_N3_TABLES: TemplateTables = TemplateTables {
         (59, 50, 26),
         (59, 4, 27),
         (60, 73, 18),
-        (60, 62, 19),
+        (60, 59, 19),
         (60, 33, 20),
         (60, 29, 21),
         (60, 19, 22),
         (60, 15, 23),
         (60, 14, 24),
         (60, 12, 25),
-        (60, 64, 26),
+        (60, 61, 26),
         (60, 10, 27),
         (61, 68, 28),
-        (61, 60, 29),
-        (61, 56, 30),
+        (61, 66, 29),
+        (61, 64, 30),
         (61, 31, 31),
-        (61, 53, 32),
+        (61, 62, 32),
         (61, 27, 33),
         (61, 51, 34),
         (61, 8, 35),
@@ -5580,10 +5376,10 @@ static COND_I_GENERAL_PLANE_N3_TABLES: TemplateTables = TemplateTables {
         (61, 6, 37),
         (61, 48, 38),
         (62, 69, 28),
-        (62, 61, 29),
-        (62, 57, 30),
+        (62, 58, 29),
+        (62, 55, 30),
         (62, 32, 31),
-        (62, 54, 32),
+        (62, 53, 32),
         (62, 28, 33),
         (62, 52, 34),
         (62, 9, 35),
@@ -5591,33 +5387,33 @@ static COND_I_GENERAL_PLANE_N3_TABLES: TemplateTables = TemplateTables {
         (62, 8, 37),
         (62, 50, 38),
         (63, 73, 28),
-        (63, 62, 29),
-        (63, 58, 30),
+        (63, 59, 29),
+        (63, 56, 30),
         (63, 33, 31),
-        (63, 55, 32),
+        (63, 54, 32),
         (63, 29, 33),
-        (63, 54, 34),
+        (63, 53, 34),
         (63, 15, 35),
-        (63, 53, 36),
+        (63, 62, 36),
         (63, 14, 37),
-        (63, 64, 38),
+        (63, 61, 38),
         (64, 72, 28),
-        (64, 63, 29),
-        (64, 59, 30),
+        (64, 60, 29),
+        (64, 57, 30),
         (64, 34, 31),
-        (64, 58, 32),
+        (64, 56, 32),
         (64, 33, 33),
-        (64, 57, 34),
+        (64, 55, 34),
         (64, 25, 35),
-        (64, 56, 36),
+        (64, 64, 36),
         (64, 24, 37),
-        (64, 65, 38),
+        (64, 63, 38),
         (65, 70, 39),
         (65, 71, 40),
         (65, 72, 41),
         (65, 73, 42),
-        (65, 58, 43),
-        (65, 55, 44),
+        (65, 56, 43),
+        (65, 54, 44),
         (65, 69, 45),
         (65, 68, 46),
         (65, 51, 47),
@@ -5625,9 +5421,9 @@ static COND_I_GENERAL_PLANE_N3_TABLES: TemplateTables = TemplateTables {
         (65, 67, 49),
         (65, 47, 50),
         (66, 67, 39),
-        (66, 66, 40),
-        (66, 65, 41),
-        (66, 64, 42),
+        (66, 65, 40),
+        (66, 63, 41),
+        (66, 61, 42),
         (66, 26, 43),
         (66, 16, 44),
         (66, 50, 45),
@@ -5637,9 +5433,9 @@ static COND_I_GENERAL_PLANE_N3_TABLES: TemplateTables = TemplateTables {
         (66, 47, 49),
         (66, 0, 50),
         (67, 68, 39),
-        (67, 60, 40),
-        (67, 56, 41),
-        (67, 53, 42),
+        (67, 66, 40),
+        (67, 64, 41),
+        (67, 62, 42),
         (67, 27, 43),
         (67, 17, 44),
         (67, 51, 45),
@@ -5649,9 +5445,9 @@ static COND_I_GENERAL_PLANE_N3_TABLES: TemplateTables = TemplateTables {
         (67, 48, 49),
         (67, 1, 50),
         (68, 69, 39),
-        (68, 61, 40),
-        (68, 57, 41),
-        (68, 54, 42),
+        (68, 58, 40),
+        (68, 55, 41),
+        (68, 53, 42),
         (68, 28, 43),
         (68, 18, 44),
         (68, 52, 45),
@@ -5661,28 +5457,32 @@ static COND_I_GENERAL_PLANE_N3_TABLES: TemplateTables = TemplateTables {
         (68, 50, 49),
         (68, 4, 50),
         (69, 73, 39),
-        (69, 62, 40),
-        (69, 58, 41),
-        (69, 55, 42),
+        (69, 59, 40),
+        (69, 56, 41),
+        (69, 54, 42),
         (69, 29, 43),
         (69, 19, 44),
-        (69, 54, 45),
-        (69, 53, 46),
+        (69, 53, 45),
+        (69, 62, 46),
         (69, 14, 47),
         (69, 12, 48),
-        (69, 64, 49),
+        (69, 61, 49),
         (69, 10, 50),
     ],
-    action: &[
-        Reduced::Reducible(3),
+    multiplication: &[
+        Reduced::Reducible(6),
+        Reduced::Reducible(4),
         Reduced::Reducible(2),
-        Reduced::Reducible(1),
         Reduced::Reducible(0),
+        Reduced::Reducible(7),
+        Reduced::Reducible(5),
+        Reduced::Reducible(3),
+        Reduced::Reducible(1),
     ],
     readout: &[
-        Reduced::Reducible(3),
-        Reduced::Reducible(4),
-        Reduced::Reducible(5),
+        Reduced::Reducible(6),
+        Reduced::Reducible(7),
+        Reduced::Reducible(8),
         Reduced::Basis(3),
         Reduced::Basis(2),
         Reduced::Basis(1),
@@ -5691,846 +5491,518 @@ static COND_I_GENERAL_PLANE_N3_TABLES: TemplateTables = TemplateTables {
     stiffness_inputs: &[0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14],
     inertia_inputs: &[19, 20, 21],
 };
-/// Condition (i), Eq. (16a) for 5 powertrain mounts (General plane) — tilted mounts, five mounts, mounts 3 and 5 fixed — elimination-template kernel.
+/// Condition (i), Eq. (16a) for 4 powertrain mounts (Mounting plane) — principal stiffnesses of mounts 2 and 4, every location fixed (linear in k'' and λ) — elimination-template kernel.
 ///
-/// No closed form (3 equations are nonlinear in the solved locations and at most one may be (keeping (17d) as the quadratic row)). The 6 equations (17a), (17b), (17c), (17d), (17e), (17f) have 4 solutions over C generically (Gröbner basis over Z_p, grevlex, checked over several primes and instances); template 70×74 (shifted equations × monomials: 64 excessive, 6 reducible, 4 basis), action unknown ry_m1.
+/// No closed form (principal stiffnesses are solved (the closed-form kernels take location unknowns only)). The 5 equations (17b), (17c), (17d), (17e), (17f) have 1 solutions over C generically (Gröbner basis over Z_p, grevlex, checked over several primes and instances); template 5×6 (shifted equations × monomials: 0 excessive, 5 reducible, 1 basis), action: a fixed linear form of every unknown.
 ///
-/// Non-dimensionalised (lengths by the largest fixed location, λ by k L²/I), filled, eliminated by LU with partial pivoting; the real eigenvalues of the action matrix give the roots, eigenvectors the unknowns; each real root gets two Newton steps on the selection's own equations and is kept only if its residual vanishes.
+/// Non-dimensionalised (lengths by the largest fixed location, λ by k L²/I), filled, eliminated by LU with partial pivoting; the action matrix is a fixed linear form of the multiplication matrices of every unknown (one unknown may take the same value at every solution), its real eigenvalues give the real roots, its eigenvectors the unknowns; each real root gets two Newton steps on the selection's own equations and is kept only if its residual vanishes.
 ///
-/// Fixed: rx_m1, rz_m1, rx_m2, rx_m3, ry_m3, rz_m3, rx_m4, rx_m5, ry_m5, rz_m5.
+/// Fixed: rx_m1, ry_m1, rz_m1, rx_m2, ry_m2, rz_m2, rx_m3, ry_m3, rz_m3, rx_m4, ry_m4, rz_m4.
 ///
-/// Solved: ry_m1, ry_m2, rz_m2, ry_m4, rz_m4, λ.
+/// Solved: ky_m2, kz_m2, ky_m4, kz_m4, λ.
 ///
-/// Inputs in order: kyy_m1 [N/m], kzz_m1 [N/m], kxy_m1 [N/m], kxz_m1 [N/m], kyz_m1 [N/m], kyy_m2 [N/m], kzz_m2 [N/m], kxy_m2 [N/m], kxz_m2 [N/m], kyz_m2 [N/m], kyy_m3 [N/m], kzz_m3 [N/m], kxy_m3 [N/m], kxz_m3 [N/m], kyz_m3 [N/m], kyy_m4 [N/m], kzz_m4 [N/m], kxy_m4 [N/m], kxz_m4 [N/m], kyz_m4 [N/m], kyy_m5 [N/m], kzz_m5 [N/m], kxy_m5 [N/m], kxz_m5 [N/m], kyz_m5 [N/m], rx_m1 [m], rz_m1 [m], rx_m2 [m], rx_m3 [m], ry_m3 [m], rz_m3 [m], rx_m4 [m], rx_m5 [m], ry_m5 [m], rz_m5 [m], ix_g1 [kg·m²], ixy_g1 [kg·m²], ixz_g1 [kg·m²].
-pub fn cond_i_general_plane_n5(inputs: &[f64]) -> Result<TemplateSolution, KernelError> {
-    let p = check_inputs::<38>(inputs)?;
-    let raw = cond_i_general_plane_n5_coefficients(&p);
-    Ok(solve_template(&COND_I_GENERAL_PLANE_N5_TABLES, &p, &raw))
+/// Inputs in order: kyy_m1 [N/m], kzz_m1 [N/m], kyz_m1 [N/m], dkyy_dky_m2 [1], dkzz_dky_m2 [1], dkyz_dky_m2 [1], dkyy_dkz_m2 [1], dkzz_dkz_m2 [1], dkyz_dkz_m2 [1], kyy_m3 [N/m], kzz_m3 [N/m], kyz_m3 [N/m], dkyy_dky_m4 [1], dkzz_dky_m4 [1], dkyz_dky_m4 [1], dkyy_dkz_m4 [1], dkzz_dkz_m4 [1], dkyz_dkz_m4 [1], rx_m1 [m], ry_m1 [m], rz_m1 [m], rx_m2 [m], ry_m2 [m], rz_m2 [m], rx_m3 [m], ry_m3 [m], rz_m3 [m], rx_m4 [m], ry_m4 [m], rz_m4 [m], ix_g1 [kg·m²], ixy_g1 [kg·m²], ixz_g1 [kg·m²].
+pub fn cond_i_stiffness_m2_m4_n4(
+    inputs: &[f64],
+) -> Result<TemplateSolution, KernelError> {
+    let p = check_inputs::<33>(inputs)?;
+    let raw = cond_i_stiffness_m2_m4_n4_coefficients(&p);
+    Ok(solve_template(&COND_I_STIFFNESS_M2_M4_N4_TABLES, &p, &raw))
 }
-fn cond_i_general_plane_n5_coefficients(p: &[f64; 38]) -> [f64; 51] {
-    let mut o = [0.0_f64; 51];
-    let mut t = [0.0_f64; 35];
-    o[49] = p[13] * p[29];
-    o[28] = p[23] * p[33];
-    t[2] = p[2] * p[26];
-    o[50] = p[12] * p[30];
-    t[4] = p[22] * p[34];
-    o[0] = t[2] + o[50] + t[4];
-    o[0] = -(o[0]);
-    o[0] = o[49] + o[28] + o[0];
-    o[1] = -(p[17]);
-    o[3] = -(p[7]);
-    o[6] = p[14] * p[29];
-    o[44] = p[24] * p[33];
-    t[10] = p[0] * p[26];
-    o[39] = p[10] * p[30];
-    o[45] = p[20] * p[34];
-    o[7] = t[10] + o[39] + o[45];
-    o[7] = -(o[7]);
-    o[6] = o[6] + o[44] + o[7];
-    o[7] = -(p[15]);
-    o[9] = -(p[5]);
-    o[41] = p[11] * p[29];
-    o[30] = p[21] * p[33];
-    t[17] = p[4] * p[26];
-    o[18] = p[14] * p[30];
-    o[32] = p[24] * p[34];
-    o[12] = t[17] + o[18] + o[32];
-    o[12] = -(o[12]);
-    o[12] = o[41] + o[30] + o[12];
-    o[13] = -(p[19]);
-    o[15] = -(p[9]);
-    o[19] = p[26] * p[26];
-    o[19] = p[0] * o[19];
-    o[21] = p[30] * p[30];
-    o[21] = p[10] * o[21];
-    o[18] = (-2.0) * o[18];
-    o[41] = o[41] + o[18];
-    o[18] = p[29] * o[41];
-    o[41] = p[33] * p[33];
-    o[24] = p[21] * o[41];
-    o[26] = (-2.0) * o[44];
-    o[26] = o[45] + o[26];
-    o[26] = p[34] * o[26];
-    o[18] = o[19] + o[21] + o[18] + o[24] + o[26];
-    o[19] = -(p[35]);
-    o[21] = p[19] * (-2.0);
-    o[24] = p[9] * (-2.0);
-    o[26] = (-2.0) * t[17];
-    t[17] = -(t[2]);
-    t[27] = p[4] * p[25];
-    t[17] = t[17] + t[27];
-    t[17] = p[26] * t[17];
-    o[34] = -(p[11] * p[28]);
-    t[29] = p[13] * p[30];
-    o[34] = o[34] + t[29];
-    t[29] = p[29] * o[34];
-    o[34] = -(o[50]);
-    t[30] = p[14] * p[28];
-    o[34] = o[34] + t[30];
-    o[34] = p[30] * o[34];
-    o[30] = -(o[30]);
-    o[30] = o[32] + o[30];
-    o[32] = p[32] * o[30];
-    o[30] = -(t[4]);
-    o[28] = o[28] + o[30];
-    o[30] = p[34] * o[28];
-    o[28] = t[17] + t[29] + o[34] + o[32] + o[30];
-    o[30] = p[19] * p[31];
-    t[17] = -(p[31]);
-    o[32] = p[16] * t[17];
-    o[34] = p[9] * p[27];
-    t[29] = -(p[27]);
-    o[36] = p[6] * t[29];
-    o[38] = -(p[1] * p[25]);
-    o[48] = p[3] * p[26];
-    o[38] = o[38] + o[48];
-    o[48] = -(o[49]);
-    o[49] = o[50] + t[30] + o[48];
-    o[50] = p[29] * o[49];
-    t[30] = p[33] * t[4];
-    o[48] = -(o[45]);
-    o[49] = o[44] + o[48];
-    t[4] = p[32] * o[49];
-    o[45] = p[25] * t[10];
-    o[44] = p[28] * o[39];
-    o[48] = p[23] * o[41];
-    o[49] = o[45] + o[44] + o[48];
-    t[10] = -(o[49]);
-    o[39] = o[50] + t[30] + t[4] + t[10];
-    o[41] = p[15] * t[17];
-    o[44] = -(p[18]);
-    o[45] = p[5] * t[29];
-    o[48] = -(p[8]);
-    o[49] = t[2] + t[27];
-    o[50] = -(p[3]);
-    o[2] = p[18];
-    o[4] = p[8];
-    o[5] = p[3];
-    o[8] = p[19];
-    o[10] = p[9];
-    o[11] = p[4];
-    o[14] = p[16];
-    o[16] = p[6];
-    o[17] = p[1];
-    o[20] = p[15];
-    o[22] = p[16];
-    o[23] = p[5];
-    o[25] = p[6];
-    o[27] = p[1];
-    o[29] = p[36];
-    o[31] = o[1];
-    o[33] = p[18];
-    o[35] = o[3];
-    o[37] = p[8];
-    o[40] = p[37];
-    o[42] = o[30];
-    o[43] = p[17];
-    o[46] = o[34];
-    o[47] = p[7];
-    o
-}
-static COND_I_GENERAL_PLANE_N5_TABLES: TemplateTables = TemplateTables {
-    unknowns: &[
-        UnknownKind::Length,
-        UnknownKind::Length,
-        UnknownKind::Length,
-        UnknownKind::Length,
-        UnknownKind::Length,
-        UnknownKind::Lambda,
-    ],
-    term_equation: &[
-        0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 2, 2, 2, 2, 2, 2, 3, 3, 3, 3, 3, 3, 3, 3, 3,
-        3, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5,
-    ],
-    term_exponents: &[
-        [0, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 1, 0, 0, 0],
-        [0, 0, 0, 1, 0, 0, 0, 0],
-        [0, 0, 1, 0, 0, 0, 0, 0],
-        [0, 1, 0, 0, 0, 0, 0, 0],
-        [1, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 1, 0, 0, 0],
-        [0, 0, 0, 1, 0, 0, 0, 0],
-        [0, 0, 1, 0, 0, 0, 0, 0],
-        [0, 1, 0, 0, 0, 0, 0, 0],
-        [1, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 1, 0, 0, 0],
-        [0, 0, 0, 1, 0, 0, 0, 0],
-        [0, 0, 1, 0, 0, 0, 0, 0],
-        [0, 1, 0, 0, 0, 0, 0, 0],
-        [1, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 1, 0, 0],
-        [0, 0, 0, 0, 2, 0, 0, 0],
-        [0, 0, 0, 1, 1, 0, 0, 0],
-        [0, 0, 0, 2, 0, 0, 0, 0],
-        [0, 0, 2, 0, 0, 0, 0, 0],
-        [0, 1, 1, 0, 0, 0, 0, 0],
-        [0, 2, 0, 0, 0, 0, 0, 0],
-        [1, 0, 0, 0, 0, 0, 0, 0],
-        [2, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 1, 0, 0],
-        [0, 0, 0, 0, 1, 0, 0, 0],
-        [0, 0, 0, 0, 2, 0, 0, 0],
-        [0, 0, 0, 1, 0, 0, 0, 0],
-        [0, 0, 0, 1, 1, 0, 0, 0],
-        [0, 0, 1, 0, 0, 0, 0, 0],
-        [0, 0, 2, 0, 0, 0, 0, 0],
-        [0, 1, 0, 0, 0, 0, 0, 0],
-        [0, 1, 1, 0, 0, 0, 0, 0],
-        [1, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 1, 0, 0],
-        [0, 0, 0, 0, 1, 0, 0, 0],
-        [0, 0, 0, 1, 0, 0, 0, 0],
-        [0, 0, 0, 1, 1, 0, 0, 0],
-        [0, 0, 0, 2, 0, 0, 0, 0],
-        [0, 0, 1, 0, 0, 0, 0, 0],
-        [0, 1, 0, 0, 0, 0, 0, 0],
-        [0, 1, 1, 0, 0, 0, 0, 0],
-        [0, 2, 0, 0, 0, 0, 0, 0],
-        [1, 0, 0, 0, 0, 0, 0, 0],
-        [2, 0, 0, 0, 0, 0, 0, 0],
-    ],
-    n_equations: 6,
-    n_rows: 70,
-    n_cols: 74,
-    n_elim: 70,
-    n_reducible: 6,
-    fill: &[
-        (0, 50, 0),
-        (0, 23, 1),
-        (0, 13, 2),
-        (0, 7, 3),
-        (0, 5, 4),
-        (0, 4, 5),
-        (1, 64, 0),
-        (1, 26, 1),
-        (1, 16, 2),
-        (1, 13, 3),
-        (1, 11, 4),
-        (1, 10, 5),
-        (2, 65, 0),
-        (2, 30, 1),
-        (2, 26, 2),
-        (2, 23, 3),
-        (2, 21, 4),
-        (2, 20, 5),
-        (3, 66, 0),
-        (3, 44, 1),
-        (3, 41, 2),
-        (3, 38, 3),
-        (3, 36, 4),
-        (3, 35, 5),
-        (4, 49, 0),
-        (4, 22, 1),
-        (4, 12, 2),
-        (4, 6, 3),
-        (4, 3, 4),
-        (4, 2, 5),
-        (5, 51, 0),
-        (5, 24, 1),
-        (5, 14, 2),
-        (5, 8, 3),
-        (5, 6, 4),
-        (5, 5, 5),
-        (6, 53, 0),
-        (6, 27, 1),
-        (6, 17, 2),
-        (6, 14, 3),
-        (6, 12, 4),
-        (6, 11, 5),
-        (7, 56, 0),
-        (7, 31, 1),
-        (7, 27, 2),
-        (7, 24, 3),
-        (7, 22, 4),
-        (7, 21, 5),
-        (8, 60, 0),
-        (8, 45, 1),
-        (8, 42, 2),
-        (8, 39, 3),
-        (8, 37, 4),
-        (8, 36, 5),
-        (9, 52, 0),
-        (9, 25, 1),
-        (9, 15, 2),
-        (9, 9, 3),
-        (9, 8, 4),
-        (9, 7, 5),
-        (10, 54, 0),
-        (10, 28, 1),
-        (10, 18, 2),
-        (10, 15, 3),
-        (10, 14, 4),
-        (10, 13, 5),
-        (11, 57, 0),
-        (11, 32, 1),
-        (11, 28, 2),
-        (11, 25, 3),
-        (11, 24, 4),
-        (11, 23, 5),
-        (12, 61, 0),
-        (12, 46, 1),
-        (12, 43, 2),
-        (12, 40, 3),
-        (12, 39, 4),
-        (12, 38, 5),
-        (13, 55, 0),
-        (13, 29, 1),
-        (13, 19, 2),
-        (13, 18, 3),
-        (13, 17, 4),
-        (13, 16, 5),
-        (14, 58, 0),
-        (14, 33, 1),
-        (14, 29, 2),
-        (14, 28, 3),
-        (14, 27, 4),
-        (14, 26, 5),
-        (15, 62, 0),
-        (15, 43, 3),
-        (15, 42, 4),
-        (15, 41, 5),
-        (16, 59, 0),
-        (16, 34, 1),
-        (16, 33, 2),
-        (16, 32, 3),
-        (16, 31, 4),
-        (16, 30, 5),
-        (17, 63, 0),
-        (17, 46, 3),
-        (17, 45, 4),
-        (17, 44, 5),
-        (18, 70, 6),
-        (18, 72, 7),
-        (18, 73, 8),
-        (18, 69, 9),
-        (18, 68, 10),
-        (18, 67, 11),
-        (19, 67, 6),
-        (19, 65, 7),
-        (19, 64, 8),
-        (19, 50, 9),
-        (19, 48, 10),
-        (19, 47, 11),
-        (20, 68, 6),
-        (20, 56, 7),
-        (20, 53, 8),
-        (20, 51, 9),
-        (20, 49, 10),
-        (20, 48, 11),
-        (21, 69, 6),
-        (21, 57, 7),
-        (21, 54, 8),
-        (21, 52, 9),
-        (21, 51, 10),
-        (21, 50, 11),
-        (22, 73, 6),
-        (22, 58, 7),
-        (22, 55, 8),
-        (22, 54, 9),
-        (22, 53, 10),
-        (22, 64, 11),
-        (23, 72, 6),
-        (23, 59, 7),
-        (23, 58, 8),
-        (23, 57, 9),
-        (23, 56, 10),
-        (23, 65, 11),
-        (24, 71, 6),
-        (24, 63, 7),
-        (24, 62, 8),
-        (24, 61, 9),
-        (24, 60, 10),
-        (24, 66, 11),
-        (25, 47, 6),
-        (25, 20, 7),
-        (25, 10, 8),
-        (25, 4, 9),
-        (25, 1, 10),
-        (25, 0, 11),
-        (26, 48, 6),
-        (26, 21, 7),
-        (26, 11, 8),
-        (26, 5, 9),
-        (26, 2, 10),
-        (26, 1, 11),
-        (27, 50, 6),
-        (27, 23, 7),
-        (27, 13, 8),
-        (27, 7, 9),
-        (27, 5, 10),
-        (27, 4, 11),
-        (28, 64, 6),
-        (28, 26, 7),
-        (28, 16, 8),
-        (28, 13, 9),
-        (28, 11, 10),
-        (28, 10, 11),
-        (29, 65, 6),
-        (29, 30, 7),
-        (29, 26, 8),
-        (29, 23, 9),
-        (29, 21, 10),
-        (29, 20, 11),
-        (30, 66, 6),
-        (30, 44, 7),
-        (30, 41, 8),
-        (30, 38, 9),
-        (30, 36, 10),
-        (30, 35, 11),
-        (31, 49, 6),
-        (31, 22, 7),
-        (31, 12, 8),
-        (31, 6, 9),
-        (31, 3, 10),
-        (31, 2, 11),
-        (32, 51, 6),
-        (32, 24, 7),
-        (32, 14, 8),
-        (32, 8, 9),
-        (32, 6, 10),
-        (32, 5, 11),
-        (33, 53, 6),
-        (33, 27, 7),
-        (33, 17, 8),
-        (33, 14, 9),
-        (33, 12, 10),
-        (33, 11, 11),
-        (34, 56, 6),
-        (34, 31, 7),
-        (34, 27, 8),
-        (34, 24, 9),
-        (34, 22, 10),
-        (34, 21, 11),
-        (35, 60, 6),
-        (35, 45, 7),
-        (35, 42, 8),
-        (35, 39, 9),
-        (35, 37, 10),
-        (35, 36, 11),
-        (36, 52, 6),
-        (36, 25, 7),
-        (36, 15, 8),
-        (36, 9, 9),
-        (36, 8, 10),
-        (36, 7, 11),
-        (37, 54, 6),
-        (37, 28, 7),
-        (37, 18, 8),
-        (37, 15, 9),
-        (37, 14, 10),
-        (37, 13, 11),
-        (38, 57, 6),
-        (38, 32, 7),
-        (38, 28, 8),
-        (38, 25, 9),
-        (38, 24, 10),
-        (38, 23, 11),
-        (39, 61, 6),
-        (39, 46, 7),
-        (39, 43, 8),
-        (39, 40, 9),
-        (39, 39, 10),
-        (39, 38, 11),
-        (40, 55, 6),
-        (40, 29, 7),
-        (40, 19, 8),
-        (40, 18, 9),
-        (40, 17, 10),
-        (40, 16, 11),
-        (41, 58, 6),
-        (41, 33, 7),
-        (41, 29, 8),
-        (41, 28, 9),
-        (41, 27, 10),
-        (41, 26, 11),
-        (42, 62, 6),
-        (42, 43, 9),
-        (42, 42, 10),
-        (42, 41, 11),
-        (43, 59, 6),
-        (43, 34, 7),
-        (43, 33, 8),
-        (43, 32, 9),
-        (43, 31, 10),
-        (43, 30, 11),
-        (44, 63, 6),
-        (44, 46, 9),
-        (44, 45, 10),
-        (44, 44, 11),
-        (45, 70, 12),
-        (45, 72, 13),
-        (45, 73, 14),
-        (45, 69, 15),
-        (45, 68, 16),
-        (45, 67, 17),
-        (46, 60, 12),
-        (46, 45, 13),
-        (46, 42, 14),
-        (46, 39, 15),
-        (46, 37, 16),
-        (46, 36, 17),
-        (47, 52, 12),
-        (47, 25, 13),
-        (47, 15, 14),
-        (47, 9, 15),
-        (47, 8, 16),
-        (47, 7, 17),
-        (48, 54, 12),
-        (48, 28, 13),
-        (48, 18, 14),
-        (48, 15, 15),
-        (48, 14, 16),
-        (48, 13, 17),
-        (49, 57, 12),
-        (49, 32, 13),
-        (49, 28, 14),
-        (49, 25, 15),
-        (49, 24, 16),
-        (49, 23, 17),
-        (50, 61, 12),
-        (50, 46, 13),
-        (50, 43, 14),
-        (50, 40, 15),
-        (50, 39, 16),
-        (50, 38, 17),
-        (51, 55, 12),
-        (51, 29, 13),
-        (51, 19, 14),
-        (51, 18, 15),
-        (51, 17, 16),
-        (51, 16, 17),
-        (52, 58, 12),
-        (52, 33, 13),
-        (52, 29, 14),
-        (52, 28, 15),
-        (52, 27, 16),
-        (52, 26, 17),
-        (53, 62, 12),
-        (53, 43, 15),
-        (53, 42, 16),
-        (53, 41, 17),
-        (54, 59, 12),
-        (54, 34, 13),
-        (54, 33, 14),
-        (54, 32, 15),
-        (54, 31, 16),
-        (54, 30, 17),
-        (55, 63, 12),
-        (55, 46, 15),
-        (55, 45, 16),
-        (55, 44, 17),
-        (56, 70, 18),
-        (56, 71, 19),
-        (56, 59, 20),
-        (56, 58, 21),
-        (56, 55, 22),
-        (56, 52, 23),
-        (56, 51, 24),
-        (56, 49, 25),
-        (56, 67, 26),
-        (56, 47, 27),
-        (57, 67, 18),
-        (57, 66, 19),
-        (57, 30, 20),
-        (57, 26, 21),
-        (57, 16, 22),
-        (57, 7, 23),
-        (57, 5, 24),
-        (57, 2, 25),
-        (57, 47, 26),
-        (57, 0, 27),
-        (58, 68, 18),
-        (58, 60, 19),
-        (58, 31, 20),
-        (58, 27, 21),
-        (58, 17, 22),
-        (58, 8, 23),
-        (58, 6, 24),
-        (58, 3, 25),
-        (58, 48, 26),
-        (58, 1, 27),
-        (59, 69, 18),
-        (59, 61, 19),
-        (59, 32, 20),
-        (59, 28, 21),
-        (59, 18, 22),
-        (59, 9, 23),
-        (59, 8, 24),
-        (59, 6, 25),
-        (59, 50, 26),
-        (59, 4, 27),
-        (60, 73, 18),
-        (60, 62, 19),
-        (60, 33, 20),
-        (60, 29, 21),
-        (60, 19, 22),
-        (60, 15, 23),
-        (60, 14, 24),
-        (60, 12, 25),
-        (60, 64, 26),
-        (60, 10, 27),
-        (61, 68, 28),
-        (61, 60, 29),
-        (61, 56, 30),
-        (61, 31, 31),
-        (61, 53, 32),
-        (61, 27, 33),
-        (61, 51, 34),
-        (61, 8, 35),
-        (61, 49, 36),
-        (61, 6, 37),
-        (61, 48, 38),
-        (62, 69, 28),
-        (62, 61, 29),
-        (62, 57, 30),
-        (62, 32, 31),
-        (62, 54, 32),
-        (62, 28, 33),
-        (62, 52, 34),
-        (62, 9, 35),
-        (62, 51, 36),
-        (62, 8, 37),
-        (62, 50, 38),
-        (63, 73, 28),
-        (63, 62, 29),
-        (63, 58, 30),
-        (63, 33, 31),
-        (63, 55, 32),
-        (63, 29, 33),
-        (63, 54, 34),
-        (63, 15, 35),
-        (63, 53, 36),
-        (63, 14, 37),
-        (63, 64, 38),
-        (64, 72, 28),
-        (64, 63, 29),
-        (64, 59, 30),
-        (64, 34, 31),
-        (64, 58, 32),
-        (64, 33, 33),
-        (64, 57, 34),
-        (64, 25, 35),
-        (64, 56, 36),
-        (64, 24, 37),
-        (64, 65, 38),
-        (65, 70, 39),
-        (65, 71, 40),
-        (65, 72, 41),
-        (65, 73, 42),
-        (65, 58, 43),
-        (65, 55, 44),
-        (65, 69, 45),
-        (65, 68, 46),
-        (65, 51, 47),
-        (65, 49, 48),
-        (65, 67, 49),
-        (65, 47, 50),
-        (66, 67, 39),
-        (66, 66, 40),
-        (66, 65, 41),
-        (66, 64, 42),
-        (66, 26, 43),
-        (66, 16, 44),
-        (66, 50, 45),
-        (66, 48, 46),
-        (66, 5, 47),
-        (66, 2, 48),
-        (66, 47, 49),
-        (66, 0, 50),
-        (67, 68, 39),
-        (67, 60, 40),
-        (67, 56, 41),
-        (67, 53, 42),
-        (67, 27, 43),
-        (67, 17, 44),
-        (67, 51, 45),
-        (67, 49, 46),
-        (67, 6, 47),
-        (67, 3, 48),
-        (67, 48, 49),
-        (67, 1, 50),
-        (68, 69, 39),
-        (68, 61, 40),
-        (68, 57, 41),
-        (68, 54, 42),
-        (68, 28, 43),
-        (68, 18, 44),
-        (68, 52, 45),
-        (68, 51, 46),
-        (68, 8, 47),
-        (68, 6, 48),
-        (68, 50, 49),
-        (68, 4, 50),
-        (69, 73, 39),
-        (69, 62, 40),
-        (69, 58, 41),
-        (69, 55, 42),
-        (69, 29, 43),
-        (69, 19, 44),
-        (69, 54, 45),
-        (69, 53, 46),
-        (69, 14, 47),
-        (69, 12, 48),
-        (69, 64, 49),
-        (69, 10, 50),
-    ],
-    action: &[
-        Reduced::Reducible(3),
-        Reduced::Reducible(2),
-        Reduced::Reducible(1),
-        Reduced::Reducible(0),
-    ],
-    readout: &[
-        Reduced::Reducible(3),
-        Reduced::Reducible(4),
-        Reduced::Reducible(5),
-        Reduced::Basis(3),
-        Reduced::Basis(2),
-        Reduced::Basis(1),
-    ],
-    length_inputs: &[25, 26, 27, 28, 29, 30, 31, 32, 33, 34],
-    stiffness_inputs: &[
-        0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22,
-        23, 24,
-    ],
-    inertia_inputs: &[35, 36, 37],
-};
-/// Decoupled-frame conditions (31a–e) for 4 frame mounts (General plane) — tilted frame mounts (fully populated K_bi) — elimination-template kernel.
-///
-/// No closed form (3 equations are nonlinear in the solved locations and at most one may be (keeping (31c) as the quadratic row)). The 6 equations (31) row 1, (31a), (31b), (31c), (31d), (31e) have 4 solutions over C generically (Gröbner basis over Z_p, grevlex, checked over several primes and instances); template 70×74 (shifted equations × monomials: 64 excessive, 6 reducible, 4 basis), action unknown ry_b1.
-///
-/// Non-dimensionalised (lengths by the largest fixed location, λ by k L²/I), filled, eliminated by LU with partial pivoting; the real eigenvalues of the action matrix give the roots, eigenvectors the unknowns; each real root gets two Newton steps on the selection's own equations and is kept only if its residual vanishes.
-///
-/// Fixed: rx_b1, rz_b1, rx_b2, rx_b3, ry_b3, rz_b3, rx_b4.
-///
-/// Solved: ry_b1, ry_b2, rz_b2, ry_b4, rz_b4, λ.
-///
-/// Inputs in order: kyy_b1 [N/m], kzz_b1 [N/m], kxy_b1 [N/m], kxz_b1 [N/m], kyz_b1 [N/m], kyy_b2 [N/m], kzz_b2 [N/m], kxy_b2 [N/m], kxz_b2 [N/m], kyz_b2 [N/m], kyy_b3 [N/m], kzz_b3 [N/m], kxy_b3 [N/m], kxz_b3 [N/m], kyz_b3 [N/m], kyy_b4 [N/m], kzz_b4 [N/m], kxy_b4 [N/m], kxz_b4 [N/m], kyz_b4 [N/m], rx_b1 [m], rz_b1 [m], rx_b2 [m], rx_b3 [m], ry_b3 [m], rz_b3 [m], rx_b4 [m], ix_g2 [kg·m²], ixy_g2 [kg·m²], ixz_g2 [kg·m²], k24_g2m [N], k34_g2m [N], k44_g2m [N·m], k54_g2m [N·m], k64_g2m [N·m].
-pub fn frame_general_plane_n4(inputs: &[f64]) -> Result<TemplateSolution, KernelError> {
-    let p = check_inputs::<35>(inputs)?;
-    let raw = frame_general_plane_n4_coefficients(&p);
-    Ok(solve_template(&FRAME_GENERAL_PLANE_N4_TABLES, &p, &raw))
-}
-fn frame_general_plane_n4_coefficients(p: &[f64; 35]) -> [f64; 51] {
-    let mut o = [0.0_f64; 51];
+fn cond_i_stiffness_m2_m4_n4_coefficients(p: &[f64; 33]) -> [f64; 28] {
+    let mut o = [0.0_f64; 28];
     let mut t = [0.0_f64; 31];
-    o[45] = p[13] * p[24];
-    t[1] = p[2] * p[21];
-    o[48] = p[12] * p[25];
-    o[0] = t[1] + o[48];
-    o[0] = -(o[0]);
-    o[0] = o[45] + o[0];
-    o[1] = -(p[17]);
-    o[3] = -(p[7]);
-    o[6] = p[14] * p[24];
-    o[49] = p[0] * p[21];
-    o[39] = p[10] * p[25];
-    o[7] = o[49] + o[39];
-    o[7] = -(o[7]);
-    o[6] = p[30] + o[6] + o[7];
-    o[7] = -(p[15]);
-    o[9] = -(p[5]);
-    o[18] = p[11] * p[24];
-    o[26] = p[4] * p[21];
-    o[19] = p[14] * p[25];
-    o[12] = o[26] + o[19];
-    o[12] = -(o[12]);
-    o[12] = p[31] + o[18] + o[12];
-    o[13] = -(p[19]);
-    o[15] = -(p[9]);
-    o[21] = p[21] * p[21];
-    o[21] = p[0] * o[21];
-    o[24] = p[25] * p[25];
-    o[24] = p[10] * o[24];
-    o[19] = (-2.0) * o[19];
-    o[18] = o[18] + o[19];
-    o[19] = p[24] * o[18];
-    o[18] = p[32] + o[21] + o[24] + o[19];
-    o[19] = -(p[27]);
-    o[21] = p[19] * (-2.0);
-    o[24] = p[9] * (-2.0);
-    o[26] = (-2.0) * o[26];
-    o[28] = -(t[1]);
-    t[20] = p[4] * p[20];
-    o[28] = o[28] + t[20];
-    o[28] = p[21] * o[28];
-    o[30] = -(p[11] * p[23]);
-    o[50] = p[13] * p[25];
-    o[30] = o[30] + o[50];
-    o[50] = p[24] * o[30];
-    o[30] = -(o[48]);
-    o[41] = p[14] * p[23];
-    o[30] = o[30] + o[41];
-    o[30] = p[25] * o[30];
-    o[28] = p[33] + o[28] + o[50] + o[30];
-    o[30] = p[19] * p[26];
-    o[50] = -(p[26]);
-    o[32] = p[16] * o[50];
-    o[34] = p[9] * p[22];
-    t[26] = -(p[22]);
-    o[36] = p[6] * t[26];
-    o[38] = -(p[1] * p[20]);
-    o[44] = p[3] * p[21];
-    o[38] = o[38] + o[44];
-    o[44] = -(o[45]);
-    o[45] = o[48] + o[41] + o[44];
-    o[48] = p[24] * o[45];
-    o[41] = p[20] * o[49];
-    o[44] = p[23] * o[39];
-    o[45] = o[41] + o[44];
-    o[49] = -(o[45]);
-    o[39] = p[34] + o[48] + o[49];
-    o[41] = p[15] * o[50];
-    o[44] = -(p[18]);
-    o[45] = p[5] * t[26];
-    o[48] = -(p[8]);
-    o[49] = t[1] + t[20];
-    o[50] = -(p[3]);
-    o[2] = p[18];
-    o[4] = p[8];
-    o[5] = p[3];
-    o[8] = p[19];
-    o[10] = p[9];
-    o[11] = p[4];
-    o[14] = p[16];
-    o[16] = p[6];
-    o[17] = p[1];
-    o[20] = p[15];
-    o[22] = p[16];
-    o[23] = p[5];
-    o[25] = p[6];
-    o[27] = p[1];
-    o[29] = p[28];
-    o[31] = o[1];
-    o[33] = p[18];
-    o[35] = o[3];
-    o[37] = p[8];
-    o[40] = p[29];
-    o[42] = o[30];
-    o[43] = p[17];
-    o[46] = o[34];
-    o[47] = p[7];
+    o[0] = p[2] * p[19];
+    t[1] = p[11] * p[25];
+    o[25] = p[0] * p[20];
+    o[10] = p[9] * p[26];
+    o[1] = o[25] + o[10];
+    o[1] = -(o[1]);
+    o[0] = o[0] + t[1] + o[1];
+    o[1] = p[17] * p[28];
+    t[5] = -(p[29]);
+    o[2] = p[15] * t[5];
+    o[1] = o[1] + o[2];
+    o[2] = p[14] * p[28];
+    o[3] = p[12] * t[5];
+    o[2] = o[2] + o[3];
+    o[3] = p[8] * p[22];
+    t[8] = -(p[23]);
+    o[4] = p[6] * t[8];
+    o[3] = o[3] + o[4];
+    o[4] = p[5] * p[22];
+    o[11] = p[3] * t[8];
+    o[4] = o[4] + o[11];
+    o[11] = p[1] * p[19];
+    o[16] = p[10] * p[25];
+    o[20] = p[2] * p[20];
+    o[5] = p[11] * p[26];
+    o[5] = o[20] + o[5];
+    o[5] = -(o[5]);
+    o[5] = o[11] + o[16] + o[5];
+    o[18] = p[16] * p[28];
+    o[6] = p[17] * t[5];
+    o[6] = o[18] + o[6];
+    o[19] = p[13] * p[28];
+    o[7] = p[14] * t[5];
+    o[7] = o[19] + o[7];
+    o[24] = p[7] * p[22];
+    o[8] = p[8] * t[8];
+    o[8] = o[24] + o[8];
+    o[27] = p[4] * p[22];
+    o[9] = p[5] * t[8];
+    o[9] = o[27] + o[9];
+    o[26] = p[20] * p[20];
+    o[26] = p[0] * o[26];
+    o[12] = (-2.0) * o[20];
+    o[11] = o[11] + o[12];
+    o[12] = p[19] * o[11];
+    o[11] = p[25] * p[25];
+    o[11] = p[10] * o[11];
+    o[13] = (-2.0) * t[1];
+    o[10] = o[10] + o[13];
+    o[13] = p[26] * o[10];
+    o[10] = o[26] + o[12] + o[11] + o[13];
+    o[11] = -(p[30]);
+    o[26] = p[29] * (-2.0);
+    o[12] = p[17] * o[26];
+    o[13] = o[18] + o[12];
+    o[12] = p[28] * o[13];
+    o[13] = p[29] * p[29];
+    o[14] = p[15] * o[13];
+    o[12] = o[12] + o[14];
+    o[14] = p[14] * o[26];
+    o[26] = o[19] + o[14];
+    o[14] = p[28] * o[26];
+    o[26] = p[12] * o[13];
+    o[13] = o[14] + o[26];
+    o[26] = p[23] * (-2.0);
+    o[14] = p[8] * o[26];
+    o[14] = o[24] + o[14];
+    o[14] = p[22] * o[14];
+    o[15] = p[23] * p[23];
+    o[22] = p[6] * o[15];
+    o[14] = o[14] + o[22];
+    o[22] = p[5] * o[26];
+    o[26] = o[27] + o[22];
+    o[22] = p[22] * o[26];
+    o[26] = p[3] * o[15];
+    o[15] = o[22] + o[26];
+    o[26] = p[18] * o[20];
+    o[22] = p[24] * p[26];
+    o[20] = p[11] * o[22];
+    t[28] = p[18] * p[19];
+    o[21] = p[1] * t[28];
+    o[16] = p[24] * o[16];
+    o[16] = o[21] + o[16];
+    o[21] = -(o[16]);
+    o[16] = o[26] + o[20] + o[21];
+    o[20] = -(p[27]);
+    o[26] = o[18] * o[20];
+    o[21] = p[27] * p[29];
+    o[18] = p[17] * o[21];
+    o[18] = o[26] + o[18];
+    o[26] = o[19] * o[20];
+    o[20] = p[14] * o[21];
+    o[19] = o[26] + o[20];
+    o[21] = -(p[21]);
+    o[20] = o[24] * o[21];
+    o[26] = p[21] * p[23];
+    o[24] = p[8] * o[26];
+    o[20] = o[20] + o[24];
+    o[24] = o[27] * o[21];
+    o[27] = p[5] * o[26];
+    o[21] = o[24] + o[27];
+    o[26] = p[2] * t[28];
+    o[24] = p[24] * t[1];
+    o[27] = p[18] * o[25];
+    t[28] = p[9] * o[22];
+    t[1] = o[27] + t[28];
+    o[25] = -(t[1]);
+    o[22] = o[26] + o[24] + o[25];
+    o[27] = p[27] * p[28];
+    t[28] = p[17] * o[27];
+    t[1] = p[27] * t[5];
+    o[25] = p[15] * t[1];
+    o[24] = t[28] + o[25];
+    o[26] = p[14] * o[27];
+    t[5] = p[12] * t[1];
+    o[25] = o[26] + t[5];
+    t[28] = p[21] * p[22];
+    o[27] = p[8] * t[28];
+    t[1] = p[21] * t[8];
+    t[5] = p[6] * t[1];
+    o[26] = o[27] + t[5];
+    t[8] = p[5] * t[28];
+    t[5] = p[3] * t[1];
+    o[27] = t[8] + t[5];
+    o[17] = p[31];
+    o[23] = p[32];
     o
 }
-static FRAME_GENERAL_PLANE_N4_TABLES: TemplateTables = TemplateTables {
+static COND_I_STIFFNESS_M2_M4_N4_TABLES: TemplateTables = TemplateTables {
     unknowns: &[
-        UnknownKind::Length,
-        UnknownKind::Length,
-        UnknownKind::Length,
-        UnknownKind::Length,
-        UnknownKind::Length,
+        UnknownKind::Stiffness,
+        UnknownKind::Stiffness,
+        UnknownKind::Stiffness,
+        UnknownKind::Stiffness,
         UnknownKind::Lambda,
     ],
     term_equation: &[
-        0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 2, 2, 2, 2, 2, 2, 3, 3, 3, 3, 3, 3, 3, 3, 3,
-        3, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5,
+        0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 2, 2, 2, 2, 2, 2, 3, 3, 3, 3, 3, 3, 4, 4, 4, 4, 4,
+        4,
+    ],
+    term_exponents: &[
+        [0, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 1, 0, 0, 0, 0],
+        [0, 0, 1, 0, 0, 0, 0, 0],
+        [0, 1, 0, 0, 0, 0, 0, 0],
+        [1, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 1, 0, 0, 0, 0],
+        [0, 0, 1, 0, 0, 0, 0, 0],
+        [0, 1, 0, 0, 0, 0, 0, 0],
+        [1, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 1, 0, 0, 0],
+        [0, 0, 0, 1, 0, 0, 0, 0],
+        [0, 0, 1, 0, 0, 0, 0, 0],
+        [0, 1, 0, 0, 0, 0, 0, 0],
+        [1, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 1, 0, 0, 0],
+        [0, 0, 0, 1, 0, 0, 0, 0],
+        [0, 0, 1, 0, 0, 0, 0, 0],
+        [0, 1, 0, 0, 0, 0, 0, 0],
+        [1, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 1, 0, 0, 0],
+        [0, 0, 0, 1, 0, 0, 0, 0],
+        [0, 0, 1, 0, 0, 0, 0, 0],
+        [0, 1, 0, 0, 0, 0, 0, 0],
+        [1, 0, 0, 0, 0, 0, 0, 0],
+    ],
+    n_equations: 5,
+    n_rows: 5,
+    n_cols: 6,
+    n_elim: 5,
+    n_reducible: 5,
+    fill: &[
+        (0, 5, 0),
+        (0, 3, 1),
+        (0, 2, 2),
+        (0, 1, 3),
+        (0, 0, 4),
+        (1, 5, 5),
+        (1, 3, 6),
+        (1, 2, 7),
+        (1, 1, 8),
+        (1, 0, 9),
+        (2, 5, 10),
+        (2, 4, 11),
+        (2, 3, 12),
+        (2, 2, 13),
+        (2, 1, 14),
+        (2, 0, 15),
+        (3, 5, 16),
+        (3, 4, 17),
+        (3, 3, 18),
+        (3, 2, 19),
+        (3, 1, 20),
+        (3, 0, 21),
+        (4, 5, 22),
+        (4, 4, 23),
+        (4, 3, 24),
+        (4, 2, 25),
+        (4, 1, 26),
+        (4, 0, 27),
+    ],
+    multiplication: &[Reduced::Reducible(0), Reduced::Reducible(1)],
+    readout: &[
+        Reduced::Reducible(0),
+        Reduced::Reducible(1),
+        Reduced::Reducible(2),
+        Reduced::Reducible(3),
+        Reduced::Reducible(4),
+    ],
+    length_inputs: &[18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29],
+    stiffness_inputs: &[0, 1, 2, 9, 10, 11],
+    inertia_inputs: &[30, 31, 32],
+};
+/// Condition (i), Eq. (16a) for 4 powertrain mounts (General plane) — tilted mounts, principal stiffnesses of mounts 2 and 4 (k''_x of mount 4 fixed) — elimination-template kernel.
+///
+/// No closed form (principal stiffnesses are solved (the closed-form kernels take location unknowns only)). The 6 equations (17a), (17b), (17c), (17d), (17e), (17f) have 1 solutions over C generically (Gröbner basis over Z_p, grevlex, checked over several primes and instances); template 6×7 (shifted equations × monomials: 0 excessive, 6 reducible, 1 basis), action: a fixed linear form of every unknown.
+///
+/// Non-dimensionalised (lengths by the largest fixed location, λ by k L²/I), filled, eliminated by LU with partial pivoting; the action matrix is a fixed linear form of the multiplication matrices of every unknown (one unknown may take the same value at every solution), its real eigenvalues give the real roots, its eigenvectors the unknowns; each real root gets two Newton steps on the selection's own equations and is kept only if its residual vanishes.
+///
+/// Fixed: rx_m1, ry_m1, rz_m1, rx_m2, ry_m2, rz_m2, rx_m3, ry_m3, rz_m3, rx_m4, ry_m4, rz_m4.
+///
+/// Solved: kx_m2, ky_m2, kz_m2, ky_m4, kz_m4, λ.
+///
+/// Inputs in order: kyy_m1 [N/m], kzz_m1 [N/m], kxy_m1 [N/m], kxz_m1 [N/m], kyz_m1 [N/m], dkyy_dkx_m2 [1], dkzz_dkx_m2 [1], dkxy_dkx_m2 [1], dkxz_dkx_m2 [1], dkyz_dkx_m2 [1], dkyy_dky_m2 [1], dkzz_dky_m2 [1], dkxy_dky_m2 [1], dkxz_dky_m2 [1], dkyz_dky_m2 [1], dkyy_dkz_m2 [1], dkzz_dkz_m2 [1], dkxy_dkz_m2 [1], dkxz_dkz_m2 [1], dkyz_dkz_m2 [1], kyy_m3 [N/m], kzz_m3 [N/m], kxy_m3 [N/m], kxz_m3 [N/m], kyz_m3 [N/m], kx_m4 [N/m], dkyy_dkx_m4 [1], dkzz_dkx_m4 [1], dkxy_dkx_m4 [1], dkxz_dkx_m4 [1], dkyz_dkx_m4 [1], dkyy_dky_m4 [1], dkzz_dky_m4 [1], dkxy_dky_m4 [1], dkxz_dky_m4 [1], dkyz_dky_m4 [1], dkyy_dkz_m4 [1], dkzz_dkz_m4 [1], dkxy_dkz_m4 [1], dkxz_dkz_m4 [1], dkyz_dkz_m4 [1], rx_m1 [m], ry_m1 [m], rz_m1 [m], rx_m2 [m], ry_m2 [m], rz_m2 [m], rx_m3 [m], ry_m3 [m], rz_m3 [m], rx_m4 [m], ry_m4 [m], rz_m4 [m], ix_g1 [kg·m²], ixy_g1 [kg·m²], ixz_g1 [kg·m²].
+pub fn cond_i_general_plane_stiffness_m2_m4_n4(
+    inputs: &[f64],
+) -> Result<TemplateSolution, KernelError> {
+    let p = check_inputs::<56>(inputs)?;
+    let raw = cond_i_general_plane_stiffness_m2_m4_n4_coefficients(&p);
+    Ok(solve_template(&COND_I_GENERAL_PLANE_STIFFNESS_M2_M4_N4_TABLES, &p, &raw))
+}
+fn cond_i_general_plane_stiffness_m2_m4_n4_coefficients(p: &[f64; 56]) -> [f64; 39] {
+    let mut o = [0.0_f64; 39];
+    let mut t = [0.0_f64; 52];
+    t[0] = p[3] * p[42];
+    o[34] = p[23] * p[48];
+    o[18] = p[25] * p[51];
+    o[35] = p[29] * o[18];
+    o[36] = p[2] * p[43];
+    t[5] = p[22] * p[49];
+    t[6] = p[25] * p[52];
+    o[32] = p[28] * t[6];
+    o[0] = o[36] + t[5] + o[32];
+    o[0] = -(o[0]);
+    o[0] = t[0] + o[34] + o[35] + o[0];
+    o[1] = p[39] * p[51];
+    t[10] = -(p[52]);
+    t[11] = p[38] * t[10];
+    o[1] = o[1] + t[11];
+    o[2] = p[34] * p[51];
+    t[13] = p[33] * t[10];
+    o[2] = o[2] + t[13];
+    o[3] = p[18] * p[45];
+    o[37] = -(p[46]);
+    o[30] = p[17] * o[37];
+    o[3] = o[3] + o[30];
+    o[4] = p[13] * p[45];
+    o[31] = p[12] * o[37];
+    o[4] = o[4] + o[31];
+    o[5] = p[8] * p[45];
+    t[20] = p[7] * o[37];
+    o[5] = o[5] + t[20];
+    o[6] = p[4] * p[42];
+    o[8] = p[24] * p[48];
+    o[9] = p[30] * o[18];
+    t[24] = p[0] * p[43];
+    t[25] = p[20] * p[49];
+    t[26] = p[26] * t[6];
+    o[7] = t[24] + t[25] + t[26];
+    o[7] = -(o[7]);
+    o[6] = o[6] + o[8] + o[9] + o[7];
+    o[8] = p[40] * p[51];
+    o[9] = p[36] * t[10];
+    o[7] = o[8] + o[9];
+    o[8] = p[35] * p[51];
+    o[9] = p[31] * t[10];
+    o[8] = o[8] + o[9];
+    o[9] = p[19] * p[45];
+    o[10] = p[15] * o[37];
+    o[9] = o[9] + o[10];
+    o[10] = p[14] * p[45];
+    o[11] = p[10] * o[37];
+    o[10] = o[10] + o[11];
+    o[11] = p[9] * p[45];
+    o[19] = p[5] * o[37];
+    o[11] = o[11] + o[19];
+    o[19] = p[1] * p[42];
+    t[31] = p[21] * p[48];
+    o[18] = p[27] * o[18];
+    o[24] = p[4] * p[43];
+    o[25] = p[24] * p[49];
+    o[21] = p[30] * t[6];
+    o[12] = o[24] + o[25] + o[21];
+    o[12] = -(o[12]);
+    o[12] = o[19] + t[31] + o[18] + o[12];
+    o[20] = p[37] * p[51];
+    o[13] = p[40] * t[10];
+    o[13] = o[20] + o[13];
+    t[38] = p[32] * p[51];
+    o[14] = p[35] * t[10];
+    o[14] = t[38] + o[14];
+    o[22] = p[16] * p[45];
+    o[15] = p[19] * o[37];
+    o[15] = o[22] + o[15];
+    o[23] = p[11] * p[45];
+    o[16] = p[14] * o[37];
+    o[16] = o[23] + o[16];
+    o[28] = p[6] * p[45];
+    o[17] = p[9] * o[37];
+    o[17] = o[28] + o[17];
+    o[27] = p[43] * p[43];
+    o[27] = p[0] * o[27];
+    o[24] = (-2.0) * o[24];
+    o[19] = o[19] + o[24];
+    o[24] = p[42] * o[19];
+    o[19] = p[49] * p[49];
+    o[19] = p[20] * o[19];
+    o[25] = (-2.0) * o[25];
+    t[31] = t[31] + o[25];
+    o[25] = p[48] * t[31];
+    t[31] = (-2.0) * o[21];
+    o[21] = o[18] + t[31];
+    o[18] = p[51] * o[21];
+    t[31] = p[52] * p[52];
+    o[21] = p[25] * p[26] * t[31];
+    o[18] = o[27] + o[24] + o[19] + o[25] + o[18] + o[21];
+    o[19] = -(p[53]);
+    o[24] = p[52] * (-2.0);
+    o[25] = p[40] * o[24];
+    o[21] = o[20] + o[25];
+    o[27] = p[51] * o[21];
+    o[25] = p[36] * t[31];
+    o[20] = o[27] + o[25];
+    o[21] = p[35] * o[24];
+    o[25] = t[38] + o[21];
+    o[27] = p[51] * o[25];
+    o[24] = p[31] * t[31];
+    o[21] = o[27] + o[24];
+    t[38] = p[46] * (-2.0);
+    o[25] = p[19] * t[38];
+    t[31] = o[22] + o[25];
+    o[24] = p[45] * t[31];
+    o[27] = p[46] * p[46];
+    o[25] = p[15] * o[27];
+    o[22] = o[24] + o[25];
+    t[31] = p[14] * t[38];
+    o[24] = o[23] + t[31];
+    o[25] = p[45] * o[24];
+    t[31] = p[10] * o[27];
+    o[23] = o[25] + t[31];
+    o[24] = p[9] * t[38];
+    t[31] = o[28] + o[24];
+    o[25] = p[45] * t[31];
+    t[38] = p[5] * o[27];
+    o[24] = o[25] + t[38];
+    o[28] = -(p[1] * p[41]);
+    t[31] = p[3] * p[43];
+    o[27] = o[28] + t[31];
+    o[25] = p[42] * o[27];
+    t[38] = -(o[36]);
+    t[31] = p[4] * p[41];
+    o[28] = t[38] + t[31];
+    o[27] = p[43] * o[28];
+    t[38] = -(p[21] * p[47]);
+    o[28] = p[23] * p[49];
+    t[38] = t[38] + o[28];
+    o[28] = p[48] * t[38];
+    t[38] = -(t[5]);
+    t[47] = p[24] * p[47];
+    t[38] = t[38] + t[47];
+    t[38] = p[49] * t[38];
+    t[48] = -(p[50]);
+    o[29] = p[25] * p[27] * t[48];
+    t[6] = p[29] * t[6];
+    t[6] = o[29] + t[6];
+    o[29] = p[51] * t[6];
+    t[6] = p[25] * p[30] * p[50];
+    o[38] = p[25] * p[28] * t[10];
+    o[38] = t[6] + o[38];
+    o[38] = p[52] * o[38];
+    o[25] = o[25] + o[27] + o[28] + t[38] + o[29] + o[38];
+    t[38] = p[37] * t[48];
+    o[28] = p[39] * p[52];
+    o[27] = t[38] + o[28];
+    o[29] = p[51] * o[27];
+    o[38] = p[40] * p[50];
+    t[38] = t[11] + o[38];
+    o[28] = p[52] * t[38];
+    o[27] = o[29] + o[28];
+    t[11] = p[32] * t[48];
+    t[38] = p[34] * p[52];
+    o[28] = t[11] + t[38];
+    o[29] = p[51] * o[28];
+    t[48] = p[35] * p[50];
+    t[11] = t[13] + t[48];
+    t[38] = p[52] * t[11];
+    o[28] = o[29] + t[38];
+    t[13] = -(p[44]);
+    t[11] = p[16] * t[13];
+    t[38] = p[18] * p[46];
+    o[29] = t[11] + t[38];
+    t[11] = p[45] * o[29];
+    t[38] = p[19] * p[44];
+    o[29] = o[30] + t[38];
+    o[30] = p[46] * o[29];
+    o[29] = t[11] + o[30];
+    t[11] = p[11] * t[13];
+    o[30] = p[13] * p[46];
+    t[11] = t[11] + o[30];
+    o[30] = p[45] * t[11];
+    t[11] = p[14] * p[44];
+    o[31] = o[31] + t[11];
+    o[31] = p[46] * o[31];
+    o[30] = o[30] + o[31];
+    o[31] = p[6] * t[13];
+    t[13] = p[8] * p[46];
+    t[13] = o[31] + t[13];
+    o[31] = p[45] * t[13];
+    t[13] = p[9] * p[44];
+    t[20] = t[20] + t[13];
+    t[20] = p[46] * t[20];
+    o[31] = o[31] + t[20];
+    t[20] = -(t[0]);
+    t[0] = o[36] + t[31] + t[20];
+    o[36] = p[42] * t[0];
+    t[20] = -(o[34]);
+    t[31] = t[5] + t[47] + t[20];
+    t[0] = p[48] * t[31];
+    o[34] = -(o[35]);
+    t[5] = o[32] + t[6] + o[34];
+    t[20] = p[51] * t[5];
+    t[47] = p[41] * t[24];
+    t[31] = p[47] * t[25];
+    o[35] = p[50] * t[26];
+    o[34] = t[47] + t[31] + o[35];
+    t[6] = -(o[34]);
+    o[32] = o[36] + t[0] + t[20] + t[6];
+    t[5] = p[50] * t[10];
+    t[24] = p[36] * t[5];
+    t[25] = -(p[51]);
+    t[26] = p[39] * t[25];
+    o[35] = p[38] * p[52];
+    t[31] = o[38] + t[26] + o[35];
+    t[47] = p[51] * t[31];
+    o[34] = t[24] + t[47];
+    t[0] = p[31] * t[5];
+    o[36] = p[34] * t[25];
+    t[6] = p[33] * p[52];
+    t[20] = t[48] + o[36] + t[6];
+    t[10] = p[51] * t[20];
+    o[35] = t[0] + t[10];
+    t[26] = p[44] * o[37];
+    o[38] = p[15] * t[26];
+    t[31] = -(p[45]);
+    t[24] = p[18] * t[31];
+    t[47] = p[17] * p[46];
+    t[5] = t[38] + t[24] + t[47];
+    t[25] = p[45] * t[5];
+    o[36] = o[38] + t[25];
+    t[6] = p[10] * t[26];
+    t[48] = p[13] * t[31];
+    t[20] = p[12] * p[46];
+    t[0] = t[11] + t[48] + t[20];
+    t[10] = p[45] * t[0];
+    o[37] = t[6] + t[10];
+    t[24] = p[5] * t[26];
+    t[38] = p[8] * t[31];
+    t[47] = p[7] * p[46];
+    t[5] = t[13] + t[38] + t[47];
+    t[25] = p[45] * t[5];
+    o[38] = t[24] + t[25];
+    o[26] = p[54];
+    o[33] = p[55];
+    o
+}
+static COND_I_GENERAL_PLANE_STIFFNESS_M2_M4_N4_TABLES: TemplateTables = TemplateTables {
+    unknowns: &[
+        UnknownKind::Stiffness,
+        UnknownKind::Stiffness,
+        UnknownKind::Stiffness,
+        UnknownKind::Stiffness,
+        UnknownKind::Stiffness,
+        UnknownKind::Lambda,
+    ],
+    term_equation: &[
+        0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 2, 2, 2, 2, 2, 2, 3, 3, 3, 3, 3, 3, 3, 4, 4,
+        4, 4, 4, 4, 4, 5, 5, 5, 5, 5, 5, 5,
     ],
     term_exponents: &[
         [0, 0, 0, 0, 0, 0, 0, 0],
@@ -6553,542 +6025,369 @@ static FRAME_GENERAL_PLANE_N4_TABLES: TemplateTables = TemplateTables {
         [1, 0, 0, 0, 0, 0, 0, 0],
         [0, 0, 0, 0, 0, 0, 0, 0],
         [0, 0, 0, 0, 0, 1, 0, 0],
-        [0, 0, 0, 0, 2, 0, 0, 0],
-        [0, 0, 0, 1, 1, 0, 0, 0],
-        [0, 0, 0, 2, 0, 0, 0, 0],
-        [0, 0, 2, 0, 0, 0, 0, 0],
-        [0, 1, 1, 0, 0, 0, 0, 0],
-        [0, 2, 0, 0, 0, 0, 0, 0],
-        [1, 0, 0, 0, 0, 0, 0, 0],
-        [2, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 1, 0, 0],
         [0, 0, 0, 0, 1, 0, 0, 0],
-        [0, 0, 0, 0, 2, 0, 0, 0],
         [0, 0, 0, 1, 0, 0, 0, 0],
-        [0, 0, 0, 1, 1, 0, 0, 0],
         [0, 0, 1, 0, 0, 0, 0, 0],
-        [0, 0, 2, 0, 0, 0, 0, 0],
         [0, 1, 0, 0, 0, 0, 0, 0],
-        [0, 1, 1, 0, 0, 0, 0, 0],
         [1, 0, 0, 0, 0, 0, 0, 0],
         [0, 0, 0, 0, 0, 0, 0, 0],
         [0, 0, 0, 0, 0, 1, 0, 0],
         [0, 0, 0, 0, 1, 0, 0, 0],
         [0, 0, 0, 1, 0, 0, 0, 0],
-        [0, 0, 0, 1, 1, 0, 0, 0],
-        [0, 0, 0, 2, 0, 0, 0, 0],
         [0, 0, 1, 0, 0, 0, 0, 0],
         [0, 1, 0, 0, 0, 0, 0, 0],
-        [0, 1, 1, 0, 0, 0, 0, 0],
-        [0, 2, 0, 0, 0, 0, 0, 0],
         [1, 0, 0, 0, 0, 0, 0, 0],
-        [2, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 0, 1, 0, 0],
+        [0, 0, 0, 0, 1, 0, 0, 0],
+        [0, 0, 0, 1, 0, 0, 0, 0],
+        [0, 0, 1, 0, 0, 0, 0, 0],
+        [0, 1, 0, 0, 0, 0, 0, 0],
+        [1, 0, 0, 0, 0, 0, 0, 0],
     ],
     n_equations: 6,
-    n_rows: 70,
-    n_cols: 74,
-    n_elim: 70,
+    n_rows: 6,
+    n_cols: 7,
+    n_elim: 6,
     n_reducible: 6,
     fill: &[
-        (0, 50, 0),
-        (0, 23, 1),
-        (0, 13, 2),
-        (0, 7, 3),
-        (0, 5, 4),
-        (0, 4, 5),
-        (1, 64, 0),
-        (1, 26, 1),
-        (1, 16, 2),
-        (1, 13, 3),
-        (1, 11, 4),
-        (1, 10, 5),
-        (2, 65, 0),
-        (2, 30, 1),
-        (2, 26, 2),
-        (2, 23, 3),
-        (2, 21, 4),
-        (2, 20, 5),
-        (3, 66, 0),
-        (3, 44, 1),
-        (3, 41, 2),
-        (3, 38, 3),
-        (3, 36, 4),
-        (3, 35, 5),
-        (4, 49, 0),
-        (4, 22, 1),
-        (4, 12, 2),
-        (4, 6, 3),
-        (4, 3, 4),
-        (4, 2, 5),
-        (5, 51, 0),
-        (5, 24, 1),
-        (5, 14, 2),
-        (5, 8, 3),
-        (5, 6, 4),
-        (5, 5, 5),
-        (6, 53, 0),
-        (6, 27, 1),
-        (6, 17, 2),
-        (6, 14, 3),
-        (6, 12, 4),
-        (6, 11, 5),
-        (7, 56, 0),
-        (7, 31, 1),
-        (7, 27, 2),
-        (7, 24, 3),
-        (7, 22, 4),
-        (7, 21, 5),
-        (8, 60, 0),
-        (8, 45, 1),
-        (8, 42, 2),
-        (8, 39, 3),
-        (8, 37, 4),
-        (8, 36, 5),
-        (9, 52, 0),
-        (9, 25, 1),
-        (9, 15, 2),
-        (9, 9, 3),
-        (9, 8, 4),
-        (9, 7, 5),
-        (10, 54, 0),
-        (10, 28, 1),
-        (10, 18, 2),
-        (10, 15, 3),
-        (10, 14, 4),
-        (10, 13, 5),
-        (11, 57, 0),
-        (11, 32, 1),
-        (11, 28, 2),
-        (11, 25, 3),
-        (11, 24, 4),
-        (11, 23, 5),
-        (12, 61, 0),
-        (12, 46, 1),
-        (12, 43, 2),
-        (12, 40, 3),
-        (12, 39, 4),
-        (12, 38, 5),
-        (13, 55, 0),
-        (13, 29, 1),
-        (13, 19, 2),
-        (13, 18, 3),
-        (13, 17, 4),
-        (13, 16, 5),
-        (14, 58, 0),
-        (14, 33, 1),
-        (14, 29, 2),
-        (14, 28, 3),
-        (14, 27, 4),
-        (14, 26, 5),
-        (15, 62, 0),
-        (15, 43, 3),
-        (15, 42, 4),
-        (15, 41, 5),
-        (16, 59, 0),
-        (16, 34, 1),
-        (16, 33, 2),
-        (16, 32, 3),
-        (16, 31, 4),
-        (16, 30, 5),
-        (17, 63, 0),
-        (17, 46, 3),
-        (17, 45, 4),
-        (17, 44, 5),
-        (18, 70, 6),
-        (18, 72, 7),
-        (18, 73, 8),
-        (18, 69, 9),
-        (18, 68, 10),
-        (18, 67, 11),
-        (19, 67, 6),
-        (19, 65, 7),
-        (19, 64, 8),
-        (19, 50, 9),
-        (19, 48, 10),
-        (19, 47, 11),
-        (20, 68, 6),
-        (20, 56, 7),
-        (20, 53, 8),
-        (20, 51, 9),
-        (20, 49, 10),
-        (20, 48, 11),
-        (21, 69, 6),
-        (21, 57, 7),
-        (21, 54, 8),
-        (21, 52, 9),
-        (21, 51, 10),
-        (21, 50, 11),
-        (22, 73, 6),
-        (22, 58, 7),
-        (22, 55, 8),
-        (22, 54, 9),
-        (22, 53, 10),
-        (22, 64, 11),
-        (23, 72, 6),
-        (23, 59, 7),
-        (23, 58, 8),
-        (23, 57, 9),
-        (23, 56, 10),
-        (23, 65, 11),
-        (24, 71, 6),
-        (24, 63, 7),
-        (24, 62, 8),
-        (24, 61, 9),
-        (24, 60, 10),
-        (24, 66, 11),
-        (25, 47, 6),
-        (25, 20, 7),
-        (25, 10, 8),
-        (25, 4, 9),
-        (25, 1, 10),
-        (25, 0, 11),
-        (26, 48, 6),
-        (26, 21, 7),
-        (26, 11, 8),
-        (26, 5, 9),
-        (26, 2, 10),
-        (26, 1, 11),
-        (27, 50, 6),
-        (27, 23, 7),
-        (27, 13, 8),
-        (27, 7, 9),
-        (27, 5, 10),
-        (27, 4, 11),
-        (28, 64, 6),
-        (28, 26, 7),
-        (28, 16, 8),
-        (28, 13, 9),
-        (28, 11, 10),
-        (28, 10, 11),
-        (29, 65, 6),
-        (29, 30, 7),
-        (29, 26, 8),
-        (29, 23, 9),
-        (29, 21, 10),
-        (29, 20, 11),
-        (30, 66, 6),
-        (30, 44, 7),
-        (30, 41, 8),
-        (30, 38, 9),
-        (30, 36, 10),
-        (30, 35, 11),
-        (31, 49, 6),
-        (31, 22, 7),
-        (31, 12, 8),
-        (31, 6, 9),
-        (31, 3, 10),
-        (31, 2, 11),
-        (32, 51, 6),
-        (32, 24, 7),
-        (32, 14, 8),
-        (32, 8, 9),
-        (32, 6, 10),
-        (32, 5, 11),
-        (33, 53, 6),
-        (33, 27, 7),
-        (33, 17, 8),
-        (33, 14, 9),
-        (33, 12, 10),
-        (33, 11, 11),
-        (34, 56, 6),
-        (34, 31, 7),
-        (34, 27, 8),
-        (34, 24, 9),
-        (34, 22, 10),
-        (34, 21, 11),
-        (35, 60, 6),
-        (35, 45, 7),
-        (35, 42, 8),
-        (35, 39, 9),
-        (35, 37, 10),
-        (35, 36, 11),
-        (36, 52, 6),
-        (36, 25, 7),
-        (36, 15, 8),
-        (36, 9, 9),
-        (36, 8, 10),
-        (36, 7, 11),
-        (37, 54, 6),
-        (37, 28, 7),
-        (37, 18, 8),
-        (37, 15, 9),
-        (37, 14, 10),
-        (37, 13, 11),
-        (38, 57, 6),
-        (38, 32, 7),
-        (38, 28, 8),
-        (38, 25, 9),
-        (38, 24, 10),
-        (38, 23, 11),
-        (39, 61, 6),
-        (39, 46, 7),
-        (39, 43, 8),
-        (39, 40, 9),
-        (39, 39, 10),
-        (39, 38, 11),
-        (40, 55, 6),
-        (40, 29, 7),
-        (40, 19, 8),
-        (40, 18, 9),
-        (40, 17, 10),
-        (40, 16, 11),
-        (41, 58, 6),
-        (41, 33, 7),
-        (41, 29, 8),
-        (41, 28, 9),
-        (41, 27, 10),
-        (41, 26, 11),
-        (42, 62, 6),
-        (42, 43, 9),
-        (42, 42, 10),
-        (42, 41, 11),
-        (43, 59, 6),
-        (43, 34, 7),
-        (43, 33, 8),
-        (43, 32, 9),
-        (43, 31, 10),
-        (43, 30, 11),
-        (44, 63, 6),
-        (44, 46, 9),
-        (44, 45, 10),
-        (44, 44, 11),
-        (45, 70, 12),
-        (45, 72, 13),
-        (45, 73, 14),
-        (45, 69, 15),
-        (45, 68, 16),
-        (45, 67, 17),
-        (46, 60, 12),
-        (46, 45, 13),
-        (46, 42, 14),
-        (46, 39, 15),
-        (46, 37, 16),
-        (46, 36, 17),
-        (47, 52, 12),
-        (47, 25, 13),
-        (47, 15, 14),
-        (47, 9, 15),
-        (47, 8, 16),
-        (47, 7, 17),
-        (48, 54, 12),
-        (48, 28, 13),
-        (48, 18, 14),
-        (48, 15, 15),
-        (48, 14, 16),
-        (48, 13, 17),
-        (49, 57, 12),
-        (49, 32, 13),
-        (49, 28, 14),
-        (49, 25, 15),
-        (49, 24, 16),
-        (49, 23, 17),
-        (50, 61, 12),
-        (50, 46, 13),
-        (50, 43, 14),
-        (50, 40, 15),
-        (50, 39, 16),
-        (50, 38, 17),
-        (51, 55, 12),
-        (51, 29, 13),
-        (51, 19, 14),
-        (51, 18, 15),
-        (51, 17, 16),
-        (51, 16, 17),
-        (52, 58, 12),
-        (52, 33, 13),
-        (52, 29, 14),
-        (52, 28, 15),
-        (52, 27, 16),
-        (52, 26, 17),
-        (53, 62, 12),
-        (53, 43, 15),
-        (53, 42, 16),
-        (53, 41, 17),
-        (54, 59, 12),
-        (54, 34, 13),
-        (54, 33, 14),
-        (54, 32, 15),
-        (54, 31, 16),
-        (54, 30, 17),
-        (55, 63, 12),
-        (55, 46, 15),
-        (55, 45, 16),
-        (55, 44, 17),
-        (56, 70, 18),
-        (56, 71, 19),
-        (56, 59, 20),
-        (56, 58, 21),
-        (56, 55, 22),
-        (56, 52, 23),
-        (56, 51, 24),
-        (56, 49, 25),
-        (56, 67, 26),
-        (56, 47, 27),
-        (57, 67, 18),
-        (57, 66, 19),
-        (57, 30, 20),
-        (57, 26, 21),
-        (57, 16, 22),
-        (57, 7, 23),
-        (57, 5, 24),
-        (57, 2, 25),
-        (57, 47, 26),
-        (57, 0, 27),
-        (58, 68, 18),
-        (58, 60, 19),
-        (58, 31, 20),
-        (58, 27, 21),
-        (58, 17, 22),
-        (58, 8, 23),
-        (58, 6, 24),
-        (58, 3, 25),
-        (58, 48, 26),
-        (58, 1, 27),
-        (59, 69, 18),
-        (59, 61, 19),
-        (59, 32, 20),
-        (59, 28, 21),
-        (59, 18, 22),
-        (59, 9, 23),
-        (59, 8, 24),
-        (59, 6, 25),
-        (59, 50, 26),
-        (59, 4, 27),
-        (60, 73, 18),
-        (60, 62, 19),
-        (60, 33, 20),
-        (60, 29, 21),
-        (60, 19, 22),
-        (60, 15, 23),
-        (60, 14, 24),
-        (60, 12, 25),
-        (60, 64, 26),
-        (60, 10, 27),
-        (61, 68, 28),
-        (61, 60, 29),
-        (61, 56, 30),
-        (61, 31, 31),
-        (61, 53, 32),
-        (61, 27, 33),
-        (61, 51, 34),
-        (61, 8, 35),
-        (61, 49, 36),
-        (61, 6, 37),
-        (61, 48, 38),
-        (62, 69, 28),
-        (62, 61, 29),
-        (62, 57, 30),
-        (62, 32, 31),
-        (62, 54, 32),
-        (62, 28, 33),
-        (62, 52, 34),
-        (62, 9, 35),
-        (62, 51, 36),
-        (62, 8, 37),
-        (62, 50, 38),
-        (63, 73, 28),
-        (63, 62, 29),
-        (63, 58, 30),
-        (63, 33, 31),
-        (63, 55, 32),
-        (63, 29, 33),
-        (63, 54, 34),
-        (63, 15, 35),
-        (63, 53, 36),
-        (63, 14, 37),
-        (63, 64, 38),
-        (64, 72, 28),
-        (64, 63, 29),
-        (64, 59, 30),
-        (64, 34, 31),
-        (64, 58, 32),
-        (64, 33, 33),
-        (64, 57, 34),
-        (64, 25, 35),
-        (64, 56, 36),
-        (64, 24, 37),
-        (64, 65, 38),
-        (65, 70, 39),
-        (65, 71, 40),
-        (65, 72, 41),
-        (65, 73, 42),
-        (65, 58, 43),
-        (65, 55, 44),
-        (65, 69, 45),
-        (65, 68, 46),
-        (65, 51, 47),
-        (65, 49, 48),
-        (65, 67, 49),
-        (65, 47, 50),
-        (66, 67, 39),
-        (66, 66, 40),
-        (66, 65, 41),
-        (66, 64, 42),
-        (66, 26, 43),
-        (66, 16, 44),
-        (66, 50, 45),
-        (66, 48, 46),
-        (66, 5, 47),
-        (66, 2, 48),
-        (66, 47, 49),
-        (66, 0, 50),
-        (67, 68, 39),
-        (67, 60, 40),
-        (67, 56, 41),
-        (67, 53, 42),
-        (67, 27, 43),
-        (67, 17, 44),
-        (67, 51, 45),
-        (67, 49, 46),
-        (67, 6, 47),
-        (67, 3, 48),
-        (67, 48, 49),
-        (67, 1, 50),
-        (68, 69, 39),
-        (68, 61, 40),
-        (68, 57, 41),
-        (68, 54, 42),
-        (68, 28, 43),
-        (68, 18, 44),
-        (68, 52, 45),
-        (68, 51, 46),
-        (68, 8, 47),
-        (68, 6, 48),
-        (68, 50, 49),
-        (68, 4, 50),
-        (69, 73, 39),
-        (69, 62, 40),
-        (69, 58, 41),
-        (69, 55, 42),
-        (69, 29, 43),
-        (69, 19, 44),
-        (69, 54, 45),
-        (69, 53, 46),
-        (69, 14, 47),
-        (69, 12, 48),
-        (69, 64, 49),
-        (69, 10, 50),
+        (0, 6, 0),
+        (0, 4, 1),
+        (0, 3, 2),
+        (0, 2, 3),
+        (0, 1, 4),
+        (0, 0, 5),
+        (1, 6, 6),
+        (1, 4, 7),
+        (1, 3, 8),
+        (1, 2, 9),
+        (1, 1, 10),
+        (1, 0, 11),
+        (2, 6, 12),
+        (2, 4, 13),
+        (2, 3, 14),
+        (2, 2, 15),
+        (2, 1, 16),
+        (2, 0, 17),
+        (3, 6, 18),
+        (3, 5, 19),
+        (3, 4, 20),
+        (3, 3, 21),
+        (3, 2, 22),
+        (3, 1, 23),
+        (3, 0, 24),
+        (4, 6, 25),
+        (4, 5, 26),
+        (4, 4, 27),
+        (4, 3, 28),
+        (4, 2, 29),
+        (4, 1, 30),
+        (4, 0, 31),
+        (5, 6, 32),
+        (5, 5, 33),
+        (5, 4, 34),
+        (5, 3, 35),
+        (5, 2, 36),
+        (5, 1, 37),
+        (5, 0, 38),
     ],
-    action: &[
-        Reduced::Reducible(3),
-        Reduced::Reducible(2),
-        Reduced::Reducible(1),
-        Reduced::Reducible(0),
-    ],
+    multiplication: &[Reduced::Reducible(0), Reduced::Reducible(1)],
     readout: &[
+        Reduced::Reducible(0),
+        Reduced::Reducible(1),
+        Reduced::Reducible(2),
         Reduced::Reducible(3),
         Reduced::Reducible(4),
         Reduced::Reducible(5),
-        Reduced::Basis(3),
-        Reduced::Basis(2),
+    ],
+    length_inputs: &[41, 42, 43, 44, 45, 46, 47, 48, 49, 50, 51, 52],
+    stiffness_inputs: &[0, 1, 2, 3, 4, 20, 21, 22, 23, 24, 25],
+    inertia_inputs: &[53, 54, 55],
+};
+/// Condition (i), Eq. (16a) for 4 powertrain mounts (Mounting plane) — location of mount 2 and principal stiffnesses of mount 4: k''·r products — elimination-template kernel.
+///
+/// No closed form (principal stiffnesses are solved (the closed-form kernels take location unknowns only)). The 5 equations (17b), (17c), (17d), (17e), (17f) have 2 solutions over C generically (Gröbner basis over Z_p, grevlex, checked over several primes and instances); template 18×20 (shifted equations × monomials: 12 excessive, 6 reducible, 2 basis), action: a fixed linear form of every unknown.
+///
+/// Non-dimensionalised (lengths by the largest fixed location, λ by k L²/I), filled, eliminated by LU with partial pivoting; the action matrix is a fixed linear form of the multiplication matrices of every unknown (one unknown may take the same value at every solution), its real eigenvalues give the real roots, its eigenvectors the unknowns; each real root gets two Newton steps on the selection's own equations and is kept only if its residual vanishes.
+///
+/// Fixed: rx_m1, ry_m1, rz_m1, rx_m2, rx_m3, ry_m3, rz_m3, rx_m4, ry_m4, rz_m4.
+///
+/// Solved: ry_m2, rz_m2, ky_m4, kz_m4, λ.
+///
+/// Inputs in order: kyy_m1 [N/m], kzz_m1 [N/m], kyz_m1 [N/m], kyy_m2 [N/m], kzz_m2 [N/m], kyz_m2 [N/m], kyy_m3 [N/m], kzz_m3 [N/m], kyz_m3 [N/m], dkyy_dky_m4 [1], dkzz_dky_m4 [1], dkyz_dky_m4 [1], dkyy_dkz_m4 [1], dkzz_dkz_m4 [1], dkyz_dkz_m4 [1], rx_m1 [m], ry_m1 [m], rz_m1 [m], rx_m2 [m], rx_m3 [m], ry_m3 [m], rz_m3 [m], rx_m4 [m], ry_m4 [m], rz_m4 [m], ix_g1 [kg·m²], ixy_g1 [kg·m²], ixz_g1 [kg·m²].
+pub fn cond_i_mixed_stiffness_location_n4(
+    inputs: &[f64],
+) -> Result<TemplateSolution, KernelError> {
+    let p = check_inputs::<28>(inputs)?;
+    let raw = cond_i_mixed_stiffness_location_n4_coefficients(&p);
+    Ok(solve_template(&COND_I_MIXED_STIFFNESS_LOCATION_N4_TABLES, &p, &raw))
+}
+fn cond_i_mixed_stiffness_location_n4_coefficients(p: &[f64; 28]) -> [f64; 29] {
+    let mut o = [0.0_f64; 29];
+    let mut t = [0.0_f64; 25];
+    o[0] = p[2] * p[16];
+    o[1] = p[8] * p[20];
+    o[23] = p[0] * p[17];
+    o[27] = p[6] * p[21];
+    o[25] = o[23] + o[27];
+    o[25] = -(o[25]);
+    o[0] = o[0] + o[1] + o[25];
+    o[1] = p[14] * p[23];
+    o[25] = -(p[24]);
+    o[2] = p[12] * o[25];
+    o[1] = o[1] + o[2];
+    o[2] = p[11] * p[23];
+    o[3] = p[9] * o[25];
+    o[2] = o[2] + o[3];
+    o[3] = -(p[3]);
+    o[11] = p[1] * p[16];
+    o[10] = p[7] * p[20];
+    t[9] = p[2] * p[17];
+    t[10] = p[8] * p[21];
+    o[5] = t[9] + t[10];
+    o[5] = -(o[5]);
+    o[5] = o[11] + o[10] + o[5];
+    o[19] = p[13] * p[23];
+    o[6] = p[14] * o[25];
+    o[6] = o[19] + o[6];
+    o[20] = p[10] * p[23];
+    o[7] = p[11] * o[25];
+    o[7] = o[20] + o[7];
+    o[8] = -(p[5]);
+    o[15] = p[17] * p[17];
+    o[15] = p[0] * o[15];
+    o[12] = (-2.0) * t[9];
+    o[11] = o[11] + o[12];
+    o[12] = p[16] * o[11];
+    o[11] = p[21] * p[21];
+    o[11] = p[6] * o[11];
+    o[13] = (-2.0) * t[10];
+    o[10] = o[10] + o[13];
+    o[13] = p[20] * o[10];
+    o[10] = o[15] + o[12] + o[11] + o[13];
+    o[11] = -(p[25]);
+    o[15] = p[24] * (-2.0);
+    o[12] = p[14] * o[15];
+    o[13] = o[19] + o[12];
+    o[12] = p[23] * o[13];
+    o[13] = p[24] * p[24];
+    o[22] = p[12] * o[13];
+    o[12] = o[12] + o[22];
+    o[22] = p[11] * o[15];
+    o[15] = o[20] + o[22];
+    o[22] = p[23] * o[15];
+    o[15] = p[9] * o[13];
+    o[13] = o[22] + o[15];
+    o[15] = p[5] * (-2.0);
+    o[22] = p[15] * t[9];
+    t[9] = p[19] * t[10];
+    t[10] = p[15] * p[16];
+    o[17] = p[1] * t[10];
+    o[26] = p[19] * p[20];
+    o[21] = p[7] * o[26];
+    o[17] = o[17] + o[21];
+    o[21] = -(o[17]);
+    o[17] = o[22] + t[9] + o[21];
+    t[9] = -(p[22]);
+    o[22] = o[19] * t[9];
+    o[21] = p[22] * p[24];
+    o[19] = p[14] * o[21];
+    o[19] = o[22] + o[19];
+    o[22] = o[20] * t[9];
+    t[9] = p[11] * o[21];
+    o[20] = o[22] + t[9];
+    o[21] = p[5] * p[18];
+    t[9] = -(p[18]);
+    o[22] = p[4] * t[9];
+    t[10] = p[2] * t[10];
+    o[26] = p[8] * o[26];
+    o[23] = p[15] * o[23];
+    o[27] = p[19] * o[27];
+    o[23] = o[23] + o[27];
+    o[27] = -(o[23]);
+    o[23] = t[10] + o[26] + o[27];
+    o[27] = p[22] * p[23];
+    t[10] = p[14] * o[27];
+    o[26] = p[22] * o[25];
+    o[25] = p[12] * o[26];
+    o[25] = t[10] + o[25];
+    t[10] = p[11] * o[27];
+    o[27] = p[9] * o[26];
+    o[26] = t[10] + o[27];
+    o[27] = p[3] * t[9];
+    o[4] = p[5];
+    o[9] = p[4];
+    o[14] = p[3];
+    o[16] = p[4];
+    o[18] = p[26];
+    o[24] = p[27];
+    o[28] = o[21];
+    o
+}
+static COND_I_MIXED_STIFFNESS_LOCATION_N4_TABLES: TemplateTables = TemplateTables {
+    unknowns: &[
+        UnknownKind::Length,
+        UnknownKind::Length,
+        UnknownKind::Stiffness,
+        UnknownKind::Stiffness,
+        UnknownKind::Lambda,
+    ],
+    term_equation: &[
+        0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 2, 2, 2, 2, 2, 2, 2, 3, 3, 3, 3, 3, 3, 4, 4, 4, 4,
+        4, 4,
+    ],
+    term_exponents: &[
+        [0, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 1, 0, 0, 0, 0],
+        [0, 0, 1, 0, 0, 0, 0, 0],
+        [0, 1, 0, 0, 0, 0, 0, 0],
+        [1, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 1, 0, 0, 0, 0],
+        [0, 0, 1, 0, 0, 0, 0, 0],
+        [0, 1, 0, 0, 0, 0, 0, 0],
+        [1, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 1, 0, 0, 0],
+        [0, 0, 0, 1, 0, 0, 0, 0],
+        [0, 0, 1, 0, 0, 0, 0, 0],
+        [0, 2, 0, 0, 0, 0, 0, 0],
+        [1, 1, 0, 0, 0, 0, 0, 0],
+        [2, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 1, 0, 0, 0],
+        [0, 0, 0, 1, 0, 0, 0, 0],
+        [0, 0, 1, 0, 0, 0, 0, 0],
+        [0, 1, 0, 0, 0, 0, 0, 0],
+        [1, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 1, 0, 0, 0],
+        [0, 0, 0, 1, 0, 0, 0, 0],
+        [0, 0, 1, 0, 0, 0, 0, 0],
+        [0, 1, 0, 0, 0, 0, 0, 0],
+        [1, 0, 0, 0, 0, 0, 0, 0],
+    ],
+    n_equations: 5,
+    n_rows: 18,
+    n_cols: 20,
+    n_elim: 18,
+    n_reducible: 6,
+    fill: &[
+        (0, 14, 0),
+        (0, 6, 1),
+        (0, 3, 2),
+        (0, 1, 3),
+        (0, 0, 4),
+        (1, 15, 0),
+        (1, 7, 1),
+        (1, 4, 2),
+        (1, 2, 3),
+        (1, 1, 4),
+        (2, 16, 0),
+        (2, 8, 1),
+        (2, 5, 2),
+        (2, 4, 3),
+        (2, 3, 4),
+        (3, 17, 0),
+        (3, 9, 1),
+        (3, 8, 2),
+        (3, 7, 3),
+        (3, 6, 4),
+        (4, 19, 0),
+        (4, 11, 1),
+        (4, 10, 2),
+        (4, 13, 3),
+        (4, 12, 4),
+        (5, 18, 5),
+        (5, 17, 6),
+        (5, 16, 7),
+        (5, 15, 8),
+        (5, 14, 9),
+        (6, 14, 5),
+        (6, 6, 6),
+        (6, 3, 7),
+        (6, 1, 8),
+        (6, 0, 9),
+        (7, 15, 5),
+        (7, 7, 6),
+        (7, 4, 7),
+        (7, 2, 8),
+        (7, 1, 9),
+        (8, 16, 5),
+        (8, 8, 6),
+        (8, 5, 7),
+        (8, 4, 8),
+        (8, 3, 9),
+        (9, 17, 5),
+        (9, 9, 6),
+        (9, 8, 7),
+        (9, 7, 8),
+        (9, 6, 9),
+        (10, 19, 5),
+        (10, 11, 6),
+        (10, 10, 7),
+        (10, 13, 8),
+        (10, 12, 9),
+        (11, 18, 10),
+        (11, 19, 11),
+        (11, 17, 12),
+        (11, 16, 13),
+        (11, 2, 14),
+        (11, 1, 15),
+        (11, 0, 16),
+        (12, 18, 17),
+        (12, 19, 18),
+        (12, 17, 19),
+        (12, 16, 20),
+        (12, 15, 21),
+        (12, 14, 22),
+        (13, 14, 17),
+        (13, 12, 18),
+        (13, 6, 19),
+        (13, 3, 20),
+        (13, 1, 21),
+        (13, 0, 22),
+        (14, 15, 17),
+        (14, 13, 18),
+        (14, 7, 19),
+        (14, 4, 20),
+        (14, 2, 21),
+        (14, 1, 22),
+        (15, 15, 23),
+        (15, 13, 24),
+        (15, 7, 25),
+        (15, 4, 26),
+        (15, 2, 27),
+        (15, 1, 28),
+        (16, 16, 23),
+        (16, 10, 24),
+        (16, 8, 25),
+        (16, 5, 26),
+        (16, 4, 27),
+        (16, 3, 28),
+        (17, 17, 23),
+        (17, 11, 24),
+        (17, 9, 25),
+        (17, 8, 26),
+        (17, 7, 27),
+        (17, 6, 28),
+    ],
+    multiplication: &[
+        Reduced::Reducible(2),
+        Reduced::Reducible(0),
+        Reduced::Reducible(3),
+        Reduced::Reducible(1),
+    ],
+    readout: &[
+        Reduced::Reducible(2),
+        Reduced::Reducible(3),
+        Reduced::Reducible(4),
+        Reduced::Reducible(5),
         Reduced::Basis(1),
     ],
-    length_inputs: &[20, 21, 22, 23, 24, 25, 26],
-    stiffness_inputs: &[
-        0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19,
-    ],
-    inertia_inputs: &[27, 28, 29],
+    length_inputs: &[15, 16, 17, 18, 19, 20, 21, 22, 23, 24],
+    stiffness_inputs: &[0, 1, 2, 3, 4, 5, 6, 7, 8],
+    inertia_inputs: &[25, 26, 27],
 };
 /// TRA alignment (30a–c) = (B7–B9) solved for tau, ixy_g2_inertial, ixz_g2_inertial — the set {τ, I_x'y'_g2, I_x'z'_g2} of Section 6.1. Inputs in order (inertial coordinates, kg·m²): iy_g1_inertial, iz_g1_inertial, ixy_g1_inertial, ixz_g1_inertial, iyz_g1_inertial, iy_g2_inertial, iz_g2_inertial, iyz_g2_inertial. 1 solution branch(es), exact; a branch is reported when it is finite. Operation count: 27 (additions 8, multiplications 16, divisions 3).
 pub fn align_tau_ixy_ixz(inputs: &[f64; 8]) -> AlignmentSolution {
@@ -8507,6 +7806,8 @@ pub enum UnknownKind {
     Length,
     /// λ in rad²/s²: scaled by k L² / I from the largest stiffness and inertia inputs.
     Lambda,
+    /// A principal stiffness in N/m: scaled by the largest stiffness input.
+    Stiffness,
 }
 
 /// A monomial of the template read in the quotient basis: a basis entry, or a reducible
@@ -8532,8 +7833,8 @@ pub struct TemplateTables {
     pub n_reducible: usize,
     /// (row, column, coefficient index): the scatter of the coefficients into the template.
     pub fill: &'static [(u16, u16, u16)],
-    /// The action unknown times basis monomial j, for every j.
-    pub action: &'static [Reduced],
+    /// Action unknown k times basis monomial j at `k * basis + j`: the multiplication matrices.
+    pub multiplication: &'static [Reduced],
     /// Every unknown as a monomial of the template.
     pub readout: &'static [Reduced],
     /// Inputs that are fixed locations / stiffness entries / inertia entries (for the scales).
@@ -8595,8 +7896,8 @@ pub struct TemplateInfo {
     pub solutions: usize,
     /// Template rows × columns.
     pub template_size: (usize, usize),
-    /// The action unknown.
-    pub action: &'static str,
+    /// The unknowns whose multiplication matrices make the action matrix.
+    pub actions: &'static [&'static str],
     pub eval: fn(&[f64]) -> Result<TemplateSolution, KernelError>,
 }
 
@@ -8610,6 +7911,13 @@ const TEMPLATE_PIVOT_TOLERANCE: f64 = 1e-11;
 
 /// QR sweeps allowed for the action matrix's Schur form (a few dozen suffice when it converges).
 const MAX_SCHUR_ITERATIONS: usize = 1000;
+
+/// Weights of the action form w₀ u_a + w₁ u_b over the two (non-dimensional) action unknowns: of
+/// order one, no small integer ratio, so that solutions that differ in u_a or u_b get distinct
+/// eigenvalues. One unknown alone is not enough: the mirrored tilted mounts of issue 9 give
+/// ry_m1 one value at all four solutions, a fourfold eigenvalue whose eigenvectors (and
+/// nalgebra's Schur iteration) say nothing.
+const ACTION_WEIGHTS: [f64; 2] = [0.754_877_666_2, -0.569_840_291_0];
 
 /// An eigenvalue with |Im| above this (relative, non-dimensional) is a complex solution.
 const IMAGINARY_TOLERANCE: f64 = 1e-6;
@@ -8681,6 +7989,7 @@ fn solve_template(t: &TemplateTables, p: &[f64], raw: &[f64]) -> TemplateSolutio
         .map(|u| match u {
             UnknownKind::Length => length,
             UnknownKind::Lambda => lambda,
+            UnknownKind::Stiffness => Some(k).filter(|k| *k > 0.0).unwrap_or(1.0),
         })
         .collect();
     // Scaled coefficients, each equation normalised by its largest coefficient.
@@ -8750,11 +8059,21 @@ fn solve_template(t: &TemplateTables, p: &[f64], raw: &[f64]) -> TemplateSolutio
             Reduced::Reducible(i) => (0..n_basis).map(|b| tr[i * n_basis + b] * v[b]).sum(),
         }
     };
-    // Action matrix: (action · basis) = A · basis, so the basis vector at a solution is a right
-    // eigenvector of A for the action unknown's value there.
-    let a = nalgebra::DMatrix::from_fn(n_basis, n_basis, |row, col| match t.action[row] {
-        Reduced::Basis(b) => f64::from(u8::from(b == col)),
-        Reduced::Reducible(i) => tr[i * n_basis + col],
+    // Action matrix: (w₀ u_a + w₁ u_b) · basis = A · basis, so the basis vector at a solution is a right
+    // eigenvector of A for the action form's value there.
+    let a = nalgebra::DMatrix::<f64>::from_fn(n_basis, n_basis, |row, col| {
+        ACTION_WEIGHTS
+            .iter()
+            .enumerate()
+            .take(t.multiplication.len() / n_basis)
+            .map(|(k, w)| {
+                let entry: f64 = match t.multiplication[k * n_basis + row] {
+                    Reduced::Basis(b) => f64::from(u8::from(b == col)),
+                    Reduced::Reducible(r) => tr[r * n_basis + col],
+                };
+                w * entry
+            })
+            .sum()
     });
     if !a.iter().all(|v| v.is_finite()) {
         out.singular = true;
