@@ -345,6 +345,56 @@ pub static KERNELS: &[KernelInfo] = &[
         eval_batch_on: Some(frame_example_iv_n4_batch_on),
     },
     KernelInfo {
+        name: "frame_example_iv_printed_n4",
+        problem: Problem::FramePrinted,
+        equations: "(31a), (31b), (31d), (31e) linear, (31c) quadratic",
+        n_mounts: 4,
+        fixed: &["rx_b1", "ry_b1", "rz_b1", "rx_b2", "rx_b3", "ry_b3", "rz_b3", "rx_b4"],
+        solved: &["ry_b2", "ry_b4", "rz_b2", "rz_b4"],
+        inputs: &[
+            "kyy_b1",
+            "kzz_b1",
+            "kyz_b1",
+            "kyy_b2",
+            "kzz_b2",
+            "kyz_b2",
+            "kyy_b3",
+            "kzz_b3",
+            "kyz_b3",
+            "kyy_b4",
+            "kzz_b4",
+            "kyz_b4",
+            "rx_b1",
+            "ry_b1",
+            "rz_b1",
+            "rx_b2",
+            "rx_b3",
+            "ry_b3",
+            "rz_b3",
+            "rx_b4",
+            "ix_g2",
+            "ixy_g2",
+            "ixz_g2",
+            "k24_g2m",
+            "k34_g2m",
+            "k44_g2m",
+            "k54_g2m",
+            "k64_g2m",
+        ],
+        operation_count: OperationCount {
+            additions: 206,
+            multiplications: 349,
+            divisions: 16,
+            square_roots: 1,
+        },
+        rank: 4,
+        nullity: 0,
+        eval: frame_example_iv_printed_n4_flat,
+        null_space: None,
+        eval_batch: Some(frame_example_iv_printed_n4_batch_flat),
+        eval_batch_on: Some(frame_example_iv_printed_n4_batch_on),
+    },
+    KernelInfo {
         name: "frame_example_iv_n3",
         problem: Problem::Frame,
         equations: "(31a), (31b), (31d), (31e) linear, (31c) quadratic",
@@ -2902,6 +2952,377 @@ impl AffineLanes<28, 4> for FrameExampleIvN4Lanes {
     #[inline(always)]
     fn lanes<V: Lane>(p: &[V; 28]) -> AffineRoots<V, 4> {
         frame_example_iv_n4_lanes(p)
+    }
+}
+/// Inputs of [`frame_example_iv_printed_n4`], SI units.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct FrameExampleIvPrintedN4Input {
+    /// `kyy_b1` in N/m.
+    pub kyy_b1_n_per_m: f64,
+    /// `kzz_b1` in N/m.
+    pub kzz_b1_n_per_m: f64,
+    /// `kyz_b1` in N/m.
+    pub kyz_b1_n_per_m: f64,
+    /// `kyy_b2` in N/m.
+    pub kyy_b2_n_per_m: f64,
+    /// `kzz_b2` in N/m.
+    pub kzz_b2_n_per_m: f64,
+    /// `kyz_b2` in N/m.
+    pub kyz_b2_n_per_m: f64,
+    /// `kyy_b3` in N/m.
+    pub kyy_b3_n_per_m: f64,
+    /// `kzz_b3` in N/m.
+    pub kzz_b3_n_per_m: f64,
+    /// `kyz_b3` in N/m.
+    pub kyz_b3_n_per_m: f64,
+    /// `kyy_b4` in N/m.
+    pub kyy_b4_n_per_m: f64,
+    /// `kzz_b4` in N/m.
+    pub kzz_b4_n_per_m: f64,
+    /// `kyz_b4` in N/m.
+    pub kyz_b4_n_per_m: f64,
+    /// `rx_b1` in m.
+    pub rx_b1_m: f64,
+    /// `ry_b1` in m.
+    pub ry_b1_m: f64,
+    /// `rz_b1` in m.
+    pub rz_b1_m: f64,
+    /// `rx_b2` in m.
+    pub rx_b2_m: f64,
+    /// `rx_b3` in m.
+    pub rx_b3_m: f64,
+    /// `ry_b3` in m.
+    pub ry_b3_m: f64,
+    /// `rz_b3` in m.
+    pub rz_b3_m: f64,
+    /// `rx_b4` in m.
+    pub rx_b4_m: f64,
+    /// `ix_g2` in kg·m².
+    pub ix_g2_kg_m2: f64,
+    /// `ixy_g2` in kg·m².
+    pub ixy_g2_kg_m2: f64,
+    /// `ixz_g2` in kg·m².
+    pub ixz_g2_kg_m2: f64,
+    /// `k24_g2m` in N.
+    pub k24_g2m_n: f64,
+    /// `k34_g2m` in N.
+    pub k34_g2m_n: f64,
+    /// `k44_g2m` in N·m.
+    pub k44_g2m_n_m: f64,
+    /// `k54_g2m` in N·m.
+    pub k54_g2m_n_m: f64,
+    /// `k64_g2m` in N·m.
+    pub k64_g2m_n_m: f64,
+}
+impl FrameExampleIvPrintedN4Input {
+    /// The inputs in the order of the flat entry point.
+    pub fn to_array(self) -> [f64; 28] {
+        [
+            self.kyy_b1_n_per_m,
+            self.kzz_b1_n_per_m,
+            self.kyz_b1_n_per_m,
+            self.kyy_b2_n_per_m,
+            self.kzz_b2_n_per_m,
+            self.kyz_b2_n_per_m,
+            self.kyy_b3_n_per_m,
+            self.kzz_b3_n_per_m,
+            self.kyz_b3_n_per_m,
+            self.kyy_b4_n_per_m,
+            self.kzz_b4_n_per_m,
+            self.kyz_b4_n_per_m,
+            self.rx_b1_m,
+            self.ry_b1_m,
+            self.rz_b1_m,
+            self.rx_b2_m,
+            self.rx_b3_m,
+            self.ry_b3_m,
+            self.rz_b3_m,
+            self.rx_b4_m,
+            self.ix_g2_kg_m2,
+            self.ixy_g2_kg_m2,
+            self.ixz_g2_kg_m2,
+            self.k24_g2m_n,
+            self.k34_g2m_n,
+            self.k44_g2m_n_m,
+            self.k54_g2m_n_m,
+            self.k64_g2m_n_m,
+        ]
+    }
+}
+/// Decoupled-frame conditions (31a–e) as printed (translational rows from −K_g1,g2, Eq. 14) for 4 frame mounts (Mounting plane) — Example IV as printed (31a–e): translational rows with −K_g1,g2 (Eq. 14).
+///
+/// Linear rows (31a), (31b), (31d), (31e) give A x = b0 + λ b1 (generic rank 4); (31c) is then a quadratic in λ for x = x0 + λ x1. Each real root is refined by one Newton step in (x, λ) on these equations, evaluated from the derived entries, so that the result is backward stable.
+///
+/// Identically zero and not an equation: (31) row 1.
+///
+/// Fixed: rx_b1, ry_b1, rz_b1, rx_b2, rx_b3, ry_b3, rz_b3, rx_b4.
+///
+/// Solved: ry_b2, ry_b4, rz_b2, rz_b4, λ.
+///
+/// Inputs in order: kyy_b1 [N/m], kzz_b1 [N/m], kyz_b1 [N/m], kyy_b2 [N/m], kzz_b2 [N/m], kyz_b2 [N/m], kyy_b3 [N/m], kzz_b3 [N/m], kyz_b3 [N/m], kyy_b4 [N/m], kzz_b4 [N/m], kyz_b4 [N/m], rx_b1 [m], ry_b1 [m], rz_b1 [m], rx_b2 [m], rx_b3 [m], ry_b3 [m], rz_b3 [m], rx_b4 [m], ix_g2 [kg·m²], ixy_g2 [kg·m²], ixz_g2 [kg·m²], k24_g2m [N], k34_g2m [N], k44_g2m [N·m], k54_g2m [N·m], k64_g2m [N·m].
+///
+/// Operation count: 572 (additions 206, multiplications 349, divisions 16, square roots 1; negations not counted): 56 for the 30 entries of A, b0, b1 and the final row (Symbolica-optimised), 78 for the LU of the 4×4 matrix and 72 for the two solves giving x0 and x1, 63 for the quadratic coefficients, 11 for the roots, and 146 per root for the Newton step (residuals of the linear rows and of the final row from the derived entries, one more solve with the LU, the update).
+pub fn frame_example_iv_printed_n4(input: &FrameExampleIvPrintedN4Input) -> Solution {
+    frame_example_iv_printed_n4_core(&input.to_array())
+}
+/// [`frame_example_iv_printed_n4`] over a flat slice in the order of its `KernelInfo::inputs`.
+pub fn frame_example_iv_printed_n4_flat(
+    inputs: &[f64],
+) -> Result<Solution, KernelError> {
+    Ok(frame_example_iv_printed_n4_core(&check_inputs::<28>(inputs)?))
+}
+/// The kernel for one design (`V = f64`) or a block of designs (`V = F64x2` …).
+#[inline(always)]
+fn frame_example_iv_printed_n4_lanes<V: Lane>(p: &[V; 28]) -> AffineRoots<V, 4> {
+    let mut o = [V::splat(0.0); 30];
+    let mut t = [V::splat(0.0); 24];
+    o[2] = -(p[3]);
+    o[3] = -(p[9]);
+    o[6] = -(p[5]);
+    o[7] = -(p[11]);
+    o[14] = -(p[15]);
+    o[8] = p[4] * o[14];
+    o[15] = -(p[19]);
+    o[9] = p[10] * o[15];
+    o[10] = p[5] * p[15];
+    o[11] = p[11] * p[19];
+    o[14] = p[3] * o[14];
+    o[15] = p[9] * o[15];
+    o[19] = p[0] * p[14];
+    o[22] = p[6] * p[18];
+    o[16] = p[2] * p[13];
+    o[29] = p[8] * p[17];
+    o[16] = o[16] + o[29];
+    o[16] = -(o[16]);
+    o[16] = p[23] + o[19] + o[22] + o[16];
+    t[14] = p[2] * p[14];
+    o[17] = p[8] * p[18];
+    o[26] = p[1] * p[13];
+    o[24] = p[7] * p[17];
+    t[18] = o[26] + o[24];
+    t[18] = -(t[18]);
+    o[17] = p[24] + t[14] + o[17] + t[18];
+    t[18] = p[12] * p[13];
+    t[19] = p[1] * t[18];
+    o[24] = p[16] * o[24];
+    o[18] = p[12] * t[14];
+    o[21] = p[16] * p[18];
+    o[20] = p[8] * o[21];
+    o[18] = p[26] + o[18] + o[20];
+    o[20] = -(o[18]);
+    o[18] = t[19] + o[24] + o[20];
+    o[24] = p[12] * o[19];
+    t[19] = p[6] * o[21];
+    o[20] = p[2] * t[18];
+    o[19] = p[16] * o[29];
+    o[21] = p[27] + o[20] + o[19];
+    t[18] = -(o[21]);
+    o[19] = o[24] + t[19] + t[18];
+    o[20] = -(p[21]);
+    o[21] = -(p[22]);
+    o[24] = p[14] * p[14];
+    t[18] = p[0] * o[24];
+    t[19] = V::splat(-2.0) * t[14];
+    o[24] = o[26] + t[19];
+    t[14] = p[13] * o[24];
+    o[26] = p[17] * p[17];
+    t[19] = p[7] * o[26];
+    o[24] = V::splat(-2.0) * o[29];
+    o[26] = o[22] + o[24];
+    o[29] = p[18] * o[26];
+    o[22] = p[25] + t[18] + t[14] + t[19] + o[29];
+    o[24] = p[5] * V::splat(-2.0);
+    o[26] = p[11] * V::splat(-2.0);
+    o[29] = -(p[20]);
+    o[0] = p[5];
+    o[1] = p[11];
+    o[4] = p[4];
+    o[5] = p[10];
+    o[12] = o[10];
+    o[13] = o[11];
+    o[23] = p[4];
+    o[25] = p[10];
+    o[27] = p[3];
+    o[28] = p[9];
+    let lu = lu_factor_4([
+        [o[0], o[1], o[2], o[3]],
+        [o[4], o[5], o[6], o[7]],
+        [o[8], o[9], o[10], o[11]],
+        [o[12], o[13], o[14], o[15]],
+    ]);
+    let x0 = lu_solve_4(&lu, &[o[16], o[17], o[18], o[19]]);
+    let x1 = lu_solve_4(&lu, &[V::splat(0.0), V::splat(0.0), o[20], o[21]]);
+    let qa = o[23] * x1[0] * x1[0] + o[24] * x1[0] * x1[2] + o[25] * x1[1] * x1[1]
+        + o[26] * x1[1] * x1[3] + o[27] * x1[2] * x1[2] + o[28] * x1[3] * x1[3];
+    let qb = o[29] + V::splat(2.0) * o[23] * x0[0] * x1[0] + o[24] * x0[0] * x1[2]
+        + o[24] * x1[0] * x0[2] + V::splat(2.0) * o[25] * x0[1] * x1[1]
+        + o[26] * x0[1] * x1[3] + o[26] * x1[1] * x0[3]
+        + V::splat(2.0) * o[27] * x0[2] * x1[2] + V::splat(2.0) * o[28] * x0[3] * x1[3];
+    let qc = o[22] + o[23] * x0[0] * x0[0] + o[24] * x0[0] * x0[2]
+        + o[25] * x0[1] * x0[1] + o[26] * x0[1] * x0[3] + o[27] * x0[2] * x0[2]
+        + o[28] * x0[3] * x0[3];
+    let start = closed_form_roots(&x0, &x1, [qa, qb, qc]);
+    let at_roots = [
+        frame_example_iv_printed_n4_residuals(&o, &start.x[0], start.q.lambda[0]),
+        frame_example_iv_printed_n4_residuals(&o, &start.x[1], start.q.lambda[1]),
+    ];
+    let corrections = [
+        lu_solve_4(&lu, &at_roots[0].linear),
+        lu_solve_4(&lu, &at_roots[1].linear),
+    ];
+    refine_roots(&lu, &x1, start, at_roots, corrections)
+}
+/// The kernel's equations at (x, λ), from the derived entries `o`.
+#[inline(always)]
+fn frame_example_iv_printed_n4_residuals<V: Lane>(
+    o: &[V; 30],
+    x: &[V; 4],
+    l: V,
+) -> Residuals<V, 4> {
+    Residuals {
+        linear: [
+            o[0] * x[0] + o[1] * x[1] + o[2] * x[2] + o[3] * x[3] - o[16],
+            o[4] * x[0] + o[5] * x[1] + o[6] * x[2] + o[7] * x[3] - o[17],
+            o[8] * x[0] + o[9] * x[1] + o[10] * x[2] + o[11] * x[3] - o[18] - l * o[20],
+            o[12] * x[0] + o[13] * x[1] + o[14] * x[2] + o[15] * x[3] - o[19] - l * o[21],
+        ],
+        f: o[22] + o[23] * x[0] * x[0] + o[24] * x[0] * x[2] + o[25] * x[1] * x[1]
+            + o[26] * x[1] * x[3] + o[27] * x[2] * x[2] + o[28] * x[3] * x[3]
+            + o[29] * l,
+        gradient: [
+            V::splat(2.0) * o[23] * x[0] + o[24] * x[2],
+            V::splat(2.0) * o[25] * x[1] + o[26] * x[3],
+            o[24] * x[0] + V::splat(2.0) * o[27] * x[2],
+            o[26] * x[1] + V::splat(2.0) * o[28] * x[3],
+        ],
+        d_lambda: o[29],
+    }
+}
+fn frame_example_iv_printed_n4_core(p: &[f64; 28]) -> Solution {
+    frame_example_iv_printed_n4_lanes::<f64>(p).to_solution()
+}
+/// Inputs of [`frame_example_iv_printed_n4_batch`] for many designs, one slice per input (all the same length), SI units.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct FrameExampleIvPrintedN4Batch<'a> {
+    /// `kyy_b1` in N/m, one per design.
+    pub kyy_b1_n_per_m: &'a [f64],
+    /// `kzz_b1` in N/m, one per design.
+    pub kzz_b1_n_per_m: &'a [f64],
+    /// `kyz_b1` in N/m, one per design.
+    pub kyz_b1_n_per_m: &'a [f64],
+    /// `kyy_b2` in N/m, one per design.
+    pub kyy_b2_n_per_m: &'a [f64],
+    /// `kzz_b2` in N/m, one per design.
+    pub kzz_b2_n_per_m: &'a [f64],
+    /// `kyz_b2` in N/m, one per design.
+    pub kyz_b2_n_per_m: &'a [f64],
+    /// `kyy_b3` in N/m, one per design.
+    pub kyy_b3_n_per_m: &'a [f64],
+    /// `kzz_b3` in N/m, one per design.
+    pub kzz_b3_n_per_m: &'a [f64],
+    /// `kyz_b3` in N/m, one per design.
+    pub kyz_b3_n_per_m: &'a [f64],
+    /// `kyy_b4` in N/m, one per design.
+    pub kyy_b4_n_per_m: &'a [f64],
+    /// `kzz_b4` in N/m, one per design.
+    pub kzz_b4_n_per_m: &'a [f64],
+    /// `kyz_b4` in N/m, one per design.
+    pub kyz_b4_n_per_m: &'a [f64],
+    /// `rx_b1` in m, one per design.
+    pub rx_b1_m: &'a [f64],
+    /// `ry_b1` in m, one per design.
+    pub ry_b1_m: &'a [f64],
+    /// `rz_b1` in m, one per design.
+    pub rz_b1_m: &'a [f64],
+    /// `rx_b2` in m, one per design.
+    pub rx_b2_m: &'a [f64],
+    /// `rx_b3` in m, one per design.
+    pub rx_b3_m: &'a [f64],
+    /// `ry_b3` in m, one per design.
+    pub ry_b3_m: &'a [f64],
+    /// `rz_b3` in m, one per design.
+    pub rz_b3_m: &'a [f64],
+    /// `rx_b4` in m, one per design.
+    pub rx_b4_m: &'a [f64],
+    /// `ix_g2` in kg·m², one per design.
+    pub ix_g2_kg_m2: &'a [f64],
+    /// `ixy_g2` in kg·m², one per design.
+    pub ixy_g2_kg_m2: &'a [f64],
+    /// `ixz_g2` in kg·m², one per design.
+    pub ixz_g2_kg_m2: &'a [f64],
+    /// `k24_g2m` in N, one per design.
+    pub k24_g2m_n: &'a [f64],
+    /// `k34_g2m` in N, one per design.
+    pub k34_g2m_n: &'a [f64],
+    /// `k44_g2m` in N·m, one per design.
+    pub k44_g2m_n_m: &'a [f64],
+    /// `k54_g2m` in N·m, one per design.
+    pub k54_g2m_n_m: &'a [f64],
+    /// `k64_g2m` in N·m, one per design.
+    pub k64_g2m_n_m: &'a [f64],
+}
+impl<'a> FrameExampleIvPrintedN4Batch<'a> {
+    /// The input columns in the order of the flat entry point.
+    pub fn columns(&self) -> [&'a [f64]; 28] {
+        [
+            self.kyy_b1_n_per_m,
+            self.kzz_b1_n_per_m,
+            self.kyz_b1_n_per_m,
+            self.kyy_b2_n_per_m,
+            self.kzz_b2_n_per_m,
+            self.kyz_b2_n_per_m,
+            self.kyy_b3_n_per_m,
+            self.kzz_b3_n_per_m,
+            self.kyz_b3_n_per_m,
+            self.kyy_b4_n_per_m,
+            self.kzz_b4_n_per_m,
+            self.kyz_b4_n_per_m,
+            self.rx_b1_m,
+            self.ry_b1_m,
+            self.rz_b1_m,
+            self.rx_b2_m,
+            self.rx_b3_m,
+            self.ry_b3_m,
+            self.rz_b3_m,
+            self.rx_b4_m,
+            self.ix_g2_kg_m2,
+            self.ixy_g2_kg_m2,
+            self.ixz_g2_kg_m2,
+            self.k24_g2m_n,
+            self.k34_g2m_n,
+            self.k44_g2m_n_m,
+            self.k54_g2m_n_m,
+            self.k64_g2m_n_m,
+        ]
+    }
+}
+/// [`frame_example_iv_printed_n4`] for many designs per call (structure of arrays): `out.status.len()` designs, outputs laid out as documented on [`BatchOutput`]. Bitwise the results of the scalar kernel, in blocks of designs on the widest instruction set of this CPU ([`InstructionSet::best`]).
+pub fn frame_example_iv_printed_n4_batch(
+    input: &FrameExampleIvPrintedN4Batch<'_>,
+    out: &mut BatchOutput<'_>,
+) -> Result<(), KernelError> {
+    frame_example_iv_printed_n4_batch_flat(&input.columns(), out)
+}
+/// [`frame_example_iv_printed_n4_batch`] over input columns in the order of `KernelInfo::inputs`.
+pub fn frame_example_iv_printed_n4_batch_flat(
+    columns: &[&[f64]],
+    out: &mut BatchOutput<'_>,
+) -> Result<(), KernelError> {
+    frame_example_iv_printed_n4_batch_on(columns, out, InstructionSet::best())
+}
+/// [`frame_example_iv_printed_n4_batch_flat`] on instruction set `isa`.
+pub fn frame_example_iv_printed_n4_batch_on(
+    columns: &[&[f64]],
+    out: &mut BatchOutput<'_>,
+    isa: InstructionSet,
+) -> Result<(), KernelError> {
+    dispatch_batch::<28, 4, FrameExampleIvPrintedN4Lanes>(columns, out, isa)
+}
+struct FrameExampleIvPrintedN4Lanes;
+impl AffineLanes<28, 4> for FrameExampleIvPrintedN4Lanes {
+    #[inline(always)]
+    fn lanes<V: Lane>(p: &[V; 28]) -> AffineRoots<V, 4> {
+        frame_example_iv_printed_n4_lanes(p)
     }
 }
 /// Inputs of [`frame_example_iv_n3`], SI units.
@@ -6722,6 +7143,9 @@ pub enum Problem {
     LeastSquares,
     /// The decoupled-frame conditions (31a–e) for the frame mounts (Example IV).
     Frame,
+    /// (31a–e) as printed: the derived rows with the translational ones taking the coupling
+    /// stiffness −K_g1,g2 (Eq. 14) in place of K_g2,m (`DERIVATION.md` §6).
+    FramePrinted,
 }
 
 /// Floating-point operations of one kernel call, counted on the generated code.

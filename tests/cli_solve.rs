@@ -245,9 +245,9 @@ fn example_4_reports_both_frame_conditions_side_by_side() {
     let dir = tempfile::tempdir().expect("tempdir");
     let v = json(dir.path(), &["example", "4", "--json", "--points", "71"]);
     assert_eq!(v["frame_condition"], "printed");
-    assert_eq!(v["backend"], "numeric");
-    let skipped = v["kernel_skipped"].as_str().expect("why no kernel");
-    assert!(skipped.contains("derived frame condition"), "{skipped}");
+    assert_eq!(v["backend"], "frame_example_iv_printed_n4");
+    assert!(v["cross_check"].as_f64().expect("cross-check") <= 1e-9);
+    assert!(v["kernel_skipped"].is_null());
     let other = &v["other_reading"];
     assert_eq!(other["frame_condition"], "derived");
     check_solutions(&v["solutions"], 4);

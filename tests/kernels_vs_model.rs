@@ -3,10 +3,13 @@
 //! solver against each other, and every kernel root must make the assembled residuals vanish.
 
 use proptest::prelude::*;
+use rollaxis::assembly::assemble;
+use rollaxis::design::conditions::{frame_condition, frame_condition_scale};
 use rollaxis::design::kernel::{self, KernelApplyError};
-use rollaxis::design::numeric::{self, Solution};
+use rollaxis::design::numeric::{self, FrameCondition, Solution};
 use rollaxis::design::parameters::GammaDesign;
 use rollaxis::design::presets;
+use rollaxis::design::printed_frame;
 use rollaxis::kernels;
 use rollaxis::model::MountOrientation;
 
@@ -99,6 +102,32 @@ fn example_iv_frame_kernel_agrees_with_the_numeric_solver() {
             s.max_residual
         );
     }
+}
+
+/// The printed reading's kernel, generated from the frame rows with the coupling stiffness of
+/// Eq. (14) in the translational rows, against the numeric solver of the typed-in (31a–e); its
+/// roots satisfy the typed-in equations and not the derived ones.
+#[test]
+fn example_iv_printed_frame_kernel_agrees_with_the_numeric_solver_of_the_print() {
+    let ii = presets::example_ii();
+    let powertrain = &kernel::solve(&ii.design, kernel("cond_i_example_ii_n4")).unwrap()[0];
+    let iv = presets::example_iv_with(&powertrain.design, FrameCondition::Printed);
+    let info = kernel("frame_example_iv_printed_n4");
+    assert_eq!(kernel::selection_of(info), iv.selection);
+    let by_kernel = kernel::solve(&iv.design, info).unwrap();
+    let by_model = numeric::solve(&iv.design, &iv.selection).unwrap();
+    assert!(!by_kernel.is_empty());
+    assert_same_roots(&by_kernel, &by_model);
+    for s in &by_kernel {
+        let a = assemble(&s.design.system());
+        let (printed, terms) = printed_frame::condition(&a, s.lambda);
+        assert!(printed.amax() <= 1e-9 * terms, "printed (31) {printed}");
+        let derived = frame_condition(&a, s.lambda).amax() / frame_condition_scale(&a, s.lambda);
+        assert!(derived >= 1e-3, "derived (31) {derived:e}");
+    }
+    // The two readings' kernels give different layouts on the same design.
+    let derived = kernel::solve(&iv.design, kernel("frame_example_iv_n4")).unwrap();
+    assert!((derived[0].lambda - by_kernel[0].lambda).abs() > 1e-3 * derived[0].lambda);
 }
 
 #[test]

@@ -9,7 +9,7 @@ use crate::least_squares::{LeastSquares, P_NAMES};
 use crate::linalg::jacobian;
 use crate::model::Mount;
 use crate::printed;
-use crate::problem::{Plane, frame_condition};
+use crate::problem::{FrameReading, Plane, frame_condition_read};
 use crate::specialise::{gamma_name, identical_mounts_in_gamma, reference_name};
 use crate::symbols::{Axis, Body, InertiaEntry, LAMBDA, MountSet, inertia_name, var};
 
@@ -379,7 +379,12 @@ pub fn normal_equations(ls: &LeastSquares, sigma: &[Atom], which: &str) -> Vec<C
 
 /// (31a–e) for `n` frame mounts in the mounting plane.
 pub fn frame(n: usize) -> Vec<Comparison> {
-    let system = frame_condition(n, Plane::Mounting);
+    frame_read(n, FrameReading::Derived)
+}
+
+/// (31a–e) for `n` frame mounts in the mounting plane, in the given reading.
+pub fn frame_read(n: usize, reading: FrameReading) -> Vec<Comparison> {
+    let system = frame_condition_read(n, Plane::Mounting, reading);
     system
         .equations
         .iter()

@@ -128,6 +128,11 @@ fn problem_words(spec: &KernelSpec) -> (&'static str, &'static str, &'static str
     match spec.problem {
         ProblemKind::ConditionI => ("ConditionI", "Condition (i), Eq. (16a)", "powertrain"),
         ProblemKind::Frame => ("Frame", "Decoupled-frame conditions (31a–e)", "frame"),
+        ProblemKind::FramePrinted => (
+            "FramePrinted",
+            "Decoupled-frame conditions (31a–e) as printed (translational rows from −K_g1,g2, Eq. 14)",
+            "frame",
+        ),
         ProblemKind::LeastSquares => (
             "LeastSquares",
             "Least squares of (i) and (ii)",
@@ -279,7 +284,7 @@ pub fn generate(spec_text: &str) -> Result<Vec<GeneratedFile>, String> {
     let mut templates: Vec<TemplateSelection> = Vec::new();
     for k in &spec.kernel {
         match k.problem {
-            ProblemKind::ConditionI | ProblemKind::Frame => {
+            ProblemKind::ConditionI | ProblemKind::Frame | ProblemKind::FramePrinted => {
                 match Selection::new(k)?.closed_form() {
                     Ok(_) => {
                         let built = affine_kernel(k)?;

@@ -73,15 +73,20 @@ pub fn stiffness_block(k: &Dense, r: &[Atom; 3]) -> Dense {
     Dense::blocks(k, &ke, &ke.transpose(), &(&e.transpose() * &ke))
 }
 
-/// The contribution K_g2,g1,mi = K_g1,g2,mi^T of one powertrain mount, from Eq. (14):
-/// K_g1,g2,mi = [[K, K E_g2], [(K E_g1)^T, E_g1^T K E_g2]].
-pub fn coupling_block_g2g1(k: &Dense, r_g1: &[Atom; 3], r_g2: &[Atom; 3]) -> Dense {
+/// The coupling block K_g1,g2,mi of one powertrain mount, Eq. (14):
+/// [[K, K E_g2], [(K E_g1)^T, E_g1^T K E_g2]]. The coupled stiffness matrix carries it as
+/// −K_g1,g2 (the reaction on the powertrain due to the frame motion).
+pub fn coupling_block_g1g2(k: &Dense, r_g1: &[Atom; 3], r_g2: &[Atom; 3]) -> Dense {
     let e1 = skew(r_g1);
     let e2 = skew(r_g2);
     let ke1 = k * &e1;
     let ke2 = k * &e2;
-    let k_g1g2 = Dense::blocks(k, &ke2, &ke1.transpose(), &(&e1.transpose() * &ke2));
-    k_g1g2.transpose()
+    Dense::blocks(k, &ke2, &ke1.transpose(), &(&e1.transpose() * &ke2))
+}
+
+/// The contribution K_g2,g1,mi = K_g1,g2,mi^T of one powertrain mount (reciprocity, Eq. 14).
+pub fn coupling_block_g2g1(k: &Dense, r_g1: &[Atom; 3], r_g2: &[Atom; 3]) -> Dense {
+    coupling_block_g1g2(k, r_g1, r_g2).transpose()
 }
 
 /// The rotational inertia of a body in Γ_TRA in the Eq. (2b) layout.

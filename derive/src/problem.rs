@@ -6,7 +6,8 @@ use symbolica::prelude::*;
 
 use crate::closed_form::Equation;
 use crate::conditions::{condition_i, in_mounting_plane};
-use crate::model::{Mount, q_tra, stiffness_block};
+use crate::dense::Dense;
+use crate::model::{Mount, coupling_block_g1g2, q_tra, stiffness_block};
 use crate::symbols::{Axis, Body, MountSet, coupling_column_name, position_name, var};
 
 /// Orientation of the mounts' principal axes relative to Γ_TRA.
@@ -83,13 +84,36 @@ pub fn powertrain_condition_i(n: usize, plane: Plane) -> ConditionSystem {
     )
 }
 
+/// The reading of the frame condition (31a–e).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FrameReading {
+    /// (K_g2,b + K_g2,m) q_TRA = λ M_g2 q_TRA: the frame rolling about the TRA on all its mounts.
+    Derived,
+    /// The same rows with the translational ones taking the powertrain mounts' part from the
+    /// coupling stiffness −K_g1,g2 of Eq. (14) instead of K_g2,m (see [`coupling_against_known`]).
+    CouplingTranslation,
+}
+
 /// The decoupled-frame TRA condition of Section 6.2 for `n` frame mounts:
 /// (K_g2,b + K_g2,m) q_TRA = λ M_g2 q_TRA with the column K_g2,m q_TRA known, Eqs. (31a–e).
 /// Row 1 reads 0 = K_g2,m(1,4), which vanishes when the powertrain mounts lie in the mounting
 /// plane (see [`coupling_column_row1`]).
 pub fn frame_condition(n: usize, plane: Plane) -> ConditionSystem {
+    frame_condition_read(n, plane, FrameReading::Derived)
+}
+
+/// [`frame_condition`] in either reading. In the coupling-translation reading, rows 2–3 carry
+/// the rows of −K_g1,g2 q_TRA written in the known symbols `kn4_g2m` with the sign the block
+/// formulas give them ([`coupling_against_known`]), rows 4–6 the column K_g2,m q_TRA unchanged.
+pub fn frame_condition_read(n: usize, plane: Plane, reading: FrameReading) -> ConditionSystem {
     let mounts = Mount::symbolic_set(MountSet::Frame, n);
-    let known: Vec<Atom> = (2..=6).map(|r| var(&coupling_column_name(r))).collect();
+    let signs = match reading {
+        FrameReading::Derived => [1; 6],
+        FrameReading::CouplingTranslation => translational_signs(),
+    };
+    let known: Vec<Atom> = (2..=6)
+        .map(|r| var(&coupling_column_name(r)) * Atom::num(signs[r - 1]))
+        .collect();
     let rows = condition_i(&mounts, Body::Frame)
         .iter()
         .enumerate()
@@ -108,6 +132,44 @@ pub fn frame_condition(n: usize, plane: Plane) -> ConditionSystem {
         MountSet::Frame,
         mounts,
     )
+}
+
+/// The row signs of the coupling-translation reading: the translational rows (1–3) take the
+/// sign of −K_g1,g2 q_TRA against K_g2,m q_TRA, the rotational rows (4–6) keep K_g2,m q_TRA.
+fn translational_signs() -> [i64; 6] {
+    let found = coupling_against_known(1);
+    std::array::from_fn(|row| {
+        if row < 3 {
+            found[row].expect("rows 1–3 of −K_g1,g2 q_TRA are ± those of K_g2,m q_TRA")
+        } else {
+            1
+        }
+    })
+}
+
+/// The coupling stiffness −K_g1,g2 q_TRA (Eq. 14) against the column K_g2,m q_TRA (Eq. 11), row
+/// by row, for `n` fully populated powertrain mounts with r_g1,mi and r_g2,mi independent:
+/// `Some(s)` when the row equals s × the row of K_g2,m q_TRA identically (s = ±1), `None` when
+/// it depends on r_g1,mi (the rotational rows).
+pub fn coupling_against_known(n: usize) -> [Option<i64>; 6] {
+    let mounts = Mount::symbolic_set(MountSet::Powertrain, n);
+    let (coupling, known) =
+        mounts
+            .iter()
+            .fold((Dense::zeros(6, 1), Dense::zeros(6, 1)), |(c, k), m| {
+                let r_g2 = m.frame_side_position();
+                let block = coupling_block_g1g2(&m.stiffness, &m.position, &r_g2);
+                (
+                    &c - &(&block * &q_tra()),
+                    &k + &(&stiffness_block(&m.stiffness, &r_g2) * &q_tra()),
+                )
+            });
+    std::array::from_fn(|row| {
+        let (c, k) = (coupling.at(row, 0), known.at(row, 0));
+        [1, -1]
+            .into_iter()
+            .find(|&s| (c - &(k * Atom::num(s))).expand().is_zero())
+    })
 }
 
 /// Row 1 of K_g2,m q_TRA (Eq. 11) for `n` powertrain mounts in the mounting plane, with r_g2,mi

@@ -14,7 +14,7 @@ use crate::generate::{AffineKernel, LeastSquaresKernel, RefusedSelection, Templa
 use crate::least_squares::LeastSquares;
 use crate::linalg::{at_rational_point, generic_rank, jacobian, null_space};
 use crate::model::Mount;
-use crate::problem::coupling_column_row1;
+use crate::problem::{self, coupling_column_row1};
 use crate::specialise::identical_mounts_in_gamma;
 use crate::symbols::{Body, MountSet, display, display_as_is, var};
 
@@ -373,7 +373,44 @@ fn section_frame(out: &mut String) {
     table(out, &compare::frame(4));
     out.push_str(
         "The print's (31a, b) — and the first two rows of (32) built from them — carry the known \
-         column with the opposite sign; the kernels use the derived signs.\n\n",
+         column with the opposite sign.\n\n",
+    );
+    section_frame_printed(out);
+}
+
+/// What the printed (31a, b) correspond to: the frame rows with the coupling stiffness of Eq. (14).
+fn section_frame_printed(out: &mut String) {
+    out.push_str("### What the print's (31a, b) are\n\n");
+    out.push_str(
+        "The coupled stiffness matrix carries the powertrain mounts' coupling as −K_g1,g2 (Eq. 14), \
+         whose translational rows are the reaction on the powertrain due to the frame motion, \
+         R^ε_g1,g2,mi = −R^ε_g2,mi. Row by row, −K_g1,g2 q_TRA against K_g2,m q_TRA (Eq. 11), \
+         for fully populated powertrain mounts with r_g1,mi and r_g2,mi independent symbols:\n\n\
+         | row of q_TRA column | −K_g1,g2 q_TRA = s × K_g2,m q_TRA |\n|---|---|\n",
+    );
+    for (row, s) in problem::coupling_against_known(4).iter().enumerate() {
+        let cell = match s {
+            Some(s) => format!("s = {s}, identically"),
+            None => "no s: depends on r_g1,mi".to_string(),
+        };
+        let _ = writeln!(out, "| {} | {cell} |", row + 1);
+    }
+    out.push_str(
+        "\nThe translational rows of the coupling stiffness are the negated rows of K_g2,m q_TRA, \
+         the rotational ones are not rows of K_g2,m at all. Reading (31) as the frame rows with the \
+         translational rows taking the coupling stiffness −K_g1,g2 q_TRA in place of K_g2,m q_TRA \
+         (the rotational rows keep K_g2,m q_TRA), written in the known symbols `kn4_g2m` with the \
+         signs of this table, against the printed (31a–e):\n\n",
+    );
+    table(
+        out,
+        &compare::frame_read(4, problem::FrameReading::CouplingTranslation),
+    );
+    out.push_str(
+        "So the print is the derived frame condition with the reaction force on the powertrain, not \
+         on the frame, in its translational rows: a sign of Eq. (14)'s coupling matrix carried into \
+         (31a, b). `frame_example_iv_n4` solves the derived reading, `frame_example_iv_printed_n4` \
+         this one (`--frame-condition printed`).\n\n",
     );
 }
 

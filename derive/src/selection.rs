@@ -6,7 +6,9 @@ use symbolica::prelude::*;
 use crate::closed_form::{AffineSystem, Classification, Refusal, classify};
 use crate::codegen::meta::Input;
 use crate::principal::{in_principal_stiffness, principal_mount};
-use crate::problem::{ConditionSystem, frame_condition, powertrain_condition_i};
+use crate::problem::{
+    ConditionSystem, FrameReading, frame_condition, frame_condition_read, powertrain_condition_i,
+};
 use crate::spec::{KernelSpec, ProblemKind};
 use crate::symbols::{
     Axis, Body, InertiaEntry, STIFFNESS_ENTRIES, coupling_column_name, inertia_name, offset_name,
@@ -27,6 +29,9 @@ impl Selection {
                 powertrain_condition_i(spec.mounts, spec.plane)
             }
             ProblemKind::Frame => frame_condition(spec.mounts, spec.plane),
+            ProblemKind::FramePrinted => {
+                frame_condition_read(spec.mounts, spec.plane, FrameReading::CouplingTranslation)
+            }
         };
         let mut system = system;
         let all = system.position_names();
@@ -95,7 +100,7 @@ impl Selection {
             used.iter().any(|e| e.contains_symbol(s))
         };
         let body = match self.spec.problem {
-            ProblemKind::Frame => Body::Frame,
+            ProblemKind::Frame | ProblemKind::FramePrinted => Body::Frame,
             _ => Body::Powertrain,
         };
         let mut names: Vec<String> = Vec::new();

@@ -15,6 +15,8 @@ pub enum ProblemKind {
     LeastSquares,
     /// The decoupled-frame conditions (31) for the frame mounts (Example IV).
     Frame,
+    /// (31) as printed: the translational rows with the coupling stiffness −K_g1,g2 (Eq. 14).
+    FramePrinted,
 }
 
 #[derive(Debug, Clone, Deserialize)]

@@ -47,10 +47,8 @@ fn lookup(k: &KernelInfo, values: &[f64], solved: &[f64], name: &str) -> f64 {
 
 /// Residual rows 1–6 of the roll condition, divided by the magnitude of their terms.
 fn relative_residual(k: &KernelInfo, values: &[f64], lambda: f64, solved: &[f64]) -> f64 {
-    let (letter, body) = match k.problem {
-        Problem::Frame => ('b', "g2"),
-        _ => ('m', "g1"),
-    };
+    let frame = matches!(k.problem, Problem::Frame | Problem::FramePrinted);
+    let (letter, body) = if frame { ('b', "g2") } else { ('m', "g1") };
     let get = |n: &str| lookup(k, values, solved, n);
     let mut total = [0.0; 6];
     let mut scale = 0.0;
@@ -76,8 +74,15 @@ fn relative_residual(k: &KernelInfo, values: &[f64], lambda: f64, solved: &[f64]
     scale += inertial.iter().map(|v| v.abs()).sum::<f64>();
     for r in 0..6 {
         total[r] -= inertial[r];
-        if k.problem == Problem::Frame && r > 0 {
-            let known = get(&format!("k{}4_g2m", r + 1));
+        if frame && r > 0 {
+            // The print's (31a, b) carry K^24_g2,m, K^34_g2,m with the sign opposite to the
+            // model's frame rows; (31c–e) with the model's.
+            let printed_sign = if k.problem == Problem::FramePrinted && r < 3 {
+                -1.0
+            } else {
+                1.0
+            };
+            let known = printed_sign * get(&format!("k{}4_g2m", r + 1));
             total[r] += known;
             scale += known.abs();
         }
@@ -211,6 +216,9 @@ fn registry_lists_the_paper_selections_with_their_sets() {
     let iv = find("frame_example_iv_n4").expect("Example IV");
     assert_eq!(iv.problem, Problem::Frame);
     assert_eq!(iv.solved, &["ry_b2", "ry_b4", "rz_b2", "rz_b4"]);
+    let printed = find("frame_example_iv_printed_n4").expect("Example IV as printed");
+    assert_eq!(printed.problem, Problem::FramePrinted);
+    assert_eq!(printed.solved, iv.solved);
     for k in KERNELS {
         assert_eq!(k.rank + k.nullity, k.solved.len(), "{}", k.name);
         assert!(k.operation_count.total() > 0);

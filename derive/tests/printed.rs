@@ -3,11 +3,12 @@
 //! difference where it is not.
 
 use rollaxis_derive::compare::{
-    Comparison, Verdict, derived_varsigma, frame, gamma_conditions, general_conditions,
+    Comparison, Verdict, derived_varsigma, frame, frame_read, gamma_conditions, general_conditions,
     least_squares, normal_equations,
 };
 use rollaxis_derive::least_squares::{LeastSquares, derive};
 use rollaxis_derive::printed;
+use rollaxis_derive::problem::{FrameReading, coupling_against_known};
 use rollaxis_derive::symbols::parse_expr;
 use symbolica::prelude::*;
 
@@ -148,5 +149,27 @@ fn printed_31a_31b_have_the_opposite_sign_of_the_known_column() {
     assert_difference(&all, "(31b)", -1, "2*k34_g2m");
     for name in ["(31c)", "(31d)", "(31e)"] {
         assert!(find(&all, name).verdict.agrees(), "{name}");
+    }
+}
+
+#[test]
+fn coupling_stiffness_negates_the_translational_rows_of_the_known_column_only() {
+    // Rows 1–3 of −K_g1,g2 q_TRA are −(K E_g2 e_x) for any K and independent r_g1, r_g2; the
+    // rotational rows depend on r_g1,mi, so they are no multiple of K_g2,m q_TRA.
+    let signs = coupling_against_known(2);
+    assert_eq!(signs, [Some(-1), Some(-1), Some(-1), None, None, None]);
+}
+
+#[test]
+fn printed_31_is_the_frame_condition_with_the_coupling_stiffness_in_the_translational_rows() {
+    let all = frame_read(4, FrameReading::CouplingTranslation);
+    assert_eq!(all.len(), 5);
+    for c in &all {
+        assert!(
+            c.verdict.agrees(),
+            "{} {}",
+            c.equation,
+            c.verdict.describe()
+        );
     }
 }

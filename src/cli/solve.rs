@@ -107,7 +107,7 @@ pub fn frame_condition_name(s: &str) -> Result<FrameCondition, String> {
 }
 
 /// The selection's frame condition read as `--frame-condition` asks; the flag is refused for
-/// other conditions and, as printed, for a named kernel (kernels solve the derived reading).
+/// other conditions and, for a named kernel, when it names the other reading than the kernel's.
 fn with_frame_condition(
     mut preset: Preset,
     args: &SolveArgs,
@@ -126,19 +126,24 @@ fn with_frame_condition(
             None => Ok(preset),
         };
     };
-    let frame = match (kernel, args.frame_condition) {
-        (Some(info), Some(FrameCondition::Printed)) => {
+    let frame = match (
+        kernel.map(|info| (info, kernel::condition_of(info.problem))),
+        args.frame_condition,
+    ) {
+        (Some((info, Condition::Frame(own))), Some(chosen)) if own != chosen => {
             return Err(flag(
                 "--frame-condition",
                 format!(
-                    "kernel `{}` solves the derived frame condition; the printed one has no \
-                     kernel: drop --kernel",
-                    info.name
+                    "kernel `{}` solves the {} frame condition, not the {} one: drop one of \
+                     --kernel, --frame-condition",
+                    info.name,
+                    own.name(),
+                    chosen.name()
                 ),
             ));
         }
-        (Some(_), _) => FrameCondition::Derived,
-        (None, chosen) => chosen.unwrap_or_default(),
+        (Some((_, Condition::Frame(own))), _) => own,
+        (_, chosen) => chosen.unwrap_or_default(),
     };
     preset.selection.condition = Condition::Frame(frame);
     Ok(preset)

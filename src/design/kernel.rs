@@ -14,6 +14,7 @@ use crate::design::numeric::{Condition, Discarded, FrameCondition, Roots, Select
 use crate::design::parameters::{
     GammaDesign, GammaParameter, MountSet, PrincipalStiffness, Unknown,
 };
+use crate::design::printed_frame::{self, PrintedFrameError};
 use crate::kernels::{self, KernelInfo, MAX_NULLITY, MAX_SOLVED, Problem, TemplateInfo};
 
 /// Why a kernel cannot be applied to a design.
@@ -45,11 +46,11 @@ pub enum KernelApplyError {
          powertrain mounts in the mounting plane; it is {value:.4e} N here"
     )]
     PowertrainColumnRow1 { kernel: &'static str, value: f64 },
-    #[error(
-        "kernel `{0}` solves the derived frame condition; the printed (31a–e) have no generated \
-         kernel yet, so the numeric solver answers"
-    )]
-    DerivedFrameOnly(&'static str),
+    #[error("kernel `{kernel}`: {reason}")]
+    PrintedFrame {
+        kernel: &'static str,
+        reason: PrintedFrameError,
+    },
     #[error("kernel input `{0}` is not produced by the model")]
     UnknownInput(&'static str),
     #[error("kernel `{kernel}`: {reason}")]
@@ -77,6 +78,7 @@ pub fn condition_of(problem: Problem) -> Condition {
     match problem {
         Problem::ConditionI => Condition::Powertrain,
         Problem::Frame => Condition::Frame(FrameCondition::Derived),
+        Problem::FramePrinted => Condition::Frame(FrameCondition::Printed),
         Problem::LeastSquares => Condition::LeastSquares,
     }
 }
@@ -233,7 +235,7 @@ pub fn find_template_for(selection: &Selection, n_mounts: usize) -> Option<&'sta
 
 fn mount_set(problem: Problem) -> MountSet {
     match problem {
-        Problem::Frame => MountSet::Frame,
+        Problem::Frame | Problem::FramePrinted => MountSet::Frame,
         Problem::ConditionI | Problem::LeastSquares => MountSet::Powertrain,
     }
 }
@@ -379,7 +381,13 @@ fn check_applicable(
             });
         }
     }
-    if info.problem == Problem::Frame {
+    if info.problem == Problem::FramePrinted {
+        printed_frame::applicable(a).map_err(|reason| KernelApplyError::PrintedFrame {
+            kernel: info.name,
+            reason,
+        })?;
+    }
+    if matches!(info.problem, Problem::Frame | Problem::FramePrinted) {
         let value = a.k_g2_m[(0, 3)];
         if value.abs() > 1e-12 * a.k_g2_m.column(3).abs().max() {
             return Err(KernelApplyError::PowertrainColumnRow1 {
@@ -413,6 +421,10 @@ fn relative_residual(problem: Problem, a: &Assembled, lambda: f64) -> f64 {
     match problem {
         Problem::ConditionI => condition_i(a, lambda).amax() / condition_i_scale(a, lambda),
         Problem::Frame => frame_condition(a, lambda).amax() / frame_condition_scale(a, lambda),
+        Problem::FramePrinted => {
+            let (residual, terms) = printed_frame::condition(a, lambda);
+            residual.amax() / terms
+        }
         // λ is fixed by P4 = λ I_x1, row 4 of (16a); the other rows are minimised, not zeroed.
         Problem::LeastSquares => condition_i(a, lambda)[3].abs() / condition_i_scale(a, lambda),
     }

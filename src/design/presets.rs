@@ -94,7 +94,7 @@ pub fn example_iii_on(base: &GammaDesign) -> Preset {
 /// of `powertrain` (the solved Example II design). Frame mounts in the mounting plane with
 /// φx_b = +10°, −10°, +10°, −10° (the alternation is assumed, see conventions); γx_b = 1,
 /// γy_b1 = 1, γy_b3 = 0.7, γz_b1 = 1, γz_b3 = 0.9; solved γy_b2, γy_b4, γz_b2, γz_b4 and λ,
-/// from the derived frame condition (the one the generated kernels solve).
+/// from the derived frame condition (kernel `frame_example_iv_n4`).
 pub fn example_iv(powertrain: &GammaDesign) -> Preset {
     example_iv_with(powertrain, FrameCondition::Derived)
 }

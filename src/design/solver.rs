@@ -4,9 +4,7 @@
 
 use crate::design::kernel::{self, KernelApplyError};
 use crate::design::null_space;
-use crate::design::numeric::{
-    self, Condition, Discarded, FrameCondition, NumericError, Roots, Selection, Solution,
-};
+use crate::design::numeric::{self, Discarded, NumericError, Roots, Selection, Solution};
 use crate::design::parameters::{GammaDesign, MountSet};
 use crate::kernels::{KernelInfo, TemplateInfo};
 
@@ -112,15 +110,6 @@ pub fn solve(
     cross_check: bool,
 ) -> Result<Solved, SolveError> {
     let n_mounts = mount_count(design, selection);
-    if selection.condition == Condition::Frame(FrameCondition::Printed) {
-        let derived = Selection {
-            condition: Condition::Frame(FrameCondition::Derived),
-            ..selection.clone()
-        };
-        let skipped = kernel::find_for(&derived, n_mounts)
-            .map(|info| KernelApplyError::DerivedFrameOnly(info.name));
-        return Ok(numeric_only(numeric::roots(design, selection)?, skipped));
-    }
     let Some(info) = kernel::find_for(selection, n_mounts) else {
         if let Some(template) = kernel::find_template_for(selection, n_mounts) {
             let kernel_order = kernel::template_selection_of(template);
@@ -145,7 +134,8 @@ pub fn solve(
         .or_else(|e| match e {
             SolveError::Kernel(
                 reason @ (KernelApplyError::NotMountingPlane { .. }
-                | KernelApplyError::PowertrainColumnRow1 { .. }),
+                | KernelApplyError::PowertrainColumnRow1 { .. }
+                | KernelApplyError::PrintedFrame { .. }),
             )
             | SolveError::KernelSingular { kernel: reason, .. } => Ok(numeric_only(
                 numeric::roots(design, selection)?,

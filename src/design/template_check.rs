@@ -104,7 +104,7 @@ fn random_geometry(info: &TemplateInfo, rng: &mut Lcg, degeneracy: Degeneracy) -
         };
         e
     };
-    let frame = info.problem == Problem::Frame;
+    let frame = matches!(info.problem, Problem::Frame | Problem::FramePrinted);
     let mut elements: Vec<MountElement> = Vec::with_capacity(n);
     let base = if frame {
         design.base.frame_mounts[0].element
