@@ -283,6 +283,13 @@ fn kernels_are_listed_and_each_is_cross_checked_by_the_numeric_solver() {
     let listing = json(dir.path(), &["solve", "--list-kernels", "--json"]);
     let kernels = listing["kernels"].as_array().expect("kernels");
     assert!(!kernels.is_empty());
+    let reading = |name: &str| {
+        let k = kernels.iter().find(|k| k["name"] == name).expect(name);
+        assert_eq!(k["condition"], "frame");
+        k["frame_condition"].clone()
+    };
+    assert_eq!(reading("frame_example_iv_n4"), "derived");
+    assert_eq!(reading("frame_example_iv_printed_n4"), "printed");
     let mut solved = 0;
     for k in kernels.iter().filter(|k| k["mounts"] == 4) {
         let name = k["name"].as_str().expect("name");

@@ -459,6 +459,8 @@ pub struct KernelListing {
 pub struct KernelEntry {
     pub name: &'static str,
     pub condition: &'static str,
+    /// For a frame kernel: the reading of (31a–e) it solves, `derived` or `printed`; else null.
+    pub frame_condition: Option<&'static str>,
     pub equations: &'static str,
     pub mounts: usize,
     pub solved: Vec<String>,
@@ -473,6 +475,10 @@ pub fn list_kernels() -> KernelListing {
             .map(|k| KernelEntry {
                 name: k.name,
                 condition: kernel::condition_of(k.problem).name(),
+                frame_condition: match kernel::condition_of(k.problem) {
+                    Condition::Frame(f) => Some(f.name()),
+                    _ => None,
+                },
                 equations: k.equations,
                 mounts: k.n_mounts,
                 solved: kernel::selection_of(k)
@@ -499,7 +505,10 @@ pub fn render_kernels(l: &KernelListing) -> String {
     for k in &l.kernels {
         t.row([
             k.name.to_string(),
-            k.condition.to_string(),
+            match k.frame_condition {
+                Some(f) => format!("{} ({f})", k.condition),
+                None => k.condition.to_string(),
+            },
             k.mounts.to_string(),
             k.solved.join(", "),
             k.rank.to_string(),
