@@ -14,9 +14,9 @@ use crate::batch;
 use crate::design::Design;
 use crate::errors::cli_error;
 
-/// Every generated kernel: `name`, `condition`, `frame_condition`, `equations`, `mounts`, `solved` (γ names), `rank`,
-/// `nullity` as `rollaxis solve --list-kernels --json`, plus `inputs` (the column names a
-/// `Kernel` takes) and `outputs` (the solved locations in metres, Γ_TRA).
+/// Every generated kernel: `name`, `condition`, `frame_condition`, `equations`, `mounts`, `solved`
+/// (γ names), `rank`, `nullity` as `rollaxis solve --list-kernels --json`, plus `inputs` (the
+/// column names a `Kernel` takes) and `outputs` (the solved locations in metres, Γ_TRA).
 #[pyfunction]
 pub fn kernels<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
     let listing = solve::list_kernels();
