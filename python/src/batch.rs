@@ -4,9 +4,8 @@
 //! over 10⁶ designs writes ten rows of megabytes at once, beside the 20-odd input columns it
 //! reads. A chunk of designs reads its slice of each input column in place, writes into a
 //! cache-resident buffer in the kernel's layout, and copies each output row to its place in the
-//! caller's arrays. Chunks are independent, so they also run on every core (rayon). Profiled
-//! (perf, 10⁶ designs, one thread): the kernel itself is about 70 % of the call; the rest is
-//! the operating system zeroing the new output pages and the copy of the rows.
+//! caller's arrays. Chunks are independent, so they also run on every core (rayon); the thread
+//! that computes a chunk is the first to touch its share of new output pages.
 
 use rayon::prelude::*;
 use rollaxis::kernels::{BatchFn, BatchOutput, DesignStatus, KernelError};
@@ -15,14 +14,15 @@ use rollaxis::kernels::{BatchFn, BatchOutput, DesignStatus, KernelError};
 const CHUNK_DESIGNS: usize = 2048;
 
 /// The output rows of n designs, in the layout of the Python result: `lambda` (2 rows of n),
-/// `positions` (2 · solved rows of n), then one entry per design for the roots and flags.
+/// `positions` (2 · solved rows of n), then one entry per design for the roots and the flags
+/// (bytes: numpy's bool is one byte, and only 0 or 1 is written).
 pub struct Rows<'a> {
     pub lambda: &'a mut [f64],
     pub positions: &'a mut [f64],
     pub n_roots: &'a mut [u8],
-    pub complex_roots: &'a mut [bool],
-    pub singular: &'a mut [bool],
-    pub non_finite_input: &'a mut [bool],
+    pub complex_roots: &'a mut [u8],
+    pub singular: &'a mut [u8],
+    pub non_finite_input: &'a mut [u8],
 }
 
 /// One chunk's share of every output row.
@@ -30,9 +30,9 @@ struct ChunkRows<'a> {
     first: usize,
     rows: Vec<&'a mut [f64]>,
     n_roots: &'a mut [u8],
-    complex_roots: &'a mut [bool],
-    singular: &'a mut [bool],
-    non_finite_input: &'a mut [bool],
+    complex_roots: &'a mut [u8],
+    singular: &'a mut [u8],
+    non_finite_input: &'a mut [u8],
 }
 
 /// A chunk's cache-resident outputs, in the kernel's layout, reused from chunk to chunk on one
@@ -101,9 +101,9 @@ fn run_chunk(
     }
     for (d, s) in scratch.status.iter().enumerate() {
         chunk.n_roots[d] = s.n_roots() as u8;
-        chunk.complex_roots[d] = s.complex_roots();
-        chunk.singular[d] = s.singular();
-        chunk.non_finite_input[d] = s.non_finite_input();
+        chunk.complex_roots[d] = s.complex_roots().into();
+        chunk.singular[d] = s.singular().into();
+        chunk.non_finite_input[d] = s.non_finite_input().into();
     }
     Ok(())
 }

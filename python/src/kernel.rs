@@ -1,6 +1,7 @@
 //! `kernels()` and `kernel(name)`: the generated closed-form kernels on numpy columns, the
 //! batched structure-of-arrays entry point running with the GIL released.
 
+use numpy::ndarray::{ArrayView1, ArrayView2, ArrayView3};
 use numpy::{
     PyArray1, PyArray2, PyArray3, PyArrayMethods, PyReadonlyArray1, PyUntypedArrayMethods,
 };
@@ -8,11 +9,12 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use rollaxis::cli::solve;
-use rollaxis::kernels::{KERNELS, KernelInfo};
+use rollaxis::kernels::{BatchFn, KERNELS, KernelInfo};
 
 use crate::batch;
 use crate::design::Design;
 use crate::errors::cli_error;
+use crate::output_memory::{self, OutputMemory};
 
 /// Every generated kernel: `name`, `condition`, `frame_condition`, `equations`, `mounts`, `solved`
 /// (γ names), `rank`, `nullity` as `rollaxis solve --list-kernels --json`, plus `inputs` (the
@@ -55,6 +57,10 @@ pub fn kernel(name: &str) -> PyResult<Kernel> {
 /// solved locations in metres (Γ_TRA, in the order of `outputs`); `n_roots` (n,) uint8 (real
 /// roots, 0–2); `complex_roots`, `singular`, `non_finite_input` (n,) bool. The designs run in
 /// chunks on every core (RAYON_NUM_THREADS sets how many) with the GIL released.
+///
+/// New outputs share one block of memory (their `base`); once Python has freed a result, its
+/// block is kept (the last two, at most 1 GiB) and reused by a later call, so a loop over
+/// batches does not wait for the operating system to map and zero new pages.
 ///
 /// `out=`: the dict an earlier call returned for as many designs; its arrays are overwritten in
 /// place and it is returned (no new memory on repeated calls over batches of designs).
@@ -110,17 +116,67 @@ fn overlap(key: &'static str) -> impl Fn(numpy::BorrowError) -> PyErr {
 }
 
 impl<'py> Outputs<'py> {
-    /// New arrays; numpy's allocator asks for huge pages on large ones. Every entry is written
-    /// by `batch::run` before Python sees them.
-    fn new(py: Python<'py>, n: usize, solved: usize) -> Self {
-        // SAFETY: uninitialised arrays, fully written before they are returned (batch::run).
+    /// Runs `batch` into new arrays: one allocation (output_memory: no huge-page request, no
+    /// zero fill, recycled from freed results) written by the worker threads with the GIL
+    /// released, then handed to numpy with an `OutputMemory` as every array's base.
+    fn new(
+        py: Python<'py>,
+        batch: BatchFn,
+        columns: &[&[f64]],
+        n: usize,
+        solved: usize,
+    ) -> PyResult<Self> {
+        let floats = (2 + 2 * solved) * n;
+        // n_roots and the three flags: four bytes a design, after the float rows.
+        let mut words = output_memory::take(floats + (4 * n).div_ceil(size_of::<f64>()));
+        let (float_rows, bytes) = words.split_at_mut(floats);
+        let (lambda, positions) = float_rows.split_at_mut(2 * n);
+        // SAFETY: the words after the float rows, seen as bytes (any bit pattern is a valid
+        // u8, and u8 has alignment 1); the borrow of `words` is split, so nothing aliases.
+        let bytes = unsafe {
+            std::slice::from_raw_parts_mut(bytes.as_mut_ptr().cast::<u8>(), size_of_val(bytes))
+        };
+        let (n_roots, bytes) = bytes.split_at_mut(n);
+        let (complex_roots, bytes) = bytes.split_at_mut(n);
+        let (singular, bytes) = bytes.split_at_mut(n);
+        let non_finite_input = &mut bytes[..n];
+        let rows = batch::Rows {
+            lambda,
+            positions,
+            n_roots,
+            complex_roots,
+            singular,
+            non_finite_input,
+        };
+        py.detach(|| batch::run(batch, columns, n, rows))
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        let base = words.as_ptr();
+        // Moving the Vec into its owner leaves its heap block (what `base` points to) in place.
+        let owner = Bound::new(py, OutputMemory::new(words))?.into_any();
+        // SAFETY: every view lies inside the owner's block (lengths as split above), which is
+        // neither freed nor resized while `owner`, the base of each array, lives; every entry
+        // was written by batch::run, the flags as 0 or 1 (valid bools).
         unsafe {
-            Self {
-                lambda: PyArray2::new(py, [2, n], false),
-                positions: PyArray3::new(py, [2, solved, n], false),
-                n_roots: PyArray1::new(py, n, false),
-                flags: std::array::from_fn(|_| PyArray1::new(py, n, false)),
-            }
+            let bytes = base.add(floats).cast::<u8>();
+            let flag = |i: usize| {
+                let view = ArrayView1::from_shape_ptr(n, bytes.add((1 + i) * n).cast::<bool>());
+                PyArray1::borrow_from_array(&view, owner.clone())
+            };
+            Ok(Self {
+                lambda: PyArray2::borrow_from_array(
+                    &ArrayView2::from_shape_ptr([2, n], base),
+                    owner.clone(),
+                ),
+                positions: PyArray3::borrow_from_array(
+                    &ArrayView3::from_shape_ptr([2, solved, n], base.add(2 * n)),
+                    owner.clone(),
+                ),
+                n_roots: PyArray1::borrow_from_array(
+                    &ArrayView1::from_shape_ptr(n, bytes),
+                    owner.clone(),
+                ),
+                flags: [flag(0), flag(1), flag(2)],
+            })
         }
     }
 
@@ -139,6 +195,43 @@ impl<'py> Outputs<'py> {
             ],
         })
     }
+
+    /// Runs `batch` into these (given) arrays with the GIL released.
+    fn run_into(
+        &self,
+        py: Python<'py>,
+        batch: BatchFn,
+        columns: &[&[f64]],
+        n: usize,
+    ) -> PyResult<()> {
+        // Safe views: numpy's borrow checker refuses an output that overlaps an input column
+        // or another output, so the kernel never reads what it writes.
+        let mut lambda = (self.lambda.try_readwrite()).map_err(overlap("lambda_rad2_per_s2"))?;
+        let mut positions = (self.positions.try_readwrite()).map_err(overlap("positions_m"))?;
+        let mut n_roots = (self.n_roots.try_readwrite()).map_err(overlap("n_roots"))?;
+        let [c, s, f] = FLAGS;
+        let [complex, sing, non_finite] = &self.flags;
+        let mut complex_roots = complex.try_readwrite().map_err(overlap(c))?;
+        let mut singular = sing.try_readwrite().map_err(overlap(s))?;
+        let mut non_finite_input = non_finite.try_readwrite().map_err(overlap(f))?;
+        let rows = batch::Rows {
+            lambda: lambda.as_slice_mut()?,
+            positions: positions.as_slice_mut()?,
+            n_roots: n_roots.as_slice_mut()?,
+            complex_roots: flag_bytes(complex_roots.as_slice_mut()?),
+            singular: flag_bytes(singular.as_slice_mut()?),
+            non_finite_input: flag_bytes(non_finite_input.as_slice_mut()?),
+        };
+        py.detach(|| batch::run(batch, columns, n, rows))
+            .map_err(|e| PyValueError::new_err(e.to_string()))
+    }
+}
+
+/// A bool array's bytes, for batch::Rows.
+fn flag_bytes(flags: &mut [bool]) -> &mut [u8] {
+    // SAFETY: bool and u8 have the same size and alignment, and batch::run writes only 0 or 1,
+    // so the bools stay valid.
+    unsafe { std::slice::from_raw_parts_mut(flags.as_mut_ptr().cast::<u8>(), flags.len()) }
 }
 
 #[pymethods]
@@ -249,33 +342,13 @@ impl Kernel {
         };
         let solved = info.solved.len();
         let outputs = match out {
-            Some(given) => Outputs::given(given, n, solved)?,
-            None => Outputs::new(py, n, solved),
+            Some(given) => {
+                let outputs = Outputs::given(given, n, solved)?;
+                outputs.run_into(py, batch, &slices, n)?;
+                outputs
+            }
+            None => Outputs::new(py, batch, &slices, n, solved)?,
         };
-        {
-            // Safe views: numpy's borrow checker refuses an output that overlaps an input
-            // column or another output, so the kernel never reads what it writes.
-            let mut lambda =
-                (outputs.lambda.try_readwrite()).map_err(overlap("lambda_rad2_per_s2"))?;
-            let mut positions =
-                (outputs.positions.try_readwrite()).map_err(overlap("positions_m"))?;
-            let mut n_roots = (outputs.n_roots.try_readwrite()).map_err(overlap("n_roots"))?;
-            let [c, s, f] = FLAGS;
-            let [complex, sing, non_finite] = &outputs.flags;
-            let mut complex_roots = complex.try_readwrite().map_err(overlap(c))?;
-            let mut singular = sing.try_readwrite().map_err(overlap(s))?;
-            let mut non_finite_input = non_finite.try_readwrite().map_err(overlap(f))?;
-            let rows = batch::Rows {
-                lambda: lambda.as_slice_mut()?,
-                positions: positions.as_slice_mut()?,
-                n_roots: n_roots.as_slice_mut()?,
-                complex_roots: complex_roots.as_slice_mut()?,
-                singular: singular.as_slice_mut()?,
-                non_finite_input: non_finite_input.as_slice_mut()?,
-            };
-            py.detach(|| batch::run(batch, &slices, n, rows))
-                .map_err(|e| PyValueError::new_err(e.to_string()))?;
-        }
         let d = match out {
             Some(given) => given.clone(),
             None => PyDict::new(py),

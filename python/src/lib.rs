@@ -8,6 +8,7 @@ mod batch;
 mod design;
 mod errors;
 mod kernel;
+mod output_memory;
 mod solve;
 mod sweep;
 

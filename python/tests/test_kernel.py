@@ -65,6 +65,39 @@ def test_out_reuses_an_earlier_result_in_place():
         assert np.array_equal(again[key], value), key
 
 
+def test_new_outputs_over_a_freed_result_equal_outputs_written_in_place():
+    """A later call reuses a freed result's memory (python/src/output_memory.rs): over an
+    earlier, larger result, whose bytes fall where the smaller call puts other rows and its
+    flags, every output still equals the same call into arrays of the caller's (out=), and a
+    result one of whose arrays survives keeps its memory."""
+    k = rollaxis.kernel("cond_i_example_ii_n4")
+    rng = np.random.default_rng(11)
+
+    def designs(n):
+        return {name: v * rng.uniform(0.5, 1.5, n) for name, v in k.inputs_for()}
+
+    small = designs(3000)
+    small["kzz_m2"][[0, 2999]] = np.nan
+    solved = len(k.outputs)
+    garbage = {
+        "lambda_rad2_per_s2": np.full((2, 3000), 7.0),
+        "positions_m": np.full((2, solved, 3000), 7.0),
+        "n_roots": np.full(3000, 9, np.uint8),
+        **{key: np.ones(3000, bool) for key in ("complex_roots", "singular", "non_finite_input")},
+    }
+    expected = k(small, out=garbage)
+    survivor = k(designs(5000))["lambda_rad2_per_s2"]
+    kept = survivor.copy()
+    freed = k(designs(5000))
+    address = freed["lambda_rad2_per_s2"].__array_interface__["data"][0]
+    del freed
+    again = k(small)
+    assert again["lambda_rad2_per_s2"].__array_interface__["data"][0] == address
+    for key, value in expected.items():
+        assert np.array_equal(again[key], value, equal_nan=True), key
+    assert np.array_equal(survivor, kept)
+
+
 @pytest.mark.parametrize(
     "mutate, words",
     [
