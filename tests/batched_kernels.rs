@@ -38,7 +38,7 @@ fn random_design(info: &KernelInfo, rng: &mut Lcg) -> GammaDesign {
         };
         e
     };
-    let frame = info.problem == Problem::Frame;
+    let frame = matches!(info.problem, Problem::Frame | Problem::FramePrinted);
     if frame {
         let template = design.base.frame_mounts[0];
         design.base.frame_mounts = (0..n)

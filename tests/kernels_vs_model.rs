@@ -195,7 +195,10 @@ fn design_for(
     gammas: &[f64],
 ) -> GammaDesign {
     let mut design = presets::example_i();
-    let frame = info.problem == kernels::Problem::Frame;
+    let frame = matches!(
+        info.problem,
+        kernels::Problem::Frame | kernels::Problem::FramePrinted
+    );
     let n = info.n_mounts;
     let element = |i: usize, mut e: rollaxis::model::MountElement| {
         e.stiffness_n_per_m *= k_scale[i];
