@@ -4,11 +4,11 @@
 use serde::{Deserialize, Serialize};
 
 use crate::design::parameters::{GammaDesign, GammaParameter};
-use crate::sweep::evaluator::{Root, Status};
-use crate::sweep::feasibility::Feasibility;
+use crate::sweep::evaluator::{MAX_SOLVED, ROOT_SLOTS, Root, SolvedBlock, Status};
+use crate::sweep::feasibility::{BlockFacts, BlockIn, Feasibility};
 use crate::sweep::rows::{RootValues, RowBuffer};
 use crate::sweep::score::roll_energy_fraction;
-use crate::sweep::top::TopK;
+use crate::sweep::top::{RankBy, TopK};
 use crate::sweep::variation::Variation;
 
 /// Counts over the designs of a sweep; the rows of a sweep file add up to `rows`.
@@ -24,6 +24,12 @@ pub struct Tally {
 }
 
 impl Tally {
+    fn count(&mut self, status: Status) {
+        self.designs += 1;
+        let position = Status::ALL.iter().position(|s| *s == status).unwrap_or(0);
+        self.designs_by_status[position] += 1;
+    }
+
     pub fn add(&mut self, other: &Tally) {
         self.designs += other.designs;
         self.rows += other.rows;
@@ -133,9 +139,7 @@ impl RowMaker {
             },
         };
         let tally = &mut *sinks.tally;
-        tally.designs += 1;
-        let position = Status::ALL.iter().position(|s| *s == status).unwrap_or(0);
-        tally.designs_by_status[position] += 1;
+        tally.count(status);
         let Some(judged) = judged else {
             tally.rows += 1;
             if let Some(rows) = sinks.rows.as_deref_mut() {
@@ -174,4 +178,161 @@ impl RowMaker {
             }
         }
     }
+}
+
+/// The scratch columns of [`RowMaker::record_block`], kept from block to block.
+#[derive(Debug, Default)]
+pub struct BlockRows {
+    facts: BlockFacts,
+    /// Ω_TRA of root slot r of design d at `[r * len + d]`.
+    omega_hz: Vec<f64>,
+    /// The rows of the block in order: (design in the block, root slot or `None`).
+    order: Vec<(usize, Option<u8>)>,
+}
+
+impl RowMaker {
+    /// Whether [`RowMaker::record_block`] records as [`RowMaker::record`] does: every design is
+    /// judged on the base design's feasibility and there is no score, which needs the design.
+    pub fn takes_blocks(&self) -> bool {
+        !self.score && !self.variation.changes_inertia()
+    }
+
+    /// Records every design of a block, as [`RowMaker::record`] records each (the same rows,
+    /// tallies and `--top` offers), but column by column: the facts of every root slot at once,
+    /// rows built column by column, and a root's `--top` row only when its key enters the list.
+    /// Only when [`RowMaker::takes_blocks`].
+    pub fn record_block(
+        &self,
+        block: &SolvedBlock<'_>,
+        scratch: &mut BlockRows,
+        sinks: &mut Sinks<'_>,
+    ) {
+        let len = block.len;
+        let n = self.solved.len();
+        let columns = BlockIn {
+            swept: block.swept,
+            gamma: block.gamma,
+            len,
+            slots: ROOT_SLOTS,
+        };
+        let rows = sinks.rows.as_deref_mut();
+        self.feasibility
+            .block_facts(columns, rows.is_some(), &mut scratch.facts);
+        let facts = &scratch.facts;
+        let feasible = |slot: usize, d: usize| {
+            facts.in_bounds[slot * len + d] & facts.outside_body[slot * len + d]
+        };
+        let tally = &mut *sinks.tally;
+        for d in 0..len {
+            tally.count(block.status[d]);
+            let roots = usize::from(block.roots[d]);
+            tally.rows += roots.max(1) as u64;
+            tally.roots += roots as u64;
+            for slot in 0..roots {
+                tally.feasible_roots += u64::from(feasible(slot, d));
+            }
+        }
+        let omega =
+            |slot: usize, d: usize| block.lambda[slot * len + d].sqrt() / std::f64::consts::TAU;
+        if let Some(top) = sinks.top.as_deref_mut()
+            && top.by == RankBy::Omega
+        {
+            let mut swept = vec![0.0; block.swept.len() / len.max(1)];
+            for d in 0..len {
+                for slot in 0..usize::from(block.roots[d]) {
+                    let design = block.first + d as u64;
+                    if !feasible(slot, d) || !top.admits(omega(slot, d), design, slot as u8) {
+                        continue;
+                    }
+                    for (v, column) in swept.iter_mut().zip(block.swept.chunks_exact(len)) {
+                        *v = column[d];
+                    }
+                    let solved_gamma: [f64; MAX_SOLVED] = std::array::from_fn(|j| {
+                        if j < n {
+                            block.gamma[(slot * n + j) * len + d]
+                        } else {
+                            0.0
+                        }
+                    });
+                    let root = self
+                        .feasibility
+                        .root_facts(&swept, true, &solved_gamma[..n]);
+                    top.offer(
+                        design,
+                        &swept,
+                        &RootValues {
+                            index: slot as u8,
+                            lambda_rad2_per_s2: block.lambda[slot * len + d],
+                            solved_gamma: &solved_gamma[..n],
+                            solved_gamma_inertial: &root.gamma_inertial[..n],
+                            in_bounds: true,
+                            outside_body: true,
+                            score: None,
+                        },
+                    );
+                }
+            }
+        }
+        if let Some(rows) = rows {
+            scratch.order.clear();
+            for d in 0..len {
+                match block.roots[d] {
+                    0 => scratch.order.push((d, None)),
+                    roots => scratch.order.extend((0..roots).map(|r| (d, Some(r)))),
+                }
+            }
+            scratch.omega_hz.clear();
+            scratch.omega_hz.extend(
+                block
+                    .lambda
+                    .iter()
+                    .map(|l| l.sqrt() / std::f64::consts::TAU),
+            );
+            push_block_rows(rows, block, scratch);
+        }
+    }
+}
+
+/// The rows of a block into `rows`, one column at a time (the values [`RowBuffer::push_root`]
+/// and [`RowBuffer::push_rootless`] push row by row).
+fn push_block_rows(rows: &mut RowBuffer, block: &SolvedBlock<'_>, scratch: &BlockRows) {
+    let len = block.len;
+    let n = block.solved;
+    let order = &scratch.order;
+    let facts = &scratch.facts;
+    rows.design
+        .extend(order.iter().map(|&(d, _)| block.first + d as u64));
+    for (column, values) in rows.swept.iter_mut().zip(block.swept.chunks_exact(len)) {
+        column.extend(order.iter().map(|&(d, _)| values[d]));
+    }
+    rows.has_root.extend(order.iter().map(|(_, r)| r.is_some()));
+    rows.root.extend(order.iter().map(|(_, r)| r.unwrap_or(0)));
+    rows.status
+        .extend(order.iter().map(|&(d, _)| block.status[d]));
+    // A root slot's value, or the 0 a row without a root holds.
+    let float = |column: &mut Vec<f64>, values: &[f64], stride: usize, j: usize| {
+        column.extend(order.iter().map(|&(d, slot)| match slot {
+            Some(r) => values[(usize::from(r) * stride + j) * len + d],
+            None => 0.0,
+        }));
+    };
+    float(&mut rows.lambda_rad2_per_s2, block.lambda, 1, 0);
+    float(&mut rows.omega_hz, &scratch.omega_hz, 1, 0);
+    for (j, column) in rows.solved_gamma.iter_mut().enumerate() {
+        float(column, block.gamma, n, j);
+    }
+    for (j, column) in rows.solved_gamma_inertial.iter_mut().enumerate() {
+        float(column, &facts.gamma_inertial, n, j);
+    }
+    let flag = |column: &mut Vec<bool>, value: &dyn Fn(usize) -> bool| {
+        column.extend(order.iter().map(|&(d, slot)| match slot {
+            Some(r) => value(usize::from(r) * len + d),
+            None => false,
+        }));
+    };
+    flag(&mut rows.in_bounds, &|i| facts.in_bounds[i]);
+    flag(&mut rows.outside_body, &|i| facts.outside_body[i]);
+    flag(&mut rows.feasible, &|i| {
+        facts.in_bounds[i] && facts.outside_body[i]
+    });
 }

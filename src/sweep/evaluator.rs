@@ -83,6 +83,54 @@ impl Status {
 /// Receives each solved design: its index, swept values, status and roots.
 pub type Record<'a> = dyn FnMut(u64, &[f64], Status, &[Root]) + 'a;
 
+/// Root slots per design of a [`SolvedBlock`]: the closed-form kernels' quadratic in λ.
+pub const ROOT_SLOTS: usize = 2;
+
+/// Consecutive designs solved together, held as columns (structure of arrays) as a batched
+/// kernel computes them, so that what follows the kernel can run over columns too.
+#[derive(Debug, Clone, Copy)]
+pub struct SolvedBlock<'a> {
+    /// The index of the block's first design.
+    pub first: u64,
+    pub len: usize,
+    /// Swept value i of design d at `swept[i * len + d]`.
+    pub swept: &'a [f64],
+    /// Per design, as [`DesignEvaluator::evaluate`] reports it.
+    pub status: &'a [Status],
+    /// Per design: its roots with λ > 0 (at most [`ROOT_SLOTS`]), in the first slots.
+    pub roots: &'a [u8],
+    /// λ of root slot r of design d at `lambda[r * len + d]`.
+    pub lambda: &'a [f64],
+    /// Solved γ j of root slot r of design d at `gamma[(r * solved + j) * len + d]`.
+    pub gamma: &'a [f64],
+    pub solved: usize,
+}
+
+impl SolvedBlock<'_> {
+    /// Design `d` of the block as [`DesignEvaluator::evaluate`] gives it: its swept values into
+    /// `values`, its roots into `out`.
+    pub fn design(&self, d: usize, values: &mut [f64], out: &mut Vec<Root>) -> Status {
+        for (v, column) in values.iter_mut().zip(self.swept.chunks_exact(self.len)) {
+            *v = column[d];
+        }
+        out.clear();
+        for r in 0..usize::from(self.roots[d]) {
+            let mut root = Root {
+                lambda_rad2_per_s2: self.lambda[r * self.len + d],
+                solved_gamma: [0.0; MAX_SOLVED],
+            };
+            for (j, g) in root.solved_gamma[..self.solved].iter_mut().enumerate() {
+                *g = self.gamma[(r * self.solved + j) * self.len + d];
+            }
+            out.push(root);
+        }
+        self.status[d]
+    }
+}
+
+/// Receives each block of designs in order.
+pub type RecordBlock<'a> = dyn FnMut(&SolvedBlock<'_>) + 'a;
+
 pub trait DesignEvaluator: Sync {
     /// Shown in reports: the kernel's name, or "numeric".
     fn name(&self) -> &str;
@@ -101,6 +149,18 @@ pub trait DesignEvaluator: Sync {
     /// evaluator computes them (a batched kernel solves blocks of designs per call).
     fn evaluate_designs(&self, space: &DesignSpace, designs: Range<u64>, record: &mut Record<'_>) {
         evaluate_one_by_one(self, space, designs, record);
+    }
+
+    /// Solves designs `designs` of `space` a block at a time, handing each block to `record`
+    /// in order, when the evaluator computes designs in blocks; `false` (and nothing recorded)
+    /// when it does not, and [`DesignEvaluator::evaluate_designs`] is the way.
+    fn evaluate_blocks(
+        &self,
+        _space: &DesignSpace,
+        _designs: Range<u64>,
+        _record: &mut RecordBlock<'_>,
+    ) -> bool {
+        false
     }
 }
 

@@ -11,6 +11,7 @@ use crate::design_file::plausible::short;
 use crate::model::RigidBody;
 use crate::sweep::evaluator::MAX_SOLVED;
 use crate::sweep::parameter::SweepParameter;
+use crate::sweep::wide::{Wide, wide};
 use crate::transform::TraFrame;
 
 /// Eq. (19): (ℓx², ℓy², ℓz²) = (6/m) [[−1, 1, 1], [1, −1, 1], [1, 1, −1]] (Ix, Iy, Iz), with the
@@ -47,6 +48,45 @@ pub struct RootFacts {
     pub gamma_inertial: [f64; MAX_SOLVED],
     pub in_bounds: bool,
     pub outside_body: bool,
+}
+
+/// The columns of a block that [`Feasibility::block_facts`] judges, laid out as in
+/// [`SolvedBlock`](crate::sweep::evaluator::SolvedBlock), with `slots` root slots per design.
+#[derive(Debug, Clone, Copy)]
+pub struct BlockIn<'a> {
+    pub swept: &'a [f64],
+    pub gamma: &'a [f64],
+    pub len: usize,
+    pub slots: usize,
+}
+
+struct BlockFactsJob<'a> {
+    feasibility: &'a Feasibility,
+    block: BlockIn<'a>,
+    inertial: bool,
+    facts: &'a mut BlockFacts,
+}
+
+impl Wide for BlockFactsJob<'_> {
+    #[inline(always)]
+    fn run(self) {
+        self.feasibility
+            .block_facts_now(self.block, self.inertial, self.facts);
+    }
+}
+
+/// [`Feasibility::block_facts`] of a block: root slot r of design d at `[r * len + d]`, γ' j of
+/// that slot at `gamma_inertial[(r * solved + j) * len + d]` (when asked for).
+#[derive(Debug, Clone, Default)]
+pub struct BlockFacts {
+    pub in_bounds: Vec<bool>,
+    pub outside_body: Vec<bool>,
+    pub gamma_inertial: Vec<f64>,
+    /// Per design: the mounts that no root moves sit outside the body.
+    others_outside: Vec<bool>,
+    /// One mount's s ⊙ γ ⊙ r_0 and its r' per design, a column per axis.
+    tra: [Vec<f64>; 3],
+    inertial: [Vec<f64>; 3],
 }
 
 /// Where a parameter sits in the flat γ array of one mount set.
@@ -219,6 +259,124 @@ impl Feasibility {
         }
     }
 
+    /// [`Feasibility::design_facts`] and [`Feasibility::root_facts`] of every design and root
+    /// slot of a block, column by column (as the batched kernel solves the block), with the same
+    /// operations in the same order, so the facts are the same bit for bit. `swept` and `gamma`
+    /// are laid out as in [`SolvedBlock`](crate::sweep::evaluator::SolvedBlock), `slots` root
+    /// slots per design; slots past a design's roots get facts of whatever they hold. γ' (its
+    /// divisions) only when `inertial`: a sweep without an output file needs the γ' of its
+    /// `--top` rows only.
+    pub fn block_facts(&self, block: BlockIn<'_>, inertial: bool, facts: &mut BlockFacts) {
+        wide(BlockFactsJob {
+            feasibility: self,
+            block,
+            inertial,
+            facts,
+        });
+    }
+
+    #[inline(always)]
+    fn block_facts_now(&self, block: BlockIn<'_>, inertial: bool, facts: &mut BlockFacts) {
+        let BlockIn {
+            swept,
+            gamma,
+            len,
+            slots,
+        } = block;
+        let n = self.solved_slots.len();
+        for column in facts.tra.iter_mut().chain(facts.inertial.iter_mut()) {
+            column.resize(len, 0.0);
+        }
+        facts.others_outside.clear();
+        facts.others_outside.resize(len, true);
+        for m in &self.other_mounts {
+            self.inertial_locations_block(*m, swept, &[], len, facts);
+            self.mark_outside(&facts.inertial, &mut facts.others_outside);
+        }
+        facts.in_bounds.clear();
+        facts.in_bounds.resize(slots * len, true);
+        facts.outside_body.resize(slots * len, true);
+        facts.gamma_inertial.clear();
+        facts
+            .gamma_inertial
+            .resize(if inertial { slots * n * len } else { 0 }, 0.0);
+        for slot in 0..slots {
+            let solved = &gamma[slot * n * len..(slot + 1) * n * len];
+            let in_bounds = &mut facts.in_bounds[slot * len..(slot + 1) * len];
+            if let Some((lo, hi)) = self.bounds {
+                for column in solved.chunks_exact(len) {
+                    for (b, g) in in_bounds.iter_mut().zip(column) {
+                        *b &= lo <= *g && *g <= hi;
+                    }
+                }
+            }
+            facts.outside_body[slot * len..(slot + 1) * len].copy_from_slice(&facts.others_outside);
+            for (m, axes) in &self.solved_mounts {
+                self.inertial_locations_block(*m, swept, solved, len, facts);
+                let outside = &mut facts.outside_body[slot * len..(slot + 1) * len];
+                self.mark_outside(&facts.inertial, outside);
+                if !inertial {
+                    continue;
+                }
+                for (r, j) in facts.inertial.iter().zip(axes) {
+                    if let Some(j) = *j {
+                        let scale = self.inertial_scale_m[j];
+                        let column = &mut facts.gamma_inertial[(slot * n + j) * len..][..len];
+                        for (g, r) in column.iter_mut().zip(r) {
+                            *g = r / scale;
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// [`Feasibility::inertial_location_m`] of one mount for every design of a block, into
+    /// `facts.inertial` (one column per inertial axis).
+    #[inline(always)]
+    fn inertial_locations_block(
+        &self,
+        mount: usize,
+        swept: &[f64],
+        solved: &[f64],
+        len: usize,
+        facts: &mut BlockFacts,
+    ) {
+        let scale = &self.scale_tra_m[3 * mount..3 * mount + 3];
+        for (k, tra) in facts.tra.iter_mut().enumerate() {
+            let s = scale[k];
+            let from = match self.sources[3 * mount + k] {
+                Source::Base(g) => {
+                    tra.fill(g * s);
+                    continue;
+                }
+                Source::Swept(i) => &swept[i * len..][..len],
+                Source::Solved(j) => &solved[j * len..][..len],
+            };
+            for (t, g) in tra.iter_mut().zip(from) {
+                *t = g * s;
+            }
+        }
+        let m = &self.to_inertial;
+        let [t0, t1, t2] = &facts.tra;
+        for (i, r) in facts.inertial.iter_mut().enumerate() {
+            let (m0, m1, m2) = (m[(i, 0)], m[(i, 1)], m[(i, 2)]);
+            for (((r, a), b), c) in r.iter_mut().zip(t0).zip(t1).zip(t2) {
+                *r = m0 * a + m1 * b + m2 * c;
+            }
+        }
+    }
+
+    /// Clears the flag of every design whose mount, at the inertial locations `r` (a column per
+    /// axis), is not [`Feasibility::outside`] the body.
+    #[inline(always)]
+    fn mark_outside(&self, r: &[Vec<f64>; 3], flags: &mut [bool]) {
+        let [h0, h1, h2] = [0, 1, 2].map(|k| self.half_lengths_m[k]);
+        for (((o, x), y), z) in flags.iter_mut().zip(&r[0]).zip(&r[1]).zip(&r[2]) {
+            *o &= (x.abs() >= h0) | (y.abs() >= h1) | (z.abs() >= h2);
+        }
+    }
+
     /// r' = ℜ'ᵀ (s ⊙ γ ⊙ r_0) of one mount, Eq. (25). Written out: the products and sums of
     /// nalgebra's matrix-vector product in its order (column by column), without its generic
     /// loop, so the values are those of `to_inertial * tra` bit for bit.
@@ -317,6 +475,58 @@ mod tests {
             assert_eq!(facts.in_bounds, in_bounds);
         }
         assert_eq!(outside_seen, [true, true], "both verdicts occur");
+    }
+
+    /// The block's columns give the facts of each design and root slot, bit for bit.
+    #[test]
+    fn block_facts_are_root_facts_bit_for_bit() {
+        let plan = crate::sweep::setup::preset(2).expect("Example II");
+        let swept: Vec<SweepParameter> = ["gy_m1", "gz_m3", "gx_m4"]
+            .iter()
+            .map(|n| n.parse().expect("name"))
+            .collect();
+        let solved: Vec<GammaParameter> = ["gy_m2", "gy_m4", "gz_m2", "gz_m4"]
+            .iter()
+            .map(|n| n.parse().expect("name"))
+            .collect();
+        let key = stream_key(8, 2);
+        let (len, slots) = (37, 2);
+        let draw = |i: usize| 2.4 * unit(key, i as u64) - 1.2;
+        let swept_columns: Vec<f64> = (0..3 * len).map(draw).collect();
+        let gamma: Vec<f64> = (0..slots * 4 * len).map(|i| draw(1000 + i)).collect();
+        for bounds in [None, Some((-0.9, 0.9))] {
+            let feasibility =
+                Feasibility::new(&plan.design, &swept, &solved, bounds).expect("feasibility");
+            let mut facts = BlockFacts::default();
+            let block = BlockIn {
+                swept: &swept_columns,
+                gamma: &gamma,
+                len,
+                slots,
+            };
+            feasibility.block_facts(block, true, &mut facts);
+            let mut verdicts = [0; 2];
+            for d in 0..len {
+                let values: Vec<f64> = (0..3).map(|i| swept_columns[i * len + d]).collect();
+                let others = feasibility.design_facts(&values);
+                for slot in 0..slots {
+                    let g: Vec<f64> = (0..4).map(|j| gamma[(slot * 4 + j) * len + d]).collect();
+                    let expected = feasibility.root_facts(&values, others, &g);
+                    let at = slot * len + d;
+                    assert_eq!(facts.in_bounds[at], expected.in_bounds, "design {d}");
+                    assert_eq!(facts.outside_body[at], expected.outside_body, "design {d}");
+                    verdicts[usize::from(expected.outside_body)] += 1;
+                    for j in 0..4 {
+                        let got = facts.gamma_inertial[(slot * 4 + j) * len + d];
+                        assert_eq!(got.to_bits(), expected.gamma_inertial[j].to_bits());
+                    }
+                }
+            }
+            assert!(
+                verdicts.iter().all(|v| *v > 0),
+                "both verdicts occur: {verdicts:?}"
+            );
+        }
     }
 
     /// The written-out product is nalgebra's `ℜ'ᵀ · r`, to the last bit.

@@ -18,7 +18,7 @@ use crate::design::parameters::{GammaParameter, MountSet, Unknown};
 use crate::kernels::KernelInfo;
 use crate::model::MountElement;
 use crate::sweep::evaluator::{
-    DesignEvaluator, MAX_SOLVED, Record, Root, Status, SweptSolved, check_swept,
+    DesignEvaluator, MAX_SOLVED, Record, RecordBlock, Root, Status, SweptSolved, check_swept,
     evaluate_one_by_one,
 };
 use crate::sweep::parameter::SweepParameter;
@@ -350,9 +350,22 @@ impl DesignEvaluator for KernelEvaluator {
     fn evaluate_designs(&self, space: &DesignSpace, designs: Range<u64>, record: &mut Record<'_>) {
         match (&self.direct, self.kernel.eval_batch) {
             (Some(direct), Some(eval_batch)) => {
-                self.evaluate_batched(direct, eval_batch, space, designs, record);
+                self.evaluate_batched_designs(direct, eval_batch, space, designs, record);
             }
             _ => evaluate_one_by_one(self, space, designs, record),
         }
+    }
+
+    fn evaluate_blocks(
+        &self,
+        space: &DesignSpace,
+        designs: Range<u64>,
+        record: &mut RecordBlock<'_>,
+    ) -> bool {
+        let (Some(direct), Some(eval_batch)) = (&self.direct, self.kernel.eval_batch) else {
+            return false;
+        };
+        self.evaluate_batched(direct, eval_batch, space, designs, record);
+        true
     }
 }

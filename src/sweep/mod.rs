@@ -24,3 +24,4 @@ pub mod table;
 pub mod template_evaluator;
 pub mod top;
 pub mod variation;
+mod wide;

@@ -2,6 +2,10 @@
 //! index), so a design's values do not depend on the thread, the shard or the chunk that computes
 //! it. That is what makes shards union to the whole and a resumed sweep equal an uninterrupted one.
 
+use std::sync::Arc;
+
+use crate::sweep::wide::{Wide, wide};
+
 /// SplitMix64's output function: a bijective 64-bit mixer with full avalanche.
 #[inline(always)]
 pub fn mix(mut z: u64) -> u64 {
@@ -34,14 +38,21 @@ pub fn unit(key: u64, index: u64) -> f64 {
 /// Feistel network over the smallest power-of-four domain that holds n, cycle-walked back into
 /// 0..n. A Feistel network is a bijection whatever its round function, and cycle walking keeps
 /// it one on the subset, so every stratum of a Latin hypercube is used exactly once.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 pub struct Permutation {
     n: u64,
     half_bits: u32,
     round_keys: [u64; ROUNDS],
+    /// The round functions tabulated, `[round][right]`, when a half has at most
+    /// [`TABLE_HALF_BITS`] bits: a block then looks each round up instead of hashing it.
+    rounds: Option<Arc<[[u16; TABLE_LEN]; ROUNDS]>>,
 }
 
 const ROUNDS: usize = 4;
+
+/// Halves up to 12 bits (up to 2²⁴ strata): four tables of 4096 entries, 32 KiB, stay in L1.
+const TABLE_HALF_BITS: u32 = 12;
+const TABLE_LEN: usize = 1 << TABLE_HALF_BITS;
 
 impl Permutation {
     pub fn new(n: u64, key: u64) -> Self {
@@ -49,10 +60,49 @@ impl Permutation {
         while half_bits < 32 && (1u64 << (2 * half_bits)) < n {
             half_bits += 1;
         }
+        let round_keys = std::array::from_fn(|r| stream_key(key, r as u64));
+        let mask = (1u64 << half_bits) - 1;
+        let rounds =
+            (half_bits <= TABLE_HALF_BITS).then(|| {
+                Arc::new(round_keys.map(|key| {
+                    std::array::from_fn(|right| (hash(key, right as u64) & mask) as u16)
+                }))
+            });
         Self {
             n,
             half_bits,
-            round_keys: std::array::from_fn(|r| stream_key(key, r as u64)),
+            round_keys,
+            rounds,
+        }
+    }
+
+    /// [`Permutation::feistel`] by the tabulated rounds. Four rounds of (l, r) → (r, l ⊕ F(r))
+    /// are l ⊕= F₁(r), r ⊕= F₂(l), l ⊕= F₃(r), r ⊕= F₄(l): no swaps, and the designs of a block
+    /// are independent, so the look-ups of many overlap.
+    fn feistel_tabulated(&self, rounds: &[[u16; TABLE_LEN]; ROUNDS], values: &mut [u64]) {
+        let h = self.half_bits;
+        let mask = (1u64 << h) - 1;
+        // Every index is below 2^h ≤ TABLE_LEN; the mask lets the compiler see it.
+        let f = |table: &[u16; TABLE_LEN], i: u64| u64::from(table[i as usize & (TABLE_LEN - 1)]);
+        let [f1, f2, f3, f4] = rounds;
+        for x in values.iter_mut() {
+            let (mut left, mut right) = (*x >> h, *x & mask);
+            left ^= f(f1, right);
+            right ^= f(f2, left);
+            left ^= f(f3, right);
+            right ^= f(f4, left);
+            *x = (left << h) | right;
+        }
+    }
+
+    /// One Feistel pass over every value of a block, tabulated or hashed.
+    fn feistel_block(&self, values: &mut [u64]) {
+        match &self.rounds {
+            Some(rounds) => self.feistel_tabulated(rounds, values),
+            None => wide(Feistel {
+                permutation: self,
+                values,
+            }),
         }
     }
 
@@ -84,10 +134,7 @@ impl Permutation {
         for (j, x) in out.iter_mut().enumerate() {
             *x = first + j as u64;
         }
-        wide(Feistel {
-            permutation: self,
-            values: out,
-        });
+        self.feistel_block(out);
         // Whether an index walks on is a coin toss: the gathering writes every index and
         // advances past the walking ones only, without a branch to mispredict.
         walk.values.resize(out.len(), 0);
@@ -101,10 +148,7 @@ impl Permutation {
         walk.values.truncate(kept);
         walk.at.truncate(kept);
         while !walk.values.is_empty() {
-            wide(Feistel {
-                permutation: self,
-                values: &mut walk.values,
-            });
+            self.feistel_block(&mut walk.values);
             // A value still outside 0..n is overwritten by a later pass.
             let mut kept = 0;
             for i in 0..walk.values.len() {
@@ -130,12 +174,6 @@ pub struct Walk {
 /// Outputs `first..first + out.len()` of stream `key` as [`unit`]s, several per SIMD register.
 pub fn units(key: u64, first: u64, out: &mut [f64]) {
     wide(Units { key, first, out });
-}
-
-/// A loop over a block that [`wide`] compiles for the widest integer SIMD.
-trait Wide {
-    /// Must be `#[inline(always)]`, so that its body is compiled with the caller's features.
-    fn run(self);
 }
 
 /// One Feistel pass over every value in place.
@@ -168,31 +206,6 @@ impl Wide for Units<'_> {
     }
 }
 
-/// Runs `job` compiled for AVX-512 (F and DQ: 64-bit multiplies and u64 → f64 conversions in
-/// 8-lane registers) when the CPU has it, else for baseline x86-64. Integer arithmetic is exact,
-/// so both give the same values.
-#[inline(always)]
-fn wide(job: impl Wide) {
-    #[cfg(target_arch = "x86_64")]
-    if std::is_x86_feature_detected!("avx512f") && std::is_x86_feature_detected!("avx512dq") {
-        // SAFETY: `wide_avx512` requires only that the CPU supports AVX-512F and AVX-512DQ,
-        // both just detected on the CPU this code runs on.
-        unsafe { wide_avx512(job) };
-        return;
-    }
-    job.run();
-}
-
-/// [`Wide::run`] inlined into a function compiled with AVX-512F and DQ.
-///
-/// # Safety
-/// The CPU must support AVX-512F and AVX-512DQ. Nothing else is required: the job is safe code.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f,avx512dq")]
-unsafe fn wide_avx512(job: impl Wide) {
-    job.run();
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -206,6 +219,23 @@ mod tests {
                 let j = p.apply(i) as usize;
                 assert!(!seen[j], "n = {n}: {j} hit twice");
                 seen[j] = true;
+            }
+        }
+    }
+
+    /// Blocks of a permutation small enough for tables and of one too large for them, against
+    /// the hashed rounds of `apply`.
+    #[test]
+    fn tabulated_and_hashed_rounds_agree() {
+        for n in [5u64, 3000, (1 << 24) - 7, (1 << 24) + 1] {
+            let p = Permutation::new(n, 77);
+            assert_eq!(p.rounds.is_some(), n <= 1 << 24, "n = {n}");
+            let first = n / 3;
+            let mut block = vec![0; 200.min(n - first) as usize];
+            p.apply_block(first, &mut block, &mut Walk::default());
+            for (j, x) in block.iter().enumerate() {
+                let i = first + j as u64;
+                assert_eq!(*x, p.apply(i), "n = {n}, index {i}");
             }
         }
     }

@@ -16,7 +16,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::output::atomic::OutputError;
 use crate::output::sweep_file::{Encoded, Encoder, SweepFile};
-use crate::sweep::design_rows::{RowMaker, Sinks, Tally};
+use crate::sweep::design_rows::{BlockRows, RowMaker, Sinks, Tally};
 use crate::sweep::evaluator::DesignEvaluator;
 use crate::sweep::rows::{Columns, RowBuffer};
 use crate::sweep::space::DesignSpace;
@@ -123,15 +123,32 @@ impl Sweep<'_> {
         let mut rows = encoder.map(|_| RowBuffer::with_capacity(&columns, capacity));
         let mut top = top.cloned();
         let mut tally = Tally::default();
-        self.evaluator
-            .evaluate_designs(self.space, designs, &mut |index, swept, status, roots| {
-                let mut sinks = Sinks {
-                    rows: rows.as_mut(),
-                    top: top.as_mut(),
-                    tally: &mut tally,
-                };
-                self.rows.record(index, swept, status, roots, &mut sinks);
-            });
+        let mut scratch = BlockRows::default();
+        let blocks = self.rows.takes_blocks()
+            && self
+                .evaluator
+                .evaluate_blocks(self.space, designs.clone(), &mut |block| {
+                    let mut sinks = Sinks {
+                        rows: rows.as_mut(),
+                        top: top.as_mut(),
+                        tally: &mut tally,
+                    };
+                    self.rows.record_block(block, &mut scratch, &mut sinks);
+                });
+        if !blocks {
+            self.evaluator.evaluate_designs(
+                self.space,
+                designs,
+                &mut |index, swept, status, roots| {
+                    let mut sinks = Sinks {
+                        rows: rows.as_mut(),
+                        top: top.as_mut(),
+                        tally: &mut tally,
+                    };
+                    self.rows.record(index, swept, status, roots, &mut sinks);
+                },
+            );
+        }
         let encoded = match (encoder, rows) {
             (Some(e), Some(r)) => Some(e.encode(r)?),
             _ => None,

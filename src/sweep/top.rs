@@ -78,7 +78,7 @@ impl TopK {
 
     /// Whether a row with this key and position would enter the list: checked before the row is
     /// built, so that almost every root costs one comparison.
-    fn admits(&self, key: f64, design: u64, root: u8) -> bool {
+    pub fn admits(&self, key: f64, design: u64, root: u8) -> bool {
         if self
             .cutoff
             .is_some_and(|c| key.total_cmp(&c) == Ordering::Greater)

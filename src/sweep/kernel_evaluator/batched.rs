@@ -5,9 +5,11 @@
 
 use std::ops::Range;
 
-use super::{Direct, KernelEvaluator, MAX_INPUTS, push_positive_root, status_of_roots};
+use super::{Direct, KernelEvaluator, MAX_INPUTS};
 use crate::kernels::{BatchFn, BatchOutput, DesignStatus};
-use crate::sweep::evaluator::{MAX_SOLVED, Record, Root, Status, evaluate_one_by_one};
+use crate::sweep::evaluator::{
+    DesignEvaluator, MAX_SOLVED, ROOT_SLOTS, Record, RecordBlock, Root, SolvedBlock, Status,
+};
 use crate::sweep::space::{BlockScratch, DesignSpace};
 
 /// Designs per kernel call: enough to amortise the call and fill every lane, small enough that
@@ -22,17 +24,20 @@ struct Block {
     applicable: [bool; BLOCK_DESIGNS],
     lambda: Vec<f64>,
     positions: Vec<f64>,
-    status: [DesignStatus; BLOCK_DESIGNS],
+    kernel_status: [DesignStatus; BLOCK_DESIGNS],
+    status: [Status; BLOCK_DESIGNS],
+    roots: [u8; BLOCK_DESIGNS],
 }
 
 impl KernelEvaluator {
+    /// Every design of `designs` through the batched kernel, one [`SolvedBlock`] per call.
     pub(super) fn evaluate_batched(
         &self,
         direct: &Direct,
         eval_batch: BatchFn,
         space: &DesignSpace,
         designs: Range<u64>,
-        record: &mut Record<'_>,
+        record: &mut RecordBlock<'_>,
     ) {
         let n_inputs = direct.template.len();
         let n_swept = self.variation.swept().len();
@@ -49,12 +54,13 @@ impl KernelEvaluator {
             columns,
             swept: vec![0.0; n_swept * BLOCK_DESIGNS],
             applicable: [false; BLOCK_DESIGNS],
-            lambda: vec![0.0; 2 * BLOCK_DESIGNS],
-            positions: vec![0.0; 2 * MAX_SOLVED * BLOCK_DESIGNS],
-            status: [DesignStatus::default(); BLOCK_DESIGNS],
+            lambda: vec![0.0; ROOT_SLOTS * BLOCK_DESIGNS],
+            positions: vec![0.0; ROOT_SLOTS * MAX_SOLVED * BLOCK_DESIGNS],
+            kernel_status: [DesignStatus::default(); BLOCK_DESIGNS],
+            status: [Status::Roots; BLOCK_DESIGNS],
+            roots: [0; BLOCK_DESIGNS],
         };
         let mut values = vec![0.0; n_swept];
-        let mut roots = Vec::new();
         let mut scratch = BlockScratch::default();
         let mut start = designs.start;
         while start < designs.end {
@@ -71,7 +77,9 @@ impl KernelEvaluator {
             }
             for d in 0..len {
                 block.applicable[d] = direct.mounts.is_empty() || {
-                    gather(swept, len, d, &mut values);
+                    for (v, column) in values.iter_mut().zip(swept.chunks_exact(len)) {
+                        *v = column[d];
+                    }
                     let columns = &mut block.columns;
                     direct.write_mounts(self.kernel, &values, |input, value| {
                         columns[input * BLOCK_DESIGNS + d] = value;
@@ -85,72 +93,126 @@ impl KernelEvaluator {
                     .unwrap_or_default()
             });
             let mut out = BatchOutput {
-                lambda_rad2_per_s2: &mut block.lambda[..2 * len],
-                positions_m: &mut block.positions[..2 * n_solved * len],
-                status: &mut block.status[..len],
+                lambda_rad2_per_s2: &mut block.lambda[..ROOT_SLOTS * len],
+                positions_m: &mut block.positions[..ROOT_SLOTS * n_solved * len],
+                status: &mut block.kernel_status[..len],
             };
             // The columns have the kernel's count and the block's length, the only two ways a
-            // batched call fails; should it fail anyway, the scalar path gives the same rows.
-            if eval_batch(&columns[..n_inputs], &mut out).is_err() {
-                evaluate_one_by_one(self, space, start..end, record);
-                start = end;
-                continue;
+            // batched call fails; should it fail anyway, the scalar kernel fills the block.
+            if eval_batch(&columns[..n_inputs], &mut out).is_ok() {
+                block.read_roots(len, n_solved, &direct.solved_scale_m);
+            } else {
+                block.solve_one_by_one(self, len, n_solved, &mut values);
             }
-            // r → γ for every root slot of the block at once, a column per division.
-            for (column, scale) in block.positions[..2 * n_solved * len]
-                .chunks_exact_mut(len)
-                .zip(direct.solved_scale_m.iter().cycle())
-            {
-                for r in column.iter_mut() {
-                    *r /= scale;
-                }
-            }
-            for d in 0..len {
-                roots.clear();
-                let status = if block.applicable[d] {
-                    let gamma = &block.positions;
-                    read_design(
-                        block.status[d],
-                        |r| block.lambda[r * len + d],
-                        |r, j| gamma[(r * n_solved + j) * len + d],
-                        n_solved,
-                        &mut roots,
-                    )
-                } else {
-                    Status::NotApplicable
-                };
-                gather(&block.swept[..len * n_swept], len, d, &mut values);
-                record(start + d as u64, &values, status, &roots);
-            }
+            record(&SolvedBlock {
+                first: start,
+                len,
+                swept: &block.swept[..len * n_swept],
+                status: &block.status[..len],
+                roots: &block.roots[..len],
+                lambda: &block.lambda[..ROOT_SLOTS * len],
+                gamma: &block.positions[..ROOT_SLOTS * n_solved * len],
+                solved: n_solved,
+            });
             start = end;
         }
     }
+
+    /// [`DesignEvaluator::evaluate_designs`] through the batched kernel.
+    pub(super) fn evaluate_batched_designs(
+        &self,
+        direct: &Direct,
+        eval_batch: BatchFn,
+        space: &DesignSpace,
+        designs: Range<u64>,
+        record: &mut Record<'_>,
+    ) {
+        let mut values = vec![0.0; self.variation.swept().len()];
+        let mut roots = Vec::new();
+        self.evaluate_batched(direct, eval_batch, space, designs, &mut |block| {
+            for d in 0..block.len {
+                let status = block.design(d, &mut values, &mut roots);
+                record(block.first + d as u64, &values, status, &roots);
+            }
+        });
+    }
 }
 
-/// The swept values of design `d` of a block held as columns of length `len`.
-fn gather(columns: &[f64], len: usize, d: usize, values: &mut [f64]) {
-    for (v, column) in values.iter_mut().zip(columns.chunks_exact(len)) {
-        *v = column[d];
+impl Block {
+    /// The kernel's results read as `KernelEvaluator::solve` reads a scalar solution: r → γ
+    /// (a column per division), the status of each design and its roots with λ > 0 moved to the
+    /// first slots.
+    fn read_roots(&mut self, len: usize, n_solved: usize, solved_scale_m: &[f64]) {
+        for (column, scale) in self.positions[..ROOT_SLOTS * n_solved * len]
+            .chunks_exact_mut(len)
+            .zip(solved_scale_m.iter().cycle())
+        {
+            for r in column.iter_mut() {
+                *r /= scale;
+            }
+        }
+        for d in 0..len {
+            let status = self.kernel_status[d];
+            let (status, kept) = if !self.applicable[d] {
+                (Status::NotApplicable, 0)
+            } else if status.non_finite_input() || status.singular() {
+                (Status::Singular, 0)
+            } else if status.complex_roots() && status.n_roots() == 0 {
+                (Status::ComplexRoots, 0)
+            } else {
+                let mut kept = 0;
+                for r in 0..status.n_roots().min(ROOT_SLOTS) {
+                    if self.lambda[r * len + d] > 0.0 {
+                        if kept != r {
+                            self.move_root(len, n_solved, d, r, kept);
+                        }
+                        kept += 1;
+                    }
+                }
+                let status = if kept == 0 {
+                    Status::NoPositiveRoot
+                } else {
+                    Status::Roots
+                };
+                (status, kept)
+            };
+            self.status[d] = status;
+            self.roots[d] = kept as u8;
+        }
     }
-}
 
-/// One design of a batched call, read as `KernelEvaluator::solve` reads a scalar solution;
-/// `gamma(r, j)` is solved γ j of root r.
-fn read_design(
-    status: DesignStatus,
-    lambda: impl Fn(usize) -> f64,
-    gamma: impl Fn(usize, usize) -> f64,
-    n_solved: usize,
-    out: &mut Vec<Root>,
-) -> Status {
-    if status.non_finite_input() || status.singular() {
-        return Status::Singular;
+    /// Root slot `from` of design `d` into slot `to`.
+    fn move_root(&mut self, len: usize, n_solved: usize, d: usize, from: usize, to: usize) {
+        self.lambda[to * len + d] = self.lambda[from * len + d];
+        for j in 0..n_solved {
+            self.positions[(to * n_solved + j) * len + d] =
+                self.positions[(from * n_solved + j) * len + d];
+        }
     }
-    if status.complex_roots() && status.n_roots() == 0 {
-        return Status::ComplexRoots;
+
+    /// The block from the scalar kernel, design by design.
+    fn solve_one_by_one(
+        &mut self,
+        evaluator: &KernelEvaluator,
+        len: usize,
+        n_solved: usize,
+        values: &mut [f64],
+    ) {
+        let mut roots: Vec<Root> = Vec::new();
+        for d in 0..len {
+            for (v, column) in values.iter_mut().zip(self.swept.chunks_exact(len)) {
+                *v = column[d];
+            }
+            self.status[d] = evaluator.evaluate(values, &mut roots);
+            // The scalar and the batched kernel are one kernel: as many roots as slots.
+            let kept = roots.len().min(ROOT_SLOTS);
+            for (r, root) in roots[..kept].iter().enumerate() {
+                self.lambda[r * len + d] = root.lambda_rad2_per_s2;
+                for j in 0..n_solved {
+                    self.positions[(r * n_solved + j) * len + d] = root.solved_gamma[j];
+                }
+            }
+            self.roots[d] = kept as u8;
+        }
     }
-    for r in 0..status.n_roots() {
-        push_positive_root(lambda(r), (0..n_solved).map(|j| gamma(r, j)), out);
-    }
-    status_of_roots(out)
 }
