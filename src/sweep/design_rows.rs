@@ -219,18 +219,22 @@ impl RowMaker {
         self.feasibility
             .block_facts(columns, rows.is_some(), &mut scratch.facts);
         let facts = &scratch.facts;
-        let feasible = |slot: usize, d: usize| {
-            facts.in_bounds[slot * len + d] & facts.outside_body[slot * len + d]
-        };
+        let feasible = |slot: usize, d: usize| facts.feasible[slot * len + d];
         let tally = &mut *sinks.tally;
-        for d in 0..len {
-            tally.count(block.status[d]);
-            let roots = usize::from(block.roots[d]);
-            tally.rows += roots.max(1) as u64;
-            tally.roots += roots as u64;
-            for slot in 0..roots {
-                tally.feasible_roots += u64::from(feasible(slot, d));
-            }
+        for status in block.status {
+            tally.count(*status);
+        }
+        let roots: u64 = block.roots.iter().map(|r| u64::from(*r)).sum();
+        let rootless = block.roots.iter().filter(|r| **r == 0).count() as u64;
+        tally.roots += roots;
+        tally.rows += roots + rootless;
+        for (slot, flags) in facts.feasible.chunks_exact(len).enumerate() {
+            let feasible = flags
+                .iter()
+                .zip(block.roots)
+                .filter(|(f, roots)| **f && usize::from(**roots) > slot)
+                .count();
+            tally.feasible_roots += feasible as u64;
         }
         let omega =
             |slot: usize, d: usize| block.lambda[slot * len + d].sqrt() / std::f64::consts::TAU;

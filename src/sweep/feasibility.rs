@@ -81,6 +81,8 @@ impl Wide for BlockFactsJob<'_> {
 pub struct BlockFacts {
     pub in_bounds: Vec<bool>,
     pub outside_body: Vec<bool>,
+    /// Both.
+    pub feasible: Vec<bool>,
     pub gamma_inertial: Vec<f64>,
     /// Per design: the mounts that no root moves sit outside the body.
     others_outside: Vec<bool>,
@@ -328,6 +330,11 @@ impl Feasibility {
                     }
                 }
             }
+        }
+        facts.feasible.clear();
+        facts.feasible.extend_from_slice(&facts.in_bounds);
+        for (f, o) in facts.feasible.iter_mut().zip(&facts.outside_body) {
+            *f &= *o;
         }
     }
 

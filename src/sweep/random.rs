@@ -127,8 +127,8 @@ impl Permutation {
     }
 
     /// π(first + j) into `out[j]`, the values of `apply`. The first Feistel pass over the whole
-    /// block has no dependence from one index to the next, so it runs several indices per SIMD
-    /// register; the indices that cycle-walk are gathered into `walk` and passed through the
+    /// block has no dependence from one index to the next, so the look-ups of many indices
+    /// overlap (or, without tables, several run per SIMD register); the indices that cycle-walk are gathered into `walk` and passed through the
     /// network together again, until every one has landed in 0..n.
     pub fn apply_block(&self, first: u64, out: &mut [u64], walk: &mut Walk) {
         for (j, x) in out.iter_mut().enumerate() {
