@@ -11,9 +11,9 @@ use clap::{Args, Subcommand};
 use serde::Serialize;
 
 use crate::output::atomic::{self, OutputError, Staged};
-use crate::output::sweep_concat::{self, Part};
-use crate::output::sweep_file::Format;
 use crate::sweep::design_rows::Tally;
+use crate::sweep::file::Format;
+use crate::sweep::file::concat::{self as sweep_concat, Part};
 use crate::sweep::part::PartRecord;
 use crate::sweep::rows::Columns;
 use crate::sweep::run::Summary;

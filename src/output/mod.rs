@@ -1,5 +1,6 @@
-//! Files the CLI writes: FRF and coupling tables (CSV) and plots (PNG), sweep tables (CSV,
-//! Parquet); always written atomically, never left half-written.
+//! Files the CLI writes: FRF and coupling tables (CSV) and plots (PNG); always written
+//! atomically, never left half-written. The sweep's own files (CSV, Parquet, the plane plot)
+//! live with the sweep (`sweep::file`, `sweep::plot`), on top of `atomic` and `destination`.
 
 pub mod atomic;
 pub mod coupling_csv;
@@ -9,9 +10,4 @@ pub mod font;
 pub mod frf_csv;
 pub mod frf_plot;
 pub mod spectrum_chart;
-pub mod sweep_concat;
-pub mod sweep_csv;
-pub mod sweep_file;
-pub mod sweep_parquet;
-pub mod sweep_plot;
 pub mod tolerance_plot;

@@ -9,10 +9,10 @@ use std::time::Instant;
 use serde::Serialize;
 
 use crate::kernels::{BatchFn, BatchOutput, DesignStatus, InstructionSet, KernelError, KernelInfo};
-use crate::output::sweep_file::{Encoder, Format};
 use crate::sweep::design_rows::RowMaker;
 use crate::sweep::evaluator::{DesignEvaluator, MAX_SOLVED, Root};
 use crate::sweep::feasibility::Feasibility;
+use crate::sweep::file::{Encoder, Format};
 use crate::sweep::kernel_evaluator::{KernelEvaluator, MAX_INPUTS};
 use crate::sweep::numeric_evaluator::NumericEvaluator;
 use crate::sweep::parameter::SweepParameter;

@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use crate::output::atomic::{OutputError, Staged};
-use crate::output::sweep_file::Format;
+use crate::sweep::file::Format;
 use crate::sweep::run::Summary;
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -15,9 +15,9 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::output::atomic::OutputError;
-use crate::output::sweep_file::{Encoded, Encoder, SweepFile};
 use crate::sweep::design_rows::{BlockRows, RowMaker, Sinks, Tally};
 use crate::sweep::evaluator::DesignEvaluator;
+use crate::sweep::file::{Encoded, Encoder, SweepFile};
 use crate::sweep::rows::{Columns, RowBuffer};
 use crate::sweep::space::DesignSpace;
 use crate::sweep::top::{RankBy, TopK};

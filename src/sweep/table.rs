@@ -9,7 +9,7 @@ use arrow_array::{Array, RecordBatch, UInt8Array, UInt64Array};
 use arrow_schema::Schema;
 use rayon::prelude::*;
 
-use crate::output::sweep_file::{Encoded, Encoder, Format};
+use crate::sweep::file::{Encoded, Encoder, Format};
 use crate::sweep::run::{CHUNK_DESIGNS, Sweep};
 use crate::sweep::top::{RankBy, TopK};
 

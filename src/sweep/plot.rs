@@ -8,7 +8,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::colors::colormaps::ViridisRGB;
 
-use super::font::{self, FAMILY};
+use crate::output::font::{self, FAMILY};
 use crate::sweep::plane::Plane;
 
 const PANEL_PX: (u32, u32) = (900, 760);

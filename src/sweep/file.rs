@@ -24,8 +24,11 @@ use serde::de::DeserializeOwned;
 
 use crate::output::atomic::{OutputError, Staged};
 use crate::output::destination::{self, Destination};
-use crate::output::{sweep_csv, sweep_parquet};
 use crate::sweep::rows::{Columns, RowBuffer};
+
+pub mod concat;
+pub mod csv_format;
+pub mod parquet_format;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -64,7 +67,7 @@ pub struct Encoder {
 
 impl Encoder {
     pub fn new(format: Format, columns: Columns) -> Self {
-        let schema = sweep_parquet::schema(&columns);
+        let schema = parquet_format::schema(&columns);
         Self {
             format,
             columns,
@@ -73,7 +76,7 @@ impl Encoder {
         }
     }
 
-    /// The Parquet file's key-value metadata (CSV has none: see `sweep_csv`).
+    /// The Parquet file's key-value metadata (CSV has none: see `csv_format`).
     pub fn with_metadata(mut self, metadata: Vec<(String, String)>) -> Self {
         self.metadata = metadata;
         self
@@ -85,8 +88,8 @@ impl Encoder {
 
     pub fn encode(&self, rows: RowBuffer) -> Result<Encoded, String> {
         match self.format {
-            Format::Csv => Ok(Encoded::Csv(sweep_csv::encode(&rows))),
-            Format::Parquet => sweep_parquet::encode(&self.schema, rows)
+            Format::Csv => Ok(Encoded::Csv(csv_format::encode(&rows))),
+            Format::Parquet => parquet_format::encode(&self.schema, rows)
                 .map(Encoded::Parquet)
                 .map_err(|e| e.to_string()),
         }
@@ -233,7 +236,7 @@ impl SweepFile {
         let file = File::create(&partial).map_err(|e| OutputError::new(destination, e))?;
         let mut this = Self::open(&target, partial, checkpoint, encoder, Hashed::new(file))?;
         if let Writer::Csv(w) = &mut this.writer {
-            w.write_all(sweep_csv::header(&encoder.columns).as_bytes())
+            w.write_all(csv_format::header(&encoder.columns).as_bytes())
                 .map_err(|e| OutputError::new(destination, e))?;
         }
         Ok(this)
@@ -252,7 +255,7 @@ impl SweepFile {
                 ArrowWriter::try_new(
                     file,
                     encoder.schema.clone(),
-                    Some(sweep_parquet::properties(
+                    Some(parquet_format::properties(
                         &encoder.columns,
                         &encoder.metadata,
                     )),
@@ -497,7 +500,7 @@ fn footer(
 ) -> Result<Vec<u8>, parquet::errors::ParquetError> {
     let descriptor = Arc::new(ArrowSchemaConverter::new().convert(schema)?);
     let rows = row_groups.iter().map(|g| g.num_rows()).sum();
-    let created_by = sweep_parquet::properties(columns, &[])
+    let created_by = parquet_format::properties(columns, &[])
         .created_by()
         .to_string();
     let file_metadata = FileMetaData::new(1, rows, Some(created_by), None, descriptor, None);

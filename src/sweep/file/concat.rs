@@ -10,8 +10,7 @@ use std::path::Path;
 use parquet::arrow::ArrowWriter;
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 
-use crate::output::sweep_file::Format;
-use crate::output::sweep_parquet;
+use crate::sweep::file::{Format, parquet_format};
 use crate::sweep::provenance;
 use crate::sweep::rows::Columns;
 
@@ -111,12 +110,12 @@ fn merged_metadata(first: Option<&Part<'_>>) -> Result<Vec<(String, String)>, St
 }
 
 fn parquet(parts: &[Part<'_>], columns: &Columns, out: &mut File) -> Result<(), String> {
-    let schema = sweep_parquet::schema(columns);
+    let schema = parquet_format::schema(columns);
     let metadata = merged_metadata(parts.first())?;
     let mut writer = ArrowWriter::try_new(
         out,
         schema.clone(),
-        Some(sweep_parquet::properties(columns, &metadata)),
+        Some(parquet_format::properties(columns, &metadata)),
     )
     .map_err(|e| e.to_string())?;
     for part in parts {
