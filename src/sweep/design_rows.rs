@@ -26,8 +26,7 @@ pub struct Tally {
 impl Tally {
     fn count(&mut self, status: Status) {
         self.designs += 1;
-        let position = Status::ALL.iter().position(|s| *s == status).unwrap_or(0);
-        self.designs_by_status[position] += 1;
+        self.designs_by_status[status.index()] += 1;
     }
 
     pub fn add(&mut self, other: &Tally) {
@@ -186,6 +185,8 @@ pub struct BlockRows {
     facts: BlockFacts,
     /// Ω_TRA of root slot r of design d at `[r * len + d]`.
     omega_hz: Vec<f64>,
+    /// The swept values of one design.
+    swept: Vec<f64>,
     /// The rows of the block in order: (design in the block, root slot or `None`).
     order: Vec<(usize, Option<u8>)>,
 }
@@ -241,7 +242,8 @@ impl RowMaker {
         if let Some(top) = sinks.top.as_deref_mut()
             && top.by == RankBy::Omega
         {
-            let mut swept = vec![0.0; block.swept.len() / len.max(1)];
+            let swept = &mut scratch.swept;
+            swept.resize(block.swept.len() / len.max(1), 0.0);
             for d in 0..len {
                 for slot in 0..usize::from(block.roots[d]) {
                     let design = block.first + d as u64;
@@ -258,12 +260,10 @@ impl RowMaker {
                             0.0
                         }
                     });
-                    let root = self
-                        .feasibility
-                        .root_facts(&swept, true, &solved_gamma[..n]);
+                    let root = self.feasibility.root_facts(swept, true, &solved_gamma[..n]);
                     top.offer(
                         design,
-                        &swept,
+                        swept,
                         &RootValues {
                             index: slot as u8,
                             lambda_rad2_per_s2: block.lambda[slot * len + d],

@@ -61,6 +61,11 @@ impl Status {
         Status::Underdetermined,
     ];
 
+    /// The position in [`Status::ALL`], which lists the statuses in their order here.
+    pub fn index(self) -> usize {
+        self as usize
+    }
+
     pub fn name(self) -> &'static str {
         match self {
             Status::Roots => "roots",
@@ -177,6 +182,18 @@ pub fn evaluate_one_by_one<E: DesignEvaluator + ?Sized>(
         space.values(index, &mut swept);
         let status = evaluator.evaluate(&swept, &mut roots);
         record(index, &swept, status, &roots);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Status;
+
+    #[test]
+    fn a_status_index_is_its_position_in_all() {
+        for (i, s) in Status::ALL.into_iter().enumerate() {
+            assert_eq!(s.index(), i, "{s:?}");
+        }
     }
 }
 
