@@ -375,3 +375,114 @@ fn batched_sweep_designs_equal_scalar_evaluations() {
         );
     }
 }
+
+/// The kernel evaluator without its block path, so a sweep records its designs one at a time
+/// (`RowMaker::record`) instead of a block at a time (`RowMaker::record_block`).
+struct DesignByDesign<'a>(&'a KernelEvaluator);
+
+impl DesignEvaluator for DesignByDesign<'_> {
+    fn name(&self) -> &str {
+        self.0.name()
+    }
+
+    fn swept(&self) -> &[SweepParameter] {
+        self.0.swept()
+    }
+
+    fn solved(&self) -> &[rollaxis::design::parameters::GammaParameter] {
+        self.0.solved()
+    }
+
+    fn evaluate(&self, swept_values: &[f64], out: &mut Vec<Root>) -> Status {
+        self.0.evaluate(swept_values, out)
+    }
+
+    fn evaluate_designs(
+        &self,
+        space: &DesignSpace,
+        designs: std::ops::Range<u64>,
+        record: &mut rollaxis::sweep::evaluator::Record<'_>,
+    ) {
+        self.0.evaluate_designs(space, designs, record);
+    }
+}
+
+/// Rows and `--top` list recorded a block at a time (feasibility on the block's columns, rows
+/// built column by column, top-k keys checked first) equal those recorded design by design, on
+/// designs that reach every kind of row: rootless, out of bounds, inside the body, feasible.
+#[test]
+fn block_rows_equal_design_by_design_rows() {
+    use arrow_array::{Array, BooleanArray};
+    use rollaxis::sweep::design_rows::RowMaker;
+    use rollaxis::sweep::feasibility::Feasibility;
+    use rollaxis::sweep::run::Sweep;
+    use rollaxis::sweep::top::RankBy;
+
+    let plan = setup::preset(2).expect("Example II");
+    let kernel = plan.kernel.expect("kernel");
+    let axes: Vec<Axis> = [
+        "gy_m1=0.3:1.5",
+        "gz_m1=0.3:1.5",
+        "gy_m3=0.2:1.2",
+        "gx_m4=-3:3",
+    ]
+    .iter()
+    .map(|s| s.parse().expect("axis"))
+    .collect();
+    let swept: Vec<SweepParameter> = axes.iter().map(|a| a.parameter).collect();
+    let space = DesignSpace::new(
+        axes,
+        Sampling::LatinHypercube {
+            count: 9000,
+            seed: 3,
+        },
+    )
+    .expect("space");
+    let variation = plan.variation(swept.clone()).expect("variation");
+    let k = KernelEvaluator::new(kernel, &variation).expect("kernel evaluator");
+    assert!(k.is_direct());
+    let feasibility =
+        Feasibility::new(&plan.design, &swept, k.solved(), Some((-1.0, 1.0))).expect("feasibility");
+    let rows = RowMaker::new(feasibility, k.solved(), &variation, false);
+    assert!(rows.takes_blocks());
+    let one_by_one = DesignByDesign(&k);
+    let sweep = |evaluator: &dyn DesignEvaluator, top| {
+        Sweep {
+            evaluator,
+            rows: &rows,
+            space: &space,
+            range: 0..space.len(),
+        }
+        .table(top, Vec::new())
+        .expect("table")
+    };
+    let blocks = sweep(&k, None);
+    assert_eq!(blocks, sweep(&one_by_one, None), "every row");
+    let top = Some((40, RankBy::Omega));
+    assert_eq!(sweep(&k, top), sweep(&one_by_one, top), "the --top rows");
+    let flags = |name: &str| {
+        let mut counts = [0usize; 3];
+        for batch in &blocks {
+            let column = batch.column_by_name(name).expect("column");
+            let column = column
+                .as_any()
+                .downcast_ref::<BooleanArray>()
+                .expect("booleans");
+            for i in 0..column.len() {
+                counts[if column.is_null(i) {
+                    2
+                } else {
+                    usize::from(column.value(i))
+                }] += 1;
+            }
+        }
+        counts
+    };
+    for name in ["in_bounds", "outside_body", "feasible"] {
+        let [no, yes, rootless] = flags(name);
+        assert!(
+            no > 0 && yes > 0 && rootless > 0,
+            "{name}: {no} {yes} {rootless}"
+        );
+    }
+}
