@@ -117,7 +117,7 @@ pub struct WheelSuspension {
     pub from_frame: Position,
 }
 
-/// Which horizontal-ish vector completes the TRA frame (see `shared/conventions.md`).
+/// Which horizontal-ish vector completes the TRA frame (ARCHITECTURE.md, Conventions).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum YAxisChoice {
     /// ŷ = normalise(ẑ' × x̂): ŷ stays horizontal. The paper's convention.

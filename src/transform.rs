@@ -18,7 +18,7 @@ impl TraFrame {
     /// Builds Γ_TRA for a body with inertia M'θ (Eq. 2b layout, in Γ').
     ///
     /// x̂ is the TRA direction of Eq. (3): the first column of (M'θ)⁻¹, normalised, pointing along
-    /// +x'. ŷ follows `y_axis` (see `shared/conventions.md`) and ẑ = x̂ × ŷ.
+    /// +x'. ŷ follows `y_axis` (ARCHITECTURE.md, Conventions) and ẑ = x̂ × ŷ.
     ///
     /// The first column of (M'θ)⁻¹ is taken from the adjugate, (row 2) × (row 3) of the symmetric
     /// M'θ: it is proportional to the inverse's column without forming the inverse, so an

@@ -22,7 +22,7 @@ fn close(a: f64, b: f64, tol: f64) -> bool {
 /// `check` and an unsolved `solve` on the saved file reproduce the root that was saved.
 fn reproduces(dir: &std::path::Path, file: &str, root: &Value) {
     let check = json(dir, &["check", "--design", file, "--json"]);
-    let lambda = root["lambda"].as_f64().expect("λ");
+    let lambda = root["lambda_rad2_per_s2"].as_f64().expect("λ");
     let rayleigh = check["lambda_rayleigh_rad2_per_s2"]
         .as_f64()
         .expect("Rayleigh λ");
@@ -58,8 +58,8 @@ fn solve_saves_the_root_it_is_asked_for() {
             .iter()
             .any(|s| {
                 close(
-                    s["lambda"].as_f64().expect("λ"),
-                    roots[k]["lambda"].as_f64().expect("λ"),
+                    s["lambda_rad2_per_s2"].as_f64().expect("λ"),
+                    roots[k]["lambda_rad2_per_s2"].as_f64().expect("λ"),
                     1e-9,
                 ) && gammas(s)
                     .iter()

@@ -11,7 +11,7 @@ use serde_json::Value;
 
 const SOLUTION_FIELDS: [&str; 11] = [
     "omega_hz",
-    "lambda",
+    "lambda_rad2_per_s2",
     "gamma_tra",
     "gamma_inertial",
     "max_residual",
@@ -33,7 +33,7 @@ fn check_solutions(solutions: &Value, mounts: usize) -> Vec<f64> {
         for field in SOLUTION_FIELDS {
             assert!(s.get(field).is_some(), "{field} missing in {s}");
         }
-        let lambda = s["lambda"].as_f64().expect("λ");
+        let lambda = s["lambda_rad2_per_s2"].as_f64().expect("λ");
         let omega = s["omega_hz"].as_f64().expect("Ω");
         assert!((omega - lambda.sqrt() / TAU).abs() <= 1e-12 * omega);
         for key in ["gamma_tra", "gamma_inertial"] {
@@ -89,7 +89,7 @@ fn example_2_reports_every_root_and_draws_fig_4() {
     );
     // … and condition (i) holds there, as `check` sees it.
     let r = f64s(&ii["check"]["residual_16a"]);
-    let scale = v["solutions"][0]["lambda"].as_f64().expect("λ");
+    let scale = v["solutions"][0]["lambda_rad2_per_s2"].as_f64().expect("λ");
     assert!(r.iter().all(|c| c.abs() <= 1e-9 * scale), "{r:?}");
     // What condition (i) alone leaves on the frame, (16b), as the solve and as `check` see it.
     let left = f64s(&v["solutions"][0]["residual_16b"]);
@@ -631,7 +631,7 @@ fn lambdas_and_solved(v: &Value) -> Vec<(f64, Vec<(String, f64)>)> {
                 .iter()
                 .map(|(k, x)| (k.clone(), x.as_f64().expect("number")))
                 .collect();
-            (s["lambda"].as_f64().expect("λ"), solved)
+            (s["lambda_rad2_per_s2"].as_f64().expect("λ"), solved)
         })
         .collect()
 }
@@ -726,7 +726,7 @@ fn stiffness_unknowns_give_back_the_stiffness_of_the_decoupled_design() {
     assert!(v["cross_check"].as_f64().is_some_and(|d| d <= 1e-9), "{v}");
     let found = lambdas_and_solved(&v);
     assert_eq!(found.len(), 1, "{v}");
-    let lambda = root["lambda"].as_f64().expect("λ");
+    let lambda = root["lambda_rad2_per_s2"].as_f64().expect("λ");
     assert!((found[0].0 - lambda).abs() <= 1e-9 * lambda);
     let design = rollaxis::design::presets::example_i();
     for (name, value) in &found[0].1 {
@@ -776,7 +776,7 @@ fn a_mixed_stiffness_and_location_selection_is_solved_by_its_template_kernel() {
     let v = json(dir.path(), &args);
     assert_eq!(v["backend"], "cond_i_mixed_stiffness_location_n4", "{v}");
     assert!(v["cross_check"].as_f64().is_some_and(|d| d <= 1e-9), "{v}");
-    let lambda = root["lambda"].as_f64().expect("λ");
+    let lambda = root["lambda_rad2_per_s2"].as_f64().expect("λ");
     let design = rollaxis::design::presets::example_i();
     let own = |name: &str| {
         design

@@ -79,7 +79,7 @@ fn assert_rows_equal_solve(
         for (row, solution) in roots.iter().zip(solutions) {
             let (a, b) = (
                 number(row, "lambda_rad2_per_s2"),
-                solution["lambda"].as_f64().expect("λ"),
+                solution["lambda_rad2_per_s2"].as_f64().expect("λ"),
             );
             assert!((a - b).abs() <= 1e-12 * b, "design {design}: λ {a} vs {b}");
             let gammas = solution["solved"].as_object().expect("solved γ");

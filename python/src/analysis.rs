@@ -122,6 +122,6 @@ pub fn frf<'py>(
     d.set_item("response", response.into_pyarray(py).reshape([n, 6])?)?;
     let db: Vec<f64> = spectrum.magnitude_db.iter().flatten().copied().collect();
     d.set_item("magnitude_db", db.into_pyarray(py).reshape([n, 6])?)?;
-    d.set_item("dof", cli_frf::DOF_NAMES.to_vec())?;
+    d.set_item("dof", rollaxis::analysis::frf::DOF_NAMES.to_vec())?;
     Ok(d)
 }

@@ -44,7 +44,7 @@ fn condition(name: &str) -> PyResult<Condition> {
 /// solver even where a generated kernel exists (`solve --numeric`: `backend` is "numeric").
 ///
 /// Returns the dict of `rollaxis solve --json` (the same numbers): `solutions` ascending in
-/// Ω_TRA, each with `omega_hz`, `lambda`, `gamma_tra`, `positions_tra_m`, `residual_16a`, …, and
+/// Ω_TRA, each with `omega_hz`, `lambda_rad2_per_s2`, `gamma_tra`, `positions_tra_m`, `residual_16a`, …, and
 /// `design`: the solved layout as a `Design`. Raises `ValueError` naming the refused input.
 #[pyfunction]
 #[pyo3(signature = (design = None, preset = None, condition = None, solved = None, fix = None,

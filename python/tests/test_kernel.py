@@ -26,7 +26,7 @@ def test_kernel_on_one_design_equals_the_cli(name, cli_json):
     roots = js["solutions"]
     assert out["n_roots"][0] == len(roots)
     for r, s in enumerate(roots):
-        assert out["lambda_rad2_per_s2"][r, 0] == pytest.approx(s["lambda"], rel=1e-12)
+        assert out["lambda_rad2_per_s2"][r, 0] == pytest.approx(s["lambda_rad2_per_s2"], rel=1e-12)
         for j, location in enumerate(k.outputs):  # e.g. ry_m2: y of powertrain mount 2
             axis, mount = location[1], int(location.split("_m")[1]) - 1
             expected = s["positions_tra_m"][axis][mount]

@@ -43,7 +43,7 @@ def test_solved_designs_reproduce_their_root(tmp_path, cli_json):
         path = tmp_path / f"root{k}.toml"
         s["design"].save(path)
         check = cli_json("check", "--design", str(path))
-        assert check["lambda_rayleigh_rad2_per_s2"] == pytest.approx(s["lambda"], rel=1e-9)
+        assert check["lambda_rayleigh_rad2_per_s2"] == pytest.approx(s["lambda_rad2_per_s2"], rel=1e-9)
         # The saved root is the same file `solve --save-design --root k` writes.
         cli_json("solve", "--preset", "2", "--save-design", str(tmp_path / "cli.toml"), "--root", str(k))
         assert rollaxis.Design.load(tmp_path / "cli.toml") == rollaxis.Design.load(path)

@@ -3,16 +3,16 @@
 //!
 //! The two paths share only the assembled matrices, so their agreement checks the modal analysis.
 
-use nalgebra::{Complex, Matrix6, SMatrix, SVector, Vector6};
+use nalgebra::{Matrix6, SMatrix, SVector, Vector6};
+pub use num_complex::Complex64;
 
 use crate::analysis::modal;
 use crate::assembly::Assembled;
 
-pub type Complex64 = Complex<f64>;
 pub type ComplexMatrix12 = SMatrix<Complex64, 12, 12>;
 pub type ComplexVector12 = SVector<Complex64, 12>;
 
-/// The excitation and the frequency grid (defaults from `shared/conventions.md`).
+/// The excitation and the frequency grid (defaults from ARCHITECTURE.md, Conventions).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FrfSettings {
     /// Amplitude of the harmonic torque about the inertial x' axis.
@@ -58,20 +58,38 @@ pub struct Spectrum {
     pub q_g1: Vec<Vector6<Complex64>>,
 }
 
+/// The components of q_g1 = {ε, θ} in Γ_TRA, in order: translations (m), then rotations (rad).
+pub const DOF_NAMES: [&str; 6] = ["eps_x", "eps_y", "eps_z", "theta_x", "theta_y", "theta_z"];
+
+/// An amplitude of component `dof` of q_g1 (m or rad) in dB re 1 mm for ε, dB re 1 deg for θ,
+/// as plotted in the paper's Figs. 4, 5, 8. A zero amplitude gives −∞.
+pub fn magnitude_db(dof: usize, amplitude: f64) -> f64 {
+    const MM_PER_M: f64 = 1e3;
+    let scale = if dof < 3 {
+        MM_PER_M
+    } else {
+        180.0 / std::f64::consts::PI
+    };
+    20.0 * (amplitude * scale).log10()
+}
+
+/// The largest magnitude of component `dof` over a spectrum's grid (NaN ignored): its index
+/// and its value, `None` for an empty grid.
+pub fn peak(magnitude_db: &[[f64; 6]], dof: usize) -> Option<(usize, f64)> {
+    magnitude_db
+        .iter()
+        .map(|m| m[dof])
+        .enumerate()
+        .filter(|(_, v)| !v.is_nan())
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+}
+
 impl Spectrum {
-    /// |ε| in dB re 1 mm and |θ| in dB re 1 deg, as plotted in the paper's Figs. 4, 5, 8.
-    /// A zero amplitude gives −∞.
+    /// |q_g1| per component in dB ([`magnitude_db`]), one row per frequency.
     pub fn magnitude_db(&self) -> Vec<[f64; 6]> {
-        const MM_PER_M: f64 = 1e3;
-        let deg_per_rad = 180.0 / std::f64::consts::PI;
         self.q_g1
             .iter()
-            .map(|q| {
-                std::array::from_fn(|j| {
-                    let scale = if j < 3 { MM_PER_M } else { deg_per_rad };
-                    20.0 * (q[j].norm() * scale).log10()
-                })
-            })
+            .map(|q| std::array::from_fn(|j| magnitude_db(j, q[j].norm())))
             .collect()
     }
 }

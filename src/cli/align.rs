@@ -7,8 +7,6 @@ use serde::Serialize;
 
 use crate::design::alignment::{AlignedFrame, Alignment, AlignmentUnknown, Inertia};
 use crate::design_file::plausible::short;
-use crate::model::YAxisChoice;
-use crate::transform::TraFrame;
 
 use super::error::CliError;
 use super::finite;
@@ -68,13 +66,6 @@ fn values_of(tau: f64, f: &Inertia) -> Vec<(String, f64)> {
         .collect()
 }
 
-/// The angle between two TRA directions; atan2 keeps it accurate for nearly parallel axes.
-fn angle_rad(powertrain: &nalgebra::Matrix3<f64>, frame: &nalgebra::Matrix3<f64>) -> f64 {
-    let a = TraFrame::from_inertia(powertrain, YAxisChoice::Horizontal).tra_axis_inertial();
-    let b = TraFrame::from_inertia(frame, YAxisChoice::Horizontal).tra_axis_inertial();
-    a.cross(&b).norm().atan2(a.dot(&b))
-}
-
 pub fn report(
     origin: &str,
     alignment: &Alignment,
@@ -96,7 +87,10 @@ pub fn report(
                 tra_angle_rad: finite::check(
                     origin,
                     || "TRA angle".into(),
-                    angle_rad(&alignment.powertrain_inertia_kg_m2, &s.frame.matrix()),
+                    crate::design::alignment::tra_angle_rad(
+                        &alignment.powertrain_inertia_kg_m2,
+                        &s.frame.matrix(),
+                    ),
                 )?,
             })
         })

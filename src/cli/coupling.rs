@@ -8,13 +8,14 @@ use std::path::PathBuf;
 use clap::Args;
 use serde::Serialize;
 
-use crate::analysis::coupling::{self, CouplingPoint, CouplingSpectrum};
-use crate::analysis::frf::Complex64;
+use crate::analysis::coupling;
+use crate::analysis::coupling_bands::{self, BandStatistics, Measures};
+use crate::analysis::frf::DOF_NAMES;
 
 use super::coupling_engine::{self, EngineArgs, EngineReport};
 use super::coupling_files;
 use super::error::CliError;
-use super::frf::{self, DOF_NAMES, GridArgs, SettingsReport};
+use super::frf::{self, GridArgs, SettingsReport};
 use super::loaded::Loaded;
 use super::ordered::OrderedMap;
 use super::table::Table;
@@ -63,7 +64,7 @@ pub struct CouplingReport {
     pub relative_error_vs_direct: Vec<Option<f64>>,
     pub powertrain_response: ResponseReport,
     /// The rows of the table: the largest value of each measure per frequency band.
-    pub bands: Vec<BandReport>,
+    pub bands: Vec<BandStatistics>,
     pub engine: Option<EngineReport>,
     /// Files written, in the order CSV, plot.
     pub written: Vec<PathBuf>,
@@ -76,57 +77,6 @@ pub struct ResponseReport {
     pub grounded: OrderedMap<Vec<Option<f64>>>,
 }
 
-/// One row of the table: the grid points with f_low_hz ≤ f < f_high_hz (the last band also
-/// holds f = f_high_hz).
-#[derive(Debug, Serialize)]
-pub struct BandReport {
-    pub f_low_hz: f64,
-    pub f_high_hz: f64,
-    pub points: usize,
-    /// Points of the band inside the domain of validity.
-    pub valid_points: usize,
-    pub max_grounded_model_error: Option<f64>,
-    pub max_d_ee_deviation: Option<f64>,
-    pub max_d_ec_norm: Option<f64>,
-    pub max_d_ce_norm: Option<f64>,
-}
-
-/// Measures of one grid point, `None` where D is undefined or a value is not finite.
-pub(super) struct Measures {
-    pub grounded_model_error: Option<f64>,
-    pub d_ee_deviation: Option<f64>,
-    pub d_ec_norm: Option<f64>,
-    pub d_ce_norm: Option<f64>,
-    pub relative_error_vs_direct: Option<f64>,
-    /// |q_e| per DOF.
-    pub coupled: Option<[f64; 6]>,
-    /// |q0_e| per DOF.
-    pub grounded: Option<[f64; 6]>,
-}
-
-fn finite(x: f64) -> Option<f64> {
-    x.is_finite().then_some(x)
-}
-
-fn magnitudes(q: &nalgebra::Vector6<Complex64>) -> Option<[f64; 6]> {
-    let m: [f64; 6] = std::array::from_fn(|j| q[j].norm());
-    m.iter().all(|x| x.is_finite()).then_some(m)
-}
-
-impl Measures {
-    fn of(point: Option<&CouplingPoint>) -> Self {
-        Self {
-            grounded_model_error: point.and_then(|p| finite(p.grounded_model_error)),
-            d_ee_deviation: point.and_then(|p| finite(p.d_ee_deviation)),
-            d_ec_norm: point.and_then(|p| finite(p.d_ec_norm)),
-            d_ce_norm: point.and_then(|p| finite(p.d_ce_norm)),
-            relative_error_vs_direct: point.and_then(|p| finite(p.relative_error_vs_direct)),
-            coupled: point.and_then(|p| magnitudes(&p.q_e)),
-            grounded: point.and_then(|p| magnitudes(&p.q0_e)),
-        }
-    }
-}
-
 pub fn run(loaded: &Loaded, args: &CouplingArgs) -> Result<CouplingReport, CliError> {
     let settings = args.grid.settings()?;
     frf::check_paths(args.out.as_deref(), args.plot.as_deref())?;
@@ -134,15 +84,8 @@ pub fn run(loaded: &Loaded, args: &CouplingArgs) -> Result<CouplingReport, CliEr
     let engine_request = args.engine.request(settings.torque_n_m)?;
 
     let spectrum = coupling::coupling_spectrum(&loaded.assembled, &settings);
-    let valid_bands_hz: Vec<[f64; 2]> = coupling::domain_of_validity(&spectrum, args.tolerance)
-        .iter()
-        .map(|b| [b.f_low_hz, b.f_high_hz])
-        .collect();
-    let measures: Vec<Measures> = spectrum
-        .points
-        .iter()
-        .map(|p| Measures::of(p.as_ref()))
-        .collect();
+    let valid = coupling::domain_of_validity(&spectrum, args.tolerance);
+    let measures = Measures::of_spectrum(&spectrum);
     let engine = engine_request
         .map(|request| coupling_engine::report(loaded, &request, args.tolerance))
         .transpose()?;
@@ -165,9 +108,10 @@ pub fn run(loaded: &Loaded, args: &CouplingArgs) -> Result<CouplingReport, CliEr
         origin: loaded.origin.clone(),
         settings: frf::settings_report(&settings),
         tolerance: args.tolerance,
-        max_relative_error_vs_direct: finite(spectrum.max_relative_error_vs_direct()),
-        bands: band_rows(&spectrum, &measures, &valid_bands_hz),
-        valid_bands_hz,
+        max_relative_error_vs_direct: Some(spectrum.max_relative_error_vs_direct())
+            .filter(|x| x.is_finite()),
+        bands: coupling_bands::band_statistics(&spectrum.frequency_hz, &measures, &valid),
+        valid_bands_hz: valid.iter().map(|b| [b.f_low_hz, b.f_high_hz]).collect(),
         frequency_hz: spectrum.frequency_hz.clone(),
         grounded_model_error: column(|m| m.grounded_model_error),
         d_ee_deviation: column(|m| m.d_ee_deviation),
@@ -182,78 +126,18 @@ pub fn run(loaded: &Loaded, args: &CouplingArgs) -> Result<CouplingReport, CliEr
         written: Vec::new(),
     };
     report.written = coupling_files::write(
-        &report,
-        &measures,
+        &coupling_files::Study {
+            design: &report.design,
+            torque_n_m: settings.torque_n_m,
+            tolerance: args.tolerance,
+            frequency_hz: &spectrum.frequency_hz,
+            valid: &valid,
+            measures: &measures,
+        },
         args.out.as_deref(),
         args.plot.as_deref(),
     )?;
     Ok(report)
-}
-
-pub(super) fn inside(bands: &[[f64; 2]], f: f64) -> bool {
-    bands.iter().any(|[lo, hi]| *lo <= f && f <= *hi)
-}
-
-/// The table's bands: equal widths of 1, 2 or 5 × 10ᵏ Hz, at most [`MAX_BANDS`] of them.
-fn band_rows(
-    spectrum: &CouplingSpectrum,
-    measures: &[Measures],
-    valid: &[[f64; 2]],
-) -> Vec<BandReport> {
-    let f = &spectrum.frequency_hz;
-    let (Some(&first), Some(&last)) = (f.first(), f.last()) else {
-        return Vec::new();
-    };
-    let width = band_width_hz(last - first);
-    let base = (first / width).floor() * width;
-    let count = (((last - base) / width).ceil() as usize).max(1);
-    let edge = |k: usize| base + width * k as f64;
-    let mut members: Vec<Vec<usize>> = vec![Vec::new(); count];
-    for (i, &fi) in f.iter().enumerate() {
-        // The division only guesses; the edges as reported decide, so that the JSON's
-        // f_low_hz ≤ f < f_high_hz holds exactly.
-        let mut band = (((fi - base) / width).floor().max(0.0) as usize).min(count - 1);
-        while band > 0 && fi < edge(band) {
-            band -= 1;
-        }
-        while band + 1 < count && fi >= edge(band + 1) {
-            band += 1;
-        }
-        members[band].push(i);
-    }
-    let largest = |indices: &[usize], get: fn(&Measures) -> Option<f64>| {
-        indices
-            .iter()
-            .filter_map(|&i| get(&measures[i]))
-            .reduce(f64::max)
-    };
-    members
-        .iter()
-        .enumerate()
-        .filter(|(_, indices)| !indices.is_empty())
-        .map(|(band, indices)| BandReport {
-            f_low_hz: edge(band).max(first),
-            f_high_hz: edge(band + 1).min(last),
-            points: indices.len(),
-            valid_points: indices.iter().filter(|&&i| inside(valid, f[i])).count(),
-            max_grounded_model_error: largest(indices, |m| m.grounded_model_error),
-            max_d_ee_deviation: largest(indices, |m| m.d_ee_deviation),
-            max_d_ec_norm: largest(indices, |m| m.d_ec_norm),
-            max_d_ce_norm: largest(indices, |m| m.d_ce_norm),
-        })
-        .collect()
-}
-
-const MAX_BANDS: f64 = 14.0;
-
-fn band_width_hz(span_hz: f64) -> f64 {
-    let raw = (span_hz / MAX_BANDS).max(f64::MIN_POSITIVE);
-    let decade = 10f64.powf(raw.log10().floor());
-    [1.0, 2.0, 5.0, 10.0]
-        .iter()
-        .map(|m| m * decade)
-        .find(|w| *w >= raw * (1.0 - 1e-12))
-        .unwrap_or(10.0 * decade)
 }
 
 fn sci(x: Option<f64>) -> String {
@@ -322,23 +206,4 @@ pub fn render(r: &CouplingReport) -> String {
         out.push_str(&format!("wrote {}\n", path.display()));
     }
     out
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn band_widths_are_round_and_at_most_fourteen_bands() {
-        for span in [0.3, 7.0, 49.5, 70.0, 100.0, 1234.0] {
-            let w = band_width_hz(span);
-            assert!(span / w <= MAX_BANDS + 1e-9, "{span}: {w}");
-            let mantissa = w / 10f64.powf(w.log10().floor());
-            assert!(
-                [1.0, 2.0, 5.0].iter().any(|m| (mantissa - m).abs() < 1e-9),
-                "{span}: {w}"
-            );
-        }
-        assert_eq!(band_width_hz(70.0), 5.0);
-    }
 }

@@ -9,11 +9,10 @@ use serde::Serialize;
 use crate::analysis::engine_orders::{
     self, Engine, EngineError, OrderHarmonic, OrderResponse, RunUpPoint,
 };
-use crate::analysis::frf::Complex64;
+use crate::analysis::frf::{Complex64, DOF_NAMES};
 
 use super::error::CliError;
 use super::finite;
-use super::frf::DOF_NAMES;
 use super::loaded::Loaded;
 use super::ordered::OrderedMap;
 use super::table::Table;

@@ -268,9 +268,10 @@ fn origin(label: &str, base: &Loaded) -> String {
 
 /// Example II with every root, as Examples III (Fig. 5) and IV build on its lowest.
 fn solved_example_ii(base: &Loaded) -> Result<(Preset, Solved), CliError> {
-    let preset = presets::example_ii_on(&base.gamma_design()?);
-    let solved = solve(&origin("Example II", base), &preset)?;
-    Ok((preset, solved))
+    presets::solved_example_ii_on(&base.gamma_design()?).map_err(|source| CliError::Solve {
+        what: origin("Example II", base),
+        source,
+    })
 }
 
 fn example_2(base: &Loaded, inputs: &Inputs) -> Result<Worked, CliError> {

@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use clap::Args;
 use serde::Serialize;
 
-use crate::analysis::frf::{self, FrfSettings, Spectrum};
+use crate::analysis::frf::{self, DOF_NAMES, FrfSettings, Spectrum};
 use crate::design_file::plausible::short;
 use crate::output::atomic::{self, Staged};
 use crate::output::{frf_csv, frf_plot};
@@ -110,8 +110,6 @@ pub fn compute(loaded: &Loaded, settings: &FrfSettings) -> Result<DesignSpectrum
     })
 }
 
-pub const DOF_NAMES: [&str; 6] = ["eps_x", "eps_y", "eps_z", "theta_x", "theta_y", "theta_z"];
-
 #[derive(Debug, Serialize)]
 pub struct FrfReport {
     pub settings: SettingsReport,
@@ -148,13 +146,7 @@ pub fn peaks(s: &DesignSpectrum) -> DesignPeaks {
         .iter()
         .enumerate()
         .map(|(dof, name)| {
-            let (i, db) = s
-                .magnitude_db
-                .iter()
-                .map(|m| m[dof])
-                .enumerate()
-                .max_by(|a, b| a.1.total_cmp(&b.1))
-                .unwrap_or((0, f64::NEG_INFINITY));
+            let (i, db) = frf::peak(&s.magnitude_db, dof).unwrap_or((0, f64::NEG_INFINITY));
             let frequency_hz = s.spectrum.frequency_hz.get(i).copied().unwrap_or(0.0);
             (
                 name.to_string(),

@@ -64,7 +64,7 @@ pub struct CandidateReport {
     pub values: OrderedMap<f64>,
     pub root: usize,
     pub omega_hz: f64,
-    pub lambda: f64,
+    pub lambda_rad2_per_s2: f64,
     pub solved: OrderedMap<f64>,
     pub objective: f64,
 }
@@ -133,7 +133,7 @@ fn candidate(names: &[String], solved: &[String], c: &Candidate) -> CandidateRep
         values: pairs(names, &c.values),
         root: c.root,
         omega_hz: c.omega_hz(),
-        lambda: c.lambda,
+        lambda_rad2_per_s2: c.lambda,
         solved: pairs(solved, &c.solved),
         objective: c.objective,
     }

@@ -25,7 +25,7 @@ pub struct RootReport {
     /// 0 = lowest Ω_TRA, as in `solutions`.
     pub root: usize,
     pub omega_hz: f64,
-    pub lambda: f64,
+    pub lambda_rad2_per_s2: f64,
     /// σ_max/σ_min of the scaled Jacobian [∂F/∂u ∂F/∂λ].
     pub condition_number: f64,
     pub parameters: Vec<ParameterReport>,
@@ -59,7 +59,7 @@ fn root_report(selection: &Selection, k: usize, s: &RootSensitivity) -> RootRepo
     RootReport {
         root: k,
         omega_hz: lambda.sqrt() / (2.0 * std::f64::consts::PI),
-        lambda,
+        lambda_rad2_per_s2: lambda,
         condition_number: s.condition_number,
         parameters: s
             .parameters

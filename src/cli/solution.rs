@@ -102,7 +102,7 @@ impl<T: Copy> PerAxis<T> {
 pub struct SolutionReport {
     pub omega_hz: f64,
     /// λ_TRA in rad²/s².
-    pub lambda: f64,
+    pub lambda_rad2_per_s2: f64,
     /// γ of every mount of the solved set (powertrain, or frame for the frame condition), Γ_TRA.
     pub gamma_tra: PerAxis<f64>,
     /// The paper's inertial ratios γ'; null where the reference has no component on that axis.
@@ -189,7 +189,7 @@ pub fn report(
     });
     Ok(SolutionReport {
         omega_hz,
-        lambda,
+        lambda_rad2_per_s2: lambda,
         gamma_tra: PerAxis::from_mounts(&gammas),
         gamma_inertial: PerAxis::from_mounts(&inertial),
         positions_tra_m: PerAxis::from_mounts(&positions_tra),
@@ -285,7 +285,7 @@ pub fn render(solutions: &[SolutionReport], set: MountSet) -> String {
              rank {}, nullity {}",
             i + 1,
             fixed(s.omega_hz, 3),
-            s.lambda,
+            s.lambda_rad2_per_s2,
             s.max_residual,
             s.rank,
             s.nullity

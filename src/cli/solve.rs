@@ -219,14 +219,12 @@ fn selection(
         2 => Ok(presets::example_ii_on(&base)),
         3 => Ok(presets::example_iii_on(&base)),
         _ => {
-            let ii = presets::example_ii_on(&base);
-            let solved = solver::solve(&ii.design, &ii.selection, true).map_err(|source| {
-                CliError::Solve {
+            let ii =
+                presets::example_iv_powertrain_on(&base).map_err(|source| CliError::Solve {
                     what: format!("{}: Example II, which preset 4 builds on", loaded.origin),
                     source,
-                }
-            })?;
-            Ok(presets::example_iv(&solved.solutions[0].design))
+                })?;
+            Ok(presets::example_iv(&ii))
         }
     }
 }

@@ -1,4 +1,4 @@
-//! `rollaxis sweep`: many designs at once (issue 5). Flags are parsed and checked completely,
+//! `rollaxis sweep`: many designs at once. Flags are parsed and checked completely,
 //! and the output path opened, before the first design is solved, so bad input costs nothing and
 //! leaves nothing behind.
 
@@ -22,13 +22,14 @@ use crate::output::sweep_plot;
 use crate::sweep::design_rows::{RowMaker, Tally};
 use crate::sweep::evaluator::{DesignEvaluator, Status};
 use crate::sweep::feasibility::Feasibility;
+use crate::sweep::fingerprint::SweepIdentity;
 use crate::sweep::kernel_evaluator::KernelSetupError;
 use crate::sweep::parameter::SweepParameter;
 use crate::sweep::part::PartRecord;
 use crate::sweep::plane::Plane;
 use crate::sweep::provenance::{self, Provenance};
 use crate::sweep::rows::Row;
-use crate::sweep::run::{CHUNK_DESIGNS, Options, Outcome, OutputPlan, Sweep};
+use crate::sweep::run::{Options, Outcome, OutputPlan, Sweep};
 use crate::sweep::setup::{self, Plan};
 use crate::sweep::shard::Shard;
 use crate::sweep::space::{Axis, DesignSpace, Sampling};
@@ -335,11 +336,6 @@ fn fixed_system(
     Ok((gamma.system(), loaded.origin.clone()))
 }
 
-/// Everything that determines the rows, hashed: a checkpoint of another sweep is not resumed.
-fn fingerprint(parts: &[String]) -> String {
-    format!("rollaxis-sweep-v3-{:016x}", provenance::hash(parts))
-}
-
 #[derive(Debug, Serialize)]
 pub struct TopRow {
     pub design: u64,
@@ -607,22 +603,7 @@ pub fn run(args: &SweepArgs, design: Option<&Loaded>) -> Result<SweepReport, Cli
         ..
     } = &prepared;
     let sweep = prepared.sweep();
-    let sampling = space.sampling();
-    // Everything that determines the rows of the whole sweep; the shard, format and chunking
-    // only decide which of them a file holds and how.
-    let identity = vec![
-        evaluator.name().to_string(),
-        format!("{:?}", plan.design),
-        format!("{:?}", plan.selection),
-        space
-            .axes()
-            .iter()
-            .map(|a| a.to_string())
-            .collect::<Vec<_>>()
-            .join(" "),
-        sampling.to_string(),
-        format!("{bounds:?} {score}"),
-    ];
+    let identity = SweepIdentity::new(evaluator.name(), plan, space, *bounds, *score);
     let output = match (&args.out, format) {
         (Some(path), Some(format)) => Some(OutputPlan {
             destination: path,
@@ -633,13 +614,7 @@ pub fn run(args: &SweepArgs, design: Option<&Loaded>) -> Result<SweepReport, Cli
             ),
             resume: args.resume,
             restart: args.restart,
-            fingerprint: fingerprint(
-                &[
-                    identity.clone(),
-                    vec![shard.to_string(), format!("{format:?} {CHUNK_DESIGNS}")],
-                ]
-                .concat(),
-            ),
+            fingerprint: identity.file(*shard, *format),
         }),
         _ => None,
     };
@@ -656,7 +631,7 @@ pub fn run(args: &SweepArgs, design: Option<&Loaded>) -> Result<SweepReport, Cli
             .map_err(|e| OutputError::new(path, e))?
             .len();
         let record = PartRecord {
-            sweep: fingerprint(&identity),
+            sweep: identity.sweep(),
             shard_index: shard.index,
             shard_count: shard.count,
             designs_start: sweep.range.start,

@@ -13,6 +13,8 @@ use nalgebra::{DVector, Matrix3, Vector3};
 
 use crate::design::homotopy;
 use crate::design::polynomial::PolynomialMap;
+use crate::model::YAxisChoice;
+use crate::transform::TraFrame;
 
 /// One unknown of the alignment: τ or an entry of the frame inertia (kg·m²), named as on the
 /// command line. Products of inertia are the physical ones; Eq. (2b) stores them negated.
@@ -154,6 +156,15 @@ pub fn tra_adjugate_column(m: &Matrix3<f64>) -> Vector3<f64> {
             - m[(rows[0], cols[1])] * m[(rows[1], cols[0])];
         if j % 2 == 0 { minor } else { -minor }
     })
+}
+
+/// The angle between the TRA directions (Eq. 3) of two inertia matrices (Γ_cg, kg·m²) in rad:
+/// zero when the frame's TRA is aligned with the powertrain's (Eq. 30). atan2 keeps it accurate
+/// for nearly parallel axes.
+pub fn tra_angle_rad(powertrain: &Matrix3<f64>, frame: &Matrix3<f64>) -> f64 {
+    let a = TraFrame::from_inertia(powertrain, YAxisChoice::Horizontal).tra_axis_inertial();
+    let b = TraFrame::from_inertia(frame, YAxisChoice::Horizontal).tra_axis_inertial();
+    a.cross(&b).norm().atan2(a.dot(&b))
 }
 
 /// What to align: the powertrain inertia (fixed), the frame's nominal inertia (the values of the

@@ -9,8 +9,9 @@
 //! report *all* real roots instead of the ones some starting guess happened to reach.
 
 use nalgebra::{DMatrix, DVector};
+use num_complex::Complex64;
 
-use crate::design::polynomial::{Complex64, PolynomialMap};
+use crate::design::polynomial::PolynomialMap;
 
 /// The "gamma trick" constant: any complex number off the real axis avoids singular paths with
 /// probability one; a fixed value keeps runs reproducible.

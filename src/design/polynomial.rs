@@ -11,9 +11,8 @@
 use std::collections::HashMap;
 use std::ops::{Add, Mul};
 
-use nalgebra::{Complex, DMatrix, DVector};
-
-pub type Complex64 = Complex<f64>;
+use nalgebra::{DMatrix, DVector};
+use num_complex::Complex64;
 
 /// f(x) for x = center + scale ⊙ z, written in the scaled offset z as Σ_α c_α z^α over every
 /// monomial of total degree ≤ `degree`.

@@ -1,12 +1,13 @@
 //! The paper's Examples II–IV as inputs: which γ are fixed at which values and which are solved
-//! (Table 2 and `shared/conventions.md`), the TRA alignment of Section 6.1 that Example IV is also
+//! (Table 2 and ARCHITECTURE.md, Conventions), the TRA alignment of Section 6.1 that Example IV is also
 //! run with, and the alternatives of Section 7. The solutions are computed, never stored.
 
 use crate::design::alignment::{
     AlignedFrame, Alignment, AlignmentError, AlignmentUnknown, Inertia,
 };
-use crate::design::numeric::{Condition, FrameCondition, Selection};
+use crate::design::numeric::{Condition, FrameCondition, NumericError, Selection};
 use crate::design::parameters::{GammaDesign, GammaParameter, MountSet, Unknown};
+use crate::design::solver::{self, SolveError, Solved};
 use crate::design_file;
 use crate::model::MountOrientation;
 
@@ -92,11 +93,37 @@ pub fn example_iii_on(base: &GammaDesign) -> Preset {
 
 /// Example IV (Section 6.2): frame mounts from the decoupled frame model, on the powertrain mounts
 /// of `powertrain` (the solved Example II design). Frame mounts in the mounting plane with
-/// φx_b = +10°, −10°, +10°, −10° (the alternation is assumed, see conventions); γx_b = 1,
+/// φx_b = +10°, −10°, +10°, −10° (the alternation is assumed, ARCHITECTURE.md, Conventions); γx_b = 1,
 /// γy_b1 = 1, γy_b3 = 0.7, γz_b1 = 1, γz_b3 = 0.9; solved γy_b2, γy_b4, γz_b2, γz_b4 and λ,
 /// from the derived frame condition (kernel `frame_example_iv_n4`).
 pub fn example_iv(powertrain: &GammaDesign) -> Preset {
     example_iv_with(powertrain, FrameCondition::Derived)
+}
+
+/// Example II solved on `base` as every workflow that continues from it solves it: the kernel
+/// first, each of its roots cross-checked by the numeric solver (the numeric solver alone where
+/// no kernel applies); roots ascending in Ω_TRA.
+pub fn solved_example_ii_on(base: &GammaDesign) -> Result<(Preset, Solved), SolveError> {
+    let preset = example_ii_on(base);
+    let solved = solver::solve(&preset.design, &preset.selection, true)?;
+    Ok((preset, solved))
+}
+
+/// The design Example IV builds on (Section 6.2): the lowest root of Example II solved on
+/// `base` ([`solved_example_ii_on`]), as the paper continues from it.
+pub fn example_iv_powertrain_on(base: &GammaDesign) -> Result<GammaDesign, SolveError> {
+    let (_, solved) = solved_example_ii_on(base)?;
+    solved
+        .solutions
+        .into_iter()
+        .next()
+        .map(|lowest| lowest.design)
+        // The solvers report no roots as an error; an empty list is the same answer.
+        .ok_or(SolveError::Numeric(NumericError::NoRealRoot {
+            complex: 0,
+            non_positive: 0,
+            not_confirmed: 0,
+        }))
 }
 
 /// [`example_iv`] solved from the frame condition `frame`: the model's or the print's (31a–e).

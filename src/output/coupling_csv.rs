@@ -3,7 +3,7 @@
 
 use std::io::{self, Write};
 
-use super::frf_csv::DOF;
+use crate::analysis::frf::DOF_NAMES;
 
 /// The measure columns, in the order of [`CsvRow::measures`]; all dimensionless.
 pub const MEASURES: [&str; 5] = [
@@ -32,7 +32,7 @@ pub fn header() -> String {
     columns.extend(MEASURES.iter().map(|m| m.to_string()));
     columns.push("valid".to_string());
     for model in ["coupled", "grounded"] {
-        for (i, dof) in DOF.iter().enumerate() {
+        for (i, dof) in DOF_NAMES.iter().enumerate() {
             let unit = if i < 3 { "m" } else { "rad" };
             columns.push(format!("{dof}_{model}_{unit}"));
         }

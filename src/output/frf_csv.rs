@@ -3,18 +3,18 @@
 
 use std::io::{self, Write};
 
-use nalgebra::{Complex, Vector6};
+use nalgebra::Vector6;
 
-pub(crate) const DOF: [&str; 6] = ["eps_x", "eps_y", "eps_z", "theta_x", "theta_y", "theta_z"];
+use crate::analysis::frf::{Complex64, DOF_NAMES};
 
 /// The header row; the unit of every column is part of its name.
 pub fn header() -> String {
     let mut columns = vec!["frequency_hz".to_string()];
-    for (i, dof) in DOF.iter().enumerate() {
+    for (i, dof) in DOF_NAMES.iter().enumerate() {
         let reference = if i < 3 { "1mm" } else { "1deg" };
         columns.push(format!("{dof}_db_re_{reference}"));
     }
-    for (i, dof) in DOF.iter().enumerate() {
+    for (i, dof) in DOF_NAMES.iter().enumerate() {
         let unit = if i < 3 { "m" } else { "rad" };
         columns.push(format!("{dof}_re_{unit}"));
         columns.push(format!("{dof}_im_{unit}"));
@@ -27,7 +27,7 @@ pub fn header() -> String {
 pub fn write(
     out: &mut impl Write,
     frequency_hz: &[f64],
-    q_g1: &[Vector6<Complex<f64>>],
+    q_g1: &[Vector6<Complex64>],
     magnitude_db: &[[f64; 6]],
 ) -> io::Result<()> {
     writeln!(out, "{}", header())?;
@@ -52,7 +52,7 @@ mod tests {
 
     #[test]
     fn every_row_has_as_many_fields_as_the_header() {
-        let q = Vector6::from_fn(|i, _| Complex::new(1e-3 * (i as f64 + 1.0), -2e-4));
+        let q = Vector6::from_fn(|i, _| Complex64::new(1e-3 * (i as f64 + 1.0), -2e-4));
         let mut buf = Vec::new();
         write(&mut buf, &[0.0, 1.0], &[q, q], &[[-1.0; 6], [2.0; 6]]).expect("write");
         let text = String::from_utf8(buf).expect("utf8");

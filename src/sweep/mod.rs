@@ -1,4 +1,4 @@
-//! Design sweeps (issue 5): many designs that differ in their fixed parameters, each solved for
+//! Design sweeps: many designs that differ in their fixed parameters, each solved for
 //! its decoupling roots, with feasibility and an optional decoupling score, in parallel, streamed
 //! to CSV or Parquet, reproducible, shardable and resumable.
 
@@ -6,6 +6,7 @@ pub mod bench;
 pub mod design_rows;
 pub mod evaluator;
 pub mod feasibility;
+pub mod fingerprint;
 pub mod kernel_evaluator;
 pub mod numeric_evaluator;
 pub mod optimize;

@@ -13,7 +13,7 @@ use argmin::core::{CostFunction, Error, Executor, State};
 use argmin::solver::neldermead::NelderMead;
 use rayon::prelude::*;
 
-use crate::analysis::frf::{self, FrfSettings};
+use crate::analysis::frf::{self, DOF_NAMES, FrfSettings};
 use crate::assembly::assemble;
 use crate::design::parameters::GammaDesign;
 use crate::sweep::evaluator::{DesignEvaluator, Root};
@@ -21,9 +21,6 @@ use crate::sweep::feasibility::Feasibility;
 use crate::sweep::score::roll_energy_fraction;
 use crate::sweep::space::{Axis, DesignSpace, Sampling};
 use crate::sweep::variation::Variation;
-
-/// The DOF names of q_g1 in Γ_TRA, as in the FRF's CSV header.
-pub const DOFS: [&str; 6] = ["eps_x", "eps_y", "eps_z", "theta_x", "theta_y", "theta_z"];
 
 /// What is optimised.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -44,13 +41,13 @@ impl std::str::FromStr for Objective {
             return Ok(Objective::Score);
         }
         if let Some(dof) = s.strip_prefix("peak:")
-            && let Some(i) = DOFS.iter().position(|d| *d == dof)
+            && let Some(i) = DOF_NAMES.iter().position(|d| *d == dof)
         {
             return Ok(Objective::Peak(i));
         }
         Err(format!(
             "`{s}` is not an objective (available: score, peak:{})",
-            DOFS.join(", peak:")
+            DOF_NAMES.join(", peak:")
         ))
     }
 }
@@ -59,7 +56,7 @@ impl std::fmt::Display for Objective {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             Objective::Score => write!(f, "score"),
-            Objective::Peak(i) => write!(f, "peak:{}", DOFS[*i]),
+            Objective::Peak(i) => write!(f, "peak:{}", DOF_NAMES[*i]),
         }
     }
 }
@@ -76,11 +73,7 @@ impl Objective {
             Objective::Peak(dof) => {
                 let spectrum =
                     frf::modal_superposition(&assemble(&design.system()), &FrfSettings::default());
-                let peak = spectrum
-                    .magnitude_db()
-                    .iter()
-                    .map(|m| m[dof])
-                    .fold(f64::NEG_INFINITY, f64::max);
+                let (_, peak) = frf::peak(&spectrum.magnitude_db(), dof)?;
                 peak.is_finite().then_some(peak)
             }
         }

@@ -112,17 +112,13 @@ pub fn preset(number: u8) -> Result<Plan, PlanError> {
             presets::example_iii().selection,
         ),
         4 => {
-            let ii = presets::example_ii();
-            let solutions = numeric::solve(&ii.design, &ii.selection)
-                .map_err(|e| PlanError::ExampleIi(e.to_string()))?;
             // Presets continue from the lowest root, as the paper does.
-            let lowest = solutions
-                .first()
-                .ok_or_else(|| PlanError::ExampleIi("no root".to_string()))?;
+            let ii = presets::example_iv_powertrain_on(&presets::example_i())
+                .map_err(|e| PlanError::ExampleIi(e.to_string()))?;
             (
-                located_in_vehicle(&lowest.design),
+                located_in_vehicle(&ii),
                 example_iv_place,
-                presets::example_iv(&lowest.design).selection,
+                presets::example_iv(&ii).selection,
             )
         }
         n => return Err(PlanError::UnknownPreset(n)),

@@ -15,9 +15,7 @@ use crate::design::presets::{self, Preset};
 use crate::design::solver::Solved;
 
 use super::layouts::{Layout, Reading};
-use super::{
-    Figure, Inputs, Worked, lowest, origin, reports, saved_layouts, solve, solved_example_ii,
-};
+use super::{Figure, Inputs, Worked, origin, reports, saved_layouts, solve};
 
 /// One reading of the frame condition solved for Example IV, without and with the aligned frame
 /// TRA.
@@ -75,8 +73,12 @@ fn iv_origin(base: &Loaded, frame: FrameCondition, aligned: bool) -> String {
 /// Example IV in both readings of (31a–e): the chosen one is the example's solve and figures
 /// (Figs. 8–10), the other is drawn beside it against Example II.
 pub(super) fn example_4(base: &Loaded, inputs: &Inputs) -> Result<Worked, CliError> {
-    let (_, ii_solved) = solved_example_ii(base)?;
-    let ii = lowest(&ii_solved.solutions);
+    let ii = &presets::example_iv_powertrain_on(&base.gamma_design()?).map_err(|source| {
+        CliError::Solve {
+            what: origin("Example II", base),
+            source,
+        }
+    })?;
     let other = match inputs.frame {
         FrameCondition::Derived => FrameCondition::Printed,
         FrameCondition::Printed => FrameCondition::Derived,
