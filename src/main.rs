@@ -1,3 +1,7 @@
+//! The `rollaxis` command line: flags in, the library's reports out as tables or JSON.
+
+mod cli;
+
 fn main() -> std::process::ExitCode {
-    rollaxis::cli::main()
+    cli::main()
 }

@@ -4,12 +4,12 @@ use numpy::{Complex64, IntoPyArray, PyArray1, PyArray2, PyArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use rollaxis::cli::frf::{self as cli_frf, GridArgs};
-use rollaxis::cli::modes::{self as cli_modes, ModalReport};
-use rollaxis::cli::values;
+use rollaxis::design_file::plausible;
+use rollaxis::report::frf as report_frf;
+use rollaxis::report::modes::{self as report_modes, ModalReport};
 
 use crate::design::Design;
-use crate::errors::cli_error;
+use crate::errors::report_error;
 
 fn matrix<'py>(py: Python<'py>, rows: Vec<Vec<f64>>) -> PyResult<Bound<'py, PyArray2<f64>>> {
     PyArray2::from_vec2(py, &rows).map_err(|e| PyValueError::new_err(e.to_string()))
@@ -60,7 +60,7 @@ fn modal<'py>(py: Python<'py>, r: &ModalReport) -> PyResult<Bound<'py, PyDict>> 
 #[pyo3(signature = (design = None))]
 pub fn modes<'py>(py: Python<'py>, design: Option<&Design>) -> PyResult<Bound<'py, PyDict>> {
     let loaded = Design::loaded(design)?;
-    let r = cli_modes::report(&loaded).map_err(cli_error)?;
+    let r = report_modes::report(&loaded).map_err(report_error)?;
     let d = modal(py, &r.coupled)?;
     d.set_item("design", &r.design)?;
     let sub = PyDict::new(py);
@@ -76,10 +76,25 @@ pub fn modes<'py>(py: Python<'py>, design: Option<&Design>) -> PyResult<Bound<'p
     Ok(d)
 }
 
-/// `values`' parsers take the text the CLI reads; f64's text reads back to the same number.
-fn checked<T>(name: &str, parse: fn(&str) -> Result<T, String>, v: impl ToString) -> PyResult<T> {
-    parse(&v.to_string()).map_err(|reason| PyValueError::new_err(format!("{name}: {reason}")))
+/// A refused argument, named as the Python signature names it.
+fn refused(name: &str, reason: String) -> PyErr {
+    PyValueError::new_err(format!("{name}: {reason}"))
 }
+
+/// A finite number that `accept` takes, else the reason from `why`.
+fn checked(name: &str, v: f64, accept: fn(f64) -> bool, why: &str) -> PyResult<f64> {
+    if !v.is_finite() {
+        return Err(refused(name, format!("must be a finite number, got `{v}`")));
+    }
+    if accept(v) {
+        Ok(v)
+    } else {
+        Err(refused(name, format!("{why}, got {}", plausible::short(v))))
+    }
+}
+
+/// Each point is a 12×12 complex solve; beyond this a run takes minutes (as the CLI's --points).
+const MAX_POINTS: i64 = 1_000_000;
 
 /// Powertrain displacement spectra q_g1 in Γ_TRA for a harmonic torque about the driveline x'.
 ///
@@ -97,15 +112,25 @@ pub fn frf<'py>(
     points: i64,
     torque_n_m: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let grid = GridArgs {
-        f_min_hz: checked("f_min_hz", values::non_negative, f_min_hz)?,
-        f_max_hz: checked("f_max_hz", values::positive, f_max_hz)?,
-        points: checked("points", values::points, points)?,
-        torque_n_m: checked("torque_n_m", values::non_zero, torque_n_m)?,
-    };
-    let settings = grid.settings().map_err(cli_error)?;
+    let f_min_hz = checked("f_min_hz", f_min_hz, |v| v >= 0.0, "must not be negative")?;
+    let f_max_hz = checked("f_max_hz", f_max_hz, |v| v > 0.0, "must be positive")?;
+    if !(2..=MAX_POINTS).contains(&points) {
+        return Err(refused(
+            "points",
+            format!("must be at least 2 and at most {MAX_POINTS}, got {points}"),
+        ));
+    }
+    if torque_n_m == 0.0 {
+        return Err(refused(
+            "torque_n_m",
+            "must not be zero (the response would be identically zero)".to_string(),
+        ));
+    }
+    let torque_n_m = checked("torque_n_m", torque_n_m, |_| true, "")?;
+    let settings = report_frf::settings(f_min_hz, f_max_hz, points as usize, torque_n_m)
+        .map_err(report_error)?;
     let loaded = Design::loaded(design)?;
-    let spectrum = cli_frf::compute(&loaded, &settings).map_err(cli_error)?;
+    let spectrum = report_frf::compute(&loaded, &settings).map_err(report_error)?;
     let response: Vec<Complex64> = spectrum
         .spectrum
         .q_g1

@@ -3,10 +3,10 @@
 use std::path::PathBuf;
 
 use pyo3::prelude::*;
-use rollaxis::cli::loaded::{self, EMBEDDED_ORIGIN, Loaded};
 use rollaxis::design_file;
+use rollaxis::report::loaded::{self, EMBEDDED_ORIGIN, Loaded};
 
-use crate::errors::{cli_error, design_error};
+use crate::errors::{design_error, report_error};
 
 /// A validated design: bodies, mounts, damping and layout, as in a design file (SI units).
 ///
@@ -85,6 +85,6 @@ impl Design {
     /// The design (default: the embedded one) assembled into Eq. (15).
     pub fn loaded(design: Option<&Design>) -> PyResult<Loaded> {
         let d = design.cloned().unwrap_or_else(Self::default);
-        loaded::assemble(d.inner, d.origin).map_err(cli_error)
+        loaded::assemble(d.inner, d.origin).map_err(report_error)
     }
 }

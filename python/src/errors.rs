@@ -1,11 +1,12 @@
 //! Failures as Python exceptions: a bad design is a `DesignError` (a `ValueError`) whose message
-//! names the field, as the CLI's does; every other refusal is a `ValueError` with the CLI's text.
+//! names the field, as the CLI's does; every other refusal is a `ValueError` with the report's
+//! text (the CLI prints the same).
 
 use pyo3::create_exception;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use rollaxis::cli::CliError;
 use rollaxis::design_file;
+use rollaxis::report::ReportError;
 
 create_exception!(
     rollaxis,
@@ -27,9 +28,9 @@ pub fn design_error(e: design_file::DesignError) -> PyErr {
     })
 }
 
-pub fn cli_error(e: CliError) -> PyErr {
+pub fn report_error(e: ReportError) -> PyErr {
     match e {
-        CliError::Design(d) => design_error(d),
+        ReportError::Design(d) => design_error(d),
         other => PyValueError::new_err(other.to_string()),
     }
 }

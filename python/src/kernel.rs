@@ -8,12 +8,12 @@ use numpy::{
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
-use rollaxis::cli::solve;
 use rollaxis::kernels::{BatchFn, KERNELS, KernelInfo};
+use rollaxis::report::solve;
 
 use crate::batch;
 use crate::design::Design;
-use crate::errors::cli_error;
+use crate::errors::report_error;
 use crate::output_memory::{self, OutputMemory};
 
 /// Every generated kernel: `name`, `condition`, `frame_condition`, `equations`, `mounts`, `solved`
@@ -263,7 +263,7 @@ impl Kernel {
     #[pyo3(signature = (design = None))]
     fn inputs_for(&self, design: Option<&Design>) -> PyResult<Vec<(&'static str, f64)>> {
         let loaded = Design::loaded(design)?;
-        let gamma = loaded.gamma_design().map_err(cli_error)?;
+        let gamma = loaded.gamma_design().map_err(report_error)?;
         let values = rollaxis::design::kernel::inputs_for(&gamma, self.info)
             .map_err(|e| PyValueError::new_err(format!("{}: {e}", loaded.origin)))?;
         Ok(self.info.inputs.iter().copied().zip(values).collect())

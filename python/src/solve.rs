@@ -6,13 +6,13 @@ use std::collections::BTreeMap;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
-use rollaxis::cli::solve::{self as cli_solve, SolveArgs};
 use rollaxis::design::numeric::Condition;
 use rollaxis::design::parameters::{Unknown, UnknownNameError};
 use rollaxis::design_file::plausible::short;
+use rollaxis::report::solve::{self as report_solve, SolveRequest};
 
 use crate::design::Design;
-use crate::errors::cli_error;
+use crate::errors::report_error;
 
 /// A location γ (`gy_m2`) or a principal stiffness in N/m (`ky_m2_n_per_m`), as `--solved`.
 fn parameter(name: &str) -> PyResult<Unknown> {
@@ -83,7 +83,7 @@ pub fn solve<'py>(
             short(hi)
         )));
     }
-    let args = SolveArgs {
+    let args = SolveRequest {
         preset,
         kernel,
         condition: condition.map(self::condition).transpose()?,
@@ -100,10 +100,10 @@ pub fn solve<'py>(
         family: family.unwrap_or_default(),
         bounds,
         numeric,
-        ..SolveArgs::default()
+        ..SolveRequest::default()
     };
     let loaded = Design::loaded(design)?;
-    let report = cli_solve::run(&loaded, &args).map_err(cli_error)?;
+    let report = report_solve::run(&loaded, &args).map_err(report_error)?;
     let out = pythonize::pythonize(py, &report)
         .map_err(|e| PyValueError::new_err(e.to_string()))?
         .cast_into::<PyDict>()?;

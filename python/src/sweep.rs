@@ -5,10 +5,10 @@ use arrow_pyarrow::{IntoPyArrow, Table};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use rollaxis::cli::sweep::{self as cli_sweep, By, SweepArgs};
+use rollaxis::report::sweep::{self as report_sweep, By, SweepRequest};
 
 use crate::design::Design;
-use crate::errors::cli_error;
+use crate::errors::report_error;
 
 /// `name=lo:hi[:count]` from a range given as text ("0.5:1.0:51") or a tuple (lo, hi[, count]).
 fn axis(name: &str, range: &Bound<'_, PyAny>) -> PyResult<String> {
@@ -133,7 +133,7 @@ pub fn sweep<'py>(
             py_option(shard.map(|(k, n)| format!("({k}, {n})"))),
         ),
     ]);
-    let args = SweepArgs {
+    let args = SweepRequest {
         kernel,
         preset,
         numeric,
@@ -146,12 +146,12 @@ pub fn sweep<'py>(
         top,
         by,
         shard: shard.map(|(k, n)| format!("{k}/{n}")),
-        ..SweepArgs::default()
+        ..SweepRequest::default()
     };
     let loaded = design.map(|d| Design::loaded(Some(d))).transpose()?;
     let batches = py
-        .detach(|| cli_sweep::table(&args, loaded.as_ref(), call))
-        .map_err(cli_error)?;
+        .detach(|| report_sweep::table(&args, loaded.as_ref(), call))
+        .map_err(report_error)?;
     let schema = batches
         .first()
         .map(|b| b.schema())

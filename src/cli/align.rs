@@ -5,10 +5,10 @@
 use clap::Args;
 use serde::Serialize;
 
-use crate::design::alignment::{AlignedFrame, Alignment, AlignmentUnknown, Inertia};
-use crate::design_file::plausible::short;
+use rollaxis::design::alignment::{AlignedFrame, Alignment, AlignmentUnknown, Inertia};
+use rollaxis::design_file::plausible::short;
 
-use super::error::CliError;
+use super::CliError;
 use super::finite;
 use super::loaded::Loaded;
 use super::ordered::OrderedMap;
@@ -87,7 +87,7 @@ pub fn report(
                 tra_angle_rad: finite::check(
                     origin,
                     || "TRA angle".into(),
-                    crate::design::alignment::tra_angle_rad(
+                    rollaxis::design::alignment::tra_angle_rad(
                         &alignment.powertrain_inertia_kg_m2,
                         &s.frame.matrix(),
                     ),
@@ -142,7 +142,7 @@ pub fn run(loaded: &Loaded, args: &AlignArgs) -> Result<AlignmentReport, CliErro
         }
         // The design file's plausible range: beyond it (1e308) the (B7)–(B9) coefficients
         // overflow and the solver's diagnosis would be meaningless.
-        let range = &crate::design_file::plausible::INERTIA_KG_M2;
+        let range = &rollaxis::design_file::plausible::INERTIA_KG_M2;
         let plausible = match u {
             AlignmentUnknown::Tau => Ok(*v),
             _ if moment => range.check(*v),

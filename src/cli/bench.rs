@@ -3,9 +3,9 @@
 
 use clap::Args;
 
-use crate::sweep::bench::{self, BenchReport, BenchSettings};
+use rollaxis::sweep::bench::{self, BenchReport, BenchSettings};
 
-use super::error::CliError;
+use super::CliError;
 use super::table::Table;
 
 #[derive(Debug, Args)]
@@ -21,7 +21,7 @@ pub fn run(args: &BenchArgs) -> Result<BenchReport, CliError> {
         sweep_designs: args.sweep_designs,
         ..BenchSettings::default()
     };
-    bench::run(&settings).map_err(|e| CliError::Sweep(e.to_string()))
+    Ok(bench::run(&settings)?)
 }
 
 pub fn render(r: &BenchReport) -> String {

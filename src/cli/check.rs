@@ -4,11 +4,11 @@
 
 use serde::Serialize;
 
-use crate::analysis::diagnostics::diagnose;
-use crate::analysis::frame_condition::{self, FrameResiduals};
-use crate::design::numeric::FrameCondition;
+use rollaxis::analysis::diagnostics::diagnose;
+use rollaxis::analysis::frame_condition::{self, FrameResiduals};
+use rollaxis::design::numeric::FrameCondition;
 
-use super::error::CliError;
+use super::CliError;
 use super::finite;
 use super::loaded::Loaded;
 use super::table::Table;

@@ -8,18 +8,18 @@ use std::path::PathBuf;
 use clap::Args;
 use serde::Serialize;
 
-use crate::analysis::coupling;
-use crate::analysis::coupling_bands::{self, BandStatistics, Measures};
-use crate::analysis::frf::DOF_NAMES;
+use rollaxis::analysis::coupling;
+use rollaxis::analysis::coupling_bands::{self, BandStatistics, Measures};
+use rollaxis::analysis::frf::DOF_NAMES;
 
+use super::CliError;
 use super::coupling_engine::{self, EngineArgs, EngineReport};
 use super::coupling_files;
-use super::error::CliError;
 use super::frf::{self, GridArgs, SettingsReport};
 use super::loaded::Loaded;
 use super::ordered::OrderedMap;
 use super::table::Table;
-use super::{values, zero_hz};
+use super::values;
 
 #[derive(Debug, Args)]
 pub struct CouplingArgs {
@@ -80,7 +80,7 @@ pub struct ResponseReport {
 pub fn run(loaded: &Loaded, args: &CouplingArgs) -> Result<CouplingReport, CliError> {
     let settings = args.grid.settings()?;
     frf::check_paths(args.out.as_deref(), args.plot.as_deref())?;
-    zero_hz::check_grid(loaded, &settings)?;
+    frf::check_zero_hz(loaded, &settings)?;
     let engine_request = args.engine.request(settings.torque_n_m)?;
 
     let spectrum = coupling::coupling_spectrum(&loaded.assembled, &settings);

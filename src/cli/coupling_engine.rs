@@ -6,12 +6,12 @@ use clap::Args;
 use nalgebra::Vector6;
 use serde::Serialize;
 
-use crate::analysis::engine_orders::{
+use rollaxis::analysis::engine_orders::{
     self, Engine, EngineError, OrderHarmonic, OrderResponse, RunUpPoint,
 };
-use crate::analysis::frf::{Complex64, DOF_NAMES};
+use rollaxis::analysis::frf::{Complex64, DOF_NAMES};
 
-use super::error::CliError;
+use super::CliError;
 use super::finite;
 use super::loaded::Loaded;
 use super::ordered::OrderedMap;

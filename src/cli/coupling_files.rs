@@ -2,15 +2,15 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::output::atomic::{self, Staged};
-use crate::output::coupling_csv::{self, CsvRow};
-use crate::output::coupling_plot::{self, CouplingPlot, ResponsePanel, Series};
+use rollaxis::output::atomic::{self, Staged};
+use rollaxis::output::coupling_csv::{self, CsvRow};
+use rollaxis::output::coupling_plot::{self, CouplingPlot, ResponsePanel, Series};
 
-use crate::analysis::coupling::FrequencyBand;
-use crate::analysis::coupling_bands::{Measures, inside};
-use crate::analysis::frf::{self, DOF_NAMES};
+use rollaxis::analysis::coupling::FrequencyBand;
+use rollaxis::analysis::coupling_bands::{Measures, inside};
+use rollaxis::analysis::frf::{self, DOF_NAMES};
 
-use super::error::CliError;
+use super::CliError;
 use super::table::short_dof;
 
 /// What the files show: a coupling study of one design on its grid.

@@ -4,8 +4,8 @@
 use clap::Args;
 use serde::Serialize;
 
-use crate::design_file::DEFAULT_DESIGN_TOML;
-use crate::model::{Coordinates, YAxisChoice};
+use rollaxis::design_file::DEFAULT_DESIGN_TOML;
+use rollaxis::model::{Coordinates, YAxisChoice};
 
 use super::loaded::Loaded;
 use super::table::Table;

@@ -11,22 +11,23 @@ use std::path::{Path, PathBuf};
 use clap::{Args, ValueEnum};
 use serde::Serialize;
 
-use crate::design::numeric::{FrameCondition, Solution};
-use crate::design::parameters::{GammaDesign, MountSet};
-use crate::design::presets::{self, Preset};
-use crate::design::solver::{self, Solved};
-use crate::design_file::Design;
+use rollaxis::analysis::frf::FrfSettings;
+use rollaxis::design::numeric::{FrameCondition, Solution};
+use rollaxis::design::parameters::{GammaDesign, MountSet};
+use rollaxis::design::presets::{self, Preset};
+use rollaxis::design::solver::{self, Solved};
+use rollaxis::design_file::Design;
 
+use super::CliError;
 use super::align::{self, AlignedReport};
 use super::check::{self, CheckReport};
-use super::error::CliError;
 use super::frf::{self, DesignSpectrum, FrfReport, GridArgs, Plot};
 use super::loaded::{self, Loaded};
 use super::modes::{self, ModesReport};
 use super::saved_design;
 use super::solution::{self, SolutionReport, SolvedBy};
 use super::solve;
-use crate::output::atomic;
+use rollaxis::output::atomic;
 
 mod iv;
 mod layouts;
@@ -452,16 +453,13 @@ fn prepare_out_dir(flag: &'static str, out_dir: &Path) -> Result<NewDir, CliErro
     }
 }
 
-/// Computes everything first and writes the files last, so a failure leaves no output behind.
-pub fn run(
+/// Example `number`, refused when it has no such example or when `variants` or
+/// `frame_condition` do not belong to it.
+pub fn find(
     number: u32,
-    base: &Loaded,
-    out_dir: &Path,
     variants: &[Variant],
     frame_condition: Option<FrameCondition>,
-    grid: &GridArgs,
-    save_designs: Option<&Path>,
-) -> Result<ExampleReport, CliError> {
+) -> Result<&'static Example, CliError> {
     let Some(example) = EXAMPLES.iter().find(|e| e.number == number) else {
         return Err(CliError::Flag {
             flag: "example",
@@ -486,7 +484,20 @@ pub fn run(
             ),
         });
     }
-    let settings = grid.settings()?;
+    Ok(example)
+}
+
+/// Computes everything first and writes the files last, so a failure leaves no output behind.
+pub fn run(
+    example: &Example,
+    base: &Loaded,
+    out_dir: &Path,
+    variants: &[Variant],
+    frame_condition: Option<FrameCondition>,
+    settings: &FrfSettings,
+    save_designs: Option<&Path>,
+) -> Result<ExampleReport, CliError> {
+    let (number, settings) = (example.number, *settings);
     let inputs = Inputs {
         variants,
         frame: frame_condition.unwrap_or_default(),

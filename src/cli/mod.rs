@@ -8,26 +8,16 @@ mod coupling;
 mod coupling_engine;
 mod coupling_files;
 mod design;
-pub mod error;
 mod example;
-mod finite;
-pub mod frf;
-pub mod loaded;
-pub mod modes;
+mod frf;
 mod optimize;
-mod ordered;
-mod saved_design;
 mod selection_flags;
-mod sensitivity;
-pub mod solution;
-pub mod solve;
-pub mod sweep;
+mod solve;
+mod sweep;
 mod sweep_merge;
-mod table;
 mod tolerance;
 mod tour;
-pub mod values;
-mod zero_hz;
+mod values;
 
 use std::ffi::OsString;
 use std::io::Write;
@@ -37,12 +27,13 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 use serde::Serialize;
 
-use crate::output::destination;
+use rollaxis::output::destination;
+// The reports the commands print, as the library computes them; the submodules name them as
+// `super::loaded`, `super::modes`, ….
+use rollaxis::report::{finite, loaded, modes, ordered, saved_design, solution, table};
 
-pub use error::CliError;
-
-// `error`, `frf`, `loaded`, `modes`, `solution`, `solve`, `sweep` and `values` are public for
-// the Python package (`python/`), which returns the same reports as the commands' JSON.
+/// Every failure of a command is one of the library's report errors; all exit with code 2.
+use rollaxis::report::ReportError as CliError;
 
 #[derive(Debug, Parser)]
 #[command(
@@ -102,7 +93,7 @@ enum Command {
 }
 
 /// Parses the arguments, runs the command, prints the result; exit code 2 on any error.
-pub fn main() -> ExitCode {
+pub(crate) fn main() -> ExitCode {
     run(std::env::args_os())
 }
 
@@ -112,7 +103,7 @@ pub const INCOMPLETE_EXIT_CODE: u8 = 3;
 
 /// Tells the output writers which flag named which path, and which files are inputs.
 fn register_paths(cli: &Cli) {
-    use crate::output::destination::{input, output};
+    use rollaxis::output::destination::{input, output};
     destination::reset();
     if let Some(design) = &cli.design {
         input("--design", design);
@@ -181,7 +172,7 @@ fn print(text: &str) -> Result<(), std::io::Error> {
     }
 }
 
-pub fn run(args: impl IntoIterator<Item = impl Into<OsString> + Clone>) -> ExitCode {
+fn run(args: impl IntoIterator<Item = impl Into<OsString> + Clone>) -> ExitCode {
     let cli = match Cli::try_parse_from(args) {
         Ok(cli) => cli,
         Err(e) => {
@@ -297,13 +288,15 @@ fn report(cli: &Cli, code: &mut u8) -> Result<String, CliError> {
             output(json, &r, sweep::render)
         }
         Some(Command::Example(args)) => {
+            let base = loaded::load(design)?;
+            let example = example::find(args.number, &args.variant, args.frame_condition)?;
             let r = example::run(
-                args.number,
-                &loaded::load(design)?,
+                example,
+                &base,
                 &args.out_dir,
                 &args.variant,
                 args.frame_condition,
-                &args.grid,
+                &args.grid.settings()?,
                 args.save_designs.as_deref(),
             )?;
             output(json, &r, example::render)
@@ -312,7 +305,7 @@ fn report(cli: &Cli, code: &mut u8) -> Result<String, CliError> {
             output(json, &solve::list_kernels(), solve::render_kernels)
         }
         Some(Command::Solve(args)) => {
-            let r = solve::run(&loaded::load(design)?, args)?;
+            let r = solve::run(&loaded::load(design)?, &args.request())?;
             output(json, &r, solve::render)
         }
         Some(Command::Tolerance(args)) => {
@@ -348,13 +341,7 @@ fn output<T: Serialize>(
 }
 
 fn json_text<T: Serialize>(value: &T) -> Result<String, CliError> {
-    serde_json::to_string_pretty(value)
-        .map(|mut s| {
-            s.push('\n');
-            s
-        })
-        .map_err(|e| CliError::Flag {
-            flag: "--json",
-            reason: e.to_string(),
-        })
+    let mut text = serde_json::to_string_pretty(value)?;
+    text.push('\n');
+    Ok(text)
 }

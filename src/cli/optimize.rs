@@ -7,18 +7,18 @@ use std::path::PathBuf;
 use clap::Args;
 use serde::Serialize;
 
-use crate::sweep::feasibility::Feasibility;
-use crate::sweep::optimize::{self, Candidate, Objective, Problem, Settings};
-use crate::sweep::parameter::SweepParameter;
-use crate::sweep::space::Axis;
+use rollaxis::sweep::feasibility::Feasibility;
+use rollaxis::sweep::optimize::{self, Candidate, Objective, Problem, Settings};
+use rollaxis::sweep::parameter::SweepParameter;
+use rollaxis::sweep::space::Axis;
 
-use super::error::CliError;
+use super::CliError;
 use super::loaded::Loaded;
 use super::ordered::OrderedMap;
 use super::saved_design;
 use super::selection_flags::SelectionFlags;
-use super::sweep::{self, SweepArgs};
 use super::values;
+use rollaxis::report::sweep::{self, SweepRequest};
 
 #[derive(Debug, Args)]
 pub struct OptimizeArgs {
@@ -184,25 +184,20 @@ pub fn run(args: &OptimizeArgs, design: Option<&Loaded>) -> Result<OptimizeRepor
             "--condition and --solved go together".into(),
         ));
     }
-    let sweep_args = SweepArgs {
+    let sweep_args = SweepRequest {
         kernel: flags.kernel.clone(),
         preset: flags.preset.and_then(|n| u8::try_from(n).ok()),
         condition: flags.condition,
         solved: flags.solved.clone(),
         fix: flags.fix.clone(),
         numeric: flags.numeric,
-        ..SweepArgs::default()
+        ..SweepRequest::default()
     };
     let plan = sweep::plan(&sweep_args, design)?;
     let swept: Vec<SweepParameter> = axes.iter().map(|a| a.parameter).collect();
-    let variation = plan
-        .variation(swept.clone())
-        .map_err(|e| CliError::Sweep(e.to_string()))?;
-    let evaluator = plan
-        .evaluator(flags.numeric, &variation)
-        .map_err(|e| CliError::Sweep(e.to_string()))?;
-    let feasibility = Feasibility::new(&plan.design, &swept, evaluator.solved(), bounds)
-        .map_err(|e| CliError::Sweep(e.to_string()))?;
+    let variation = plan.variation(swept.clone())?;
+    let evaluator = plan.evaluator(flags.numeric, &variation)?;
+    let feasibility = Feasibility::new(&plan.design, &swept, evaluator.solved(), bounds)?;
     let problem = Problem::new(
         evaluator.as_ref(),
         &variation,

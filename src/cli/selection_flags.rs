@@ -3,8 +3,8 @@
 
 use clap::Args;
 
-use crate::design::numeric::Condition;
-use crate::design::parameters::Unknown;
+use rollaxis::design::numeric::Condition;
+use rollaxis::design::parameters::Unknown;
 
 use super::solve;
 use super::values;

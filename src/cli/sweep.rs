@@ -1,42 +1,38 @@
-//! `rollaxis sweep`: many designs at once. Flags are parsed and checked completely,
-//! and the output path opened, before the first design is solved, so bad input costs nothing and
-//! leaves nothing behind.
+//! `rollaxis sweep`: many designs at once. Flags are parsed and checked completely (the
+//! library's `report::sweep::prepare`), and the output path opened, before the first design is
+//! solved, so bad input costs nothing and leaves nothing behind.
 
 use std::collections::BTreeMap;
 use std::fmt::Display;
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
-use arrow_array::RecordBatch;
 use clap::{Args, ValueEnum};
 use serde::Serialize;
 
-use crate::design;
-use crate::design::numeric::{Condition, Selection};
-use crate::design::parameters::{GammaParameter, Unknown};
-use crate::design_file::plausible::short;
-use crate::model::System;
-use crate::output::atomic::{OutputError, Staged};
-use crate::output::sweep_file::{Encoder, Format};
-use crate::output::sweep_plot;
-use crate::sweep::design_rows::{RowMaker, Tally};
-use crate::sweep::evaluator::{DesignEvaluator, Status};
-use crate::sweep::feasibility::Feasibility;
-use crate::sweep::fingerprint::SweepIdentity;
-use crate::sweep::kernel_evaluator::KernelSetupError;
-use crate::sweep::parameter::SweepParameter;
-use crate::sweep::part::PartRecord;
-use crate::sweep::plane::Plane;
-use crate::sweep::provenance::{self, Provenance};
-use crate::sweep::rows::Row;
-use crate::sweep::run::{Options, Outcome, OutputPlan, Sweep};
-use crate::sweep::setup::{self, Plan};
-use crate::sweep::shard::Shard;
-use crate::sweep::space::{Axis, DesignSpace, Sampling};
-use crate::sweep::top::{RankBy, TopK};
+use rollaxis::design::numeric::Condition;
+use rollaxis::design::parameters::{GammaParameter, Unknown};
+use rollaxis::design_file::plausible::short;
+use rollaxis::output::atomic::{OutputError, Staged};
+use rollaxis::output::sweep_file::Encoder;
+use rollaxis::output::sweep_plot;
+use rollaxis::report::sweep::{self as request, Prepared, SweepRequest, prepare};
+use rollaxis::sweep::design_rows::Tally;
+use rollaxis::sweep::evaluator::Status;
+use rollaxis::sweep::fingerprint::SweepIdentity;
+use rollaxis::sweep::parameter::SweepParameter;
+use rollaxis::sweep::part::PartRecord;
+use rollaxis::sweep::plane::Plane;
+use rollaxis::sweep::provenance;
+use rollaxis::sweep::rows::Row;
+use rollaxis::sweep::run::{Options, Outcome, OutputPlan, Sweep};
+use rollaxis::sweep::setup::Plan;
+use rollaxis::sweep::shard::Shard;
+use rollaxis::sweep::space::DesignSpace;
+use rollaxis::sweep::top::{RankBy, TopK};
 
-use super::error::CliError;
-use super::loaded::{self, Loaded};
+use super::CliError;
+use super::loaded::Loaded;
 use super::ordered::OrderedMap;
 use super::table::Table;
 
@@ -124,10 +120,39 @@ pub struct SweepArgs {
     pub time_limit: Option<f64>,
 }
 
+/// What `--top` ranks by.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum By {
     Score,
     Omega,
+}
+
+impl SweepArgs {
+    /// The sweep the flags ask for; the run's own options (`--resume`, `--yes`, …) stay here.
+    pub fn request(&self) -> SweepRequest {
+        SweepRequest {
+            kernel: self.kernel.clone(),
+            preset: self.preset,
+            condition: self.condition,
+            solved: self.solved.clone(),
+            fix: self.fix.clone(),
+            numeric: self.numeric,
+            vary: self.vary.clone(),
+            random: self.random,
+            lhs: self.lhs,
+            seed: self.seed,
+            bounds: self.bounds.clone(),
+            score: self.score,
+            out: self.out.clone(),
+            plot: self.plot.clone(),
+            top: self.top,
+            by: self.by.map(|b| match b {
+                By::Score => request::By::Score,
+                By::Omega => request::By::Omega,
+            }),
+            shard: self.shard.clone(),
+        }
+    }
 }
 
 fn flag(flag: &'static str, reason: impl ToString) -> CliError {
@@ -137,48 +162,11 @@ fn flag(flag: &'static str, reason: impl ToString) -> CliError {
     }
 }
 
-pub(super) fn parse_bounds(text: &str) -> Result<(f64, f64), CliError> {
-    let parts: Vec<&str> = text.split(':').collect();
-    let number = |s: &str| super::values::finite(s).map_err(|e| flag("--bounds", e));
-    match parts[..] {
-        [lo, hi] => {
-            let (lo, hi) = (number(lo)?, number(hi)?);
-            if lo > hi {
-                return Err(flag(
-                    "--bounds",
-                    format!("empty range {}:{} (lo > hi)", short(lo), short(hi)),
-                ));
-            }
-            Ok((lo, hi))
-        }
-        _ => Err(flag("--bounds", format!("expected lo:hi, got `{text}`"))),
-    }
-}
-
 /// Sweeps beyond these need `--yes`: a typo in a count should not start a run of days.
 const MAX_DESIGNS_WITHOUT_YES: u64 = 10_000_000_000;
 const MAX_SECONDS_WITHOUT_YES: f64 = 24.0 * 3600.0;
 /// Designs timed before the run to estimate it.
 const CALIBRATION_DESIGNS: u64 = 256;
-
-/// The plausible magnitude of a swept value (`design_file::plausible`), so that no grid step
-/// overflows and no design leaves the ranges a design file may have.
-fn check_axis_range(axis: &Axis) -> Result<(), CliError> {
-    use crate::design_file::plausible;
-    let check = |v: f64| -> Result<f64, String> {
-        match axis.parameter {
-            SweepParameter::Gamma(_) => plausible::GAMMA.check_magnitude(v),
-            SweepParameter::Stiffness { .. } => plausible::STIFFNESS_N_PER_M.check(v),
-            SweepParameter::Angle { .. } => plausible::ANGLE_DEG.check_magnitude(v),
-            SweepParameter::Inertia(e) if e.is_moment() => plausible::INERTIA_KG_M2.check(v),
-            SweepParameter::Inertia(_) => plausible::INERTIA_KG_M2.check_magnitude(v),
-        }
-    };
-    for v in [axis.lo, axis.hi] {
-        check(v).map_err(|reason| flag("--vary", format!("`{}`: {reason}", axis.parameter)))?;
-    }
-    Ok(())
-}
 
 /// What the run will cost, before it starts.
 #[derive(Debug, Clone, Copy, Serialize)]
@@ -255,85 +243,6 @@ fn guard(args: &SweepArgs, e: &Estimate) -> Result<(), CliError> {
         eprintln!("sweep: {described}");
     }
     Ok(())
-}
-
-pub(super) fn plan(args: &SweepArgs, design: Option<&Loaded>) -> Result<Plan, CliError> {
-    let plan = match (&args.kernel, args.preset) {
-        (_, Some(n)) => {
-            if design.is_some() {
-                return Err(flag(
-                    "--preset",
-                    "a preset brings its own design; leave out --design or use --kernel",
-                ));
-            }
-            setup::preset(n)
-        }
-        (Some(name), None) if crate::kernels::find(name).is_none() => {
-            match crate::kernels::find_template(name) {
-                Some(info) => {
-                    let selection = design::kernel::template_selection_of(info);
-                    let (system, origin) = fixed_system(args, design, &selection)?;
-                    setup::template_on(info, system, origin)
-                }
-                None => {
-                    let available = crate::kernels::KERNELS
-                        .iter()
-                        .map(|k| k.name)
-                        .chain(crate::kernels::TEMPLATE_KERNELS.iter().map(|k| k.name))
-                        .collect::<Vec<_>>()
-                        .join(", ");
-                    let unknown = design::kernel::KernelApplyError::Unknown {
-                        name: name.clone(),
-                        available,
-                    };
-                    return Err(CliError::Sweep(KernelSetupError::from(unknown).to_string()));
-                }
-            }
-        }
-        (Some(name), None) => {
-            let info = design::kernel::find(name)
-                .map_err(|e| CliError::Sweep(KernelSetupError::from(e).to_string()))?;
-            let (system, origin) = fixed_system(args, design, &design::kernel::selection_of(info))?;
-            setup::kernel_on(name, system, origin)
-        }
-        (None, None) => {
-            let Some(condition) = args.condition else {
-                return Err(flag(
-                    "--kernel",
-                    "give --kernel NAME, --preset N, or --condition with --solved",
-                ));
-            };
-            let selection = Selection {
-                condition,
-                solved: args.solved.clone(),
-            };
-            let (system, origin) = fixed_system(args, design, &selection)?;
-            setup::selection_on(selection, system, origin)
-        }
-    };
-    plan.map_err(|e| CliError::Sweep(e.to_string()))
-}
-
-/// --design (or the embedded one) with --fix applied, as `solve` applies it, and its origin.
-fn fixed_system(
-    args: &SweepArgs,
-    design: Option<&Loaded>,
-    selection: &Selection,
-) -> Result<(System, String), CliError> {
-    let embedded;
-    let loaded = match design {
-        Some(l) => l,
-        None => {
-            embedded = loaded::load(None)?;
-            &embedded
-        }
-    };
-    if args.fix.is_empty() {
-        return Ok((loaded.design.system.clone(), loaded.origin.clone()));
-    }
-    let mut gamma = loaded.gamma_design()?;
-    super::solve::apply_fixes(&mut gamma, selection, &args.fix, None)?;
-    Ok((gamma.system(), loaded.origin.clone()))
 }
 
 #[derive(Debug, Serialize)]
@@ -423,41 +332,15 @@ pub fn by_status(tally: &Tally) -> BTreeMap<&'static str, u64> {
         .collect()
 }
 
-/// `--plot` needs a grid over two parameters and a PNG path that is not a directory.
-fn check_plot(path: &std::path::Path, space: &DesignSpace) -> Result<(), CliError> {
-    if space.sampling() != Sampling::Grid || Plane::axes(space.axes()).is_none() {
-        return Err(flag(
-            "--plot",
-            "heat maps need a grid over exactly two parameters, 2 or more points each \
-             (--vary a=lo:hi:n --vary b=lo:hi:m, no --random or --lhs)",
-        ));
-    }
-    check_png(path)
-}
-
-/// A plot destination: a `.png` name that is not a directory.
-pub(super) fn check_png(path: &std::path::Path) -> Result<(), CliError> {
-    let png = path
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("png"));
-    if !png {
-        return Err(OutputError::new(path, "the plot file name must end in .png").into());
-    }
-    if path.is_dir() {
-        return Err(OutputError::new(path, "it is a directory").into());
-    }
-    Ok(())
-}
-
 /// The heat maps of a finished grid sweep: its rows again, in memory (a grid of a plot's size
 /// costs milliseconds with a kernel), then drawn into a staged file.
 fn plot(prepared: &Prepared, path: &std::path::Path) -> Result<PathBuf, CliError> {
     let batches = prepared
         .sweep()
         .table(None, Vec::new())
-        .map_err(CliError::Sweep)?;
+        .map_err(CliError::SweepTable)?;
     let plane = Plane::from_rows(prepared.space.axes(), &batches, prepared.score)
-        .map_err(CliError::Sweep)?;
+        .map_err(CliError::SweepTable)?;
     let title = format!(
         "Sweep of {} with {}",
         prepared.plan.origin,
@@ -468,128 +351,8 @@ fn plot(prepared: &Prepared, path: &std::path::Path) -> Result<PathBuf, CliError
     Ok(file.commit()?)
 }
 
-/// A sweep set up from its flags, checked completely before anything is computed.
-struct Prepared {
-    space: DesignSpace,
-    shard: Shard,
-    bounds: Option<(f64, f64)>,
-    format: Option<Format>,
-    plan: Plan,
-    swept: Vec<SweepParameter>,
-    evaluator: Box<dyn DesignEvaluator>,
-    rows: RowMaker,
-    score: bool,
-    top_by: Option<RankBy>,
-}
-
-/// The `--vary` axes, each within the plausible range of its parameter.
-pub(super) fn axes(vary: &[String]) -> Result<Vec<Axis>, CliError> {
-    let axes: Vec<Axis> = vary
-        .iter()
-        .map(|s| s.parse::<Axis>())
-        .collect::<Result<_, _>>()
-        .map_err(|e| CliError::Sweep(e.to_string()))?;
-    axes.iter().try_for_each(check_axis_range)?;
-    Ok(axes)
-}
-
-fn prepare(args: &SweepArgs, design: Option<&Loaded>) -> Result<Prepared, CliError> {
-    let axes = axes(&args.vary)?;
-    let sampling = match (args.random, args.lhs) {
-        (Some(count), _) => Sampling::Random {
-            count,
-            seed: args.seed,
-        },
-        (None, Some(count)) => Sampling::LatinHypercube {
-            count,
-            seed: args.seed,
-        },
-        (None, None) => Sampling::Grid,
-    };
-    let space = DesignSpace::new(axes, sampling).map_err(|e| CliError::Sweep(e.to_string()))?;
-    let shard = match &args.shard {
-        Some(s) => s
-            .parse::<Shard>()
-            .map_err(|e| CliError::Sweep(e.to_string()))?,
-        None => Shard::WHOLE,
-    };
-    let bounds = args.bounds.as_deref().map(parse_bounds).transpose()?;
-    let format = args.out.as_deref().map(Format::from_path).transpose()?;
-    if let Some(path) = &args.plot {
-        check_plot(path, &space)?;
-    }
-    let plan = plan(args, design)?;
-    let swept: Vec<SweepParameter> = space.axes().iter().map(|a| a.parameter).collect();
-    let variation = plan
-        .variation(swept.clone())
-        .map_err(|e| CliError::Sweep(e.to_string()))?;
-    let evaluator = plan
-        .evaluator(args.numeric, &variation)
-        .map_err(|e| CliError::Sweep(e.to_string()))?;
-    let score = args.score || args.by == Some(By::Score);
-    let feasibility = Feasibility::new(&plan.design, &swept, evaluator.solved(), bounds)
-        .map_err(|e| CliError::Sweep(e.to_string()))?;
-    let rows = RowMaker::new(feasibility, evaluator.solved(), &variation, score);
-    let top_by = args.top.map(|_| match args.by {
-        Some(By::Score) => RankBy::Score,
-        Some(By::Omega) => RankBy::Omega,
-        None if score => RankBy::Score,
-        None => RankBy::Omega,
-    });
-    Ok(Prepared {
-        space,
-        shard,
-        bounds,
-        format,
-        plan,
-        swept,
-        evaluator,
-        rows,
-        score,
-        top_by,
-    })
-}
-
-impl Prepared {
-    fn sweep(&self) -> Sweep<'_> {
-        Sweep {
-            evaluator: self.evaluator.as_ref(),
-            rows: &self.rows,
-            space: &self.space,
-            range: self.shard.range(self.space.len()),
-        }
-    }
-
-    /// How the rows were made, for the Parquet file's and the Arrow table's metadata.
-    fn provenance(&self, command_line: String) -> Provenance {
-        Provenance {
-            command_line,
-            sampling: self.space.sampling(),
-            design_name: self.plan.origin.clone(),
-            design: self.plan.design.system(),
-            solver: self.evaluator.name().to_string(),
-        }
-    }
-}
-
-/// The rows of a sweep in memory (the Python package's `sweep`): the Arrow batches of the
-/// Parquet file's schema, with its metadata; with --top only the ranked rows, best first.
-pub fn table(
-    args: &SweepArgs,
-    design: Option<&Loaded>,
-    command_line: String,
-) -> Result<Vec<RecordBatch>, CliError> {
-    let prepared = prepare(args, design)?;
-    let sweep = prepared.sweep();
-    let metadata = prepared.provenance(command_line).key_values();
-    let top = args.top.zip(prepared.top_by);
-    sweep
-        .table(top, metadata)
-        .map_err(|e| CliError::Sweep(e.to_string()))
-}
-
 pub fn run(args: &SweepArgs, design: Option<&Loaded>) -> Result<SweepReport, CliError> {
-    let prepared = prepare(args, design)?;
+    let prepared = prepare(&args.request(), design)?;
     let Prepared {
         space,
         shard,

@@ -10,16 +10,16 @@ use std::time::Instant;
 use clap::{Args, Subcommand};
 use serde::Serialize;
 
-use crate::output::atomic::{self, OutputError, Staged};
-use crate::output::sweep_concat::{self, Part};
-use crate::output::sweep_file::Format;
-use crate::sweep::design_rows::Tally;
-use crate::sweep::part::PartRecord;
-use crate::sweep::rows::Columns;
-use crate::sweep::run::Summary;
-use crate::sweep::top::{RankBy, TopK};
+use rollaxis::output::atomic::{self, OutputError, Staged};
+use rollaxis::output::sweep_concat::{self, Part};
+use rollaxis::output::sweep_file::Format;
+use rollaxis::sweep::design_rows::Tally;
+use rollaxis::sweep::part::PartRecord;
+use rollaxis::sweep::rows::Columns;
+use rollaxis::sweep::run::Summary;
+use rollaxis::sweep::top::{RankBy, TopK};
 
-use super::error::CliError;
+use super::CliError;
 use super::sweep::{SweepArgs, TopRow, by_status, render_counts, render_top, top_rows};
 
 /// `rollaxis sweep`: a sweep, or `merge` of the parts of one.
@@ -66,7 +66,9 @@ pub struct MergeReport {
 }
 
 fn refuse(reason: impl ToString) -> CliError {
-    CliError::Sweep(format!("sweep merge: {}", reason.to_string()))
+    CliError::SweepMerge {
+        reason: reason.to_string(),
+    }
 }
 
 /// The record of a finished part, or why the path is not one.

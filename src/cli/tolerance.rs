@@ -6,15 +6,15 @@ use std::path::PathBuf;
 use clap::Args;
 use serde::Serialize;
 
-use crate::analysis::tolerance::{self, ResponseStudy, Study, ToleranceSpec};
-use crate::design::numeric::{Condition, FrameCondition};
-use crate::output::atomic::Staged;
-use crate::output::tolerance_plot::{self, Panel};
+use rollaxis::analysis::tolerance::{self, ResponseStudy, Study, ToleranceSpec};
+use rollaxis::design::numeric::{Condition, FrameCondition};
+use rollaxis::output::atomic::Staged;
+use rollaxis::output::tolerance_plot::{self, Panel};
 
-use super::error::CliError;
+use super::CliError;
 use super::loaded::Loaded;
 use super::selection_flags::SelectionFlags;
-use super::solve::{self, SolveArgs};
+use super::solve::{self, SolveRequest};
 use super::table::Table;
 
 const MAX_SAMPLES: u64 = 10_000_000;
@@ -156,10 +156,10 @@ pub fn run(loaded: &Loaded, args: &ToleranceArgs) -> Result<ToleranceReport, Cli
         ));
     }
     if let Some(path) = &args.plot {
-        super::sweep::check_png(path)?;
+        rollaxis::report::sweep::check_png(path)?;
     }
     let flags = &args.selection;
-    let solve_args = SolveArgs {
+    let solve_args = SolveRequest {
         preset: flags.preset,
         kernel: flags.kernel.clone(),
         condition: flags.condition,
@@ -167,7 +167,7 @@ pub fn run(loaded: &Loaded, args: &ToleranceArgs) -> Result<ToleranceReport, Cli
         solved: flags.solved.clone(),
         fix: flags.fix.clone(),
         numeric: flags.numeric,
-        ..SolveArgs::default()
+        ..SolveRequest::default()
     };
     let (_, selection, solved, _) = solve::solve_selection(loaded, &solve_args)?;
     if selection.condition == Condition::LeastSquares {

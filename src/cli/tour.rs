@@ -3,20 +3,22 @@
 
 use std::path::Path;
 
-use super::error::CliError;
+use rollaxis::analysis::frf::FrfSettings;
+
+use super::CliError;
 use super::example::{self, EXAMPLES};
-use super::frf::GridArgs;
 use super::loaded;
 
 const OUT_DIR: &str = "out";
 
 pub fn run(design: Option<&Path>, json: bool) -> Result<String, CliError> {
     let base = loaded::load(design)?;
-    let grid = default_grid();
+    // The spectrum grid of the conventions (1 N·m, 0–70 Hz).
+    let grid = FrfSettings::default();
     let reports = EXAMPLES
         .iter()
         .filter(|e| e.in_tour)
-        .map(|e| example::run(e.number, &base, Path::new(OUT_DIR), &[], None, &grid, None))
+        .map(|e| example::run(e, &base, Path::new(OUT_DIR), &[], None, &grid, None))
         .collect::<Result<Vec<_>, _>>()?;
     if json {
         return super::json_text(&reports);
@@ -32,15 +34,4 @@ pub fn run(design: Option<&Path>, json: bool) -> Result<String, CliError> {
         out.push('\n');
     }
     Ok(out)
-}
-
-/// The spectrum grid of the conventions (1 N·m, 0–70 Hz).
-fn default_grid() -> GridArgs {
-    let s = crate::analysis::frf::FrfSettings::default();
-    GridArgs {
-        f_min_hz: s.f_start_hz,
-        f_max_hz: s.f_end_hz,
-        points: s.points,
-        torque_n_m: s.torque_n_m,
-    }
 }

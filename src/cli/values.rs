@@ -1,20 +1,8 @@
 //! Parsers for numeric flags: clap reports their errors with the flag's name, so each one only
 //! has to say why a value is refused.
 
-use crate::design_file::plausible::{self, short};
-
-/// A finite number (clap's own f64 parser lets `NaN` and `inf` through).
-pub fn finite(s: &str) -> Result<f64, String> {
-    let v: f64 = s
-        .trim()
-        .parse()
-        .map_err(|_| format!("`{s}` is not a number"))?;
-    if v.is_finite() {
-        Ok(v)
-    } else {
-        Err(format!("must be a finite number, got `{s}`"))
-    }
-}
+pub use rollaxis::design_file::plausible::finite;
+use rollaxis::design_file::plausible::{self, short};
 
 pub fn non_negative(s: &str) -> Result<f64, String> {
     let v = finite(s)?;

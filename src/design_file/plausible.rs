@@ -59,6 +59,20 @@ impl Range {
     }
 }
 
+/// A finite number read from text (a flag's value, a sweep's range); Rust's own parser lets
+/// `NaN` and `inf` through.
+pub fn finite(text: &str) -> Result<f64, String> {
+    let v: f64 = text
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{text}` is not a number"))?;
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(format!("must be a finite number, got `{text}`"))
+    }
+}
+
 /// A number for a message: at most 6 significant digits, in exponent form when very large or
 /// very small.
 pub fn short(value: f64) -> String {

@@ -3,16 +3,16 @@
 
 use serde::Serialize;
 
+use crate::cli::CliError;
 use crate::cli::align::{self, AlignedReport};
-use crate::cli::error::CliError;
 use crate::cli::loaded::{self, Loaded};
 use crate::cli::solution::{SolutionReport, SolvedBy};
-use crate::design::alignment::AlignedFrame;
-use crate::design::coupled_roll;
-use crate::design::numeric::FrameCondition;
-use crate::design::parameters::{GammaDesign, MountSet};
-use crate::design::presets::{self, Preset};
-use crate::design::solver::Solved;
+use rollaxis::design::alignment::AlignedFrame;
+use rollaxis::design::coupled_roll;
+use rollaxis::design::numeric::FrameCondition;
+use rollaxis::design::parameters::{GammaDesign, MountSet};
+use rollaxis::design::presets::{self, Preset};
+use rollaxis::design::solver::Solved;
 
 use super::layouts::{Layout, Reading};
 use super::{Figure, Inputs, Worked, origin, reports, saved_layouts, solve};

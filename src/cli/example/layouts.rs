@@ -3,11 +3,11 @@
 
 use serde::Serialize;
 
-use crate::analysis::{frame_condition, modal};
-use crate::design::numeric::FrameCondition;
-use crate::design::parameters::{GammaDesign, MountSet};
+use rollaxis::analysis::{frame_condition, modal};
+use rollaxis::design::numeric::FrameCondition;
+use rollaxis::design::parameters::{GammaDesign, MountSet};
 
-use crate::cli::error::CliError;
+use crate::cli::CliError;
 use crate::cli::finite;
 use crate::cli::frf::{self, DesignSpectrum};
 use crate::cli::loaded::Loaded;

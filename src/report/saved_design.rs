@@ -8,12 +8,12 @@ use crate::design::parameters::GammaDesign;
 use crate::design_file::{self, Design};
 use crate::output::atomic::Staged;
 
-use super::error::CliError;
+use super::error::ReportError;
 
 /// A design file staged beside `path`, committed by the caller once every output is ready.
 /// `origin` is the design it was solved from; like every output, the file is refused when it is
 /// an input of the run (`output::destination`: same device and inode, naming both flags).
-pub fn stage(path: &Path, design: &Design, origin: &str) -> Result<Staged, CliError> {
+pub fn stage(path: &Path, design: &Design, origin: &str) -> Result<Staged, ReportError> {
     let text = format!(
         "# Written by rollaxis {}: {}, solved on {origin}.\n{}",
         env!("CARGO_PKG_VERSION"),
@@ -29,7 +29,7 @@ pub fn stage(path: &Path, design: &Design, origin: &str) -> Result<Staged, CliEr
 }
 
 /// Writes one solved layout now.
-pub fn save(path: &Path, design: &Design, origin: &str) -> Result<PathBuf, CliError> {
+pub fn save(path: &Path, design: &Design, origin: &str) -> Result<PathBuf, ReportError> {
     Ok(stage(path, design, origin)?.commit()?)
 }
 

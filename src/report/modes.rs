@@ -5,7 +5,7 @@ use serde::Serialize;
 
 use crate::analysis::modal::{self, ModalAnalysis};
 
-use super::error::CliError;
+use super::error::ReportError;
 use super::finite;
 use super::loaded::Loaded;
 use super::ordered::OrderedMap;
@@ -50,7 +50,7 @@ pub struct ModeReport {
     pub shape: Vec<f64>,
 }
 
-pub fn report(loaded: &Loaded) -> Result<ModesReport, CliError> {
+pub fn report(loaded: &Loaded) -> Result<ModesReport, ReportError> {
     let a = &loaded.assembled;
     let origin = &loaded.origin;
     Ok(ModesReport {
@@ -75,7 +75,7 @@ fn modal_report(
     origin: &str,
     system: &str,
     analysis: &ModalAnalysis,
-) -> Result<ModalReport, CliError> {
+) -> Result<ModalReport, ReportError> {
     let mut modes = Vec::with_capacity(analysis.modes.len());
     for (index, mode) in analysis.modes.iter().enumerate() {
         let what = |q: &str| format!("{system}, mode {}: {q}", index + 1);

@@ -7,7 +7,7 @@ use crate::design::numeric::{Selection, Solution};
 use crate::design::parameters::GammaDesign;
 use crate::design::sensitivity::{self, METHOD, RootSensitivity};
 
-use super::error::CliError;
+use super::error::ReportError;
 use super::ordered::OrderedMap;
 use super::table::Table;
 
@@ -47,8 +47,8 @@ pub struct ParameterReport {
     pub d_solved: OrderedMap<f64>,
 }
 
-fn flag(reason: String) -> CliError {
-    CliError::Flag {
+fn flag(reason: String) -> ReportError {
+    ReportError::Flag {
         flag: "--sensitivity",
         reason,
     }
@@ -90,7 +90,7 @@ pub fn report(
     design: &GammaDesign,
     selection: &Selection,
     solutions: &[Solution],
-) -> Result<SensitivityReport, CliError> {
+) -> Result<SensitivityReport, ReportError> {
     let parameters = sensitivity::fixed_parameters(design, selection);
     let roots = solutions
         .iter()

@@ -1,12 +1,16 @@
 //! Nothing non-finite is ever printed: every number on its way out passes through here.
 
-use super::error::CliError;
+use super::error::ReportError;
 
-pub fn check(origin: &str, quantity: impl FnOnce() -> String, value: f64) -> Result<f64, CliError> {
+pub fn check(
+    origin: &str,
+    quantity: impl FnOnce() -> String,
+    value: f64,
+) -> Result<f64, ReportError> {
     if value.is_finite() {
         Ok(value)
     } else {
-        Err(CliError::NotFinite {
+        Err(ReportError::NotFinite {
             origin: origin.to_string(),
             quantity: quantity(),
         })
@@ -17,7 +21,7 @@ pub fn check_all<'a>(
     origin: &str,
     quantity: impl Fn(usize) -> String,
     values: impl IntoIterator<Item = &'a f64>,
-) -> Result<(), CliError> {
+) -> Result<(), ReportError> {
     for (i, v) in values.into_iter().enumerate() {
         check(origin, || quantity(i), *v)?;
     }

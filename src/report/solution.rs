@@ -8,7 +8,7 @@ use crate::design::parameters::{GammaDesign, MountSet, Unknown};
 use crate::design::solver::Solved;
 use crate::transform::TraFrame;
 
-use super::error::CliError;
+use super::error::ReportError;
 use super::finite;
 use super::ordered::OrderedMap;
 use super::table::{Table, fixed};
@@ -142,7 +142,7 @@ pub fn report(
     selection: &Selection,
     solution: &Solution,
     bounds: Option<(f64, f64)>,
-) -> Result<SolutionReport, CliError> {
+) -> Result<SolutionReport, ReportError> {
     let set = solved_set(selection);
     let design = &solution.design;
     let gammas: Vec<[f64; 3]> = design
