@@ -1,19 +1,14 @@
-//! `rollaxis align`: the frame inertia (or τ) that makes the frame's TRA parallel to the
-//! powertrain's (Section 6.1, Eq. 30; B7–B9): every real solution for three chosen unknowns, with
-//! the check that matters, the angle between the two TRA directions of Eq. (3).
+//! `rollaxis align`: the flags of a TRA alignment and its solve (`report::align` reports and
+//! renders it).
 
 use clap::Args;
-use serde::Serialize;
-
-use rollaxis::design::alignment::{AlignedFrame, Alignment, AlignmentUnknown, Inertia};
+use rollaxis::design::alignment::{Alignment, AlignmentUnknown, Inertia};
 use rollaxis::design_file::plausible::short;
 
+pub use rollaxis::report::align::*;
+
 use super::CliError;
-use super::finite;
 use super::loaded::Loaded;
-use super::ordered::OrderedMap;
-use super::solution::{SolutionReport, SolvedBy};
-use super::table::{Table, fixed};
 use super::values;
 
 #[derive(Debug, Args)]
@@ -26,80 +21,6 @@ pub struct AlignArgs {
     /// design's, tau has no default.
     #[arg(long = "fix", value_name = "NAME=VALUE", value_parser = values::assignment::<AlignmentUnknown>)]
     pub fix: Vec<(AlignmentUnknown, f64)>,
-}
-
-/// The `align --json` contract: `solutions`, each with every unknown's value.
-#[derive(Debug, Clone, Serialize)]
-pub struct AlignmentReport {
-    pub design: String,
-    pub solved: Vec<&'static str>,
-    pub solutions: Vec<AlignmentSolutionReport>,
-}
-
-#[derive(Debug, Clone, Serialize)]
-pub struct AlignmentSolutionReport {
-    /// τ, then the frame inertia ix2 … iyz2 in kg·m² (physical products of inertia).
-    #[serde(flatten)]
-    pub values: OrderedMap<f64>,
-    pub positive_definite: bool,
-    /// max |ρ'_g1 det M'_g1 − τ ρ'_g2 det M'_g2| / |ρ'_g1 det M'_g1|, (B7)–(B9).
-    pub residual: f64,
-    /// Angle between the powertrain and frame TRA directions (Eq. 3).
-    pub tra_angle_rad: f64,
-}
-
-/// Example IV with the aligned frame inertia.
-#[derive(Debug, Clone, Serialize)]
-pub struct AlignedReport {
-    pub alignment: AlignmentReport,
-    /// Which path solved the frame mounts on the aligned frame.
-    #[serde(flatten)]
-    pub solved_by: SolvedBy,
-    pub solutions: Vec<SolutionReport>,
-}
-
-fn values_of(tau: f64, f: &Inertia) -> Vec<(String, f64)> {
-    AlignmentUnknown::ALL
-        .iter()
-        .zip([tau, f.ix, f.iy, f.iz, f.ixy, f.ixz, f.iyz])
-        .map(|(u, v)| (u.name().to_string(), v))
-        .collect()
-}
-
-pub fn report(
-    origin: &str,
-    alignment: &Alignment,
-    solutions: &[AlignedFrame],
-) -> Result<AlignmentReport, CliError> {
-    let solutions = solutions
-        .iter()
-        .map(|s| {
-            let values = values_of(s.tau, &s.frame);
-            finite::check_all(
-                origin,
-                |i| values[i].0.clone(),
-                values.iter().map(|(_, v)| v),
-            )?;
-            Ok(AlignmentSolutionReport {
-                values: OrderedMap(values),
-                positive_definite: s.positive_definite,
-                residual: finite::check(origin, || "alignment residual".into(), s.residual)?,
-                tra_angle_rad: finite::check(
-                    origin,
-                    || "TRA angle".into(),
-                    rollaxis::design::alignment::tra_angle_rad(
-                        &alignment.powertrain_inertia_kg_m2,
-                        &s.frame.matrix(),
-                    ),
-                )?,
-            })
-        })
-        .collect::<Result<_, CliError>>()?;
-    Ok(AlignmentReport {
-        design: origin.to_string(),
-        solved: alignment.unknowns.iter().map(|u| u.name()).collect(),
-        solutions,
-    })
 }
 
 pub fn run(loaded: &Loaded, args: &AlignArgs) -> Result<AlignmentReport, CliError> {
@@ -169,39 +90,4 @@ pub fn run(loaded: &Loaded, args: &AlignArgs) -> Result<AlignmentReport, CliErro
         source,
     })?;
     report(&loaded.origin, &alignment, &solutions)
-}
-
-pub fn render(r: &AlignmentReport) -> String {
-    let mut out = format!(
-        "TRA alignment of {}: solved {} from (B7)–(B9); * marks the solved values\n",
-        r.design,
-        r.solved.join(", ")
-    );
-    let mut t = Table::new(
-        ["solution"]
-            .into_iter()
-            .chain(AlignmentUnknown::ALL.iter().map(|u| u.name()))
-            .chain(["pos. def.", "residual", "TRA angle [rad]"]),
-    );
-    for (i, s) in r.solutions.iter().enumerate() {
-        t.row(
-            [(i + 1).to_string()]
-                .into_iter()
-                .chain(s.values.0.iter().map(|(name, v)| {
-                    let mark = if r.solved.contains(&name.as_str()) {
-                        "*"
-                    } else {
-                        ""
-                    };
-                    format!("{mark}{}", fixed(*v, 6))
-                }))
-                .chain([
-                    if s.positive_definite { "yes" } else { "no" }.to_string(),
-                    format!("{:.1e}", s.residual),
-                    format!("{:.1e}", s.tra_angle_rad),
-                ]),
-        );
-    }
-    out.push_str(&t.to_string());
-    out
 }

@@ -3,7 +3,6 @@
 
 mod align;
 mod bench;
-mod check;
 mod coupling;
 mod coupling_engine;
 mod coupling_files;
@@ -30,7 +29,7 @@ use serde::Serialize;
 use rollaxis::output::destination;
 // The reports the commands print, as the library computes them; the submodules name them as
 // `super::loaded`, `super::modes`, ….
-use rollaxis::report::{finite, loaded, modes, ordered, saved_design, solution, table};
+use rollaxis::report::{check, finite, loaded, modes, ordered, saved_design, table};
 
 /// Every failure of a command is one of the library's report errors; all exit with code 2.
 use rollaxis::report::ReportError as CliError;
@@ -289,12 +288,13 @@ fn report(cli: &Cli, code: &mut u8) -> Result<String, CliError> {
         }
         Some(Command::Example(args)) => {
             let base = loaded::load(design)?;
-            let example = example::find(args.number, &args.variant, args.frame_condition)?;
+            let variants = args.variants();
+            let example = example::find(args.number, &variants, args.frame_condition)?;
             let r = example::run(
                 example,
                 &base,
                 &args.out_dir,
-                &args.variant,
+                &variants,
                 args.frame_condition,
                 &args.grid.settings()?,
                 args.save_designs.as_deref(),

@@ -4,7 +4,10 @@
 //! bindings return them as dicts and Arrow tables. No flag parsing here: requests are plain
 //! structs, failures a typed [`ReportError`] whose message names the input.
 
+pub mod align;
+pub mod check;
 pub mod error;
+pub mod example;
 pub mod finite;
 pub mod frf;
 pub mod loaded;

@@ -3,16 +3,16 @@
 
 use serde::Serialize;
 
-use crate::cli::CliError;
-use crate::cli::align::{self, AlignedReport};
-use crate::cli::loaded::{self, Loaded};
-use crate::cli::solution::{SolutionReport, SolvedBy};
-use rollaxis::design::alignment::AlignedFrame;
-use rollaxis::design::coupled_roll;
-use rollaxis::design::numeric::FrameCondition;
-use rollaxis::design::parameters::{GammaDesign, MountSet};
-use rollaxis::design::presets::{self, Preset};
-use rollaxis::design::solver::Solved;
+use crate::design::alignment::AlignedFrame;
+use crate::design::coupled_roll;
+use crate::design::numeric::FrameCondition;
+use crate::design::parameters::{GammaDesign, MountSet};
+use crate::design::presets::{self, Preset};
+use crate::design::solver::Solved;
+use crate::report::ReportError;
+use crate::report::align::{self, AlignedReport};
+use crate::report::loaded::{self, Loaded};
+use crate::report::solution::{SolutionReport, SolvedBy};
 
 use super::layouts::{Layout, Reading};
 use super::{Figure, Inputs, Worked, origin, reports, saved_layouts, solve};
@@ -29,11 +29,11 @@ fn solve_frame(
     base: &Loaded,
     ii: &GammaDesign,
     frame: FrameCondition,
-) -> Result<(FrameSolve, AlignedFrame), CliError> {
+) -> Result<(FrameSolve, AlignedFrame), ReportError> {
     let unaligned = presets::example_iv_with(ii, frame);
     let solved = solve(&iv_origin(base, frame, false), &unaligned)?;
     let (aligned, aligned_frame) =
-        presets::example_iv_aligned_with(ii, frame).map_err(|source| CliError::Align {
+        presets::example_iv_aligned_with(ii, frame).map_err(|source| ReportError::Align {
             what: origin("the frame TRA alignment of Example IV", base),
             source,
         })?;
@@ -72,9 +72,9 @@ fn iv_origin(base: &Loaded, frame: FrameCondition, aligned: bool) -> String {
 
 /// Example IV in both readings of (31a–e): the chosen one is the example's solve and figures
 /// (Figs. 8–10), the other is drawn beside it against Example II.
-pub(super) fn example_4(base: &Loaded, inputs: &Inputs) -> Result<Worked, CliError> {
+pub(super) fn example_4(base: &Loaded, inputs: &Inputs) -> Result<Worked, ReportError> {
     let ii = &presets::example_iv_powertrain_on(&base.gamma_design()?).map_err(|source| {
-        CliError::Solve {
+        ReportError::Solve {
             what: origin("Example II", base),
             source,
         }

@@ -4,11 +4,11 @@
 
 use serde::Serialize;
 
-use rollaxis::analysis::diagnostics::diagnose;
-use rollaxis::analysis::frame_condition::{self, FrameResiduals};
-use rollaxis::design::numeric::FrameCondition;
+use crate::analysis::diagnostics::diagnose;
+use crate::analysis::frame_condition::{self, FrameResiduals};
+use crate::design::numeric::FrameCondition;
 
-use super::CliError;
+use super::ReportError;
 use super::finite;
 use super::loaded::Loaded;
 use super::table::Table;
@@ -59,7 +59,7 @@ fn frame_residuals_report(
     origin: &str,
     name: &str,
     r: &FrameResiduals,
-) -> Result<FrameResidualsReport, CliError> {
+) -> Result<FrameResidualsReport, ReportError> {
     finite::check_all(
         origin,
         |i| {
@@ -86,7 +86,7 @@ fn frame_residuals_report(
     })
 }
 
-fn frame_condition_report(loaded: &Loaded) -> Result<FrameConditionReport, CliError> {
+fn frame_condition_report(loaded: &Loaded) -> Result<FrameConditionReport, ReportError> {
     let a = &loaded.assembled;
     let origin = &loaded.origin;
     let derived = match frame_condition::residuals(a, FrameCondition::Derived) {
@@ -117,7 +117,7 @@ pub struct CompatibilityReport {
     pub max_deviation_from_declared_m: f64,
 }
 
-pub fn report(loaded: &Loaded) -> Result<CheckReport, CliError> {
+pub fn report(loaded: &Loaded) -> Result<CheckReport, ReportError> {
     let d = diagnose(&loaded.design.system, &loaded.assembled);
     let origin = &loaded.origin;
     finite::check_all(

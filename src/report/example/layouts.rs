@@ -3,16 +3,16 @@
 
 use serde::Serialize;
 
-use rollaxis::analysis::{frame_condition, modal};
-use rollaxis::design::numeric::FrameCondition;
-use rollaxis::design::parameters::{GammaDesign, MountSet};
+use crate::analysis::{frame_condition, modal};
+use crate::design::numeric::FrameCondition;
+use crate::design::parameters::{GammaDesign, MountSet};
 
-use crate::cli::CliError;
-use crate::cli::finite;
-use crate::cli::frf::{self, DesignSpectrum};
-use crate::cli::loaded::Loaded;
-use crate::cli::solution::PerAxis;
-use crate::cli::table::Table;
+use crate::report::ReportError;
+use crate::report::finite;
+use crate::report::frf::{self, DesignSpectrum};
+use crate::report::loaded::Loaded;
+use crate::report::solution::PerAxis;
+use crate::report::table::Table;
 
 /// A frame-mount layout of Example IV: which reading solved it, and its lowest root.
 pub(super) struct Layout {
@@ -74,7 +74,7 @@ pub(super) fn report(
     d: &Loaded,
     spectrum: &DesignSpectrum,
     layout: Option<&Layout>,
-) -> Result<LayoutReport, CliError> {
+) -> Result<LayoutReport, ReportError> {
     // A blocked-frame layout is judged at its own λ_TRA; a coupled-roll one, which has none, at
     // each reading's own best λ.
     let relative = |frame: FrameCondition, l: &Layout| {
