@@ -127,8 +127,14 @@ pub fn frf<'py>(
         ));
     }
     let torque_n_m = checked("torque_n_m", torque_n_m, |_| true, "")?;
-    let settings = report_frf::settings(f_min_hz, f_max_hz, points as usize, torque_n_m)
-        .map_err(report_error)?;
+    let settings = report_frf::GridRequest {
+        f_min_hz,
+        f_max_hz,
+        points: points as usize,
+        torque_n_m,
+    }
+    .settings()
+    .map_err(report_error)?;
     let loaded = Design::loaded(design)?;
     let spectrum = report_frf::compute(&loaded, &settings).map_err(report_error)?;
     let response: Vec<Complex64> = spectrum

@@ -48,7 +48,16 @@ pub struct GridArgs {
 }
 
 impl GridArgs {
+    pub fn request(&self) -> GridRequest {
+        GridRequest {
+            f_min_hz: self.f_min_hz,
+            f_max_hz: self.f_max_hz,
+            points: self.points,
+            torque_n_m: self.torque_n_m,
+        }
+    }
+
     pub fn settings(&self) -> Result<FrfSettings, CliError> {
-        settings(self.f_min_hz, self.f_max_hz, self.points, self.torque_n_m)
+        self.request().settings()
     }
 }

@@ -5,7 +5,6 @@ mod align;
 mod bench;
 mod coupling;
 mod coupling_engine;
-mod coupling_files;
 mod design;
 mod example;
 mod frf;
@@ -29,7 +28,7 @@ use serde::Serialize;
 use rollaxis::output::destination;
 // The reports the commands print, as the library computes them; the submodules name them as
 // `super::loaded`, `super::modes`, ….
-use rollaxis::report::{check, finite, loaded, modes, ordered, saved_design, table};
+use rollaxis::report::{check, loaded, modes, ordered, saved_design, table};
 
 /// Every failure of a command is one of the library's report errors; all exit with code 2.
 use rollaxis::report::ReportError as CliError;
@@ -322,7 +321,7 @@ fn report(cli: &Cli, code: &mut u8) -> Result<String, CliError> {
             output(json, &r, align::render)
         }
         Some(Command::Coupling(args)) => {
-            let r = coupling::run(&loaded::load(design)?, args)?;
+            let r = coupling::run(&loaded::load(design)?, &args.request())?;
             output(json, &r, coupling::render)
         }
     }

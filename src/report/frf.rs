@@ -17,30 +17,36 @@ use super::loaded::Loaded;
 use super::ordered::OrderedMap;
 use super::table::{Table, fixed, short_dof};
 
-/// The excitation and the frequency grid from `f_min_hz` to `f_max_hz` (both included), refused
-/// when the grid is empty.
-pub fn settings(
-    f_min_hz: f64,
-    f_max_hz: f64,
-    points: usize,
-    torque_n_m: f64,
-) -> Result<FrfSettings, ReportError> {
-    if f_max_hz <= f_min_hz {
-        return Err(ReportError::Flag {
-            flag: "--f-max-hz",
-            reason: format!(
-                "must be above --f-min-hz ({} Hz), got {} Hz",
-                short(f_min_hz),
-                short(f_max_hz)
-            ),
-        });
+/// The excitation and the frequency grid as asked for (`--f-min-hz`, `--f-max-hz`, `--points`,
+/// `--torque-n-m`), before they are checked against each other.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GridRequest {
+    pub f_min_hz: f64,
+    pub f_max_hz: f64,
+    pub points: usize,
+    pub torque_n_m: f64,
+}
+
+impl GridRequest {
+    /// The grid from `f_min_hz` to `f_max_hz` (both included), refused when it is empty.
+    pub fn settings(&self) -> Result<FrfSettings, ReportError> {
+        if self.f_max_hz <= self.f_min_hz {
+            return Err(ReportError::Flag {
+                flag: "--f-max-hz",
+                reason: format!(
+                    "must be above --f-min-hz ({} Hz), got {} Hz",
+                    short(self.f_min_hz),
+                    short(self.f_max_hz)
+                ),
+            });
+        }
+        Ok(FrfSettings {
+            torque_n_m: self.torque_n_m,
+            f_start_hz: self.f_min_hz,
+            f_end_hz: self.f_max_hz,
+            points: self.points,
+        })
     }
-    Ok(FrfSettings {
-        torque_n_m,
-        f_start_hz: f_min_hz,
-        f_end_hz: f_max_hz,
-        points,
-    })
 }
 
 /// A grid from 0 Hz on a design with rigid-body modes (`analysis::zero_hz`), refused as

@@ -6,6 +6,9 @@
 
 pub mod align;
 pub mod check;
+pub mod coupling;
+pub mod coupling_engine;
+pub mod coupling_files;
 pub mod error;
 pub mod example;
 pub mod finite;

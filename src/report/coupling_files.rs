@@ -2,15 +2,15 @@
 
 use std::path::{Path, PathBuf};
 
-use rollaxis::output::atomic::{self, Staged};
-use rollaxis::output::coupling_csv::{self, CsvRow};
-use rollaxis::output::coupling_plot::{self, CouplingPlot, ResponsePanel, Series};
+use crate::output::atomic::{self, Staged};
+use crate::output::coupling_csv::{self, CsvRow};
+use crate::output::coupling_plot::{self, CouplingPlot, ResponsePanel, Series};
 
-use rollaxis::analysis::coupling::FrequencyBand;
-use rollaxis::analysis::coupling_bands::{Measures, inside};
-use rollaxis::analysis::frf::{self, DOF_NAMES};
+use crate::analysis::coupling::FrequencyBand;
+use crate::analysis::coupling_bands::{Measures, inside};
+use crate::analysis::frf::{self, DOF_NAMES};
 
-use super::CliError;
+use super::ReportError;
 use super::table::short_dof;
 
 /// What the files show: a coupling study of one design on its grid.
@@ -45,7 +45,7 @@ pub fn write(
     study: &Study<'_>,
     csv: Option<&Path>,
     plot: Option<&Path>,
-) -> Result<Vec<PathBuf>, CliError> {
+) -> Result<Vec<PathBuf>, ReportError> {
     let mut staged = Vec::new();
     if let Some(path) = csv {
         let mut file = Staged::new(path)?;
