@@ -3,21 +3,19 @@
 
 use serde::Serialize;
 
-use crate::cli::align::{self, AlignedReport};
-use crate::cli::error::CliError;
-use crate::cli::loaded::{self, Loaded};
-use crate::cli::solution::{SolutionReport, SolvedBy};
 use crate::design::alignment::AlignedFrame;
 use crate::design::coupled_roll;
 use crate::design::numeric::FrameCondition;
 use crate::design::parameters::{GammaDesign, MountSet};
 use crate::design::presets::{self, Preset};
 use crate::design::solver::Solved;
+use crate::report::ReportError;
+use crate::report::align::{self, AlignedReport};
+use crate::report::loaded::{self, Loaded};
+use crate::report::solution::{SolutionReport, SolvedBy};
 
 use super::layouts::{Layout, Reading};
-use super::{
-    Figure, Inputs, Worked, lowest, origin, reports, saved_layouts, solve, solved_example_ii,
-};
+use super::{Figure, Inputs, Worked, origin, reports, saved_layouts, solve};
 
 /// One reading of the frame condition solved for Example IV, without and with the aligned frame
 /// TRA.
@@ -31,11 +29,11 @@ fn solve_frame(
     base: &Loaded,
     ii: &GammaDesign,
     frame: FrameCondition,
-) -> Result<(FrameSolve, AlignedFrame), CliError> {
+) -> Result<(FrameSolve, AlignedFrame), ReportError> {
     let unaligned = presets::example_iv_with(ii, frame);
     let solved = solve(&iv_origin(base, frame, false), &unaligned)?;
     let (aligned, aligned_frame) =
-        presets::example_iv_aligned_with(ii, frame).map_err(|source| CliError::Align {
+        presets::example_iv_aligned_with(ii, frame).map_err(|source| ReportError::Align {
             what: origin("the frame TRA alignment of Example IV", base),
             source,
         })?;
@@ -74,9 +72,13 @@ fn iv_origin(base: &Loaded, frame: FrameCondition, aligned: bool) -> String {
 
 /// Example IV in both readings of (31a–e): the chosen one is the example's solve and figures
 /// (Figs. 8–10), the other is drawn beside it against Example II.
-pub(super) fn example_4(base: &Loaded, inputs: &Inputs) -> Result<Worked, CliError> {
-    let (_, ii_solved) = solved_example_ii(base)?;
-    let ii = lowest(&ii_solved.solutions);
+pub(super) fn example_4(base: &Loaded, inputs: &Inputs) -> Result<Worked, ReportError> {
+    let ii = &presets::example_iv_powertrain_on(&base.gamma_design()?).map_err(|source| {
+        ReportError::Solve {
+            what: origin("Example II", base),
+            source,
+        }
+    })?;
     let other = match inputs.frame {
         FrameCondition::Derived => FrameCondition::Printed,
         FrameCondition::Printed => FrameCondition::Derived,

@@ -3,25 +3,31 @@
 
 use crate::analysis::frf::FrfSettings;
 use crate::analysis::modal;
+use crate::assembly::Assembled;
 
-use super::error::CliError;
-use super::loaded::Loaded;
+/// A grid from 0 Hz on a design that moves freely.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error(
+    "the design has {rigid_body_modes} rigid-body mode(s) ({free_motion}), so its response at \
+     0 Hz is not defined; start the grid above 0 Hz"
+)]
+pub struct UndefinedAtZeroHz {
+    pub rigid_body_modes: usize,
+    /// Which body is not held along which DOF, e.g. "the frame is not held in g2.eps_z".
+    pub free_motion: String,
+}
 
-pub fn check_grid(loaded: &Loaded, settings: &FrfSettings) -> Result<(), CliError> {
+/// Refuses a grid that starts at 0 Hz when the design has rigid-body modes.
+pub fn check_grid(a: &Assembled, settings: &FrfSettings) -> Result<(), UndefinedAtZeroHz> {
     if settings.f_start_hz > 0.0 {
         return Ok(());
     }
-    let modes = modal::coupled(&loaded.assembled);
+    let modes = modal::coupled(a);
     match modes.rigid_body_modes() {
         0 => Ok(()),
-        rigid => Err(CliError::Flag {
-            flag: "--f-min-hz",
-            reason: format!(
-                "{}: the design has {rigid} rigid-body mode(s) ({}), so its response at 0 Hz is \
-                 not defined; start the grid above 0 Hz",
-                loaded.origin,
-                free_motion(&modes)
-            ),
+        rigid_body_modes => Err(UndefinedAtZeroHz {
+            rigid_body_modes,
+            free_motion: free_motion(&modes),
         }),
     }
 }
