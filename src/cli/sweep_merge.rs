@@ -11,9 +11,9 @@ use clap::{Args, Subcommand};
 use serde::Serialize;
 
 use rollaxis::output::atomic::{self, OutputError, Staged};
-use rollaxis::sweep::file::concat::{self as sweep_concat, Part};
-use rollaxis::sweep::file::Format;
 use rollaxis::sweep::design_rows::Tally;
+use rollaxis::sweep::file::Format;
+use rollaxis::sweep::file::concat::{self as sweep_concat, Part};
 use rollaxis::sweep::part::PartRecord;
 use rollaxis::sweep::rows::Columns;
 use rollaxis::sweep::run::Summary;
