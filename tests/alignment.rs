@@ -1,7 +1,7 @@
 //! TRA alignment (Section 6.1, B7–B9): the solutions make the TRA directions of Eq. (3) parallel,
 //! agree with the printed equations where those can be solved by hand, and are all found.
 
-mod common;
+use crate::common;
 
 use nalgebra::{Matrix2, Matrix3, Rotation3, Vector2, Vector3};
 use proptest::prelude::*;

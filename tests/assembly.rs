@@ -1,7 +1,7 @@
 //! The block formulas of Eqs. (6)–(15) against independent physics: strain energy from the mount
 //! deformations, rigid-body motions, and the mount rotation of Eq. (5).
 
-mod common;
+use crate::common;
 
 use nalgebra::{Matrix3, SMatrix, SVector, SymmetricEigen, Vector3};
 use proptest::prelude::*;

@@ -1,9 +1,7 @@
 //! Bad input through the binary: exit code 2, one message naming the field or flag and the
 //! reason, no panic, and no output file (not even a temporary one) left behind.
 
-mod cli_support;
-
-use cli_support::refused;
+use crate::common::cli::refused;
 use rollaxis::design_file::DEFAULT_DESIGN_TOML;
 
 /// The default design with `from` replaced by `to` (which must occur).

@@ -2,11 +2,9 @@
 //! per-frequency error, D q0 against the direct solve, engine orders against the spectrum, the
 //! suspension design, atomic CSV/PNG output and bad input.
 
-mod cli_support;
-
 use std::path::Path;
 
-use cli_support::{entries, f64s, json, ok, rollaxis, stderr};
+use crate::common::cli::{entries, f64s, json, ok, rollaxis, stderr};
 use rollaxis::design_file::DEFAULT_DESIGN_TOML;
 use serde_json::Value;
 

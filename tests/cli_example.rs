@@ -1,8 +1,6 @@
 //! `rollaxis example 1`, the no-argument tour and `rollaxis design` through the binary.
 
-mod cli_support;
-
-use cli_support::{entries, f64s, json, ok, rollaxis, stderr};
+use crate::common::cli::{entries, f64s, json, ok, rollaxis, stderr};
 
 #[test]
 fn example_1_reports_the_default_design_and_writes_into_out() {

@@ -1,11 +1,9 @@
 //! `rollaxis frf` through the binary: the CSV table, the PNG plot, overlays, and the agreement
 //! of the reported peaks, the dB columns and the complex SI columns with each other.
 
-mod cli_support;
-
 use std::path::Path;
 
-use cli_support::{entries, json, ok};
+use crate::common::cli::{entries, json, ok};
 
 struct Csv {
     header: Vec<String>,

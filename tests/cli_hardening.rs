@@ -2,14 +2,14 @@
 //! are pipes, symlinks, inputs or missing directories; oversized and non-regular design files;
 //! implausible quantities; sweep size, resume integrity and exit codes; stdout write errors.
 
-mod cli_support;
+use crate::common::cli;
 
 use std::fs;
 use std::io::Read;
 use std::path::Path;
 use std::process::{Command, Stdio};
 
-use cli_support::{entries, ok, refused, rollaxis, stderr, stdout};
+use crate::common::cli::{entries, ok, refused, rollaxis, stderr, stdout};
 
 fn default_design() -> String {
     ok(Path::new("."), &["design", "--print-default"])
@@ -697,7 +697,7 @@ fn many_compared_designs_plot() {
 fn a_far_family_member_is_not_reported_as_a_miscount() {
     let dir = tempfile::tempdir().expect("tempdir");
     let d = dir.path();
-    let minimum = cli_support::json(d, &["solve", "--preset", "3", "--json"]);
+    let minimum = cli::json(d, &["solve", "--preset", "3", "--json"]);
     let nullity = minimum["solutions"][0]["nullity"]
         .as_u64()
         .expect("nullity") as usize;

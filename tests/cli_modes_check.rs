@@ -1,9 +1,7 @@
 //! `rollaxis modes` and `rollaxis check` through the binary: the JSON contract and the physics
 //! it must satisfy (ascending spectra, energy bookkeeping, Rayleigh bounds, compatibility).
 
-mod cli_support;
-
-use cli_support::{f64s, json, ok};
+use crate::common::cli::{f64s, json, ok};
 use rollaxis::design_file::DEFAULT_DESIGN_TOML;
 use serde_json::Value;
 

@@ -2,9 +2,7 @@
 //! root, loaded by the other commands, is the design that was solved — its λ_TRA is the Rayleigh
 //! quotient of `check`, its (16a) residual vanishes, and its γ are the solved γ.
 
-mod cli_support;
-
-use cli_support::{entries, f64s, json, refused};
+use crate::common::cli::{entries, f64s, json, refused};
 use serde_json::Value;
 
 /// The γ of every mount, Γ_TRA, axis-major as in the JSON.

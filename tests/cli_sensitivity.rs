@@ -4,11 +4,9 @@
 //! ½, and Σ k ∂γ/∂k = 0); scaling the powertrain's whole inertia by c keeps Γ_TRA and scales λ
 //! by 1/c (the inertia elasticities sum to −½).
 
-mod cli_support;
-
 use std::path::Path;
 
-use cli_support::{json, refused};
+use crate::common::cli::{json, refused};
 
 #[test]
 fn example_ii_sensitivities_obey_the_scaling_identities_and_are_sorted() {

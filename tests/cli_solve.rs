@@ -1,12 +1,12 @@
 //! `example 2–4`, `solve`, `align` and the tour through the binary: the JSON contract of the
 //! README, the files of the paper's figures, and physics cross-checks between commands.
 
-mod cli_support;
+use crate::common::cli;
 
 use std::f64::consts::TAU;
 use std::path::Path;
 
-use cli_support::{entries, f64s, json, ok, refused};
+use crate::common::cli::{entries, f64s, json, ok, refused};
 use serde_json::Value;
 
 const SOLUTION_FIELDS: [&str; 11] = [
@@ -293,7 +293,7 @@ fn kernels_are_listed_and_each_is_cross_checked_by_the_numeric_solver() {
     let mut solved = 0;
     for k in kernels.iter().filter(|k| k["mounts"] == 4) {
         let name = k["name"].as_str().expect("name");
-        let o = cli_support::rollaxis(dir.path(), &["solve", "--kernel", name, "--json"]);
+        let o = cli::rollaxis(dir.path(), &["solve", "--kernel", name, "--json"]);
         if !o.status.success() {
             // A kernel may have no real root on this design; it must say so, not print NaN.
             assert_eq!(o.status.code(), Some(2));
@@ -808,7 +808,7 @@ fn a_mixed_stiffness_and_location_selection_is_solved_by_its_template_kernel() {
 #[test]
 fn tilted_mounts_refuse_an_overdetermined_selection_and_solve_a_square_one() {
     let dir = tempfile::tempdir().expect("tempdir");
-    let design = cli_support::tilted_design(dir.path());
+    let design = cli::tilted_design(dir.path());
     let design = design.to_str().expect("utf-8");
     let solve = [
         "solve",

@@ -1,7 +1,7 @@
 //! The coupling matrix D (Courteille et al. 2005, Eq. 17) against the direct coupled solve and
 //! against the limits the theory predicts.
 
-mod common;
+use crate::common;
 
 use nalgebra::Vector3;
 use proptest::prelude::*;

@@ -3,7 +3,7 @@
 //! of their γ, and no isolated root exists. Library (kernel and numeric) and binary must say so,
 //! naming the undetermined combination, never returning numbers.
 
-mod cli_support;
+use crate::common::cli;
 
 use rollaxis::assembly::assemble;
 use rollaxis::design::kernel::{self, KernelApplyError};
@@ -113,7 +113,7 @@ fn the_binary_refuses_a_singular_design_by_name_with_exit_2() {
             "--json",
         ],
     ] {
-        let err = cli_support::refused(dir.path(), &args, &["singular", "gy_m2", "gy_m4"]);
+        let err = cli::refused(dir.path(), &args, &["singular", "gy_m2", "gy_m4"]);
         assert!(!err.to_lowercase().contains("nan"), "{err}");
     }
 }

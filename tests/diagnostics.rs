@@ -1,7 +1,7 @@
 //! Section 4 diagnostics against identities derived from the block formulas and against the
 //! printed Eq. (22), typed in as an independent expression.
 
-mod common;
+use crate::common;
 
 use nalgebra::Vector3;
 use proptest::prelude::*;

@@ -1,6 +1,6 @@
 //! Engine-order excitation: firing frequencies from the engine, responses from the unit-torque FRF.
 
-mod common;
+use crate::common;
 
 use rollaxis::analysis::engine_orders::{Engine, EngineError, OrderHarmonic, run_up, steady_speed};
 use rollaxis::analysis::frf;

@@ -3,7 +3,7 @@
 //! the printed (31a, b) are, and the coupled 12-DOF response each layout gives. Every number is
 //! computed from the model; none is the paper's.
 
-mod cli_support;
+use crate::common::cli;
 
 use nalgebra::{Matrix6, Vector3, Vector6};
 use rollaxis::analysis::{frf, modal};
@@ -209,12 +209,12 @@ fn the_coupled_roll_condition_needs_a_decoupled_powertrain() {
 fn the_frame_condition_flag_is_refused_where_it_means_nothing() {
     let dir = tempfile::tempdir().expect("tempdir");
     let d = dir.path();
-    cli_support::refused(
+    cli::refused(
         d,
         &["solve", "--preset", "2", "--frame-condition", "printed"],
         &["--frame-condition", "powertrain"],
     );
-    cli_support::refused(
+    cli::refused(
         d,
         &[
             "solve",
@@ -225,12 +225,12 @@ fn the_frame_condition_flag_is_refused_where_it_means_nothing() {
         ],
         &["--frame-condition", "frame_example_iv_n4"],
     );
-    cli_support::refused(
+    cli::refused(
         d,
         &["example", "2", "--frame-condition", "derived"],
         &["--frame-condition", "example 4"],
     );
-    cli_support::refused(
+    cli::refused(
         d,
         &["solve", "--preset", "4", "--frame-condition", "typo"],
         &["--frame-condition", "derived, printed"],
@@ -241,7 +241,7 @@ fn the_frame_condition_flag_is_refused_where_it_means_nothing() {
 #[test]
 fn check_reports_both_readings_of_the_frame_condition() {
     let dir = tempfile::tempdir().expect("tempdir");
-    let v = cli_support::json(dir.path(), &["check", "--json"]);
+    let v = cli::json(dir.path(), &["check", "--json"]);
     let f = &v["frame_condition"];
     assert_eq!(
         f["derived"]["residual_31"]

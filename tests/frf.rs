@@ -1,7 +1,7 @@
 //! Harmonic response to the driveline torque: modal superposition against the direct solve, a
 //! hand-derived two-DOF torsional chain, and independence from the choice of ŷ.
 
-mod common;
+use crate::common;
 
 use nalgebra::{Vector3, Vector6};
 use proptest::prelude::*;

@@ -7,7 +7,7 @@
 //! Bounded in the normal test run; `FUZZ_CASES=N` (loader) and `FUZZ_BINARY_CASES=N` (binary)
 //! raise the counts, e.g. `FUZZ_CASES=1000000 cargo test --release -p rollaxis --test fuzz`.
 
-mod cli_support;
+use crate::common::cli;
 
 use std::collections::BTreeMap;
 use std::fs;
@@ -340,8 +340,8 @@ proptest! {
         }
         let before = snapshot(d);
         let argv: Vec<&str> = args.iter().map(String::as_str).collect();
-        let o = cli_support::rollaxis(d, &argv);
-        let err = cli_support::stderr(&o);
+        let o = cli::rollaxis(d, &argv);
+        let err = cli::stderr(&o);
         prop_assert!(!err.contains("panicked"), "{args:?}: {err}");
         let code = o.status.code();
         prop_assert!(code == Some(0) || code == Some(2), "{args:?}: exit {code:?}: {err}");

@@ -1,6 +1,6 @@
 //! Modal analysis against hand-derived closed forms and the invariants of K φ = λ M φ.
 
-mod common;
+use crate::common;
 
 use nalgebra::{DMatrix, Vector3};
 use proptest::prelude::*;

@@ -3,7 +3,7 @@
 //! (mounts tilted in two angles), and the count of equations against unknowns that refuses a
 //! selection before it is solved.
 
-mod common;
+use crate::common;
 
 use nalgebra::{DVector, Vector3};
 use rollaxis::assembly::assemble;

@@ -3,7 +3,7 @@
 //! response paths (D q0, modal superposition) against the direct solve under non-proportional
 //! damping.
 
-mod common;
+use crate::common;
 
 use nalgebra::{DMatrix, SVector, Vector3};
 use proptest::prelude::*;

@@ -2,7 +2,7 @@
 //! thread counts, the `--top` summary against the file, condition (i) on sampled rows, Parquet
 //! against CSV, and bad input.
 
-mod cli_support;
+use crate::common::cli;
 
 use std::fs;
 use std::path::Path;
@@ -15,7 +15,7 @@ use rollaxis::design::conditions::{condition_i, condition_i_scale};
 use rollaxis::design::parameters::GammaParameter;
 use rollaxis::design::presets::example_ii;
 
-use cli_support::{entries, stderr, stdout};
+use crate::common::cli::{entries, stderr, stdout};
 
 const GRID: [&str; 6] = [
     "sweep",
@@ -683,7 +683,7 @@ fn sweep_by_condition_and_solved_names_uses_the_kernel_and_the_numeric_solver_ag
 #[test]
 fn tilted_mounts_sweep_a_square_selection_numerically_and_refuse_the_others_up_front() {
     let designs = tempfile::tempdir().expect("tempdir");
-    let design = cli_support::tilted_design(designs.path());
+    let design = cli::tilted_design(designs.path());
     let design = design.to_str().expect("utf-8");
     refused(
         &[

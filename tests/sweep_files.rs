@@ -3,12 +3,10 @@
 //! design and kernel; swept columns in `--vary` order in the file and in the JSON; `--plot`
 //! heat maps of a two-parameter grid, refused for other sweeps.
 
-mod cli_support;
-
 use std::collections::HashMap;
 use std::fs::File;
 
-use cli_support::{json, ok, refused};
+use crate::common::cli::{json, ok, refused};
 use parquet::basic::{Compression, Encoding};
 use parquet::file::reader::{FileReader, SerializedFileReader};
 

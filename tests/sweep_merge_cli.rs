@@ -2,8 +2,6 @@
 //! into the file of the unsharded sweep (row for row) with its tallies and `--top` list; parts
 //! that do not make up one whole sweep are refused, and nothing is written.
 
-mod cli_support;
-
 use std::fs;
 use std::path::Path;
 use std::process::{Command, Output};
@@ -11,7 +9,7 @@ use std::process::{Command, Output};
 use arrow_array::RecordBatch;
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 
-use cli_support::{entries, stderr, stdout};
+use crate::common::cli::{entries, stderr, stdout};
 
 fn run(dir: &Path, args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_rollaxis"))

@@ -2,14 +2,12 @@
 //! solve` on a design file written with that row's values, an unphysical inertia is a row with a
 //! status, and bad parameters are refused before anything is written.
 
-mod cli_support;
-
 use std::fs;
 use std::path::Path;
 
 use rollaxis::design_file::DEFAULT_DESIGN_TOML;
 
-use cli_support::{entries, json, ok, rollaxis, stderr};
+use crate::common::cli::{entries, json, ok, rollaxis, stderr};
 
 /// The CSV rows as maps from the header's names to the fields.
 fn csv_rows(path: &Path) -> Vec<std::collections::HashMap<String, String>> {

@@ -3,7 +3,7 @@
 //! designs check the Gröbner analysis, the template, its code and the numeric solver against each
 //! other; every template root must zero the condition on the assembled matrices.
 
-mod common;
+use crate::common;
 
 use rollaxis::design::kernel::{self, KernelApplyError};
 use rollaxis::design::numeric;

@@ -1,6 +1,6 @@
 //! Γ_TRA (Eqs. 3–4): ℜ' is a proper rotation whose first row is the torque roll axis.
 
-mod common;
+use crate::common;
 
 use nalgebra::{Matrix3, Vector3};
 use proptest::prelude::*;

@@ -1,6 +1,7 @@
-//! Test scaffolding: systems built directly from the model types (not a preset, not the design
-//! file). Each test binary uses a different subset of these helpers.
-#![allow(dead_code)]
+//! Helpers shared by the test modules: systems built directly from the model types (not a
+//! preset, not the design file), and [`cli`] for running the `rollaxis` binary.
+
+pub mod cli;
 
 use nalgebra::{Matrix3, Rotation3, Vector3};
 use proptest::prelude::*;

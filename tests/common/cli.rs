@@ -1,6 +1,4 @@
-//! Running the `rollaxis` binary from integration tests.
-// Each test crate uses its own subset of these helpers.
-#![allow(dead_code)]
+//! Running the `rollaxis` binary from the tests.
 
 use std::path::Path;
 use std::process::{Command, Output};
