@@ -6,35 +6,20 @@
 use rollaxis::design::kernel;
 use rollaxis::design::parameters::GammaDesign;
 use rollaxis::design::presets;
+use rollaxis::design::template_check::Lcg;
 use rollaxis::kernels::{
     self, BatchOutput, DesignStatus, InstructionSet, KernelError, KernelInfo, Problem,
 };
 use rollaxis::model::MountOrientation;
-
-struct Lcg(u64);
-
-impl Lcg {
-    fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-
-    fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next()
-    }
-}
 
 /// Example I with `info`'s mount count, every mount's stiffness, angle and γ drawn at random.
 fn random_design(info: &KernelInfo, rng: &mut Lcg) -> GammaDesign {
     let mut design = presets::example_i();
     let n = info.n_mounts;
     let mut element = |mut e: rollaxis::model::MountElement| {
-        e.stiffness_n_per_m *= rng.range(0.5, 2.0);
+        e.stiffness_n_per_m *= rng.uniform(0.5, 2.0);
         e.orientation = MountOrientation::MountingPlane {
-            phi_x_rad: rng.range(-60.0, 60.0).to_radians(),
+            phi_x_rad: rng.uniform(-60.0, 60.0).to_radians(),
         };
         e
     };
@@ -59,9 +44,9 @@ fn random_design(info: &KernelInfo, rng: &mut Lcg) -> GammaDesign {
     let gammas: Vec<nalgebra::Vector3<f64>> = (0..n)
         .map(|_| {
             nalgebra::Vector3::new(
-                rng.range(0.5, 1.5),
-                rng.range(0.5, 1.5),
-                rng.range(0.5, 1.5),
+                rng.uniform(0.5, 1.5),
+                rng.uniform(0.5, 1.5),
+                rng.uniform(0.5, 1.5),
             )
         })
         .collect();
@@ -88,7 +73,7 @@ fn designs(info: &'static KernelInfo, count: usize, seed: u64) -> Vec<Vec<f64>> 
             let design = random_design(info, &mut rng);
             let mut row = kernel::inputs_for(&design, info).expect("kernel applies");
             match d % 11 {
-                3 | 7 => row.iter_mut().for_each(|v| *v *= rng.range(-1.5, 1.5)),
+                3 | 7 => row.iter_mut().for_each(|v| *v *= rng.uniform(-1.5, 1.5)),
                 5 => row.iter_mut().for_each(|v| *v = 0.0),
                 9 => {
                     for (v, name) in row.iter_mut().zip(info.inputs) {

@@ -4,7 +4,7 @@
 
 use std::path::Path;
 
-use crate::common::cli::{entries, f64s, json, ok, rollaxis, stderr};
+use crate::common::cli::{entries, f64s, json, ok, refused};
 use rollaxis::design_file::DEFAULT_DESIGN_TOML;
 use serde_json::Value;
 
@@ -421,24 +421,6 @@ fn csv_and_plot_are_written_together_and_match_the_json() {
         assert!(close(read("theta_x_grounded_rad"), theta[i]));
         assert_eq!(read("valid") == 1.0, inside(&b, f[i]));
     }
-}
-
-/// Runs `args` in `dir` and checks the failure contract: exit 2, every name in the message,
-/// nothing on stdout, and no file (not even a temporary one) left behind.
-fn refused(dir: &Path, args: &[&str], names: &[&str]) {
-    let before = entries(dir);
-    let o = rollaxis(dir, args);
-    let err = stderr(&o);
-    assert_eq!(o.status.code(), Some(2), "rollaxis {args:?}: {err}");
-    assert!(o.stdout.is_empty(), "nothing on stdout");
-    assert!(!err.contains("panicked"), "{err}");
-    for name in names {
-        assert!(
-            err.contains(name),
-            "rollaxis {args:?}: `{name}` not in: {err}"
-        );
-    }
-    assert_eq!(entries(dir), before, "rollaxis {args:?} left files behind");
 }
 
 #[test]

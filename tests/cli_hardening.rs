@@ -9,7 +9,9 @@ use std::io::Read;
 use std::path::Path;
 use std::process::{Command, Stdio};
 
-use crate::common::cli::{entries, ok, refused, rollaxis, stderr, stdout};
+use crate::common::cli::{
+    command, entries, example_ii_sweep, ok, refused, rollaxis, rollaxis_on_threads, stderr, stdout,
+};
 
 fn default_design() -> String {
     ok(Path::new("."), &["design", "--print-default"])
@@ -413,29 +415,10 @@ fn design_paths_are_read_with_a_bound() {
 }
 
 /// More designs than one batch on one thread, so `--time-limit 0` stops with work left.
-const SWEEP: [&str; 10] = [
-    "sweep",
-    "--preset",
-    "2",
-    "--vary",
-    "gy_m3=0.5:1.0",
-    "--vary",
-    "gz_m3=0.6:1.2",
-    "--random",
-    "60000",
-    "--out",
-];
-
 fn sweep(dir: &Path, name: &str, extra: &[&str]) -> std::process::Output {
-    let mut args = SWEEP.to_vec();
-    args.push(name);
+    let mut args = example_ii_sweep(&["--random", "60000", "--out", name]);
     args.extend(extra);
-    Command::new(env!("CARGO_BIN_EXE_rollaxis"))
-        .args(&args)
-        .current_dir(dir)
-        .env("RAYON_NUM_THREADS", "1")
-        .output()
-        .expect("runs")
+    rollaxis_on_threads(dir, 1, &args)
 }
 
 #[test]
@@ -483,12 +466,8 @@ fn resume_is_verified_and_an_incomplete_sweep_exits_3() {
 fn sigterm_leaves_a_checkpoint_to_resume() {
     let dir = tempfile::tempdir().expect("tempdir");
     let d = dir.path();
-    let mut args = SWEEP.to_vec();
-    args[8] = "4000000";
-    args.push("t.csv");
-    let child = Command::new(env!("CARGO_BIN_EXE_rollaxis"))
-        .args(&args)
-        .current_dir(d)
+    let args = example_ii_sweep(&["--random", "4000000", "--out", "t.csv"]);
+    let child = command(d, &args)
         .env("RAYON_NUM_THREADS", "1")
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())

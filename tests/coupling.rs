@@ -8,7 +8,7 @@ use proptest::prelude::*;
 use rollaxis::analysis::coupling::{
     ComplexVector6, CouplingSpectrum, coupling_at, coupling_spectrum, domain_of_validity,
 };
-use rollaxis::analysis::frf::{Complex64, ComplexVector12, FrfSettings, dynamic_stiffness};
+use rollaxis::analysis::frf::{Complex64, ComplexVector12, FrfSettings};
 use rollaxis::assembly::assemble;
 use rollaxis::model::{
     Damping, FrameMount, MountElement, MountOrientation, Position, PowertrainMount, RigidBody,
@@ -174,13 +174,7 @@ proptest! {
         let a = assemble(&system);
         let omega = std::f64::consts::TAU * f;
         let force = complex_vector(&force);
-        let Some(c) = coupling_at(&a, omega, &force) else {
-            return Err(TestCaseError::fail("D undefined at a damped frequency"));
-        };
-        let Some(direct) = dynamic_stiffness(&a, omega).lu().solve(&force) else {
-            return Err(TestCaseError::fail("Z singular at a damped frequency"));
-        };
-        let e = (c.q - direct).norm() / direct.norm();
+        let e = common::d_q0_error_vs_direct(&a, omega, &force)?;
         prop_assert!(e <= 1e-10, "relative difference {:e}", e);
     }
 

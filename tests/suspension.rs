@@ -8,7 +8,7 @@ use crate::common;
 use nalgebra::{DMatrix, SVector, Vector3};
 use proptest::prelude::*;
 use rollaxis::analysis::coupling::{coupling_at, coupling_spectrum};
-use rollaxis::analysis::frf::{self, Complex64, ComplexVector12, FrfSettings, dynamic_stiffness};
+use rollaxis::analysis::frf::{self, Complex64, ComplexVector12, FrfSettings};
 use rollaxis::analysis::modal;
 use rollaxis::assembly::{Assembled, Matrix12, assemble};
 use rollaxis::model::{MountOrientation, System, WheelSuspension};
@@ -209,13 +209,7 @@ proptest! {
         let a = assemble(&system);
         let omega = std::f64::consts::TAU * f;
         let force = ComplexVector12::from_iterator(force.iter().map(|x| Complex64::new(*x, -0.5 * x)));
-        let Some(c) = coupling_at(&a, omega, &force) else {
-            return Err(TestCaseError::fail("D undefined at a damped frequency"));
-        };
-        let Some(direct) = dynamic_stiffness(&a, omega).lu().solve(&force) else {
-            return Err(TestCaseError::fail("Z singular at a damped frequency"));
-        };
-        let e = (c.q - direct).norm() / direct.norm();
+        let e = common::d_q0_error_vs_direct(&a, omega, &force)?;
         prop_assert!(e <= 1e-10, "relative difference {:e}", e);
         let Some(torque) = coupling_at(&a, omega, &driveline(&a)) else {
             return Err(TestCaseError::fail("D undefined at a damped frequency"));

@@ -2,11 +2,8 @@
 //! thread counts, the `--top` summary against the file, condition (i) on sampled rows, Parquet
 //! against CSV, and bad input.
 
-use crate::common::cli;
-
 use std::fs;
 use std::path::Path;
-use std::process::{Command, Output};
 
 use arrow_array::{Array, Float64Array, RecordBatch, StringArray, UInt64Array};
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
@@ -15,7 +12,10 @@ use rollaxis::design::conditions::{condition_i, condition_i_scale};
 use rollaxis::design::parameters::GammaParameter;
 use rollaxis::design::presets::example_ii;
 
-use crate::common::cli::{entries, stderr, stdout};
+use crate::common::cli::{
+    self, EXAMPLE_II_SWEEP, entries, example_ii_sweep, ok_on_threads, rollaxis_on_threads, stderr,
+    stdout, sweep_json,
+};
 
 const GRID: [&str; 6] = [
     "sweep",
@@ -26,24 +26,9 @@ const GRID: [&str; 6] = [
     "--vary",
 ];
 
-fn run_with_threads(dir: &Path, threads: usize, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_rollaxis"))
-        .args(args)
-        .current_dir(dir)
-        .env("RAYON_NUM_THREADS", threads.to_string())
-        .output()
-        .expect("the rollaxis binary runs")
-}
-
-fn ok_with_threads(dir: &Path, threads: usize, args: &[&str]) -> String {
-    let o = run_with_threads(dir, threads, args);
-    assert!(o.status.success(), "rollaxis {args:?}: {}", stderr(&o));
-    stdout(&o)
-}
-
 /// A sweep stopped by `--time-limit`: incomplete, resumable, exit code 3.
 fn stopped_with_threads(dir: &Path, threads: usize, args: &[&str]) -> String {
-    let o = run_with_threads(dir, threads, args);
+    let o = rollaxis_on_threads(dir, threads, args);
     assert_eq!(
         o.status.code(),
         Some(3),
@@ -51,13 +36,6 @@ fn stopped_with_threads(dir: &Path, threads: usize, args: &[&str]) -> String {
         stderr(&o)
     );
     stdout(&o)
-}
-
-fn json(dir: &Path, args: &[&str]) -> serde_json::Value {
-    let mut all = args.to_vec();
-    all.push("--json");
-    let text = ok_with_threads(dir, 2, &all);
-    serde_json::from_str(&text).unwrap_or_else(|e| panic!("not JSON ({e}): {text}"))
 }
 
 fn grid(z_points: &str) -> Vec<String> {
@@ -99,7 +77,7 @@ fn rows_account_for_every_design_and_root() {
     let dir = tempfile::tempdir().expect("tempdir");
     let mut args = grid("31");
     args.extend(["--out".into(), "s.csv".into()]);
-    let r = json(dir.path(), &strs(&args));
+    let r = sweep_json(dir.path(), &strs(&args));
     let (header, rows) = csv(&dir.path().join("s.csv"));
     assert!(
         header.iter().any(|h| h == "omega_hz") && header.iter().any(|h| h == "lambda_rad2_per_s2")
@@ -149,20 +127,12 @@ fn shards_union_to_the_whole_sweep() {
                 "gz_m3=0.6:1.2:27",
             ]
         } else {
-            vec![
-                "sweep",
-                "--preset",
-                "2",
-                "--vary",
-                "gy_m3=0.5:1.0",
-                "--vary",
-                "gz_m3=0.6:1.2",
-            ]
+            EXAMPLE_II_SWEEP.to_vec()
         };
         let mut whole = base.clone();
         whole.extend(&sampling);
         whole.extend(["--out", "whole.csv"]);
-        ok_with_threads(dir.path(), 2, &whole);
+        ok_on_threads(dir.path(), 2, &whole);
         let mut parts = String::new();
         for k in 1..=3 {
             let name = format!("part{k}.csv");
@@ -170,7 +140,7 @@ fn shards_union_to_the_whole_sweep() {
             let mut args = base.clone();
             args.extend(&sampling);
             args.extend(["--shard", &shard, "--out", &name]);
-            ok_with_threads(dir.path(), 2, &args);
+            ok_on_threads(dir.path(), 2, &args);
             let text = fs::read_to_string(dir.path().join(&name)).expect("part");
             let body = text.split_once('\n').expect("header").1;
             assert!(!body.is_empty(), "shard {k} has rows");
@@ -188,27 +158,13 @@ fn shards_union_to_the_whole_sweep() {
 #[test]
 fn output_is_identical_on_one_and_two_threads() {
     let dir = tempfile::tempdir().expect("tempdir");
-    let base = [
-        "sweep",
-        "--preset",
-        "2",
-        "--vary",
-        "gy_m3=0.5:1.0",
-        "--vary",
-        "gz_m3=0.6:1.2",
-        "--lhs",
-        "40000",
-        "--seed",
-        "11",
-        "--top",
-        "20",
-    ];
+    let base = example_ii_sweep(&["--lhs", "40000", "--seed", "11", "--top", "20"]);
     let mut outs = Vec::new();
     for threads in [1, 2] {
         let name = format!("t{threads}.csv");
         let mut args = base.to_vec();
         args.extend(["--out", &name, "--json"]);
-        let text = ok_with_threads(dir.path(), threads, &args);
+        let text = ok_on_threads(dir.path(), threads, &args);
         let r: serde_json::Value = serde_json::from_str(&text).expect("json");
         assert_eq!(r["threads"], threads);
         outs.push((
@@ -227,7 +183,7 @@ fn top_is_the_best_feasible_rows_of_the_file() {
     let dir = tempfile::tempdir().expect("tempdir");
     let mut args = grid("41");
     args.extend(["--out", "s.csv", "--top", "15", "--bounds", "-0.5:0.6"].map(String::from));
-    let r = json(dir.path(), &strs(&args));
+    let r = sweep_json(dir.path(), &strs(&args));
     let (header, rows) = csv(&dir.path().join("s.csv"));
     let (f, om, d) = (
         column(&header, "feasible"),
@@ -310,7 +266,7 @@ fn kernel_and_numeric_rows_satisfy_condition_i() {
     let dir = tempfile::tempdir().expect("tempdir");
     let mut args = grid("11");
     args.extend(["--out", "k.csv"].map(String::from));
-    ok_with_threads(dir.path(), 2, &strs(&args));
+    ok_on_threads(dir.path(), 2, &strs(&args));
     let (header, rows) = csv(&dir.path().join("k.csv"));
     assert!(assert_condition_i(&header, &rows, 7) >= 20);
     let numeric = [
@@ -325,7 +281,7 @@ fn kernel_and_numeric_rows_satisfy_condition_i() {
         "--out",
         "n.csv",
     ];
-    ok_with_threads(dir.path(), 2, &numeric);
+    ok_on_threads(dir.path(), 2, &numeric);
     let (header, rows) = csv(&dir.path().join("n.csv"));
     assert!(assert_condition_i(&header, &rows, 1) >= 4);
 }
@@ -378,7 +334,7 @@ fn parquet_holds_the_same_rows_as_csv() {
     for out in ["s.csv", "s.parquet"] {
         let mut args = grid("13");
         args.extend(["--score".into(), "--out".into(), out.into()]);
-        ok_with_threads(dir.path(), 2, &strs(&args));
+        ok_on_threads(dir.path(), 2, &strs(&args));
     }
     let (header, rows) = csv(&dir.path().join("s.csv"));
     let schema = batches(&dir.path().join("s.parquet"))[0].schema();
@@ -397,27 +353,13 @@ fn resume_after_an_interruption_equals_an_uninterrupted_run() {
     let dir = tempfile::tempdir().expect("tempdir");
     // More designs than one batch on one thread (4 chunks of 4096), so that the time limit stops
     // the sweep with work left.
-    let base = [
-        "sweep",
-        "--preset",
-        "2",
-        "--vary",
-        "gy_m3=0.5:1.0",
-        "--vary",
-        "gz_m3=0.6:1.2",
-        "--random",
-        "60000",
-        "--seed",
-        "2",
-        "--top",
-        "5",
-    ];
+    let base = example_ii_sweep(&["--random", "60000", "--seed", "2", "--top", "5"]);
     for name in ["r.csv", "r.parquet"] {
         let whole = format!("whole-{name}");
         let mut args = base.to_vec();
         args.extend(["--out", &whole, "--json"]);
         let reference: serde_json::Value =
-            serde_json::from_str(&ok_with_threads(dir.path(), 2, &args)).expect("json");
+            serde_json::from_str(&ok_on_threads(dir.path(), 2, &args)).expect("json");
 
         let mut first = base.to_vec();
         first.extend(["--out", name, "--time-limit", "0", "--json"]);
@@ -439,7 +381,7 @@ fn resume_after_an_interruption_equals_an_uninterrupted_run() {
         let mut resume = base.to_vec();
         resume.extend(["--out", name, "--resume", "--json"]);
         let resumed: serde_json::Value =
-            serde_json::from_str(&ok_with_threads(dir.path(), 2, &resume)).expect("json");
+            serde_json::from_str(&ok_on_threads(dir.path(), 2, &resume)).expect("json");
         assert_eq!(resumed["complete"], true);
         for key in [
             "rows",
@@ -474,19 +416,7 @@ fn resume_after_an_interruption_equals_an_uninterrupted_run() {
 #[test]
 fn a_partial_file_cut_short_of_its_checkpoint_is_refused() {
     let dir = tempfile::tempdir().expect("tempdir");
-    let base = [
-        "sweep",
-        "--preset",
-        "2",
-        "--vary",
-        "gy_m3=0.5:1.0",
-        "--vary",
-        "gz_m3=0.6:1.2",
-        "--random",
-        "60000",
-        "--out",
-        "c.csv",
-    ];
+    let base = example_ii_sweep(&["--random", "60000", "--out", "c.csv"]);
     let mut first = base.to_vec();
     first.extend(["--time-limit", "0"]);
     stopped_with_threads(dir.path(), 1, &first);
@@ -495,7 +425,7 @@ fn a_partial_file_cut_short_of_its_checkpoint_is_refused() {
     fs::write(&part, &bytes[..bytes.len() / 2]).expect("truncate");
     let mut resume = base.to_vec();
     resume.push("--resume");
-    let o = run_with_threads(dir.path(), 2, &resume);
+    let o = rollaxis_on_threads(dir.path(), 2, &resume);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("--resume"), "{}", stderr(&o));
     assert!(!dir.path().join("c.csv").exists());
@@ -504,7 +434,7 @@ fn a_partial_file_cut_short_of_its_checkpoint_is_refused() {
     other[10] = "c.csv";
     other[6] = "gz_m3=0.6:1.3";
     other.push("--resume");
-    let o = run_with_threads(dir.path(), 2, &other);
+    let o = rollaxis_on_threads(dir.path(), 2, &other);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("different sweep"), "{}", stderr(&o));
 }
@@ -512,20 +442,7 @@ fn a_partial_file_cut_short_of_its_checkpoint_is_refused() {
 /// A refused sweep: exit 2, a message naming the culprit, nothing written.
 fn refused(args: &[&str], names: &[&str]) {
     let dir = tempfile::tempdir().expect("tempdir");
-    let o = run_with_threads(dir.path(), 2, args);
-    let err = stderr(&o);
-    assert_eq!(o.status.code(), Some(2), "rollaxis {args:?}: {err}");
-    assert!(!err.contains("panicked"), "{err}");
-    for name in names {
-        assert!(
-            err.contains(name),
-            "rollaxis {args:?}: `{name}` not in {err}"
-        );
-    }
-    assert!(
-        entries(dir.path()).is_empty(),
-        "rollaxis {args:?} wrote files"
-    );
+    cli::refused(dir.path(), args, names);
 }
 
 #[test]
@@ -596,7 +513,7 @@ fn bad_input_is_refused_before_anything_is_written() {
     let dir = tempfile::tempdir().expect("tempdir");
     fs::write(dir.path().join("file"), "x").expect("file");
     for out in ["file/s.csv", "."] {
-        let o = run_with_threads(
+        let o = rollaxis_on_threads(
             dir.path(),
             2,
             &[
@@ -636,6 +553,21 @@ fn top_roots(v: &serde_json::Value) -> Vec<(u64, f64, Vec<f64>)> {
         .collect()
 }
 
+/// The `--top` lists of two sweeps of the same designs: the same designs, λ and solved γ within
+/// `relative` (of γ or 1, whichever is larger).
+fn assert_same_roots(a: &serde_json::Value, b: &serde_json::Value, relative: f64) {
+    let (ra, rb) = (top_roots(a), top_roots(b));
+    assert_eq!(ra.len(), rb.len(), "{a} {b}");
+    for ((da, la, sa), (db, lb, sb)) in ra.iter().zip(&rb) {
+        assert_eq!(da, db);
+        assert!((la - lb).abs() <= relative * lb, "{la} vs {lb}");
+        assert_eq!(sa.len(), sb.len());
+        for (x, y) in sa.iter().zip(sb) {
+            assert!((x - y).abs() <= relative * y.abs().max(1.0), "{x} vs {y}");
+        }
+    }
+}
+
 /// A selection by condition and names picks the generated kernel for it; `--numeric` solves the
 /// same selection on the same designs to the same roots.
 #[test]
@@ -654,29 +586,20 @@ fn sweep_by_condition_and_solved_names_uses_the_kernel_and_the_numeric_solver_ag
         "--top",
         "20",
     ];
-    let kernel = json(dir.path(), &args);
+    let kernel = sweep_json(dir.path(), &args);
     assert_ne!(kernel["solver"], "numeric");
     let mut numeric_args = args.to_vec();
     numeric_args.push("--numeric");
-    let numeric = json(dir.path(), &numeric_args);
+    let numeric = sweep_json(dir.path(), &numeric_args);
     assert_eq!(numeric["solver"], "numeric");
-    let (k, n) = (top_roots(&kernel), top_roots(&numeric));
+    let k = top_roots(&kernel);
     assert!(k.len() >= 2, "{kernel}");
     assert_eq!(kernel["roots"], numeric["roots"]);
-    assert_eq!(k.len(), n.len());
-    for ((dk, lk, sk), (dn, ln, sn)) in k.iter().zip(&n) {
-        assert_eq!(dk, dn);
-        assert!((lk - ln).abs() <= 1e-9 * ln);
-        assert!(
-            sk.iter()
-                .zip(sn)
-                .all(|(a, b)| (a - b).abs() <= 1e-9 * b.abs().max(1.0))
-        );
-    }
+    assert_same_roots(&kernel, &numeric, 1e-9);
     // The fixed γ is the one the rows were solved with: gy_m3 = 0.8 differs from the design's.
     let mut unfixed = args.to_vec();
     unfixed.drain(5..7);
-    let other = top_roots(&json(dir.path(), &unfixed));
+    let other = top_roots(&sweep_json(dir.path(), &unfixed));
     assert!((other[0].1 - k[0].1).abs() > 1e-6 * k[0].1);
 }
 
@@ -716,9 +639,9 @@ fn tilted_mounts_sweep_a_square_selection_numerically_and_refuse_the_others_up_f
     // solver's rows.
     let mut by_selection = five.to_vec();
     by_selection.extend(["--top", "10"]);
-    let template = json(dir.path(), &by_selection);
+    let template = sweep_json(dir.path(), &by_selection);
     assert_eq!(template["solver"], "cond_i_general_plane_n4", "{template}");
-    let by_name = json(
+    let by_name = sweep_json(
         dir.path(),
         &[
             "sweep",
@@ -735,18 +658,8 @@ fn tilted_mounts_sweep_a_square_selection_numerically_and_refuse_the_others_up_f
     assert_eq!(by_name["top"], template["top"]);
     let mut numeric = five.to_vec();
     numeric.extend(["--numeric", "--top", "10"]);
-    let v = json(dir.path(), &numeric);
-    let (t, n) = (top_roots(&template), top_roots(&v));
-    assert_eq!(t.len(), n.len(), "{template} {v}");
-    for ((dt, lt, st), (dn, ln, sn)) in t.iter().zip(&n) {
-        assert_eq!(dt, dn);
-        assert!((lt - ln).abs() <= 1e-8 * ln, "{lt} vs {ln}");
-        assert!(
-            st.iter()
-                .zip(sn)
-                .all(|(a, b)| (a - b).abs() <= 1e-8 * b.abs().max(1.0))
-        );
-    }
+    let v = sweep_json(dir.path(), &numeric);
+    assert_same_roots(&template, &v, 1e-8);
     assert_eq!(v["designs_by_status"]["roots"], 2, "{v}");
     let top = v["top"].as_array().expect("top");
     assert!(!top.is_empty());

@@ -4,29 +4,13 @@
 
 use std::fs;
 use std::path::Path;
-use std::process::{Command, Output};
 
 use arrow_array::RecordBatch;
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 
-use crate::common::cli::{entries, stderr, stdout};
-
-fn run(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_rollaxis"))
-        .args(args)
-        .current_dir(dir)
-        .env("RAYON_NUM_THREADS", "2")
-        .output()
-        .expect("the rollaxis binary runs")
-}
-
-fn json(dir: &Path, args: &[&str]) -> serde_json::Value {
-    let mut all = args.to_vec();
-    all.push("--json");
-    let o = run(dir, &all);
-    assert!(o.status.success(), "rollaxis {all:?}: {}", stderr(&o));
-    serde_json::from_str(&stdout(&o)).expect("JSON")
-}
+use crate::common::cli::{
+    self, entries, example_ii_sweep, rollaxis_on_threads, stderr, stdout, sweep_json,
+};
 
 /// The file's key-value metadata.
 fn key_values(path: &Path) -> std::collections::BTreeMap<String, String> {
@@ -65,14 +49,14 @@ fn whole_and_shards(
     let whole_name = format!("whole.{ext}");
     let mut args = base.to_vec();
     args.extend(["--out", &whole_name]);
-    let whole = json(dir, &args);
+    let whole = sweep_json(dir, &args);
     let mut parts = Vec::new();
     for k in 1..=count {
         let name = format!("part{k}.{ext}");
         let shard = format!("{k}/{count}");
         let mut args = base.to_vec();
         args.extend(["--shard", &shard, "--out", &name]);
-        json(dir, &args);
+        sweep_json(dir, &args);
         parts.push(name);
     }
     (whole, parts)
@@ -107,23 +91,9 @@ fn shards_in_any_order_merge_into_the_unsharded_sweep() {
         "--top",
         "40",
     ];
-    let parquet_sweep = [
-        "sweep",
-        "--preset",
-        "2",
-        "--vary",
-        "gy_m3=0.5:1.0",
-        "--vary",
-        "gz_m3=0.6:1.2",
-        "--lhs",
-        "1001",
-        "--seed",
-        "5",
-        "--top",
-        "25",
-        "--by",
-        "score",
-    ];
+    let parquet_sweep = example_ii_sweep(&[
+        "--lhs", "1001", "--seed", "5", "--top", "25", "--by", "score",
+    ]);
     for (base, ext) in [(&csv_sweep[..], "csv"), (&parquet_sweep[..], "parquet")] {
         let (whole, parts) = whole_and_shards(d, base, ext, 4);
         let merged_name = format!("merged.{ext}");
@@ -131,7 +101,7 @@ fn shards_in_any_order_merge_into_the_unsharded_sweep() {
         // Out of order.
         args.extend([&parts[2], &parts[0], &parts[3], &parts[1]].map(String::as_str));
         args.extend(["--out", &merged_name]);
-        let merged = json(d, &args);
+        let merged = sweep_json(d, &args);
         assert_eq!(merged["parts"], 4);
         assert_eq!(merged["designs"], whole["designs"]);
         for key in KEYS {
@@ -168,7 +138,7 @@ fn shards_in_any_order_merge_into_the_unsharded_sweep() {
         }
         // The merged file is itself the one part of the whole sweep.
         let again = format!("again.{ext}");
-        let remerged = json(d, &["sweep", "merge", &merged_name, "--out", &again]);
+        let remerged = sweep_json(d, &["sweep", "merge", &merged_name, "--out", &again]);
         assert_eq!(remerged["top"], whole["top"]);
     }
     let hidden: Vec<String> = entries(d)
@@ -180,18 +150,10 @@ fn shards_in_any_order_merge_into_the_unsharded_sweep() {
 
 /// A refused merge: exit 2, a message with every fragment, no merged file.
 fn refused(dir: &Path, parts: &[&str], out: &str, fragments: &[&str]) {
-    let before = entries(dir);
     let mut args = vec!["sweep", "merge"];
     args.extend(parts);
     args.extend(["--out", out]);
-    let o = run(dir, &args);
-    let err = stderr(&o);
-    assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
-    assert!(!err.contains("panicked"), "{err}");
-    for f in fragments {
-        assert!(err.contains(f), "{args:?}: `{f}` not in {err}");
-    }
-    assert_eq!(entries(dir), before, "{args:?} changed the directory");
+    cli::refused(dir, &args, fragments);
 }
 
 #[test]
@@ -200,26 +162,14 @@ fn parts_that_do_not_make_one_sweep_are_refused() {
     let d = dir.path();
     // More designs per shard than one batch on two threads (2 × 4 chunks of 4096), so that a
     // time limit of 0 stops a shard with work left.
-    let base = [
-        "sweep",
-        "--preset",
-        "2",
-        "--vary",
-        "gy_m3=0.5:1.0",
-        "--vary",
-        "gz_m3=0.6:1.2",
-        "--random",
-        "120000",
-        "--top",
-        "3",
-    ];
+    let base = example_ii_sweep(&["--random", "120000", "--top", "3"]);
     let (_, parts) = whole_and_shards(d, &base, "csv", 3);
     let p: Vec<&str> = parts.iter().map(String::as_str).collect();
 
     // Shard 3 of another sweep (other seed).
     let mut other = base.to_vec();
     other.extend(["--seed", "9", "--shard", "3/3", "--out", "other3.csv"]);
-    json(d, &other);
+    sweep_json(d, &other);
     refused(
         d,
         &[p[0], p[1], "other3.csv"],
@@ -229,7 +179,7 @@ fn parts_that_do_not_make_one_sweep_are_refused() {
     // The same sweep in another number of shards.
     let mut halves = base.to_vec();
     halves.extend(["--shard", "2/2", "--out", "half2.csv"]);
-    json(d, &halves);
+    sweep_json(d, &halves);
     refused(d, &[p[0], "half2.csv"], "m.csv", &["half2.csv", "2/2"]);
     // Missing and repeated shards.
     refused(d, &[p[2], p[0]], "m.csv", &["shard 2/3 is missing"]);
@@ -245,7 +195,7 @@ fn parts_that_do_not_make_one_sweep_are_refused() {
         "0",
         "--json",
     ]);
-    let o = run(d, &stopped);
+    let o = rollaxis_on_threads(d, 2, &stopped);
     // An incomplete sweep exits with code 3 (and still reports).
     assert_eq!(o.status.code(), Some(3), "{stopped:?}: {}", stderr(&o));
     let report: serde_json::Value = serde_json::from_str(&stdout(&o)).expect("JSON");

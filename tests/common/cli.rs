@@ -3,10 +3,24 @@
 use std::path::Path;
 use std::process::{Command, Output};
 
+/// The binary with `args`, run in `dir`.
+pub fn command(dir: &Path, args: &[&str]) -> Command {
+    let mut command = Command::new(env!("CARGO_BIN_EXE_rollaxis"));
+    command.args(args).current_dir(dir);
+    command
+}
+
 pub fn rollaxis(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_rollaxis"))
-        .args(args)
-        .current_dir(dir)
+    command(dir, args)
+        .output()
+        .expect("the rollaxis binary runs")
+}
+
+/// Runs on `threads` rayon threads: set in the child's environment, never in this process's,
+/// which every test module shares.
+pub fn rollaxis_on_threads(dir: &Path, threads: usize, args: &[&str]) -> Output {
+    command(dir, args)
+        .env("RAYON_NUM_THREADS", threads.to_string())
         .output()
         .expect("the rollaxis binary runs")
 }
@@ -19,9 +33,8 @@ pub fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
-/// Runs and insists on success, returning stdout.
-pub fn ok(dir: &Path, args: &[&str]) -> String {
-    let o = rollaxis(dir, args);
+/// Insists on success, returning stdout.
+fn succeeded(args: &[&str], o: Output) -> String {
     assert!(
         o.status.success(),
         "rollaxis {args:?} failed ({:?}): {}",
@@ -31,10 +44,47 @@ pub fn ok(dir: &Path, args: &[&str]) -> String {
     stdout(&o)
 }
 
-pub fn json(dir: &Path, args: &[&str]) -> serde_json::Value {
-    let text = ok(dir, args);
-    serde_json::from_str(&text)
+/// Runs and insists on success, returning stdout.
+pub fn ok(dir: &Path, args: &[&str]) -> String {
+    succeeded(args, rollaxis(dir, args))
+}
+
+pub fn ok_on_threads(dir: &Path, threads: usize, args: &[&str]) -> String {
+    succeeded(args, rollaxis_on_threads(dir, threads, args))
+}
+
+fn parsed(args: &[&str], text: &str) -> serde_json::Value {
+    serde_json::from_str(text)
         .unwrap_or_else(|e| panic!("rollaxis {args:?}: not JSON ({e}):\n{text}"))
+}
+
+pub fn json(dir: &Path, args: &[&str]) -> serde_json::Value {
+    parsed(args, &ok(dir, args))
+}
+
+/// `args` and `--json` on two rayon threads (a sweep's rows do not depend on the count; the
+/// tests that compare counts choose them), parsed.
+pub fn sweep_json(dir: &Path, args: &[&str]) -> serde_json::Value {
+    let mut all = args.to_vec();
+    all.push("--json");
+    parsed(&all, &ok_on_threads(dir, 2, &all))
+}
+
+/// `rollaxis sweep` of Example II (preset 2) over γ^y and γ^z of mount 3 in their ranges,
+/// without the sampling (`--random N`, `--lhs N`) or the outputs.
+pub const EXAMPLE_II_SWEEP: [&str; 7] = [
+    "sweep",
+    "--preset",
+    "2",
+    "--vary",
+    "gy_m3=0.5:1.0",
+    "--vary",
+    "gz_m3=0.6:1.2",
+];
+
+/// [`EXAMPLE_II_SWEEP`] followed by `extra`.
+pub fn example_ii_sweep<'a>(extra: &[&'a str]) -> Vec<&'a str> {
+    EXAMPLE_II_SWEEP.iter().chain(extra).copied().collect()
 }
 
 pub fn f64s(v: &serde_json::Value) -> Vec<f64> {

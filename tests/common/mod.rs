@@ -5,6 +5,10 @@ pub mod cli;
 
 use nalgebra::{Matrix3, Rotation3, Vector3};
 use proptest::prelude::*;
+use proptest::test_runner::TestCaseError;
+use rollaxis::analysis::coupling::coupling_at;
+use rollaxis::analysis::frf::{ComplexVector12, dynamic_stiffness};
+use rollaxis::assembly::Assembled;
 use rollaxis::model::{
     Coordinates, Damping, FrameMount, MountElement, MountOrientation, Position, PowertrainMount,
     RigidBody, System, WheelSuspension, YAxisChoice,
@@ -259,4 +263,21 @@ pub fn frame_mounts_as_suspension(system: &System) -> System {
         .collect();
     on_wheels.frame_mounts.clear();
     on_wheels
+}
+
+/// The relative difference between the response through the coupling matrix, D q0 (Courteille
+/// et al. 2005), and the direct solve Z(ω)⁻¹ F; a failure where either is undefined (at a damped
+/// frequency neither should be).
+pub fn d_q0_error_vs_direct(
+    a: &Assembled,
+    omega_rad_per_s: f64,
+    force: &ComplexVector12,
+) -> Result<f64, TestCaseError> {
+    let Some(c) = coupling_at(a, omega_rad_per_s, force) else {
+        return Err(TestCaseError::fail("D undefined at a damped frequency"));
+    };
+    let Some(direct) = dynamic_stiffness(a, omega_rad_per_s).lu().solve(force) else {
+        return Err(TestCaseError::fail("Z singular at a damped frequency"));
+    };
+    Ok((c.q - direct).norm() / direct.norm())
 }
