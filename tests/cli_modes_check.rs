@@ -167,14 +167,55 @@ fn compatibility_spread_measures_how_far_mounts_disagree() {
     assert!(text.contains("Compatibility (Eq. 20)"));
 }
 
+/// The tables print what the JSON reports: the coupled system's rows (mode, frequency, energy
+/// shares that add up to the whole within rounding) with the roll mode marked, and the Rayleigh
+/// λ_TRA with Ω_TRA = √λ / 2π.
 #[test]
-fn human_tables_name_units_and_mark_the_roll_mode() {
+fn human_tables_print_the_json_values_and_mark_the_roll_mode() {
     let dir = tempfile::tempdir().expect("tempdir");
     let modes = ok(dir.path(), &["modes"]);
-    assert!(modes.contains("f [Hz]"));
-    assert!(modes.contains("TRA"));
+    let v = json(dir.path(), &["modes", "--json"]);
+    let roll = v["tra_roll_mode"].as_u64().expect("roll mode") as usize;
+    let coupled: Vec<&str> = modes
+        .lines()
+        .skip_while(|l| !l.starts_with("mode   f [Hz]"))
+        .skip(2)
+        .take_while(|l| !l.starts_with('*'))
+        .collect();
+    assert_eq!(coupled.len(), 12, "{modes}");
+    for (i, (row, f)) in coupled.iter().zip(f64s(&v["frequencies_hz"])).enumerate() {
+        let fields: Vec<&str> = row.split_whitespace().collect();
+        let mark = if i == roll { "*" } else { "" };
+        assert_eq!(fields[0], format!("{}{mark}", i + 1), "{row}");
+        assert_eq!(fields[1], format!("{f:.3}"), "{row}");
+        let shares: Vec<f64> = fields[2..].iter().map(|x| x.parse().expect("%")).collect();
+        assert_eq!(shares.len(), 12, "{row}");
+        // Twelve shares each rounded to 0.1 %.
+        assert!(
+            (shares.iter().sum::<f64>() - 100.0).abs() <= 12.0 * 0.05 + 1e-9,
+            "{row}"
+        );
+    }
+    assert!(modes.contains(&format!(
+        "* mode {}: the roll mode about the TRA (x of Γ_TRA)",
+        roll + 1
+    )));
+
     let check = ok(dir.path(), &["check"]);
-    assert!(check.contains("[rad²/s²]"));
+    let c = json(dir.path(), &["check", "--json"]);
+    let lambda = c["lambda_rayleigh_rad2_per_s2"].as_f64().expect("λ");
+    let omega_hz = c["tra_frequency_hz"].as_f64().expect("Ω");
+    assert!((omega_hz - lambda.sqrt() / std::f64::consts::TAU).abs() <= 1e-12 * omega_hz);
+    let value = |label: &str| {
+        check
+            .lines()
+            .find(|l| l.starts_with(label))
+            .and_then(|l| l.split_whitespace().last())
+            .unwrap_or_else(|| panic!("no `{label}` in:\n{check}"))
+            .to_string()
+    };
+    assert_eq!(value("λ_TRA (Rayleigh) [rad²/s²]"), format!("{lambda:.6e}"));
+    assert_eq!(value("Ω_TRA [Hz]"), format!("{omega_hz:.4}"));
     for text in [&modes, &check] {
         assert!(!text.to_lowercase().contains("nan"));
     }
