@@ -197,10 +197,22 @@ fn a_larger_tolerance_only_widens_the_domain() {
         )
     };
     let (narrow, wide) = (run("0.05"), run("0.5"));
+    assert_contract(&narrow, 141);
+    assert_contract(&wide, 141);
     let f = f64s(&narrow["frequency_hz"]);
     let (bn, bw) = (bands(&narrow), bands(&wide));
     assert!(f.iter().all(|x| !inside(&bn, *x) || inside(&bw, *x)));
     assert_eq!(narrow["grounded_model_error"], wide["grounded_model_error"]);
+    // Strictly wider: the points whose error lies between the two tolerances (there are some on
+    // this grid, so the comparison above is not vacuous) are in the wide domain only.
+    let between: Vec<f64> = optional(&narrow["grounded_model_error"])
+        .iter()
+        .zip(&f)
+        .filter(|(e, _)| e.is_some_and(|e| 0.05 < e && e <= 0.5))
+        .map(|(_, x)| *x)
+        .collect();
+    assert!(!between.is_empty(), "{narrow}");
+    assert!(between.iter().all(|x| inside(&bw, *x) && !inside(&bn, *x)));
 }
 
 #[test]

@@ -73,7 +73,15 @@ fn unknown_fields_are_refused_by_name() {
 #[test]
 fn malformed_toml_is_a_syntax_error() {
     let text = DEFAULT_DESIGN_TOML.replace("mass_kg = 73.2", "mass_kg = = 73.2");
-    syntax_message(&text);
+    let line = 1 + text
+        .lines()
+        .position(|l| l.contains("= = 73.2"))
+        .expect("the edit is in the text");
+    let message = syntax_message(&text);
+    assert!(
+        message.contains(&format!("line {line}")),
+        "line {line}: {message}"
+    );
 }
 
 #[test]
