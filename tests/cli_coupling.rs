@@ -2,11 +2,9 @@
 //! per-frequency error, D q0 against the direct solve, engine orders against the spectrum, the
 //! suspension design, atomic CSV/PNG output and bad input.
 
-mod cli_support;
-
 use std::path::Path;
 
-use cli_support::{entries, f64s, json, ok, rollaxis, stderr};
+use crate::common::cli::{entries, f64s, json, ok, refused};
 use rollaxis::design_file::DEFAULT_DESIGN_TOML;
 use serde_json::Value;
 
@@ -199,10 +197,22 @@ fn a_larger_tolerance_only_widens_the_domain() {
         )
     };
     let (narrow, wide) = (run("0.05"), run("0.5"));
+    assert_contract(&narrow, 141);
+    assert_contract(&wide, 141);
     let f = f64s(&narrow["frequency_hz"]);
     let (bn, bw) = (bands(&narrow), bands(&wide));
     assert!(f.iter().all(|x| !inside(&bn, *x) || inside(&bw, *x)));
     assert_eq!(narrow["grounded_model_error"], wide["grounded_model_error"]);
+    // Strictly wider: the points whose error lies between the two tolerances (there are some on
+    // this grid, so the comparison above is not vacuous) are in the wide domain only.
+    let between: Vec<f64> = optional(&narrow["grounded_model_error"])
+        .iter()
+        .zip(&f)
+        .filter(|(e, _)| e.is_some_and(|e| 0.05 < e && e <= 0.5))
+        .map(|(_, x)| *x)
+        .collect();
+    assert!(!between.is_empty(), "{narrow}");
+    assert!(between.iter().all(|x| inside(&bw, *x) && !inside(&bn, *x)));
 }
 
 #[test]
@@ -423,24 +433,6 @@ fn csv_and_plot_are_written_together_and_match_the_json() {
         assert!(close(read("theta_x_grounded_rad"), theta[i]));
         assert_eq!(read("valid") == 1.0, inside(&b, f[i]));
     }
-}
-
-/// Runs `args` in `dir` and checks the failure contract: exit 2, every name in the message,
-/// nothing on stdout, and no file (not even a temporary one) left behind.
-fn refused(dir: &Path, args: &[&str], names: &[&str]) {
-    let before = entries(dir);
-    let o = rollaxis(dir, args);
-    let err = stderr(&o);
-    assert_eq!(o.status.code(), Some(2), "rollaxis {args:?}: {err}");
-    assert!(o.stdout.is_empty(), "nothing on stdout");
-    assert!(!err.contains("panicked"), "{err}");
-    for name in names {
-        assert!(
-            err.contains(name),
-            "rollaxis {args:?}: `{name}` not in: {err}"
-        );
-    }
-    assert_eq!(entries(dir), before, "rollaxis {args:?} left files behind");
 }
 
 #[test]
