@@ -158,7 +158,7 @@ fn the_tour_solves_example_ii_and_writes_the_spectra_of_both_designs() {
     assert!(!roots.is_empty(), "{two}");
     let mut previous = 0.0;
     for (k, root) in roots.iter().enumerate() {
-        let lambda = root["lambda"].as_f64().expect("λ");
+        let lambda = root["lambda_rad2_per_s2"].as_f64().expect("λ");
         let omega_hz = root["omega_hz"].as_f64().expect("Ω");
         assert!(lambda > 0.0 && omega_hz > previous, "ascending in Ω_TRA");
         previous = omega_hz;
