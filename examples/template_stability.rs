@@ -7,6 +7,8 @@
 use std::fmt::Write as _;
 use std::time::Instant;
 
+use rayon::prelude::*;
+
 use rollaxis::design::template_check::{Degeneracy, Lcg, compare, random_design};
 use rollaxis::kernels::{TEMPLATE_KERNELS, TemplateInfo};
 
@@ -20,21 +22,32 @@ struct Tally {
     errors: Vec<f64>,
     failures: usize,
     refused: usize,
+    ill_conditioned: usize,
+    reference_missed: usize,
 }
 
+/// The designs are drawn in sequence (the same for a seed whatever the thread count), then
+/// compared on every core.
 fn run(info: &'static TemplateInfo, designs: usize, degeneracy: Degeneracy, seed: u64) -> Tally {
     let mut rng = Lcg(seed);
+    let drawn: Vec<_> = (0..designs)
+        .map(|_| random_design(info, &mut rng, degeneracy))
+        .collect();
+    let comparisons: Vec<_> = drawn.par_iter().map(|d| compare(d, info)).collect();
     let mut t = Tally {
         designs,
         errors: Vec::new(),
         failures: 0,
         refused: 0,
+        ill_conditioned: 0,
+        reference_missed: 0,
     };
-    for _ in 0..designs {
-        let c = compare(&random_design(info, &mut rng, degeneracy), info);
+    for c in comparisons {
         t.errors.extend(c.log10_errors);
         t.failures += usize::from(c.failed);
         t.refused += usize::from(c.refused.is_some());
+        t.ill_conditioned += c.ill_conditioned;
+        t.reference_missed += c.reference_missed;
     }
     t.errors.sort_by(f64::total_cmp);
     t
@@ -73,14 +86,18 @@ fn main() -> std::process::ExitCode {
          (two mounts 1e-6 apart in γ; one mount 1e-6 as stiff). Error: log10 of the largest \
          relative difference in λ and the solved γ between a reference root and the nearest \
          template root, over all real positive reference roots. A design fails when a reference \
-         root is not recovered to 1e-8 or the template returns a root the reference does not \
-         have; a design the template refuses (rank loss) goes to the numeric solver at run time \
+         root is not recovered to 1e-8 (or, for a root so ill-conditioned that the two roots' \
+         residuals on the assembled model allow more, to the first-order bound 2 ‖J⁻¹‖ (ρ_ref + \
+         ρ_template): counted under \"ill-conditioned\") or the template returns a root that is \
+         not one of the model; a template root the reference lacks that the assembled model \
+         confirms (residual ≤ 1e-10 of the terms, which locates it to 1e-6 to first order: a real root of the model lies there; mostly roots at γ ~ 1e4–1e5, λ ~ 1e13, that the reference drops as \"at infinity\") is counted under \
+         \"reference misses\", not as a failure. A design the template refuses (rank loss) goes to the numeric solver at run time \
          and is counted apart. Targets: median ≤ {MEDIAN_TARGET}, p99 ≤ {P99_TARGET}, failure \
          rate ≤ {FAILURE_TARGET:e}.\n",
         designs / 100
     );
     out.push_str(
-        "| kernel | solutions | template | action matrix | designs | roots | median | p99 | failure rate | refused | near-degenerate: failures / refused | targets |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+        "| kernel | solutions | template | action matrix | designs | roots | median | p99 | failure rate | refused | ill-conditioned | reference misses | near-degenerate: failures / refused | targets |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
     );
     for info in TEMPLATE_KERNELS {
         let start = Instant::now();
@@ -97,7 +114,7 @@ fn main() -> std::process::ExitCode {
             && rate <= FAILURE_TARGET;
         let _ = writeln!(
             out,
-            "| `{}` | {} | {}×{} | {}×{} | {} | {} | {} | {} | {:.1e} | {} | coincident {} / {}, soft {} / {} | {} |",
+            "| `{}` | {} | {}×{} | {}×{} | {} | {} | {} | {} | {:.1e} | {} | {} | {} | coincident {} / {}, soft {} / {} | {} |",
             info.name,
             info.solutions,
             info.template_size.0,
@@ -110,6 +127,8 @@ fn main() -> std::process::ExitCode {
             fmt(p99),
             rate,
             generic.refused,
+            generic.ill_conditioned,
+            generic.reference_missed,
             coincident.failures,
             coincident.refused,
             soft.failures,

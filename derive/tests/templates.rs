@@ -108,3 +108,50 @@ fn all_six_principal_stiffnesses_of_two_tilted_mounts_leave_one_free() {
         other => panic!("expected a positive-dimensional refusal, got {other:?}"),
     }
 }
+
+/// A finite selection whose template kernel missed the stability targets stays refused: with
+/// `unstable`, `generate` emits no kernel for it and records the measured reason and its
+/// solution count in DERIVATION.md; without `unstable` it refuses to list a finite selection as
+/// refused at all.
+#[test]
+fn an_unstable_finite_selection_is_refused_with_its_measured_reason() {
+    let name = "cond_i_same_mount_x_and_y_unstable_test";
+    let fields = r#"problem = "condition_i"
+mounts = 4
+solved = ["rx_m2", "ry_m2", "rz_m4", "ry_m4"]
+note = "test""#;
+    let reason = "measured in this test: the reason string is carried through verbatim";
+    let spec = format!("[[refused]]\nname = \"{name}\"\n{fields}\nunstable = \"{reason}\"\n");
+    let files = rollaxis_derive::generate::generate(&spec).expect("an unstable refusal generates");
+    let file = |path: &str| {
+        files
+            .iter()
+            .find(|f| f.path == path)
+            .map(|f| f.contents.clone())
+            .unwrap_or_else(|| panic!("{path} not generated"))
+    };
+    let derivation = file("generated/DERIVATION.md");
+    let kernels = file("generated/kernels.rs");
+    let (s, solved) = selection(Plane::Mounting, 4, &["rx_m2", "ry_m2", "rz_m4", "ry_m4"]);
+    let solutions = template::plan(&s.system.equations, &solved)
+        .expect("finite selection")
+        .solutions();
+    let line = derivation
+        .lines()
+        .find(|l| l.contains(reason))
+        .expect("DERIVATION.md carries the measured reason");
+    assert!(line.contains("misses the stability targets"), "{line}");
+    assert!(line.contains(&format!("{solutions} solutions")), "{line}");
+    assert!(derivation.contains(name));
+    assert!(!kernels.contains(&format!("fn {name}(")));
+    assert!(!kernels.contains(&format!("name: \"{name}\"")));
+
+    let without = format!("[[refused]]\nname = \"{name}\"\n{fields}\n");
+    let Err(err) = rollaxis_derive::generate::generate(&without) else {
+        panic!("a finite selection listed as refused without `unstable` generates");
+    };
+    assert!(
+        err.contains(name) && err.contains("make it a kernel"),
+        "{err}"
+    );
+}

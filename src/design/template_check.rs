@@ -1,7 +1,7 @@
 //! Template kernels against the numeric solver on random designs of the kernel's structure:
 //! the comparison behind `tests/template_kernels.rs` and `cargo xtask stability`.
 
-use nalgebra::Vector3;
+use nalgebra::{Vector3, Vector6};
 
 use crate::design::kernel::{self, KernelApplyError};
 use crate::design::numeric::{self, Solution};
@@ -163,13 +163,34 @@ pub struct Comparison {
     /// Per reference root: log10 of the largest relative difference in λ and the solved γ to
     /// the nearest template root (−17 for an exact match).
     pub log10_errors: Vec<f64>,
-    /// A reference root not recovered to 1e-8, or a template root the reference does not have.
+    /// A reference root not recovered to its tolerance (1e-8, or what its conditioning allows
+    /// when that is wider), or a template root that is not a root of the model.
     pub failed: bool,
     /// The template kernel refused the design (a degenerate template), with its reason.
     pub refused: Option<KernelApplyError>,
     /// Largest residual of the condition on the assembled model over the template's roots.
     pub max_residual: f64,
+    /// Reference roots so ill-conditioned that their residuals alone allow a difference above
+    /// 1e-8 (compared at that attainable accuracy instead).
+    pub ill_conditioned: usize,
+    /// Template roots the reference does not have but the assembled model confirms: residual
+    /// ≤ [`CONFIRMED_RESIDUAL`] of the terms, located to [`CONFIRMED_LOCATION`] by it (an
+    /// isolated root the path tracker lost, or dropped as "at infinity" far out).
+    pub reference_missed: usize,
 }
+
+/// A template root the reference lacks counts as confirmed when its residual pins it down to
+/// this (relative, first order): a real root of the model lies there, not the shadow of a
+/// complex pair, however far out it is (the frame's roots at γ ~ 1e5 that the reference drops
+/// as "at infinity" are determined to about 1e-7).
+pub const CONFIRMED_LOCATION: f64 = 1e-6;
+
+/// The recovery tolerance of issue 9: relative difference in λ and the solved values.
+const RECOVERED: f64 = 1e-8;
+
+/// A template root the reference lacks counts as confirmed with a model residual at most this
+/// (relative to the terms of the condition).
+pub const CONFIRMED_RESIDUAL: f64 = 1e-10;
 
 fn relative_difference(a: &Solution, b: &Solution) -> f64 {
     let scale = b.solved.iter().fold(1.0f64, |m, v| m.max(v.abs()));
@@ -180,7 +201,84 @@ fn relative_difference(a: &Solution, b: &Solution) -> f64 {
         .fold((a.lambda - b.lambda).abs() / b.lambda.abs(), f64::max)
 }
 
-/// Compares the real positive roots of both paths on `design`.
+/// The condition's residual vector on the assembled model and the size of its terms.
+fn condition(problem: Problem, a: &crate::assembly::Assembled, lambda: f64) -> (Vector6<f64>, f64) {
+    use crate::design::conditions::{
+        condition_i, condition_i_scale, frame_condition, frame_condition_scale,
+    };
+    match problem {
+        Problem::Frame => (frame_condition(a, lambda), frame_condition_scale(a, lambda)),
+        Problem::FramePrinted => crate::design::printed_frame::condition(a, lambda),
+        Problem::ConditionI | Problem::LeastSquares => {
+            (condition_i(a, lambda), condition_i_scale(a, lambda))
+        }
+    }
+}
+
+/// ‖J⁻¹‖ of root `s` in the units of [`relative_difference`] (λ relative to itself, the solved
+/// values to the largest of them and 1, residuals relative to the terms): a residual ρ leaves
+/// the root uncertain by about ‖J⁻¹‖ ρ. Central differences, exact for the quadratic residuals
+/// up to rounding, of second order for the cubic k''·r·r terms.
+fn relative_condition(design: &GammaDesign, info: &TemplateInfo, s: &Solution) -> f64 {
+    let solved = kernel::template_selection_of(info).solved;
+    let x_scale = s.solved.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+    let residual = |values: &[f64], lambda: f64| {
+        let mut d = design.clone();
+        for (p, v) in solved.iter().zip(values) {
+            d.set(*p, *v);
+        }
+        condition(
+            info.problem,
+            &crate::assembly::assemble(&d.system()),
+            lambda,
+        )
+        .0
+    };
+    let a = crate::assembly::assemble(
+        &{
+            let mut d = design.clone();
+            for (p, v) in solved.iter().zip(&s.solved) {
+                d.set(*p, *v);
+            }
+            d
+        }
+        .system(),
+    );
+    let terms = condition(info.problem, &a, s.lambda).1;
+    let n = s.solved.len();
+    let mut j = nalgebra::DMatrix::<f64>::zeros(6, n + 1);
+    for k in 0..=n {
+        let (h, scale) = if k < n {
+            (1e-5 * x_scale, x_scale)
+        } else {
+            (1e-5 * s.lambda.abs(), s.lambda.abs())
+        };
+        let mut plus = s.solved.clone();
+        let mut minus = s.solved.clone();
+        let (mut lp, mut lm) = (s.lambda, s.lambda);
+        if k < n {
+            plus[k] += h;
+            minus[k] -= h;
+        } else {
+            lp += h;
+            lm -= h;
+        }
+        let column = (residual(&plus, lp) - residual(&minus, lm)) * (scale / (2.0 * h * terms));
+        j.set_column(k, &column);
+    }
+    let smallest = j
+        .singular_values()
+        .iter()
+        .copied()
+        .fold(f64::INFINITY, f64::min);
+    1.0 / smallest
+}
+
+/// Compares the real positive roots of both paths on `design`. A reference root counts as
+/// recovered when the nearest template root is within 1e-8, or, for an ill-conditioned root,
+/// within the first-order bound 2 ‖J⁻¹‖ (ρ_ref + ρ_template) that both roots' model residuals ρ
+/// (at least one rounding unit each) allow: no solver in double precision determines such a
+/// root better, the reference included.
 pub fn compare(design: &GammaDesign, info: &'static TemplateInfo) -> Comparison {
     // The numeric solver's "no real positive root" is an empty reference set.
     let reference =
@@ -195,19 +293,56 @@ pub fn compare(design: &GammaDesign, info: &'static TemplateInfo) -> Comparison 
     let nearest = |s: &Solution, among: &[Solution]| {
         among
             .iter()
-            .map(|t| relative_difference(t, s))
-            .fold(f64::INFINITY, f64::min)
+            .map(|t| (relative_difference(t, s), t.max_residual))
+            .fold((f64::INFINITY, 0.0), |a, b| if b.0 < a.0 { b } else { a })
     };
+    let floor = |rho: f64| rho.max(f64::EPSILON);
+    let (mut missed, mut ill_conditioned) = (false, 0);
+    let mut tolerance = Vec::with_capacity(reference.len());
     let log10_errors: Vec<f64> = reference
         .iter()
-        .map(|r| nearest(r, &template).max(1e-17).log10())
+        .map(|r| {
+            let (error, rho) = nearest(r, &template);
+            let mut tol = RECOVERED;
+            if error > RECOVERED && error.is_finite() {
+                let bound = 2.0
+                    * relative_condition(design, info, r)
+                    * (floor(r.max_residual) + floor(rho));
+                if bound > RECOVERED {
+                    ill_conditioned += 1;
+                    tol = bound;
+                }
+            }
+            tolerance.push(tol);
+            missed |= error > tol;
+            error.max(1e-17).log10()
+        })
         .collect();
-    let missed = log10_errors.iter().any(|e| *e > -8.0);
-    let spurious = template.iter().any(|t| nearest(t, &reference) > 1e-8);
+    let mut spurious = false;
+    let mut reference_missed = 0;
+    for t in &template {
+        let matched = reference
+            .iter()
+            .zip(&tolerance)
+            .any(|(r, tol)| relative_difference(t, r) <= *tol);
+        if matched {
+            continue;
+        }
+        let confirmed = t.max_residual <= CONFIRMED_RESIDUAL
+            && 2.0 * relative_condition(design, info, t) * floor(t.max_residual)
+                <= CONFIRMED_LOCATION;
+        if confirmed {
+            reference_missed += 1;
+        } else {
+            spurious = true;
+        }
+    }
     Comparison {
         log10_errors,
         failed: refused.is_none() && (missed || spurious),
         refused,
         max_residual: template.iter().map(|s| s.max_residual).fold(0.0, f64::max),
+        ill_conditioned,
+        reference_missed,
     }
 }

@@ -15,6 +15,11 @@ use crate::template::system::Monomial;
 /// Unknowns a template kernel may have (solved names and λ): `MAX_TEMPLATE_UNKNOWNS`.
 const MAX_UNKNOWNS: usize = 8;
 
+/// Equations and template columns the support code has room for: `MAX_TEMPLATE_EQUATIONS`,
+/// `MAX_TEMPLATE_COLUMNS`.
+const MAX_EQUATIONS: usize = 16;
+const MAX_COLUMNS: usize = 256;
+
 /// A template kernel's tokens and registry entry.
 pub struct TemplateKernel {
     pub tokens: TokenStream,
@@ -53,6 +58,13 @@ pub fn kernel(plan: &TemplatePlan, meta: &TemplateMeta) -> Result<TemplateKernel
     if n > MAX_UNKNOWNS {
         return Err(format!(
             "{n} unknowns exceed the template capacity {MAX_UNKNOWNS}"
+        ));
+    }
+    if system.equations.len() > MAX_EQUATIONS || t.columns().len() > MAX_COLUMNS {
+        return Err(format!(
+            "{} equations or {} template columns exceed the capacity {MAX_EQUATIONS} / {MAX_COLUMNS}",
+            system.equations.len(),
+            t.columns().len()
         ));
     }
     // Coefficients in a flat order: equation-major, terms in the order of the system.
