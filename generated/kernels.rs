@@ -816,6 +816,106 @@ pub static TEMPLATE_KERNELS: &[TemplateInfo] = &[
         actions: &["ry_m2", "rz_m2"],
         eval: cond_i_mixed_stiffness_location_n4,
     },
+    TemplateInfo {
+        name: "cond_i_same_mount_x_and_y_n4",
+        problem: Problem::ConditionI,
+        n_mounts: 4,
+        general_plane: false,
+        fixed: &["rx_m1", "ry_m1", "rz_m1", "rz_m2", "rx_m3", "ry_m3", "rz_m3", "rx_m4"],
+        solved: &["rx_m2", "ry_m2", "rz_m4", "ry_m4"],
+        inputs: &[
+            "kyy_m1",
+            "kzz_m1",
+            "kyz_m1",
+            "kyy_m2",
+            "kzz_m2",
+            "kyz_m2",
+            "kyy_m3",
+            "kzz_m3",
+            "kyz_m3",
+            "kyy_m4",
+            "kzz_m4",
+            "kyz_m4",
+            "rx_m1",
+            "ry_m1",
+            "rz_m1",
+            "rz_m2",
+            "rx_m3",
+            "ry_m3",
+            "rz_m3",
+            "rx_m4",
+            "ix_g1",
+            "ixy_g1",
+            "ixz_g1",
+        ],
+        solutions: 3,
+        template_size: (22, 25),
+        actions: &["rx_m2", "ry_m2"],
+        eval: cond_i_same_mount_x_and_y_n4,
+    },
+    TemplateInfo {
+        name: "cond_i_general_plane_n5",
+        problem: Problem::ConditionI,
+        n_mounts: 5,
+        general_plane: true,
+        fixed: &[
+            "rx_m1",
+            "rz_m1",
+            "rx_m2",
+            "rx_m3",
+            "ry_m3",
+            "rz_m3",
+            "rx_m4",
+            "rx_m5",
+            "ry_m5",
+            "rz_m5",
+        ],
+        solved: &["ry_m1", "ry_m2", "rz_m2", "ry_m4", "rz_m4"],
+        inputs: &[
+            "kyy_m1",
+            "kzz_m1",
+            "kxy_m1",
+            "kxz_m1",
+            "kyz_m1",
+            "kyy_m2",
+            "kzz_m2",
+            "kxy_m2",
+            "kxz_m2",
+            "kyz_m2",
+            "kyy_m3",
+            "kzz_m3",
+            "kxy_m3",
+            "kxz_m3",
+            "kyz_m3",
+            "kyy_m4",
+            "kzz_m4",
+            "kxy_m4",
+            "kxz_m4",
+            "kyz_m4",
+            "kyy_m5",
+            "kzz_m5",
+            "kxy_m5",
+            "kxz_m5",
+            "kyz_m5",
+            "rx_m1",
+            "rz_m1",
+            "rx_m2",
+            "rx_m3",
+            "ry_m3",
+            "rz_m3",
+            "rx_m4",
+            "rx_m5",
+            "ry_m5",
+            "rz_m5",
+            "ix_g1",
+            "ixy_g1",
+            "ixz_g1",
+        ],
+        solutions: 4,
+        template_size: (70, 74),
+        actions: &["ry_m1", "ry_m2"],
+        eval: cond_i_general_plane_n5,
+    },
 ];
 /// Every generated TRA alignment kernel (Eqs. 30a–c), for dispatch by name.
 pub static ALIGNMENT_KERNELS: &[AlignmentInfo] = &[
@@ -6810,6 +6910,983 @@ static COND_I_MIXED_STIFFNESS_LOCATION_N4_TABLES: TemplateTables = TemplateTable
     stiffness_inputs: &[0, 1, 2, 3, 4, 5, 6, 7, 8],
     inertia_inputs: &[25, 26, 27],
 };
+/// Condition (i), Eq. (16a) for 4 powertrain mounts (Mounting plane) — rx and ry of the same mount multiply in (17e) and (17f) — elimination-template kernel.
+///
+/// No closed form (3 equations are nonlinear in the solved locations and at most one may be (keeping (17d) as the quadratic row)). The 5 equations (17b), (17c), (17d), (17e), (17f) have 3 solutions over C generically (Gröbner basis over Z_p, grevlex, checked over several primes and instances); template 22×25 (shifted equations × monomials: 15 excessive, 7 reducible, 3 basis), action: a fixed linear form of every unknown.
+///
+/// Non-dimensionalised (lengths by the largest fixed location, λ by k L²/I), filled, eliminated by LU with partial pivoting; the action matrix is a fixed linear form of the multiplication matrices of every unknown (one unknown may take the same value at every solution), its real eigenvalues give the real roots, its eigenvectors the unknowns; each real root gets two Newton steps on the selection's own equations and is kept only if its residual vanishes.
+///
+/// Fixed: rx_m1, ry_m1, rz_m1, rz_m2, rx_m3, ry_m3, rz_m3, rx_m4.
+///
+/// Solved: rx_m2, ry_m2, rz_m4, ry_m4, λ.
+///
+/// Inputs in order: kyy_m1 [N/m], kzz_m1 [N/m], kyz_m1 [N/m], kyy_m2 [N/m], kzz_m2 [N/m], kyz_m2 [N/m], kyy_m3 [N/m], kzz_m3 [N/m], kyz_m3 [N/m], kyy_m4 [N/m], kzz_m4 [N/m], kyz_m4 [N/m], rx_m1 [m], ry_m1 [m], rz_m1 [m], rz_m2 [m], rx_m3 [m], ry_m3 [m], rz_m3 [m], rx_m4 [m], ix_g1 [kg·m²], ixy_g1 [kg·m²], ixz_g1 [kg·m²].
+pub fn cond_i_same_mount_x_and_y_n4(
+    inputs: &[f64],
+) -> Result<TemplateSolution, KernelError> {
+    let p = check_inputs::<23>(inputs)?;
+    let raw = cond_i_same_mount_x_and_y_n4_coefficients(&p);
+    Ok(solve_template(&COND_I_SAME_MOUNT_X_AND_Y_N4_TABLES, &p, &raw))
+}
+fn cond_i_same_mount_x_and_y_n4_coefficients(p: &[f64; 23]) -> [f64; 27] {
+    let mut o = [0.0_f64; 27];
+    let mut t = [0.0_f64; 20];
+    o[0] = p[2] * p[13];
+    o[24] = p[8] * p[17];
+    o[21] = p[0] * p[14];
+    t[3] = p[3] * p[15];
+    o[8] = p[6] * p[18];
+    o[2] = o[21] + t[3] + o[8];
+    o[2] = -(o[2]);
+    o[0] = o[0] + o[24] + o[2];
+    o[2] = -(p[9]);
+    o[9] = p[1] * p[13];
+    o[15] = p[7] * p[17];
+    t[8] = p[2] * p[14];
+    o[19] = p[5] * p[15];
+    o[4] = p[8] * p[18];
+    o[4] = t[8] + o[19] + o[4];
+    o[4] = -(o[4]);
+    o[4] = o[9] + o[15] + o[4];
+    o[6] = -(p[11]);
+    o[11] = p[14] * p[14];
+    o[11] = p[0] * o[11];
+    o[13] = (-2.0) * t[8];
+    o[9] = o[9] + o[13];
+    o[13] = p[13] * o[9];
+    o[9] = p[15] * p[15];
+    o[9] = p[3] * o[9];
+    o[17] = p[17] * p[17];
+    o[17] = p[7] * o[17];
+    o[25] = (-2.0) * o[24];
+    o[8] = o[8] + o[25];
+    o[25] = p[18] * o[8];
+    o[8] = o[11] + o[13] + o[9] + o[17] + o[25];
+    o[9] = -(p[20]);
+    o[11] = p[11] * (-2.0);
+    o[13] = (-2.0) * o[19];
+    o[17] = p[12] * t[8];
+    o[25] = p[16] * p[18];
+    t[8] = p[8] * o[25];
+    t[16] = p[12] * p[13];
+    o[18] = p[1] * t[16];
+    o[15] = p[16] * o[15];
+    o[15] = o[18] + o[15];
+    o[18] = -(o[15]);
+    o[15] = o[17] + t[8] + o[18];
+    t[8] = -(p[19]);
+    o[17] = p[10] * t[8];
+    o[18] = p[11] * p[19];
+    o[20] = -(p[4]);
+    t[16] = p[2] * t[16];
+    o[24] = p[16] * o[24];
+    o[21] = p[12] * o[21];
+    o[25] = p[6] * o[25];
+    o[21] = o[21] + o[25];
+    o[25] = -(o[21]);
+    o[21] = t[16] + o[24] + o[25];
+    o[24] = p[9] * t[8];
+    o[25] = -(t[3]);
+    o[1] = p[11];
+    o[3] = p[5];
+    o[5] = p[10];
+    o[7] = p[4];
+    o[10] = p[10];
+    o[12] = p[9];
+    o[14] = p[4];
+    o[16] = p[21];
+    o[22] = p[22];
+    o[23] = o[18];
+    o[26] = p[5];
+    o
+}
+static COND_I_SAME_MOUNT_X_AND_Y_N4_TABLES: TemplateTables = TemplateTables {
+    unknowns: &[
+        UnknownKind::Length,
+        UnknownKind::Length,
+        UnknownKind::Length,
+        UnknownKind::Length,
+        UnknownKind::Lambda,
+    ],
+    term_equation: &[
+        0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 2, 2, 2, 3, 3, 3, 3, 3, 3, 4, 4, 4, 4, 4, 4,
+    ],
+    term_exponents: &[
+        [0, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 1, 0, 0, 0, 0],
+        [0, 0, 1, 0, 0, 0, 0, 0],
+        [0, 1, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 1, 0, 0, 0, 0],
+        [0, 0, 1, 0, 0, 0, 0, 0],
+        [0, 1, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 1, 0, 0, 0],
+        [0, 0, 0, 2, 0, 0, 0, 0],
+        [0, 0, 1, 1, 0, 0, 0, 0],
+        [0, 0, 2, 0, 0, 0, 0, 0],
+        [0, 1, 0, 0, 0, 0, 0, 0],
+        [0, 2, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 1, 0, 0, 0],
+        [0, 0, 0, 1, 0, 0, 0, 0],
+        [0, 0, 1, 0, 0, 0, 0, 0],
+        [1, 0, 0, 0, 0, 0, 0, 0],
+        [1, 1, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 1, 0, 0, 0],
+        [0, 0, 0, 1, 0, 0, 0, 0],
+        [0, 0, 1, 0, 0, 0, 0, 0],
+        [1, 0, 0, 0, 0, 0, 0, 0],
+        [1, 1, 0, 0, 0, 0, 0, 0],
+    ],
+    n_equations: 5,
+    n_rows: 22,
+    n_cols: 25,
+    n_elim: 22,
+    n_reducible: 7,
+    fill: &[
+        (0, 22, 0),
+        (0, 24, 1),
+        (0, 21, 2),
+        (0, 20, 3),
+        (1, 19, 0),
+        (1, 15, 1),
+        (1, 8, 2),
+        (1, 6, 3),
+        (2, 20, 0),
+        (2, 16, 1),
+        (2, 9, 2),
+        (2, 7, 3),
+        (3, 21, 0),
+        (3, 11, 1),
+        (3, 10, 2),
+        (3, 9, 3),
+        (4, 24, 0),
+        (4, 12, 1),
+        (4, 11, 2),
+        (4, 16, 3),
+        (5, 23, 0),
+        (5, 14, 1),
+        (5, 13, 2),
+        (5, 18, 3),
+        (6, 6, 0),
+        (6, 3, 1),
+        (6, 1, 2),
+        (6, 0, 3),
+        (7, 8, 0),
+        (7, 4, 1),
+        (7, 2, 2),
+        (7, 1, 3),
+        (8, 15, 0),
+        (8, 5, 1),
+        (8, 4, 2),
+        (8, 3, 3),
+        (9, 22, 4),
+        (9, 24, 5),
+        (9, 21, 6),
+        (9, 20, 7),
+        (10, 19, 4),
+        (10, 15, 5),
+        (10, 8, 6),
+        (10, 6, 7),
+        (11, 20, 4),
+        (11, 16, 5),
+        (11, 9, 6),
+        (11, 7, 7),
+        (12, 6, 4),
+        (12, 3, 5),
+        (12, 1, 6),
+        (12, 0, 7),
+        (13, 8, 4),
+        (13, 4, 5),
+        (13, 2, 6),
+        (13, 1, 7),
+        (14, 22, 8),
+        (14, 23, 9),
+        (14, 12, 10),
+        (14, 11, 11),
+        (14, 10, 12),
+        (14, 20, 13),
+        (14, 7, 14),
+        (15, 19, 8),
+        (15, 17, 9),
+        (15, 5, 10),
+        (15, 4, 11),
+        (15, 2, 12),
+        (15, 6, 13),
+        (15, 0, 14),
+        (16, 22, 15),
+        (16, 23, 16),
+        (16, 24, 17),
+        (16, 21, 18),
+        (16, 19, 19),
+        (16, 6, 20),
+        (17, 20, 15),
+        (17, 18, 16),
+        (17, 16, 17),
+        (17, 9, 18),
+        (17, 6, 19),
+        (17, 0, 20),
+        (18, 21, 15),
+        (18, 13, 16),
+        (18, 11, 17),
+        (18, 10, 18),
+        (18, 8, 19),
+        (18, 1, 20),
+        (19, 20, 21),
+        (19, 18, 22),
+        (19, 16, 23),
+        (19, 9, 24),
+        (19, 6, 25),
+        (19, 0, 26),
+        (20, 21, 21),
+        (20, 13, 22),
+        (20, 11, 23),
+        (20, 10, 24),
+        (20, 8, 25),
+        (20, 1, 26),
+        (21, 24, 21),
+        (21, 14, 22),
+        (21, 12, 23),
+        (21, 11, 24),
+        (21, 15, 25),
+        (21, 3, 26),
+    ],
+    multiplication: &[
+        Reduced::Reducible(4),
+        Reduced::Reducible(2),
+        Reduced::Reducible(0),
+        Reduced::Reducible(5),
+        Reduced::Reducible(3),
+        Reduced::Reducible(1),
+    ],
+    readout: &[
+        Reduced::Reducible(4),
+        Reduced::Reducible(5),
+        Reduced::Reducible(6),
+        Reduced::Basis(2),
+        Reduced::Basis(1),
+    ],
+    length_inputs: &[12, 13, 14, 15, 16, 17, 18, 19],
+    stiffness_inputs: &[0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11],
+    inertia_inputs: &[20, 21, 22],
+};
+/// Condition (i), Eq. (16a) for 5 powertrain mounts (General plane) — tilted mounts, five mounts, mounts 3 and 5 fixed — elimination-template kernel.
+///
+/// No closed form (3 equations are nonlinear in the solved locations and at most one may be (keeping (17d) as the quadratic row)). The 6 equations (17a), (17b), (17c), (17d), (17e), (17f) have 4 solutions over C generically (Gröbner basis over Z_p, grevlex, checked over several primes and instances); template 70×74 (shifted equations × monomials: 61 excessive, 9 reducible, 4 basis), action: a fixed linear form of every unknown.
+///
+/// Non-dimensionalised (lengths by the largest fixed location, λ by k L²/I), filled, eliminated by LU with partial pivoting; the action matrix is a fixed linear form of the multiplication matrices of every unknown (one unknown may take the same value at every solution), its real eigenvalues give the real roots, its eigenvectors the unknowns; each real root gets two Newton steps on the selection's own equations and is kept only if its residual vanishes.
+///
+/// Fixed: rx_m1, rz_m1, rx_m2, rx_m3, ry_m3, rz_m3, rx_m4, rx_m5, ry_m5, rz_m5.
+///
+/// Solved: ry_m1, ry_m2, rz_m2, ry_m4, rz_m4, λ.
+///
+/// Inputs in order: kyy_m1 [N/m], kzz_m1 [N/m], kxy_m1 [N/m], kxz_m1 [N/m], kyz_m1 [N/m], kyy_m2 [N/m], kzz_m2 [N/m], kxy_m2 [N/m], kxz_m2 [N/m], kyz_m2 [N/m], kyy_m3 [N/m], kzz_m3 [N/m], kxy_m3 [N/m], kxz_m3 [N/m], kyz_m3 [N/m], kyy_m4 [N/m], kzz_m4 [N/m], kxy_m4 [N/m], kxz_m4 [N/m], kyz_m4 [N/m], kyy_m5 [N/m], kzz_m5 [N/m], kxy_m5 [N/m], kxz_m5 [N/m], kyz_m5 [N/m], rx_m1 [m], rz_m1 [m], rx_m2 [m], rx_m3 [m], ry_m3 [m], rz_m3 [m], rx_m4 [m], rx_m5 [m], ry_m5 [m], rz_m5 [m], ix_g1 [kg·m²], ixy_g1 [kg·m²], ixz_g1 [kg·m²].
+pub fn cond_i_general_plane_n5(inputs: &[f64]) -> Result<TemplateSolution, KernelError> {
+    let p = check_inputs::<38>(inputs)?;
+    let raw = cond_i_general_plane_n5_coefficients(&p);
+    Ok(solve_template(&COND_I_GENERAL_PLANE_N5_TABLES, &p, &raw))
+}
+fn cond_i_general_plane_n5_coefficients(p: &[f64; 38]) -> [f64; 51] {
+    let mut o = [0.0_f64; 51];
+    let mut t = [0.0_f64; 35];
+    o[49] = p[13] * p[29];
+    o[28] = p[23] * p[33];
+    t[2] = p[2] * p[26];
+    o[50] = p[12] * p[30];
+    t[4] = p[22] * p[34];
+    o[0] = t[2] + o[50] + t[4];
+    o[0] = -(o[0]);
+    o[0] = o[49] + o[28] + o[0];
+    o[1] = -(p[17]);
+    o[3] = -(p[7]);
+    o[6] = p[14] * p[29];
+    o[44] = p[24] * p[33];
+    t[10] = p[0] * p[26];
+    o[39] = p[10] * p[30];
+    o[45] = p[20] * p[34];
+    o[7] = t[10] + o[39] + o[45];
+    o[7] = -(o[7]);
+    o[6] = o[6] + o[44] + o[7];
+    o[7] = -(p[15]);
+    o[9] = -(p[5]);
+    o[41] = p[11] * p[29];
+    o[30] = p[21] * p[33];
+    t[17] = p[4] * p[26];
+    o[18] = p[14] * p[30];
+    o[32] = p[24] * p[34];
+    o[12] = t[17] + o[18] + o[32];
+    o[12] = -(o[12]);
+    o[12] = o[41] + o[30] + o[12];
+    o[13] = -(p[19]);
+    o[15] = -(p[9]);
+    o[19] = p[26] * p[26];
+    o[19] = p[0] * o[19];
+    o[21] = p[30] * p[30];
+    o[21] = p[10] * o[21];
+    o[18] = (-2.0) * o[18];
+    o[41] = o[41] + o[18];
+    o[18] = p[29] * o[41];
+    o[41] = p[33] * p[33];
+    o[24] = p[21] * o[41];
+    o[26] = (-2.0) * o[44];
+    o[26] = o[45] + o[26];
+    o[26] = p[34] * o[26];
+    o[18] = o[19] + o[21] + o[18] + o[24] + o[26];
+    o[19] = -(p[35]);
+    o[21] = p[19] * (-2.0);
+    o[24] = p[9] * (-2.0);
+    o[26] = (-2.0) * t[17];
+    t[17] = -(t[2]);
+    t[27] = p[4] * p[25];
+    t[17] = t[17] + t[27];
+    t[17] = p[26] * t[17];
+    o[34] = -(p[11] * p[28]);
+    t[29] = p[13] * p[30];
+    o[34] = o[34] + t[29];
+    t[29] = p[29] * o[34];
+    o[34] = -(o[50]);
+    t[30] = p[14] * p[28];
+    o[34] = o[34] + t[30];
+    o[34] = p[30] * o[34];
+    o[30] = -(o[30]);
+    o[30] = o[32] + o[30];
+    o[32] = p[32] * o[30];
+    o[30] = -(t[4]);
+    o[28] = o[28] + o[30];
+    o[30] = p[34] * o[28];
+    o[28] = t[17] + t[29] + o[34] + o[32] + o[30];
+    o[30] = p[19] * p[31];
+    t[17] = -(p[31]);
+    o[32] = p[16] * t[17];
+    o[34] = p[9] * p[27];
+    t[29] = -(p[27]);
+    o[36] = p[6] * t[29];
+    o[38] = -(p[1] * p[25]);
+    o[48] = p[3] * p[26];
+    o[38] = o[38] + o[48];
+    o[48] = -(o[49]);
+    o[49] = o[50] + t[30] + o[48];
+    o[50] = p[29] * o[49];
+    t[30] = p[33] * t[4];
+    o[48] = -(o[45]);
+    o[49] = o[44] + o[48];
+    t[4] = p[32] * o[49];
+    o[45] = p[25] * t[10];
+    o[44] = p[28] * o[39];
+    o[48] = p[23] * o[41];
+    o[49] = o[45] + o[44] + o[48];
+    t[10] = -(o[49]);
+    o[39] = o[50] + t[30] + t[4] + t[10];
+    o[41] = p[15] * t[17];
+    o[44] = -(p[18]);
+    o[45] = p[5] * t[29];
+    o[48] = -(p[8]);
+    o[49] = t[2] + t[27];
+    o[50] = -(p[3]);
+    o[2] = p[18];
+    o[4] = p[8];
+    o[5] = p[3];
+    o[8] = p[19];
+    o[10] = p[9];
+    o[11] = p[4];
+    o[14] = p[16];
+    o[16] = p[6];
+    o[17] = p[1];
+    o[20] = p[15];
+    o[22] = p[16];
+    o[23] = p[5];
+    o[25] = p[6];
+    o[27] = p[1];
+    o[29] = p[36];
+    o[31] = o[1];
+    o[33] = p[18];
+    o[35] = o[3];
+    o[37] = p[8];
+    o[40] = p[37];
+    o[42] = o[30];
+    o[43] = p[17];
+    o[46] = o[34];
+    o[47] = p[7];
+    o
+}
+static COND_I_GENERAL_PLANE_N5_TABLES: TemplateTables = TemplateTables {
+    unknowns: &[
+        UnknownKind::Length,
+        UnknownKind::Length,
+        UnknownKind::Length,
+        UnknownKind::Length,
+        UnknownKind::Length,
+        UnknownKind::Lambda,
+    ],
+    term_equation: &[
+        0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 2, 2, 2, 2, 2, 2, 3, 3, 3, 3, 3, 3, 3, 3, 3,
+        3, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5,
+    ],
+    term_exponents: &[
+        [0, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 1, 0, 0, 0],
+        [0, 0, 0, 1, 0, 0, 0, 0],
+        [0, 0, 1, 0, 0, 0, 0, 0],
+        [0, 1, 0, 0, 0, 0, 0, 0],
+        [1, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 1, 0, 0, 0],
+        [0, 0, 0, 1, 0, 0, 0, 0],
+        [0, 0, 1, 0, 0, 0, 0, 0],
+        [0, 1, 0, 0, 0, 0, 0, 0],
+        [1, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 1, 0, 0, 0],
+        [0, 0, 0, 1, 0, 0, 0, 0],
+        [0, 0, 1, 0, 0, 0, 0, 0],
+        [0, 1, 0, 0, 0, 0, 0, 0],
+        [1, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 0, 1, 0, 0],
+        [0, 0, 0, 0, 2, 0, 0, 0],
+        [0, 0, 0, 1, 1, 0, 0, 0],
+        [0, 0, 0, 2, 0, 0, 0, 0],
+        [0, 0, 2, 0, 0, 0, 0, 0],
+        [0, 1, 1, 0, 0, 0, 0, 0],
+        [0, 2, 0, 0, 0, 0, 0, 0],
+        [1, 0, 0, 0, 0, 0, 0, 0],
+        [2, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 0, 1, 0, 0],
+        [0, 0, 0, 0, 1, 0, 0, 0],
+        [0, 0, 0, 0, 2, 0, 0, 0],
+        [0, 0, 0, 1, 0, 0, 0, 0],
+        [0, 0, 0, 1, 1, 0, 0, 0],
+        [0, 0, 1, 0, 0, 0, 0, 0],
+        [0, 0, 2, 0, 0, 0, 0, 0],
+        [0, 1, 0, 0, 0, 0, 0, 0],
+        [0, 1, 1, 0, 0, 0, 0, 0],
+        [1, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 0, 0, 0, 0],
+        [0, 0, 0, 0, 0, 1, 0, 0],
+        [0, 0, 0, 0, 1, 0, 0, 0],
+        [0, 0, 0, 1, 0, 0, 0, 0],
+        [0, 0, 0, 1, 1, 0, 0, 0],
+        [0, 0, 0, 2, 0, 0, 0, 0],
+        [0, 0, 1, 0, 0, 0, 0, 0],
+        [0, 1, 0, 0, 0, 0, 0, 0],
+        [0, 1, 1, 0, 0, 0, 0, 0],
+        [0, 2, 0, 0, 0, 0, 0, 0],
+        [1, 0, 0, 0, 0, 0, 0, 0],
+        [2, 0, 0, 0, 0, 0, 0, 0],
+    ],
+    n_equations: 6,
+    n_rows: 70,
+    n_cols: 74,
+    n_elim: 70,
+    n_reducible: 9,
+    fill: &[
+        (0, 50, 0),
+        (0, 23, 1),
+        (0, 13, 2),
+        (0, 7, 3),
+        (0, 5, 4),
+        (0, 4, 5),
+        (1, 61, 0),
+        (1, 26, 1),
+        (1, 16, 2),
+        (1, 13, 3),
+        (1, 11, 4),
+        (1, 10, 5),
+        (2, 63, 0),
+        (2, 30, 1),
+        (2, 26, 2),
+        (2, 23, 3),
+        (2, 21, 4),
+        (2, 20, 5),
+        (3, 65, 0),
+        (3, 44, 1),
+        (3, 41, 2),
+        (3, 38, 3),
+        (3, 36, 4),
+        (3, 35, 5),
+        (4, 49, 0),
+        (4, 22, 1),
+        (4, 12, 2),
+        (4, 6, 3),
+        (4, 3, 4),
+        (4, 2, 5),
+        (5, 51, 0),
+        (5, 24, 1),
+        (5, 14, 2),
+        (5, 8, 3),
+        (5, 6, 4),
+        (5, 5, 5),
+        (6, 62, 0),
+        (6, 27, 1),
+        (6, 17, 2),
+        (6, 14, 3),
+        (6, 12, 4),
+        (6, 11, 5),
+        (7, 64, 0),
+        (7, 31, 1),
+        (7, 27, 2),
+        (7, 24, 3),
+        (7, 22, 4),
+        (7, 21, 5),
+        (8, 66, 0),
+        (8, 45, 1),
+        (8, 42, 2),
+        (8, 39, 3),
+        (8, 37, 4),
+        (8, 36, 5),
+        (9, 52, 0),
+        (9, 25, 1),
+        (9, 15, 2),
+        (9, 9, 3),
+        (9, 8, 4),
+        (9, 7, 5),
+        (10, 53, 0),
+        (10, 28, 1),
+        (10, 18, 2),
+        (10, 15, 3),
+        (10, 14, 4),
+        (10, 13, 5),
+        (11, 55, 0),
+        (11, 32, 1),
+        (11, 28, 2),
+        (11, 25, 3),
+        (11, 24, 4),
+        (11, 23, 5),
+        (12, 58, 0),
+        (12, 46, 1),
+        (12, 43, 2),
+        (12, 40, 3),
+        (12, 39, 4),
+        (12, 38, 5),
+        (13, 54, 0),
+        (13, 29, 1),
+        (13, 19, 2),
+        (13, 18, 3),
+        (13, 17, 4),
+        (13, 16, 5),
+        (14, 56, 0),
+        (14, 33, 1),
+        (14, 29, 2),
+        (14, 28, 3),
+        (14, 27, 4),
+        (14, 26, 5),
+        (15, 59, 0),
+        (15, 43, 3),
+        (15, 42, 4),
+        (15, 41, 5),
+        (16, 57, 0),
+        (16, 34, 1),
+        (16, 33, 2),
+        (16, 32, 3),
+        (16, 31, 4),
+        (16, 30, 5),
+        (17, 60, 0),
+        (17, 46, 3),
+        (17, 45, 4),
+        (17, 44, 5),
+        (18, 70, 6),
+        (18, 72, 7),
+        (18, 73, 8),
+        (18, 69, 9),
+        (18, 68, 10),
+        (18, 67, 11),
+        (19, 67, 6),
+        (19, 63, 7),
+        (19, 61, 8),
+        (19, 50, 9),
+        (19, 48, 10),
+        (19, 47, 11),
+        (20, 68, 6),
+        (20, 64, 7),
+        (20, 62, 8),
+        (20, 51, 9),
+        (20, 49, 10),
+        (20, 48, 11),
+        (21, 69, 6),
+        (21, 55, 7),
+        (21, 53, 8),
+        (21, 52, 9),
+        (21, 51, 10),
+        (21, 50, 11),
+        (22, 73, 6),
+        (22, 56, 7),
+        (22, 54, 8),
+        (22, 53, 9),
+        (22, 62, 10),
+        (22, 61, 11),
+        (23, 72, 6),
+        (23, 57, 7),
+        (23, 56, 8),
+        (23, 55, 9),
+        (23, 64, 10),
+        (23, 63, 11),
+        (24, 71, 6),
+        (24, 60, 7),
+        (24, 59, 8),
+        (24, 58, 9),
+        (24, 66, 10),
+        (24, 65, 11),
+        (25, 47, 6),
+        (25, 20, 7),
+        (25, 10, 8),
+        (25, 4, 9),
+        (25, 1, 10),
+        (25, 0, 11),
+        (26, 48, 6),
+        (26, 21, 7),
+        (26, 11, 8),
+        (26, 5, 9),
+        (26, 2, 10),
+        (26, 1, 11),
+        (27, 50, 6),
+        (27, 23, 7),
+        (27, 13, 8),
+        (27, 7, 9),
+        (27, 5, 10),
+        (27, 4, 11),
+        (28, 61, 6),
+        (28, 26, 7),
+        (28, 16, 8),
+        (28, 13, 9),
+        (28, 11, 10),
+        (28, 10, 11),
+        (29, 63, 6),
+        (29, 30, 7),
+        (29, 26, 8),
+        (29, 23, 9),
+        (29, 21, 10),
+        (29, 20, 11),
+        (30, 65, 6),
+        (30, 44, 7),
+        (30, 41, 8),
+        (30, 38, 9),
+        (30, 36, 10),
+        (30, 35, 11),
+        (31, 49, 6),
+        (31, 22, 7),
+        (31, 12, 8),
+        (31, 6, 9),
+        (31, 3, 10),
+        (31, 2, 11),
+        (32, 51, 6),
+        (32, 24, 7),
+        (32, 14, 8),
+        (32, 8, 9),
+        (32, 6, 10),
+        (32, 5, 11),
+        (33, 62, 6),
+        (33, 27, 7),
+        (33, 17, 8),
+        (33, 14, 9),
+        (33, 12, 10),
+        (33, 11, 11),
+        (34, 64, 6),
+        (34, 31, 7),
+        (34, 27, 8),
+        (34, 24, 9),
+        (34, 22, 10),
+        (34, 21, 11),
+        (35, 66, 6),
+        (35, 45, 7),
+        (35, 42, 8),
+        (35, 39, 9),
+        (35, 37, 10),
+        (35, 36, 11),
+        (36, 52, 6),
+        (36, 25, 7),
+        (36, 15, 8),
+        (36, 9, 9),
+        (36, 8, 10),
+        (36, 7, 11),
+        (37, 53, 6),
+        (37, 28, 7),
+        (37, 18, 8),
+        (37, 15, 9),
+        (37, 14, 10),
+        (37, 13, 11),
+        (38, 55, 6),
+        (38, 32, 7),
+        (38, 28, 8),
+        (38, 25, 9),
+        (38, 24, 10),
+        (38, 23, 11),
+        (39, 58, 6),
+        (39, 46, 7),
+        (39, 43, 8),
+        (39, 40, 9),
+        (39, 39, 10),
+        (39, 38, 11),
+        (40, 54, 6),
+        (40, 29, 7),
+        (40, 19, 8),
+        (40, 18, 9),
+        (40, 17, 10),
+        (40, 16, 11),
+        (41, 56, 6),
+        (41, 33, 7),
+        (41, 29, 8),
+        (41, 28, 9),
+        (41, 27, 10),
+        (41, 26, 11),
+        (42, 59, 6),
+        (42, 43, 9),
+        (42, 42, 10),
+        (42, 41, 11),
+        (43, 57, 6),
+        (43, 34, 7),
+        (43, 33, 8),
+        (43, 32, 9),
+        (43, 31, 10),
+        (43, 30, 11),
+        (44, 60, 6),
+        (44, 46, 9),
+        (44, 45, 10),
+        (44, 44, 11),
+        (45, 70, 12),
+        (45, 72, 13),
+        (45, 73, 14),
+        (45, 69, 15),
+        (45, 68, 16),
+        (45, 67, 17),
+        (46, 66, 12),
+        (46, 45, 13),
+        (46, 42, 14),
+        (46, 39, 15),
+        (46, 37, 16),
+        (46, 36, 17),
+        (47, 52, 12),
+        (47, 25, 13),
+        (47, 15, 14),
+        (47, 9, 15),
+        (47, 8, 16),
+        (47, 7, 17),
+        (48, 53, 12),
+        (48, 28, 13),
+        (48, 18, 14),
+        (48, 15, 15),
+        (48, 14, 16),
+        (48, 13, 17),
+        (49, 55, 12),
+        (49, 32, 13),
+        (49, 28, 14),
+        (49, 25, 15),
+        (49, 24, 16),
+        (49, 23, 17),
+        (50, 58, 12),
+        (50, 46, 13),
+        (50, 43, 14),
+        (50, 40, 15),
+        (50, 39, 16),
+        (50, 38, 17),
+        (51, 54, 12),
+        (51, 29, 13),
+        (51, 19, 14),
+        (51, 18, 15),
+        (51, 17, 16),
+        (51, 16, 17),
+        (52, 56, 12),
+        (52, 33, 13),
+        (52, 29, 14),
+        (52, 28, 15),
+        (52, 27, 16),
+        (52, 26, 17),
+        (53, 59, 12),
+        (53, 43, 15),
+        (53, 42, 16),
+        (53, 41, 17),
+        (54, 57, 12),
+        (54, 34, 13),
+        (54, 33, 14),
+        (54, 32, 15),
+        (54, 31, 16),
+        (54, 30, 17),
+        (55, 60, 12),
+        (55, 46, 15),
+        (55, 45, 16),
+        (55, 44, 17),
+        (56, 70, 18),
+        (56, 71, 19),
+        (56, 57, 20),
+        (56, 56, 21),
+        (56, 54, 22),
+        (56, 52, 23),
+        (56, 51, 24),
+        (56, 49, 25),
+        (56, 67, 26),
+        (56, 47, 27),
+        (57, 67, 18),
+        (57, 65, 19),
+        (57, 30, 20),
+        (57, 26, 21),
+        (57, 16, 22),
+        (57, 7, 23),
+        (57, 5, 24),
+        (57, 2, 25),
+        (57, 47, 26),
+        (57, 0, 27),
+        (58, 68, 18),
+        (58, 66, 19),
+        (58, 31, 20),
+        (58, 27, 21),
+        (58, 17, 22),
+        (58, 8, 23),
+        (58, 6, 24),
+        (58, 3, 25),
+        (58, 48, 26),
+        (58, 1, 27),
+        (59, 69, 18),
+        (59, 58, 19),
+        (59, 32, 20),
+        (59, 28, 21),
+        (59, 18, 22),
+        (59, 9, 23),
+        (59, 8, 24),
+        (59, 6, 25),
+        (59, 50, 26),
+        (59, 4, 27),
+        (60, 73, 18),
+        (60, 59, 19),
+        (60, 33, 20),
+        (60, 29, 21),
+        (60, 19, 22),
+        (60, 15, 23),
+        (60, 14, 24),
+        (60, 12, 25),
+        (60, 61, 26),
+        (60, 10, 27),
+        (61, 68, 28),
+        (61, 66, 29),
+        (61, 64, 30),
+        (61, 31, 31),
+        (61, 62, 32),
+        (61, 27, 33),
+        (61, 51, 34),
+        (61, 8, 35),
+        (61, 49, 36),
+        (61, 6, 37),
+        (61, 48, 38),
+        (62, 69, 28),
+        (62, 58, 29),
+        (62, 55, 30),
+        (62, 32, 31),
+        (62, 53, 32),
+        (62, 28, 33),
+        (62, 52, 34),
+        (62, 9, 35),
+        (62, 51, 36),
+        (62, 8, 37),
+        (62, 50, 38),
+        (63, 73, 28),
+        (63, 59, 29),
+        (63, 56, 30),
+        (63, 33, 31),
+        (63, 54, 32),
+        (63, 29, 33),
+        (63, 53, 34),
+        (63, 15, 35),
+        (63, 62, 36),
+        (63, 14, 37),
+        (63, 61, 38),
+        (64, 72, 28),
+        (64, 60, 29),
+        (64, 57, 30),
+        (64, 34, 31),
+        (64, 56, 32),
+        (64, 33, 33),
+        (64, 55, 34),
+        (64, 25, 35),
+        (64, 64, 36),
+        (64, 24, 37),
+        (64, 63, 38),
+        (65, 70, 39),
+        (65, 71, 40),
+        (65, 72, 41),
+        (65, 73, 42),
+        (65, 56, 43),
+        (65, 54, 44),
+        (65, 69, 45),
+        (65, 68, 46),
+        (65, 51, 47),
+        (65, 49, 48),
+        (65, 67, 49),
+        (65, 47, 50),
+        (66, 67, 39),
+        (66, 65, 40),
+        (66, 63, 41),
+        (66, 61, 42),
+        (66, 26, 43),
+        (66, 16, 44),
+        (66, 50, 45),
+        (66, 48, 46),
+        (66, 5, 47),
+        (66, 2, 48),
+        (66, 47, 49),
+        (66, 0, 50),
+        (67, 68, 39),
+        (67, 66, 40),
+        (67, 64, 41),
+        (67, 62, 42),
+        (67, 27, 43),
+        (67, 17, 44),
+        (67, 51, 45),
+        (67, 49, 46),
+        (67, 6, 47),
+        (67, 3, 48),
+        (67, 48, 49),
+        (67, 1, 50),
+        (68, 69, 39),
+        (68, 58, 40),
+        (68, 55, 41),
+        (68, 53, 42),
+        (68, 28, 43),
+        (68, 18, 44),
+        (68, 52, 45),
+        (68, 51, 46),
+        (68, 8, 47),
+        (68, 6, 48),
+        (68, 50, 49),
+        (68, 4, 50),
+        (69, 73, 39),
+        (69, 59, 40),
+        (69, 56, 41),
+        (69, 54, 42),
+        (69, 29, 43),
+        (69, 19, 44),
+        (69, 53, 45),
+        (69, 62, 46),
+        (69, 14, 47),
+        (69, 12, 48),
+        (69, 61, 49),
+        (69, 10, 50),
+    ],
+    multiplication: &[
+        Reduced::Reducible(6),
+        Reduced::Reducible(4),
+        Reduced::Reducible(2),
+        Reduced::Reducible(0),
+        Reduced::Reducible(7),
+        Reduced::Reducible(5),
+        Reduced::Reducible(3),
+        Reduced::Reducible(1),
+    ],
+    readout: &[
+        Reduced::Reducible(6),
+        Reduced::Reducible(7),
+        Reduced::Reducible(8),
+        Reduced::Basis(3),
+        Reduced::Basis(2),
+        Reduced::Basis(1),
+    ],
+    length_inputs: &[25, 26, 27, 28, 29, 30, 31, 32, 33, 34],
+    stiffness_inputs: &[
+        0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22,
+        23, 24,
+    ],
+    inertia_inputs: &[35, 36, 37],
+};
 /// TRA alignment (30a–c) = (B7–B9) solved for tau, ixy_g2_inertial, ixz_g2_inertial — the set {τ, I_x'y'_g2, I_x'z'_g2} of Section 6.1. Inputs in order (inertial coordinates, kg·m²): iy_g1_inertial, iz_g1_inertial, ixy_g1_inertial, ixz_g1_inertial, iyz_g1_inertial, iy_g2_inertial, iz_g2_inertial, iyz_g2_inertial. 1 solution branch(es), exact; a branch is reported when it is finite. Operation count: 27 (additions 8, multiplications 16, divisions 3).
 pub fn align_tau_ixy_ixz(inputs: &[f64; 8]) -> AlignmentSolution {
     align_tau_ixy_ixz_core(inputs)
@@ -8330,6 +9407,12 @@ pub fn find_template(name: &str) -> Option<&'static TemplateInfo> {
     TEMPLATE_KERNELS.iter().find(|k| k.name == name)
 }
 
+/// Capacity of a template's equations (condition (i) has six rows).
+const MAX_TEMPLATE_EQUATIONS: usize = 16;
+
+/// Capacity of a template's columns (the widest template is 74 columns).
+const MAX_TEMPLATE_COLUMNS: usize = 256;
+
 /// A pivot below this, relative to the largest entry of the template, marks it rank deficient.
 const TEMPLATE_PIVOT_TOLERANCE: f64 = 1e-11;
 
@@ -8346,8 +9429,11 @@ const ACTION_WEIGHTS: [f64; 2] = [0.754_877_666_2, -0.569_840_291_0];
 /// An eigenvalue with |Im| above this (relative, non-dimensional) is a complex solution.
 const IMAGINARY_TOLERANCE: f64 = 1e-6;
 
-/// A polished root whose largest (normalised) residual exceeds this is not a root.
-const ROOT_RESIDUAL_TOLERANCE: f64 = 1e-8;
+/// A polished root whose residual exceeds this fraction of its equation's terms (Σ |c m(u)|) is
+/// not a root. Relative to the terms, not to the normalised coefficients: a root far out (λ
+/// 1e9 times its scale, as some frame designs have) has terms of that size, and rounding alone
+/// leaves a residual far above any absolute tolerance there.
+const ROOT_RESIDUAL_TOLERANCE: f64 = 1e-10;
 
 fn monomial_value(exponents: &[u8; MAX_TEMPLATE_UNKNOWNS], u: &[f64]) -> f64 {
     let mut v = 1.0;
@@ -8357,6 +9443,22 @@ fn monomial_value(exponents: &[u8; MAX_TEMPLATE_UNKNOWNS], u: &[f64]) -> f64 {
         }
     }
     v
+}
+
+/// Largest residual of the (scaled) equations at `u`, each relative to the sum of its terms.
+fn template_relative_residual(t: &TemplateTables, c: &[f64], u: &[f64]) -> f64 {
+    let mut f = [0.0_f64; MAX_TEMPLATE_EQUATIONS];
+    let mut terms = [0.0_f64; MAX_TEMPLATE_EQUATIONS];
+    for (k, (&eq, e)) in t.term_equation.iter().zip(t.term_exponents).enumerate() {
+        let v = c[k] * monomial_value(e, u);
+        f[usize::from(eq)] += v;
+        terms[usize::from(eq)] += v.abs();
+    }
+    f.iter()
+        .zip(&terms)
+        .take(t.n_equations)
+        .map(|(f, s)| if *s > 0.0 { f.abs() / s } else { f.abs() })
+        .fold(0.0, f64::max)
 }
 
 /// Residuals and Jacobian of the (scaled) equations at `u`.
@@ -8395,6 +9497,58 @@ fn template_newton(t: &TemplateTables, c: &[f64], u: &mut [f64]) {
             *x -= d;
         }
     }
+}
+
+/// The eigenvector of `a` for the (simple, real) eigenvalue `shift`: the null vector of
+/// a − shift·I by Gaussian elimination with complete pivoting, whose last pivot is the one that
+/// vanishes; `None` if an earlier pivot vanishes too (no simple eigenvalue). A fraction of an
+/// SVD's cost, and as accurate for a simple eigenvalue; the Newton polish refines it anyway.
+fn null_vector(a: &nalgebra::DMatrix<f64>, shift: f64) -> Option<Vec<f64>> {
+    let n = a.nrows();
+    let mut b: Vec<f64> = (0..n * n)
+        .map(|k| {
+            let (r, c) = (k / n, k % n);
+            a[(r, c)] - if r == c { shift } else { 0.0 }
+        })
+        .collect();
+    let mut column: Vec<usize> = (0..n).collect();
+    for k in 0..n.saturating_sub(1) {
+        let (mut pr, mut pc, mut best) = (k, k, -1.0);
+        for r in k..n {
+            for c in k..n {
+                if b[r * n + c].abs() > best {
+                    (pr, pc, best) = (r, c, b[r * n + c].abs());
+                }
+            }
+        }
+        if !(best > 0.0) {
+            return None;
+        }
+        for c in 0..n {
+            b.swap(k * n + c, pr * n + c);
+        }
+        for r in 0..n {
+            b.swap(r * n + k, r * n + pc);
+        }
+        column.swap(k, pc);
+        for r in k + 1..n {
+            let factor = b[r * n + k] / b[k * n + k];
+            for c in k + 1..n {
+                b[r * n + c] -= factor * b[k * n + c];
+            }
+        }
+    }
+    let mut y = vec![0.0_f64; n];
+    y[n - 1] = 1.0;
+    for k in (0..n - 1).rev() {
+        let s: f64 = (k + 1..n).map(|j| b[k * n + j] * y[j]).sum();
+        y[k] = -s / b[k * n + k];
+    }
+    let mut v = vec![0.0_f64; n];
+    for (k, &c) in column.iter().enumerate() {
+        v[c] = y[k];
+    }
+    Some(v)
 }
 
 /// The template kernel: non-dimensionalise, fill, eliminate (partial pivoting), build the
@@ -8438,7 +9592,11 @@ fn solve_template(t: &TemplateTables, p: &[f64], raw: &[f64]) -> TemplateSolutio
     for &(r, col, k) in t.fill {
         m[usize::from(r) * cols + usize::from(col)] += c[usize::from(k)];
     }
-    let scale = m.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
+    // Every entry is one coefficient (the terms of an equation are distinct monomials).
+    let scale = t
+        .fill
+        .iter()
+        .fold(0.0_f64, |a, &(_, _, k)| a.max(c[usize::from(k)].abs()));
     for col in 0..t.n_elim {
         let (best, value) = (col..rows)
             .map(|r| (r, m[r * cols + col].abs()))
@@ -8452,12 +9610,26 @@ fn solve_template(t: &TemplateTables, p: &[f64], raw: &[f64]) -> TemplateSolutio
                 m.swap(best * cols + j, col * cols + j);
             }
         }
+        // The template is sparse (each row one shifted equation): the update runs over the pivot
+        // row's nonzero entries only, which leaves every result as the dense update gives it.
         let pivot = m[col * cols + col];
-        for r in col + 1..rows {
-            let factor = m[r * cols + col] / pivot;
-            if factor != 0.0 {
-                for j in col + 1..cols {
-                    m[r * cols + j] -= factor * m[col * cols + j];
+        let mut nonzero = [0u16; MAX_TEMPLATE_COLUMNS];
+        let mut n_nonzero = 0;
+        for j in col + 1..cols {
+            if m[col * cols + j] != 0.0 {
+                nonzero[n_nonzero] = j as u16;
+                n_nonzero += 1;
+            }
+        }
+        let (top, below) = m.split_at_mut((col + 1) * cols);
+        let pivot_row = &top[col * cols..];
+        for row in below.chunks_exact_mut(cols) {
+            // Most rows have no entry in this column: test before dividing.
+            if row[col] != 0.0 {
+                let factor = row[col] / pivot;
+                for &j in &nonzero[..n_nonzero] {
+                    let j = usize::from(j);
+                    row[j] -= factor * pivot_row[j];
                 }
             }
         }
@@ -8518,17 +9690,13 @@ fn solve_template(t: &TemplateTables, p: &[f64], raw: &[f64]) -> TemplateSolutio
             out.n_complex += 1;
             continue;
         }
-        let shifted = &a - nalgebra::DMatrix::identity(n_basis, n_basis) * e.re;
-        let svd = shifted.svd(false, true);
-        let Some(vt) = svd.v_t else {
+        let Some(v) = null_vector(&a, e.re) else {
             out.rejected += 1;
             continue;
         };
-        let smallest = svd.singular_values.imin();
-        let v: Vec<f64> = vt.row(smallest).iter().copied().collect();
         // The basis ascends in grevlex: entry 0 is the monomial 1.
         let one = v[0];
-        if one.abs() < 1e-12 {
+        if one.abs() < 1e-12 * v.iter().fold(0.0_f64, |m, x| m.max(x.abs())) {
             out.rejected += 1;
             continue;
         }
@@ -8536,8 +9704,9 @@ fn solve_template(t: &TemplateTables, p: &[f64], raw: &[f64]) -> TemplateSolutio
         let mut u: Vec<f64> = t.readout.iter().map(|&r| reduced(r, &v)).collect();
         template_newton(t, &c, &mut u);
         template_newton(t, &c, &mut u);
-        let (f, _) = template_residuals(t, &c, &u);
-        if !(f.amax() <= ROOT_RESIDUAL_TOLERANCE) || !u.iter().all(|x| x.is_finite()) {
+        if !(template_relative_residual(t, &c, &u) <= ROOT_RESIDUAL_TOLERANCE)
+            || !u.iter().all(|x| x.is_finite())
+        {
             out.rejected += 1;
             continue;
         }
