@@ -58,6 +58,84 @@ fn example_ii_sensitivities_obey_the_scaling_identities_and_are_sorted() {
     }
 }
 
+/// r_g1,g2 places the powertrain mounts on the frame (Eq. 20): it is a fixed parameter of every
+/// design, with derivatives exactly zero for the powertrain condition (16a), which holds only
+/// the powertrain, and nonzero ones for the frame condition; Ω = √λ/2π ties its columns.
+#[test]
+fn the_offset_is_reported_zero_for_the_powertrain_and_nonzero_for_the_frame() {
+    for (preset, frame) in [("2", false), ("4", true)] {
+        let r = json(
+            Path::new("."),
+            &["solve", "--preset", preset, "--sensitivity", "--json"],
+        );
+        for root in r["sensitivity"]["roots"].as_array().unwrap() {
+            let lambda = root["lambda_rad2_per_s2"].as_f64().unwrap();
+            let offsets: Vec<&serde_json::Value> = root["parameters"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .filter(|p| p["name"].as_str().unwrap().ends_with("_g1g2_m"))
+                .collect();
+            assert_eq!(offsets.len(), 3, "preset {preset}");
+            for p in offsets {
+                let f = |k: &str| p[k].as_f64().unwrap();
+                assert_eq!(p["derivative"], "exact");
+                let d_omega = f("d_lambda") / (4.0 * std::f64::consts::PI * lambda.sqrt());
+                assert!((f("d_omega_hz") - d_omega).abs() <= 1e-12 * d_omega.abs());
+                let elasticity = f("value") * f("d_lambda") / (2.0 * lambda);
+                assert!((f("elasticity") - elasticity).abs() <= 1e-12 * elasticity.abs());
+                let d_solved = p["d_solved"].as_object().unwrap();
+                if !frame {
+                    assert_eq!(f("d_lambda"), 0.0, "{}", p["name"]);
+                    assert!(d_solved.values().all(|d| d.as_f64() == Some(0.0)));
+                }
+            }
+        }
+    }
+    let r = json(
+        Path::new("."),
+        &["solve", "--preset", "4", "--sensitivity", "--json"],
+    );
+    let moved = r["sensitivity"]["roots"][0]["parameters"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|p| p["name"].as_str().unwrap().ends_with("_g1g2_m"))
+        .filter(|p| p["d_lambda"].as_f64().unwrap() != 0.0)
+        .count();
+    assert!(moved > 0, "no offset moves the frame root");
+}
+
+/// A tolerance on r_g1,g2 of a powertrain design leaves Ω_TRA exactly where it is (both ways)
+/// and spreads the coupled roll mode's θx share, first order and Monte Carlo alike.
+#[test]
+fn offset_tolerances_move_the_coupled_roll_mode_but_not_the_powertrain_omega() {
+    let r = json(
+        Path::new("."),
+        &[
+            "tolerance",
+            "--preset",
+            "2",
+            "--tol",
+            "r*_g1g2=±0.002",
+            "--samples",
+            "2000",
+            "--json",
+        ],
+    );
+    assert_eq!(r["tolerances"].as_array().unwrap().len(), 3);
+    let omega = &r["omega_hz"];
+    assert_eq!(omega["first_order"]["std"].as_f64(), Some(0.0));
+    assert_eq!(omega["monte_carlo"]["std"].as_f64(), Some(0.0));
+    let roll = &r["roll_energy_fraction"];
+    let (fo, mc) = (
+        roll["first_order"]["std"].as_f64().unwrap(),
+        roll["monte_carlo"]["std"].as_f64().unwrap(),
+    );
+    assert!(fo > 0.0);
+    assert!((mc / fo - 1.0).abs() <= 0.06, "std ratio {}", mc / fo);
+}
+
 #[test]
 fn least_squares_sensitivities_are_refused_naming_the_flag() {
     refused(

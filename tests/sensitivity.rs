@@ -189,3 +189,73 @@ fn least_squares_roots_are_refused_with_the_reason() {
     let e = sensitivity::at_root(&iii.design, &iii.selection, 1.0, &[]).unwrap_err();
     assert_eq!(e, SensitivityError::LeastSquares);
 }
+
+fn offsets() -> Vec<SweepParameter> {
+    ["rx_g1g2_m", "ry_g1g2_m", "rz_g1g2_m"]
+        .iter()
+        .map(|n| n.parse().unwrap())
+        .collect()
+}
+
+#[test]
+fn frame_condition_offset_derivatives_are_nonzero_and_match_re_solved_differences() {
+    // r_g1,g2 places the powertrain mounts on the frame (Eq. 20), so the frame condition moves
+    // with it; the implicit derivative is checked against re-solved designs by both backends.
+    let ii = presets::example_ii();
+    let lowest = solver::solve(&ii.design, &ii.selection, false)
+        .unwrap()
+        .solutions[0]
+        .design
+        .clone();
+    let iv = presets::example_iv(&lowest);
+    let fixed = sensitivity::fixed_parameters(&iv.design, &iv.selection);
+    assert!(offsets().iter().all(|p| fixed.contains(p)), "{fixed:?}");
+    let (lambda, solved) = roots(&iv.design, &iv.selection, false)[0].clone();
+    let mut at = iv.design.clone();
+    for (u, v) in iv.selection.solved.iter().zip(&solved) {
+        at.set(*u, *v);
+    }
+    let s = sensitivity::at_root(&at, &iv.selection, lambda, &offsets()).unwrap();
+    let moved = s
+        .parameters
+        .iter()
+        .filter(|p| p.d_lambda != 0.0 && p.d_solved.iter().any(|d| *d != 0.0))
+        .count();
+    assert!(
+        moved > 0,
+        "no offset moves the frame root: {:?}",
+        s.parameters
+    );
+    for numeric in [false, true] {
+        let worst = compare(&iv.design, &iv.selection, numeric, &offsets());
+        assert!(
+            worst <= 1e-6,
+            "numeric {numeric}: worst relative difference {worst:e}"
+        );
+    }
+}
+
+#[test]
+fn powertrain_condition_reports_the_offset_with_exactly_zero_derivatives() {
+    // (16a) holds only the powertrain and its mounts: r_g1,g2 is reported, not left out, and its
+    // derivatives vanish exactly (the perturbed residual is the same number).
+    let ii = presets::example_ii();
+    let fixed = sensitivity::fixed_parameters(&ii.design, &ii.selection);
+    assert!(offsets().iter().all(|p| fixed.contains(p)), "{fixed:?}");
+    let (lambda, solved) = roots(&ii.design, &ii.selection, false)[0].clone();
+    let mut at = ii.design.clone();
+    for (u, v) in ii.selection.solved.iter().zip(&solved) {
+        at.set(*u, *v);
+    }
+    let s = sensitivity::at_root(&at, &ii.selection, lambda, &fixed).unwrap();
+    for p in s
+        .parameters
+        .iter()
+        .filter(|p| offsets().contains(&p.parameter))
+    {
+        assert_eq!(p.d_lambda, 0.0, "{}", p.parameter);
+        assert!(p.d_solved.iter().all(|d| *d == 0.0), "{}", p.parameter);
+    }
+    // And a parameter of the powertrain does move the root, so the zeros are not the solve's.
+    assert!(s.parameters.iter().any(|p| p.d_lambda != 0.0));
+}

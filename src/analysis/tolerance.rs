@@ -152,7 +152,7 @@ fn matches_part(pattern: &str, part: &str) -> bool {
 }
 
 /// The units that end parameter names; a pattern may leave them out (`k*_m*`).
-const UNITS: [&str; 3] = ["_n_per_m", "_deg", "_kg_m2"];
+const UNITS: [&str; 4] = ["_n_per_m", "_deg", "_kg_m2", "_m"];
 
 /// A pattern matches a name part by part (parts separated by `_`, `*` never crosses one), the
 /// whole name or the name without its unit: `k*_m*` is every stiffness of a powertrain mount,
@@ -303,7 +303,10 @@ fn with(design: &GammaDesign, p: SweepParameter, v: f64) -> GammaDesign {
 
 fn spread(samples: &[f64]) -> (Spread, f64) {
     let n = samples.len() as f64;
-    let mean = samples.iter().sum::<f64>() / n;
+    // Two passes: the correction takes out the rounding of the plain sum, so that identical
+    // samples (a response no toleranced parameter moves) have their own value as mean, std 0.
+    let first = samples.iter().sum::<f64>() / n;
+    let mean = first + samples.iter().map(|v| v - first).sum::<f64>() / n;
     let var = samples.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0).max(1.0);
     let rms = (samples.iter().map(|v| v * v).sum::<f64>() / n).sqrt();
     (
@@ -436,6 +439,9 @@ mod tests {
         assert!(matches("k*_b*_n_per_m", "kx_b1_n_per_m"));
         assert!(matches("i*1_kg_m2", "ixy1_kg_m2"));
         assert!(!matches("i*1", "ixy2_kg_m2"));
+        assert!(matches("r*_g1g2", "rz_g1g2_m"));
+        assert!(matches("ry_g1g2_m", "ry_g1g2_m"));
+        assert!(!matches("r*_g1g2", "kz_m2_n_per_m"));
     }
 
     #[test]

@@ -249,6 +249,16 @@ pub fn run(loaded: &Loaded, args: &ToleranceArgs) -> Result<ToleranceReport, Cli
     })
 }
 
+/// Monte Carlo spread over first-order spread; `—` where first order has none (a response that
+/// no toleranced parameter moves, such as Ω_TRA of the powertrain condition under r_g1,g2).
+fn spread_ratio(monte_carlo: f64, first_order: f64) -> String {
+    if first_order > 0.0 {
+        format!("{:.3}", monte_carlo / first_order)
+    } else {
+        "—".to_string()
+    }
+}
+
 pub fn render(r: &ToleranceReport) -> String {
     let mut out = format!(
         "{}: root {} of the {} condition ({}), {} parameter(s) uniform within their tolerance, \
@@ -276,7 +286,7 @@ pub fn render(r: &ToleranceReport) -> String {
             format!("{:.6e} ± {:.3e}", s.first_order.mean, s.first_order.std),
             format!("{:.6e} ± {:.3e}", s.monte_carlo.mean, s.monte_carlo.std),
             format!("{:.4e} … {:.4e}", s.monte_carlo.p05, s.monte_carlo.p95),
-            format!("{:.3}", s.monte_carlo.std / s.first_order.std),
+            spread_ratio(s.monte_carlo.std, s.first_order.std),
         ]);
     };
     row(&mut t, "Ω_TRA [Hz]", &r.omega_hz);
@@ -291,8 +301,8 @@ pub fn render(r: &ToleranceReport) -> String {
             r.residual.monte_carlo.p05, r.residual.monte_carlo.p95
         ),
         format!(
-            "{:.3} (RMS)",
-            r.residual.monte_carlo.rms / r.residual.first_order.std
+            "{} (RMS)",
+            spread_ratio(r.residual.monte_carlo.rms, r.residual.first_order.std)
         ),
     ]);
     out.push_str(&t.to_string());

@@ -1,12 +1,14 @@
 //! Any named design parameter (a location γ, a principal stiffness, a mounting-plane angle, an
-//! inertia entry: the names of `sweep --vary`) read and set on a design in γ, in place. Mounts
+//! inertia entry, a component of r_g1,g2: the names of `sweep --vary`) read and set on a design
+//! in γ, in place. Mounts
 //! keep their γ, so their locations in Γ_TRA stay put; an inertia entry of the powertrain then
 //! turns Γ_TRA (Eq. 3) and the mounts with it, which is what "holding the layout" means for the
 //! decoupling conditions, written in Γ_TRA.
 
 use crate::design::parameters::{GammaDesign, MountSet};
-use crate::model::{MountOrientation, RigidBody};
+use crate::model::{MountOrientation, Position, RigidBody};
 use crate::sweep::parameter::{Body, InertiaEntry, SweepParameter};
+use crate::transform::TraFrame;
 
 fn body(design: &GammaDesign, b: Body) -> &RigidBody {
     match b {
@@ -20,7 +22,13 @@ fn inertia_sign(e: InertiaEntry) -> f64 {
     if e.is_moment() { 1.0 } else { -1.0 }
 }
 
-/// The design's value of `p` (γ, N/m, degrees, kg·m²); `None` when the design has no such
+/// r_g1,g2 in the design's Γ_TRA, whichever coordinates the design file gave it in.
+fn offset_tra_m(design: &GammaDesign) -> nalgebra::Vector3<f64> {
+    let s = &design.base;
+    TraFrame::from_inertia(&s.powertrain.inertia_kg_m2, s.y_axis).position_in_tra(&s.r_g1_g2)
+}
+
+/// The design's value of `p` (γ, N/m, degrees, kg·m², m); `None` when the design has no such
 /// parameter (no such mount, or an angle of a mount aligned with the inertial axes).
 pub fn get(design: &GammaDesign, p: SweepParameter) -> Option<f64> {
     match p {
@@ -34,6 +42,7 @@ pub fn get(design: &GammaDesign, p: SweepParameter) -> Option<f64> {
         SweepParameter::Inertia(e) => {
             Some(inertia_sign(e) * body(design, e.body).inertia_kg_m2[(e.row, e.col)])
         }
+        SweepParameter::Offset { axis } => Some(offset_tra_m(design)[axis]),
     }
 }
 
@@ -60,11 +69,19 @@ pub fn set(design: &mut GammaDesign, p: SweepParameter, value: f64) -> Option<()
             body.inertia_kg_m2[(e.col, e.row)] = entry;
             Some(())
         }
+        // Written in Γ_TRA: the powertrain mounts stay put on the powertrain (`GammaDesign::system`
+        // places them from it), so only where they sit on the frame moves (Eq. 20).
+        SweepParameter::Offset { axis } => {
+            let mut r = offset_tra_m(design);
+            r[axis] = value;
+            design.base.r_g1_g2 = Position::tra(r);
+            Some(())
+        }
     }
 }
 
 /// Every parameter of `design` by name: γ, principal stiffnesses and angles of each mount of
-/// both sets, and the six inertia entries of each body.
+/// both sets, the six inertia entries of each body and the three components of r_g1,g2.
 pub fn all(design: &GammaDesign) -> Vec<SweepParameter> {
     use crate::design::parameters::{GammaParameter, PrincipalStiffness};
     let mut out = Vec::new();
@@ -88,20 +105,26 @@ pub fn all(design: &GammaDesign) -> Vec<SweepParameter> {
             out.push(SweepParameter::Inertia(InertiaEntry { body: b, row, col }));
         }
     }
+    out.extend((0..3).map(|axis| SweepParameter::Offset { axis }));
     out.retain(|p| get(design, *p).is_some());
     out
 }
 
 /// Whether the decoupling residual K e4 − λ M e4 is a polynomial of degree ≤ 2 in `p` alone
-/// (Eq. 9: Eᵀ K E quadratic in one mount's location; Eq. 5: K_mi linear in its principal
+/// (Eq. 9: Eᵀ K E quadratic in one mount's location, and so in r_g1,g2, which shifts every
+/// powertrain mount's location on the frame, Eq. 20; Eq. 5: K_mi linear in its principal
 /// stiffnesses), so that a central difference gives its derivative exactly. Angles enter
 /// through sines and cosines, inertia entries through Γ_TRA (Eq. 3).
 pub fn residual_is_quadratic(p: SweepParameter) -> bool {
-    matches!(p, SweepParameter::Gamma(_) | SweepParameter::Stiffness(_))
+    matches!(
+        p,
+        SweepParameter::Gamma(_) | SweepParameter::Stiffness(_) | SweepParameter::Offset { .. }
+    )
 }
 
 /// A step for differences in `p`: a thousandth of its size, with a floor in its own unit (γ of
-/// order one, a tenth of a degree, a thousandth of the body's largest moment for a product).
+/// order one, a tenth of a degree, a thousandth of the body's largest moment for a product, a
+/// tenth of a millimetre for r_g1,g2).
 pub fn step(design: &GammaDesign, p: SweepParameter, value: f64) -> f64 {
     let floor = match p {
         SweepParameter::Gamma(_) => 1.0,
@@ -111,6 +134,7 @@ pub fn step(design: &GammaDesign, p: SweepParameter, value: f64) -> f64 {
             let m = body(design, e.body).inertia_kg_m2;
             m[(0, 0)].max(m[(1, 1)]).max(m[(2, 2)])
         }
+        SweepParameter::Offset { .. } => 0.1,
     };
     1e-3 * value.abs().max(floor)
 }

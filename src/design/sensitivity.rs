@@ -7,7 +7,8 @@
 //!
 //! with ∂F/∂λ = −M e4. F has six rows and n + 1 unknowns; the rows are consistent at a root (the
 //! perturbed design has a nearby root), so the least-squares solution is the derivative. F is a
-//! polynomial of degree ≤ 2 in each location and linear in each stiffness (Eqs. 5, 9), so a
+//! polynomial of degree ≤ 2 in each location and in r_g1,g2 and linear in each stiffness (Eqs. 5,
+//! 9, 20), so a
 //! central difference gives ∂F/∂u and ∂F/∂p exactly (up to rounding) at any step; angles and
 //! inertia entries enter through sines, cosines and Γ_TRA (Eq. 3) and get a Richardson-extrapolated
 //! central difference (error O(h⁴)). Generated sensitivity kernels can later supply the same
@@ -42,7 +43,7 @@ impl Method {
 /// The description of the method, for reports.
 pub const METHOD: &str = "implicit differentiation of K e4 − λ M e4 = 0 on the assembled model: \
      ∂(u, λ)/∂p = −[∂F/∂u ∂F/∂λ]⁺ ∂F/∂p, ∂F/∂u and ∂F/∂p by central differences, exact for \
-     locations and stiffnesses (F quadratic in each), Richardson-extrapolated for angles and \
+     locations, stiffnesses and r_g1,g2 (F quadratic in each), Richardson-extrapolated for angles and \
      inertia entries";
 
 /// The derivatives of one root with respect to one fixed parameter.
@@ -112,7 +113,9 @@ pub fn as_parameter(u: Unknown) -> SweepParameter {
 
 /// The fixed parameters a selection's condition depends on: every parameter of the design that
 /// is not solved; for the powertrain condition (16a) only those of the powertrain and its mounts
-/// (the frame does not enter it).
+/// (the frame does not enter it), and r_g1,g2: (16a) does not depend on it either, and its
+/// derivatives, exactly zero, are reported rather than left out, since it is named in every
+/// design and does move the coupled 12-DOF roll mode.
 pub fn fixed_parameters(design: &GammaDesign, selection: &Selection) -> Vec<SweepParameter> {
     let solved: Vec<SweepParameter> = selection.solved.iter().map(|u| as_parameter(*u)).collect();
     let powertrain_only = selection.condition == Condition::Powertrain;
@@ -123,6 +126,7 @@ pub fn fixed_parameters(design: &GammaDesign, selection: &Selection) -> Vec<Swee
             !powertrain_only
                 || match p {
                     SweepParameter::Inertia(e) => e.body == Body::Powertrain,
+                    SweepParameter::Offset { .. } => true,
                     other => {
                         other.mount().map(|(s, _)| s) != Some(MountSet::Frame)
                             && other.gamma().map(|g| g.set) != Some(MountSet::Frame)

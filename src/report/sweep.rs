@@ -112,6 +112,7 @@ fn check_axis_range(axis: &Axis) -> Result<(), ReportError> {
             SweepParameter::Angle { .. } => plausible::ANGLE_DEG.check_magnitude(v),
             SweepParameter::Inertia(e) if e.is_moment() => plausible::INERTIA_KG_M2.check(v),
             SweepParameter::Inertia(_) => plausible::INERTIA_KG_M2.check_magnitude(v),
+            SweepParameter::Offset { .. } => plausible::POSITION_M.check_magnitude(v),
         }
     };
     for v in [axis.lo, axis.hi] {

@@ -88,7 +88,11 @@ impl Direct {
         let moves_powertrain = swept.iter().any(|p| {
             p.gamma().map(|g| g.set).or(p.mount().map(|(set, _)| set)) == Some(MountSet::Powertrain)
         });
-        if variation.changes_inertia() || (known_column && moves_powertrain) {
+        // r_g1,g2 reaches its own inputs and every K_g2,m column: the full path assembles them.
+        let moves_offset = swept
+            .iter()
+            .any(|p| matches!(p, SweepParameter::Offset { .. }));
+        if variation.changes_inertia() || moves_offset || (known_column && moves_powertrain) {
             return None;
         }
         let locations = swept

@@ -1,5 +1,6 @@
 //! What a sweep can vary, by name: a mount location γ (Eq. 25), a principal stiffness of a mount
-//! element, a mounting-plane angle (Eq. 24), or an entry of a body's inertia matrix (Eq. 2b). The
+//! element, a mounting-plane angle (Eq. 24), an entry of a body's inertia matrix (Eq. 2b), or a
+//! component of r_g1,g2, the offset between the two bodies' reference points (Eq. 14). The
 //! names of the dimensional parameters end in their unit, so that a sweep file's header names it,
 //! and never match a kernel input name (`kyy_m1`, `ix_g1` are entries in Γ_TRA, not these).
 
@@ -45,10 +46,14 @@ pub enum SweepParameter {
     Angle { set: MountSet, mount: usize },
     /// An inertia entry of body 1 (powertrain) or 2 (frame) in kg·m²: `ix1_kg_m2`, `ixy2_kg_m2`.
     Inertia(InertiaEntry),
+    /// A component of r_g1,g2 in Γ_TRA in metres (Eqs. 14, 20): where the powertrain mounts sit
+    /// on the frame, `rx_g1g2_m`.
+    Offset { axis: usize },
 }
 
 const ANGLE_UNIT: &str = "_deg";
 const INERTIA_UNIT: &str = "_kg_m2";
+const OFFSET_SUFFIX: &str = "_g1g2_m";
 
 impl SweepParameter {
     /// The mount a stiffness or angle belongs to.
@@ -56,7 +61,9 @@ impl SweepParameter {
         match *self {
             SweepParameter::Stiffness(k) => Some((k.set, k.mount)),
             SweepParameter::Angle { set, mount } => Some((set, mount)),
-            SweepParameter::Gamma(_) | SweepParameter::Inertia(_) => None,
+            SweepParameter::Gamma(_)
+            | SweepParameter::Inertia(_)
+            | SweepParameter::Offset { .. } => None,
         }
     }
 
@@ -79,7 +86,9 @@ impl SweepParameter {
         match self {
             SweepParameter::Stiffness(_) => true,
             SweepParameter::Inertia(e) => e.is_moment(),
-            SweepParameter::Gamma(_) | SweepParameter::Angle { .. } => false,
+            SweepParameter::Gamma(_)
+            | SweepParameter::Angle { .. }
+            | SweepParameter::Offset { .. } => false,
         }
     }
 }
@@ -104,6 +113,7 @@ impl fmt::Display for SweepParameter {
                 };
                 write!(f, "i{axes}{body}{INERTIA_UNIT}")
             }
+            SweepParameter::Offset { axis } => write!(f, "r{}{OFFSET_SUFFIX}", AXES[axis]),
         }
     }
 }
@@ -111,8 +121,9 @@ impl fmt::Display for SweepParameter {
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 #[error(
     "`{name}` is not a design parameter: expected a location γ (gy_m2, gz_b4), a principal \
-     stiffness in N/m (kx_m2_n_per_m), a mounting-plane angle in degrees (phix_m2_deg) or an \
-     inertia entry of body 1 or 2 in kg·m² (ix1_kg_m2, ixy2_kg_m2)"
+     stiffness in N/m (kx_m2_n_per_m), a mounting-plane angle in degrees (phix_m2_deg), an \
+     inertia entry of body 1 or 2 in kg·m² (ix1_kg_m2, ixy2_kg_m2) or a component of r_g1,g2 \
+     in Γ_TRA in metres (rx_g1g2_m)"
 )]
 pub struct SweepParameterError {
     pub name: String,
@@ -145,6 +156,16 @@ fn inertia(name: &str) -> Option<SweepParameter> {
     Some(SweepParameter::Inertia(InertiaEntry { body, row, col }))
 }
 
+fn offset(name: &str) -> Option<SweepParameter> {
+    let axis_name = name.strip_prefix('r')?.strip_suffix(OFFSET_SUFFIX)?;
+    let mut chars = axis_name.chars();
+    let a = axis(chars.next()?)?;
+    chars
+        .next()
+        .is_none()
+        .then_some(SweepParameter::Offset { axis: a })
+}
+
 impl FromStr for SweepParameter {
     type Err = SweepParameterError;
 
@@ -156,6 +177,7 @@ impl FromStr for SweepParameter {
             .map(SweepParameter::Stiffness)
             .or_else(|| angle(name))
             .or_else(|| inertia(name))
+            .or_else(|| offset(name))
             .ok_or_else(|| SweepParameterError {
                 name: name.to_string(),
             })
@@ -183,6 +205,9 @@ mod tests {
                 names.push(format!("i{axes}{body}_kg_m2"));
             }
         }
+        for a in AXES {
+            names.push(format!("r{a}_g1g2_m"));
+        }
         let mut parsed = Vec::new();
         for name in &names {
             let p: SweepParameter = name.parse().unwrap_or_else(|e| panic!("{e}"));
@@ -208,6 +233,9 @@ mod tests {
             "phiy_m1_deg",
             "phix_m1",
             "k24_g2m",
+            "rx_g1g2",
+            "rxy_g1g2_m",
+            "rw_g1g2_m",
             "",
         ] {
             assert!(bad.parse::<SweepParameter>().is_err(), "{bad}");

@@ -5,6 +5,7 @@
 //! swept γ are relative to the rebuilt design.
 
 use crate::design::parameters::{GammaDesign, MountSet, PrincipalStiffness};
+use crate::design::perturb;
 use crate::model::{MountElement, MountOrientation, RigidBody, System};
 use crate::sweep::evaluator::Status;
 use crate::sweep::feasibility::prism_lengths_m;
@@ -110,7 +111,7 @@ impl Variation {
                         return Err(VariationError::NoAngle(*p));
                     }
                 }
-                SweepParameter::Inertia(_) => {}
+                SweepParameter::Inertia(_) | SweepParameter::Offset { .. } => {}
             }
         }
         Ok(Self {
@@ -179,6 +180,9 @@ impl Variation {
             match (p.gamma(), p.mount()) {
                 (Some(g), _) => {
                     design.set(g, *v);
+                }
+                (None, None) if matches!(p, SweepParameter::Offset { .. }) => {
+                    perturb::set(&mut design, *p, *v);
                 }
                 (None, Some((set, mount))) => {
                     if let Some(element) = element_mut(&mut design.base, set, mount) {
