@@ -24,8 +24,9 @@ fn cases(var: &str, default: u32) -> u32 {
         .unwrap_or(default)
 }
 
-/// Values that break parsers and physics: zero, signs, extremes, non-numbers, wrong types.
-const NASTY: [&str; 22] = [
+/// Values that break parsers and physics: zero, signs, extremes, non-numbers, wrong types, and
+/// specs of `tolerance` and `optimize` that are well formed but out of range or unknown.
+const NASTY: [&str; 28] = [
     "0",
     "-0.0",
     "-1",
@@ -48,6 +49,12 @@ const NASTY: [&str; 22] = [
     "-",
     "''",
     "\"\"",
+    "gy_m*=±1e308",
+    "k*_m*=±100%",
+    "r*_g1g2=±1e3",
+    "peak:theta_q",
+    "1:0",
+    "rz_g1g2_m=-1e308:1e308",
 ];
 
 #[derive(Debug, Clone)]
@@ -195,8 +202,9 @@ proptest! {
     }
 }
 
-/// Valid command lines, each with the outputs it may write.
-const COMMANDS: [&[&str]; 9] = [
+/// Valid command lines, each with the outputs it may write; `tolerance` and `optimize` with
+/// small counts, so that a case costs about what the others do.
+const COMMANDS: [&[&str]; 11] = [
     &["modes"],
     &["check"],
     &["design"],
@@ -224,9 +232,43 @@ const COMMANDS: [&[&str]; 9] = [
         "s.csv",
     ],
     &["align", "--solve", "iy2,iz2,iyz2", "--fix", "tau=1"],
+    &[
+        "tolerance",
+        "--preset",
+        "2",
+        "--tol",
+        "gy_m*=±0.005",
+        "--tol",
+        "rz_g1g2_m=±1%",
+        "--samples",
+        "20",
+        "--plot",
+        "t.png",
+    ],
+    &[
+        "optimize",
+        "--preset",
+        "2",
+        "--vary",
+        "gy_m3=0.5:1",
+        "--vary",
+        "gz_m3=0.6:1.2",
+        "--objective",
+        "score",
+        "--omega-band-hz",
+        "20:60",
+        "--sweep-designs",
+        "20",
+        "--starts",
+        "1",
+        "--max-iterations",
+        "5",
+        "--save-design",
+        "b.toml",
+    ],
 ];
 
-const FLAGS: [&str; 16] = [
+const FLAGS: [&str; 25] = [
     "--json",
     "--points",
     "--f-min-hz",
@@ -243,6 +285,15 @@ const FLAGS: [&str; 16] = [
     "--resume",
     "--restart",
     "--design",
+    "--tol",
+    "--samples",
+    "--root",
+    "--objective",
+    "--omega-band-hz",
+    "--sweep-designs",
+    "--starts",
+    "--max-iterations",
+    "--save-design",
 ];
 
 #[derive(Debug, Clone)]
@@ -295,18 +346,29 @@ fn snapshot(dir: &Path) -> BTreeMap<String, (u64, Option<SystemTime>)> {
         .collect()
 }
 
-/// The outputs a command line names (`--out X`, `--plot X`): the only paths it may change. A
+/// The outputs a command line names (`--out X`, `--plot X`, `--save-design X`): the only paths
+/// it may change. A
 /// finished `sweep --out X` also leaves its record `X.sweep.json` beside it (for `sweep merge`).
 fn intended(args: &[String]) -> Vec<String> {
     let sweep = args.first().is_some_and(|c| c == "sweep");
     args.windows(2)
-        .filter(|w| w[0] == "--out" || w[0] == "--plot")
+        .filter(|w| ["--out", "--plot", "--save-design"].contains(&w[0].as_str()))
         .flat_map(|w| {
             let path = w[1].trim_start_matches("./").to_string();
             let record = (sweep && w[0] == "--out").then(|| format!("{path}.sweep.json"));
             std::iter::once(path).chain(record)
         })
         .collect()
+}
+
+/// A number printed as NaN or infinite: a token `NaN`, `nan`, `inf`, `-inf` or `infinity`
+/// between separators (JSON would have `null`; the tables must never show one).
+fn prints_a_non_finite_number(out: &str) -> bool {
+    out.split(|c: char| !(c.is_alphanumeric() || c == '.' || c == '-' || c == '+'))
+        .any(|t| {
+            let t = t.trim_start_matches(['-', '+']).to_ascii_lowercase();
+            t == "nan" || t == "inf" || t == "infinity"
+        })
 }
 
 fn names_a_flag_or_field(message: &str) -> bool {
@@ -352,6 +414,8 @@ proptest! {
             prop_assert!(names_a_flag_or_field(&err), "{args:?}: {err}");
             prop_assert_eq!(&before, &after, "{:?}: a refused run changed files", args);
         } else {
+            let out = String::from_utf8_lossy(&o.stdout);
+            prop_assert!(!prints_a_non_finite_number(&out), "{args:?}: {out}");
             for (name, state) in &after {
                 prop_assert!(
                     before.get(name) == Some(state) || outputs.contains(name),
