@@ -36,6 +36,32 @@ fn nearest(roots: &[(f64, Vec<f64>)], lambda: f64) -> (f64, Vec<f64>) {
         .unwrap_or_else(|| panic!("no root near λ = {lambda}"))
 }
 
+/// `design` with the solved values of a root in place.
+fn with_solved(design: &GammaDesign, selection: &Selection, solved: &[f64]) -> GammaDesign {
+    let mut at = design.clone();
+    for (u, v) in selection.solved.iter().zip(solved) {
+        at.set(*u, *v);
+    }
+    at
+}
+
+/// λ of the lowest root (kernel) and the design there.
+fn lowest_root(design: &GammaDesign, selection: &Selection) -> (f64, GammaDesign) {
+    let (lambda, solved) = roots(design, selection, false)[0].clone();
+    (lambda, with_solved(design, selection, &solved))
+}
+
+/// Example IV on the lowest Example II root, as `presets` builds it.
+fn example_iv() -> presets::Preset {
+    let ii = presets::example_ii();
+    let lowest = solver::solve(&ii.design, &ii.selection, false)
+        .unwrap()
+        .solutions[0]
+        .design
+        .clone();
+    presets::example_iv(&lowest)
+}
+
 /// Compares the implicit derivatives of every root with central differences of re-solved
 /// designs for `parameters` (all fixed ones when empty); returns the worst relative error.
 fn compare(
@@ -52,10 +78,7 @@ fn compare(
     let mut worst = 0.0f64;
     let mut compared = 0;
     for (lambda, solved) in roots(design, selection, numeric) {
-        let mut at = design.clone();
-        for (u, v) in selection.solved.iter().zip(&solved) {
-            at.set(*u, *v);
-        }
+        let at = with_solved(design, selection, &solved);
         let s = sensitivity::at_root(&at, selection, lambda, &parameters)
             .unwrap_or_else(|e| panic!("{e}"));
         if s.condition_number > 1e6 {
@@ -162,13 +185,7 @@ fn numeric_backend_with_solved_stiffnesses_matches_re_solved_differences() {
 
 #[test]
 fn frame_condition_roots_match_re_solved_differences() {
-    let ii = presets::example_ii();
-    let lowest = solver::solve(&ii.design, &ii.selection, false)
-        .unwrap()
-        .solutions[0]
-        .design
-        .clone();
-    let iv = presets::example_iv(&lowest);
+    let iv = example_iv();
     let only: Vec<SweepParameter> = [
         "gy_b3",
         "gz_m3",
@@ -201,20 +218,10 @@ fn offsets() -> Vec<SweepParameter> {
 fn frame_condition_offset_derivatives_are_nonzero_and_match_re_solved_differences() {
     // r_g1,g2 places the powertrain mounts on the frame (Eq. 20), so the frame condition moves
     // with it; the implicit derivative is checked against re-solved designs by both backends.
-    let ii = presets::example_ii();
-    let lowest = solver::solve(&ii.design, &ii.selection, false)
-        .unwrap()
-        .solutions[0]
-        .design
-        .clone();
-    let iv = presets::example_iv(&lowest);
+    let iv = example_iv();
     let fixed = sensitivity::fixed_parameters(&iv.design, &iv.selection);
     assert!(offsets().iter().all(|p| fixed.contains(p)), "{fixed:?}");
-    let (lambda, solved) = roots(&iv.design, &iv.selection, false)[0].clone();
-    let mut at = iv.design.clone();
-    for (u, v) in iv.selection.solved.iter().zip(&solved) {
-        at.set(*u, *v);
-    }
+    let (lambda, at) = lowest_root(&iv.design, &iv.selection);
     let s = sensitivity::at_root(&at, &iv.selection, lambda, &offsets()).unwrap();
     let moved = s
         .parameters
@@ -242,11 +249,7 @@ fn powertrain_condition_reports_the_offset_with_exactly_zero_derivatives() {
     let ii = presets::example_ii();
     let fixed = sensitivity::fixed_parameters(&ii.design, &ii.selection);
     assert!(offsets().iter().all(|p| fixed.contains(p)), "{fixed:?}");
-    let (lambda, solved) = roots(&ii.design, &ii.selection, false)[0].clone();
-    let mut at = ii.design.clone();
-    for (u, v) in ii.selection.solved.iter().zip(&solved) {
-        at.set(*u, *v);
-    }
+    let (lambda, at) = lowest_root(&ii.design, &ii.selection);
     let s = sensitivity::at_root(&at, &ii.selection, lambda, &fixed).unwrap();
     for p in s
         .parameters
