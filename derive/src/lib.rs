@@ -15,6 +15,7 @@ pub mod generate;
 pub mod least_squares;
 pub mod linalg;
 pub mod model;
+pub mod preamble;
 pub mod principal;
 pub mod printed;
 pub mod problem;

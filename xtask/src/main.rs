@@ -30,6 +30,12 @@ fn write_atomically(path: &Path, contents: &str) -> std::io::Result<()> {
     std::fs::rename(&tmp, path)
 }
 
+/// Whether a file on disk differs from what `gen` emits. Line endings do not count: a checkout
+/// with CRLF endings (Git's `core.autocrlf` on Windows) holds the same generated text.
+fn is_stale(on_disk: &str, generated: &str) -> bool {
+    on_disk.replace("\r\n", "\n") != generated.replace("\r\n", "\n")
+}
+
 fn run(check: bool) -> Result<bool, String> {
     let root = workspace_root();
     let spec_path = root.join("xtask/kernels.toml");
@@ -42,7 +48,7 @@ fn run(check: bool) -> Result<bool, String> {
     for f in &files {
         let path = root.join(f.path);
         let current = std::fs::read_to_string(&path).unwrap_or_default();
-        if current != f.contents {
+        if is_stale(&current, &f.contents) {
             stale.push(f.path);
             if !check {
                 write_atomically(&path, &f.contents)
@@ -131,5 +137,20 @@ fn main() -> ExitCode {
             eprintln!("error: {e}");
             ExitCode::from(2)
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::is_stale;
+
+    #[test]
+    fn crlf_endings_are_not_stale_but_changed_text_is() {
+        let generated = "// @generated\nfn f() {}\n";
+        assert!(!is_stale(generated, generated));
+        assert!(!is_stale("// @generated\r\nfn f() {}\r\n", generated));
+        assert!(is_stale("// @generated\r\nfn g() {}\r\n", generated));
+        assert!(is_stale("// @generated\nfn f() {}", generated));
+        assert!(is_stale("", generated));
     }
 }
