@@ -2,42 +2,19 @@
 
 use proc_macro2::TokenStream;
 
-use crate::closed_form::{AffineSystem, Refusal};
-use crate::codegen::template::{TemplateKernel, TemplateMeta};
+use crate::artefact::{AffineKernel, LeastSquaresKernel, RefusedSelection, TemplateSelection};
+use crate::closed_form::Refusal;
+use crate::codegen::template::TemplateMeta;
 use crate::codegen::{affine, kernels_file, meta::KernelMeta};
-use crate::least_squares::LeastSquares;
 use crate::problem::Plane;
 use crate::selection::{Selection, plan_expressions};
 use crate::spec::{KernelSpec, ProblemKind, SpecFile};
-use crate::template::{NoTemplate, TemplatePlan};
+use crate::template::NoTemplate;
 
 /// A generated file, its path relative to the workspace root.
 pub struct GeneratedFile {
     pub path: &'static str,
     pub contents: String,
-}
-
-/// A closed-form kernel with what the report needs to know about it.
-pub struct AffineKernel {
-    pub plan: AffineSystem,
-    pub meta: KernelMeta,
-    pub tokens: TokenStream,
-}
-
-/// A refused selection and why: no closed form, and no finite set of solutions.
-pub struct RefusedSelection {
-    pub spec: KernelSpec,
-    pub refusal: Refusal,
-    pub no_template: NoTemplate,
-}
-
-/// A selection without a closed form, solved by an elimination template.
-pub struct TemplateSelection {
-    pub spec: KernelSpec,
-    /// Why the closed form does not apply.
-    pub refusal: Refusal,
-    pub plan: TemplatePlan,
-    pub kernel: TemplateKernel,
 }
 
 /// The template kernel of `spec`, whose closed form was refused with `refusal`.
@@ -190,14 +167,6 @@ pub fn affine_kernel(spec: &KernelSpec) -> Result<AffineKernel, String> {
     };
     let tokens = meta.entry_points(core, None);
     Ok(AffineKernel { plan, meta, tokens })
-}
-
-/// A least-squares kernel with its derivation.
-pub struct LeastSquaresKernel {
-    pub spec: KernelSpec,
-    pub derivation: LeastSquares,
-    pub meta: KernelMeta,
-    pub tokens: TokenStream,
 }
 
 /// Builds the least-squares kernel of `spec` (Example III).

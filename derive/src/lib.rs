@@ -5,6 +5,7 @@
 //! the printed equations live in [`printed`] and are only compared against.
 
 pub mod alignment;
+pub mod artefact;
 pub mod closed_form;
 pub mod codegen;
 pub mod compare;

@@ -6,11 +6,11 @@ use std::fmt::Write;
 
 use symbolica::prelude::*;
 
+use crate::artefact::{AffineKernel, LeastSquaresKernel, RefusedSelection, TemplateSelection};
 use crate::codegen::alignment::AlignmentKernel;
 use crate::compare::{self, Comparison, Verdict};
 use crate::compatibility::{eq23_identity, skew_p, substitute};
 use crate::conditions::{condition_i, condition_ii, in_mounting_plane};
-use crate::generate::{AffineKernel, LeastSquaresKernel, RefusedSelection, TemplateSelection};
 use crate::least_squares::LeastSquares;
 use crate::linalg::{at_rational_point, generic_rank, jacobian, null_space};
 use crate::model::Mount;

@@ -30,7 +30,7 @@ const SUPPORT: [&str; 5] = [
 /// The complete `generated/kernels.rs`: module docs, support code, registry and kernels.
 pub fn kernels_file(
     kernels: &[(meta::KernelMeta, TokenStream)],
-    templates: &[crate::generate::TemplateSelection],
+    templates: &[crate::artefact::TemplateSelection],
     alignment: &[alignment::AlignmentKernel],
 ) -> Result<String, String> {
     let template_entries: Vec<&TokenStream> =
