@@ -326,7 +326,12 @@ pub fn generate(spec_text: &str) -> Result<Vec<GeneratedFile>, String> {
         .iter()
         .find(|k| k.spec.mounts == 4)
         .map(|k| &k.derivation);
+    let proof = crate::theorem::singular_p()?;
+    if let Some(ls) = example_iii {
+        crate::theorem::normal_equations_factor(ls)?;
+    }
     let report = crate::report::render(
+        &proof,
         &affine_kernels,
         &ls_kernels,
         &templates,

@@ -26,3 +26,4 @@ pub mod spec;
 pub mod specialise;
 pub mod symbols;
 pub mod template;
+pub mod theorem;

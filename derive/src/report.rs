@@ -9,7 +9,7 @@ use symbolica::prelude::*;
 use crate::artefact::{AffineKernel, LeastSquaresKernel, RefusedSelection, TemplateSelection};
 use crate::codegen::alignment::AlignmentKernel;
 use crate::compare::{self, Comparison, Verdict};
-use crate::compatibility::{eq23_identity, skew_p, substitute};
+use crate::compatibility::substitute;
 use crate::conditions::{condition_i, condition_ii, in_mounting_plane};
 use crate::least_squares::LeastSquares;
 use crate::linalg::{at_rational_point, generic_rank, jacobian, null_space};
@@ -17,6 +17,7 @@ use crate::model::Mount;
 use crate::problem::{self, coupling_column_row1};
 use crate::specialise::identical_mounts_in_gamma;
 use crate::symbols::{Body, MountSet, display, display_as_is, var};
+use crate::theorem::Proof;
 
 fn code(e: &Atom) -> String {
     format!("`{}`", display(e))
@@ -58,15 +59,6 @@ fn table(out: &mut String, rows: &[Comparison]) {
     out.push('\n');
 }
 
-fn proof_step(out: &mut String, statement: &str, holds: bool) {
-    let mark = if holds {
-        "holds (expands to zero)"
-    } else {
-        "**FAILS**"
-    };
-    let _ = writeln!(out, "- {statement}: {mark}");
-}
-
 fn section_conditions(out: &mut String) {
     out.push_str("## 1. Conditions (i) and (ii) from the block formulas\n\n");
     out.push_str(
@@ -97,13 +89,8 @@ fn section_conditions(out: &mut String) {
     table(out, &compare::general_conditions(4));
 }
 
-fn section_theorem(out: &mut String) {
+fn section_theorem(out: &mut String, proof: &Proof) {
     out.push_str("## 2. Compatibility (20) and the singular-P theorem (Section 4.2)\n\n");
-    let mounts = Mount::symbolic_set(MountSet::Powertrain, 4);
-    let ci = condition_i(&mounts, Body::Powertrain);
-    let cii = condition_ii(&mounts);
-    let compat = substitute(&cii, &mounts);
-    let zero = |e: &Atom| e.expand().is_zero();
     out.push_str(
         "Substituting r_g2,mi = r_g1,mi − r_g1,g2 into condition (ii) and reading P off rows 4–6 \
          as P_jk = −∂(row 3+j)/∂r^k_g1,g2 gives, for N = 4 fully populated mounts:\n\n",
@@ -115,52 +102,9 @@ fn section_theorem(out: &mut String) {
         let _ = writeln!(out, "- {n} = {}", per_mount(e));
     }
     out.push_str("\nProof steps, each computed:\n\n");
-    let skew = (&compat.p_matrix + &compat.p_matrix.transpose()).is_zero();
-    proof_step(
-        out,
-        "P + P^T = 0 (P is skew-symmetric, layout of (23a))",
-        skew && (&compat.p_matrix - &skew_p(&compat.p)).is_zero(),
-    );
-    let sym = skew_p(&[var("p1"), var("p2"), var("p3")]).det3();
-    proof_step(
-        out,
-        "det P = 0 for symbolic P1, P2, P3 (odd-order skew matrix)",
-        zero(&sym),
-    );
-    proof_step(
-        out,
-        "det P = 0 for the derived P",
-        zero(&compat.p_matrix.det3()),
-    );
-    let rows_equal = (0..3).all(|r| zero(&(&cii[r] - &ci[r])));
-    proof_step(out, "rows 1–3 of (16b) equal rows 1–3 of (16a)", rows_equal);
-    let p_is_rows = (0..3).all(|k| zero(&(&compat.p[k] - &ci[k])));
-    proof_step(
-        out,
-        "P1, P2, P3 equal rows 1–3 of (16a), so (17a–c) force P = 0",
-        p_is_rows,
-    );
-    let identity = eq23_identity(&compat, &ci, Body::Powertrain)
-        .iter()
-        .all(zero);
-    proof_step(
-        out,
-        "(ii) rows 4–6 after (20) − (i) rows 4–6 + (P r_g1,g2 − λ (I_x1, −I_xy1, −I_xz1)^T) = 0, \
-         so given (i), (ii) ⇔ (23b)",
-        identity,
-    );
-    let per_mount_ok = (1..=3).all(|i| {
-        let m = vec![Mount::symbolic(MountSet::Powertrain, i)];
-        let c = substitute(&condition_ii(&m), &m);
-        eq23_identity(&c, &condition_i(&m, Body::Powertrain), Body::Powertrain)
-            .iter()
-            .all(zero)
-    });
-    proof_step(
-        out,
-        "the identity holds for each mount's term alone, hence for any N",
-        per_mount_ok,
-    );
+    for statement in proof.statements() {
+        let _ = writeln!(out, "- {statement}: holds (expands to zero)");
+    }
     out.push_str(
         "\nWith P = 0, (23b) reads 0 = λ M_θ,g1 e1; its first row is λ e1^T M_θ,g1 e1 = λ I_x1 \
          with I_x1 > 0 for a positive definite inertia, so λ = 0: full decoupling of a realisable \
@@ -279,12 +223,6 @@ fn section_least_squares(out: &mut String, ls: &LeastSquares) {
         let (name, source) = r.label.split_once(" = ").unwrap_or((&r.label, ""));
         let _ = writeln!(out, "| {name} | {source} | {} |", code(p));
     }
-    let factor = {
-        let d = crate::dense::Dense::from_fn(ls.d.len(), ls.d[0].len(), |i, j| ls.d[i][j].clone());
-        let l = crate::dense::Dense::from_fn(ls.l.len(), ls.l[0].len(), |i, j| ls.l[i][j].clone());
-        let a = crate::dense::Dense::from_fn(ls.a.len(), ls.a[0].len(), |i, j| ls.a[i][j].clone());
-        (&a - &(&(&d.transpose() * &(&l.transpose() * &l)) * &d)).is_zero()
-    };
     let point_rank = generic_rank(&at_rational_point(&ls.a)).unwrap_or(0);
     let _ = writeln!(
         out,
@@ -292,10 +230,10 @@ fn section_least_squares(out: &mut String, ls: &LeastSquares) {
         ls.n_mounts,
         ls.solved.join(", ")
     );
-    proof_step(
+    let _ = writeln!(
         out,
-        "A = D^T L^T L D with D = ∂(P2, P3, P5, P6)/∂x (4×n), so rank A ≤ 4",
-        factor,
+        "- {}: holds (expands to zero)",
+        crate::theorem::NORMAL_EQUATIONS_FACTOR
     );
     let _ = writeln!(
         out,
@@ -514,6 +452,7 @@ fn section_alignment(out: &mut String, kernels: &[AlignmentKernel]) {
 
 /// The complete report.
 pub fn render(
+    proof: &Proof,
     affine: &[AffineKernel],
     ls: &[LeastSquaresKernel],
     templates: &[TemplateSelection],
@@ -531,7 +470,7 @@ pub fn render(
          the difference expands to zero.\n\n",
     );
     section_conditions(&mut out);
-    section_theorem(&mut out);
+    section_theorem(&mut out, proof);
     section_plane(&mut out, refused);
     section_example_ii(&mut out, affine);
     if let Some(d) = example_iii {

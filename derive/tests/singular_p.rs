@@ -139,3 +139,16 @@ fn singular_p_forces_lambda_zero_for_positive_definite_inertia() {
         * &Dense::column(rollaxis_derive::compatibility::offset().to_vec());
     assert!(lhs_with_p_zero.is_zero());
 }
+
+#[test]
+fn singular_p_every_step_of_the_reported_proof_holds() {
+    // The steps the report prints and generation requires, computed by `theorem`: the tests
+    // above check the same statements with controls that can fail.
+    let steps = rollaxis_derive::theorem::singular_p_steps();
+    assert_eq!(steps.len(), 7);
+    for step in &steps {
+        assert!(step.holds, "{}", step.statement);
+    }
+    let proof = rollaxis_derive::theorem::singular_p().expect("every step holds");
+    assert!(proof.statements().eq(steps.iter().map(|s| s.statement)));
+}
