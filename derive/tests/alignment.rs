@@ -5,14 +5,8 @@
 // Index loops mirror the matrix formulas of the paper.
 #![allow(clippy::needless_range_loop)]
 
-#[rustfmt::skip]
-#[path = "../../generated/kernels.rs"]
-#[allow(dead_code)]
-mod kernels;
-mod common;
-
-use common::{Lcg, M3};
-use kernels::{ALIGNMENT_KERNELS, AlignmentInfo};
+use crate::common::{Lcg, M3};
+use crate::generated::{ALIGNMENT_KERNELS, AlignmentInfo};
 use rollaxis_derive::alignment::solve;
 use rollaxis_derive::compare::alignment;
 

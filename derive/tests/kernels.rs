@@ -5,14 +5,8 @@
 // Index loops mirror the matrix formulas of the paper.
 #![allow(clippy::needless_range_loop)]
 
-mod common;
-#[rustfmt::skip]
-#[path = "../../generated/kernels.rs"]
-#[allow(dead_code)]
-mod kernels;
-
-use common::{Lcg, inertial_roll, roll_column};
-use kernels::{KERNELS, KernelError, KernelInfo, Problem, find};
+use crate::common::{Lcg, inertial_roll, roll_column};
+use crate::generated::{KERNELS, KernelError, KernelInfo, Problem, find};
 
 fn sample(name: &str, rng: &mut Lcg) -> f64 {
     let stem = name.split('_').next().unwrap_or("");

@@ -6,14 +6,8 @@
 // Index loops mirror the matrix formulas of the paper.
 #![allow(clippy::needless_range_loop)]
 
-#[rustfmt::skip]
-#[path = "../../generated/kernels.rs"]
-#[allow(dead_code)]
-mod kernels;
-mod common;
-
-use common::{Lcg, coupling_roll_column, inertial_roll, roll_column};
-use kernels::{KERNELS, KernelInfo, MAX_NULLITY, MAX_SOLVED, Problem};
+use crate::common::{Lcg, coupling_roll_column, inertial_roll, roll_column};
+use crate::generated::{KERNELS, KernelInfo, MAX_NULLITY, MAX_SOLVED, Problem};
 
 fn sample(name: &str, rng: &mut Lcg) -> f64 {
     let stem = name.split('_').next().unwrap_or("");
@@ -195,7 +189,7 @@ fn least_squares_kernels_return_stationary_minimum_norm_points_that_satisfy_17d(
 
 #[test]
 fn example_iii_registry_entry_reports_rank_four_nullity_three() {
-    let k = kernels::find("least_squares_example_iii_n4").expect("Example III");
+    let k = crate::generated::find("least_squares_example_iii_n4").expect("Example III");
     assert_eq!(k.rank, 4);
     assert_eq!(k.nullity, 3);
     assert_eq!(k.fixed, &["rx_m1", "rz_m1", "rx_m2", "rx_m3", "rx_m4"]);
