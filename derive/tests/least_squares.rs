@@ -41,6 +41,16 @@ fn normal_matrix_factors_through_the_four_p_sums() {
 }
 
 #[test]
+fn generation_checks_the_factorisation_and_refuses_a_wrong_normal_matrix() {
+    // `theorem::normal_equations_factor` is what `gen` requires before the report states it.
+    let mut ls = derive(4, &example_iii()).expect("derivation");
+    assert!(rollaxis_derive::theorem::normal_equations_factor(&ls).is_ok());
+    ls.a[0][0] = &ls.a[0][0] + &Atom::num(1);
+    let err = rollaxis_derive::theorem::normal_equations_factor(&ls).expect_err("A was changed");
+    assert!(err.contains("A = D^T L^T L D"), "{err}");
+}
+
+#[test]
 fn example_iii_has_rank_four_and_a_three_dimensional_null_space() {
     let ls = derive(4, &example_iii()).expect("derivation");
     assert_eq!(ls.rank, 4);
