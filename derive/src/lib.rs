@@ -5,6 +5,7 @@
 //! the printed equations live in [`printed`] and are only compared against.
 
 pub mod alignment;
+pub mod artefact;
 pub mod closed_form;
 pub mod codegen;
 pub mod compare;
@@ -15,6 +16,7 @@ pub mod generate;
 pub mod least_squares;
 pub mod linalg;
 pub mod model;
+pub mod preamble;
 pub mod principal;
 pub mod printed;
 pub mod problem;
@@ -24,3 +26,4 @@ pub mod spec;
 pub mod specialise;
 pub mod symbols;
 pub mod template;
+pub mod theorem;
