@@ -205,6 +205,55 @@ fn the_coupled_roll_condition_needs_a_decoupled_powertrain() {
     ));
 }
 
+/// `sweep --preset 4` reads the frame condition as `solve --preset 4` does (printed unless
+/// `--frame-condition derived`): a one-design sweep at the preset's own γy_b3 finds the lowest root
+/// that `solve` finds, with the kernel of the same reading; the two readings' roots differ.
+#[test]
+fn sweep_and_solve_read_the_frame_condition_alike() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let d = dir.path();
+    let mut lowest = Vec::new();
+    for reading in [None, Some("derived"), Some("printed")] {
+        let flag: Vec<&str> = reading.map_or(vec![], |r| vec!["--frame-condition", r]);
+        let solve = cli::json(
+            d,
+            &[&["solve", "--preset", "4", "--json"], &flag[..]].concat(),
+        );
+        let sweep = cli::sweep_json(
+            d,
+            &[
+                &["sweep", "--preset", "4", "--vary", "gy_b3=0.7:0.7:1"],
+                &["--top", "1", "--by", "omega"][..],
+                &flag[..],
+            ]
+            .concat(),
+        );
+        let solved = solve["solutions"][0]["omega_hz"].as_f64().expect("solve Ω");
+        let swept = sweep["top"][0]["omega_hz"].as_f64().expect("sweep Ω");
+        assert!(
+            (solved - swept).abs() <= 1e-9 * solved,
+            "{reading:?}: solve {solved} Hz, sweep {swept} Hz"
+        );
+        assert_eq!(
+            solve["frame_condition"].as_str(),
+            Some(reading.unwrap_or("printed")),
+            "{reading:?}"
+        );
+        let solver = sweep["solver"].as_str().expect("solver");
+        assert_eq!(
+            solver.contains("printed"),
+            reading != Some("derived"),
+            "{solver}"
+        );
+        lowest.push(solved);
+    }
+    assert_eq!(lowest[0], lowest[2], "the default is the printed reading");
+    assert!(
+        (lowest[0] - lowest[1]).abs() > 1e-3 * lowest[0],
+        "the readings give different layouts: {lowest:?}"
+    );
+}
+
 #[test]
 fn the_frame_condition_flag_is_refused_where_it_means_nothing() {
     let dir = tempfile::tempdir().expect("tempdir");
@@ -213,6 +262,32 @@ fn the_frame_condition_flag_is_refused_where_it_means_nothing() {
         d,
         &["solve", "--preset", "2", "--frame-condition", "printed"],
         &["--frame-condition", "powertrain"],
+    );
+    cli::refused(
+        d,
+        &[
+            "sweep",
+            "--preset",
+            "2",
+            "--vary",
+            "gy_m3=0.6:0.8:3",
+            "--frame-condition",
+            "derived",
+        ],
+        &["--frame-condition", "powertrain"],
+    );
+    cli::refused(
+        d,
+        &[
+            "sweep",
+            "--kernel",
+            "frame_example_iv_n4",
+            "--vary",
+            "gy_b3=0.6:0.8:3",
+            "--frame-condition",
+            "printed",
+        ],
+        &["--frame-condition", "frame_example_iv_n4"],
     );
     cli::refused(
         d,

@@ -10,7 +10,7 @@ use std::time::Duration;
 use clap::{Args, ValueEnum};
 use serde::Serialize;
 
-use rollaxis::design::numeric::Condition;
+use rollaxis::design::numeric::{Condition, FrameCondition};
 use rollaxis::design::parameters::{GammaParameter, Unknown};
 use rollaxis::design_file::plausible::short;
 use rollaxis::output::atomic::{OutputError, Staged};
@@ -104,6 +104,10 @@ pub struct SweepArgs {
     /// Compute only part k of n (1-based) of the designs; the parts' rows union to the whole.
     #[arg(long, value_name = "K/N")]
     pub shard: Option<String>,
+    /// The frame condition (31) of `--preset 4` or `--condition frame` as derived from the model
+    /// or as printed (31a–e); default printed, as `solve` reads it.
+    #[arg(long, value_name = "derived|printed", value_parser = super::solve::frame_condition_name)]
+    pub frame_condition: Option<FrameCondition>,
     /// Continue the interrupted sweep into --out from its last checkpoint (an error when there
     /// is none, or when the partial file no longer matches it).
     #[arg(long, requires = "out")]
@@ -151,6 +155,7 @@ impl SweepArgs {
                 By::Omega => request::By::Omega,
             }),
             shard: self.shard.clone(),
+            frame_condition: self.frame_condition,
         }
     }
 }

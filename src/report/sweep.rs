@@ -7,7 +7,7 @@ use std::path::PathBuf;
 use arrow_array::RecordBatch;
 
 use crate::design;
-use crate::design::numeric::{Condition, Selection};
+use crate::design::numeric::{Condition, FrameCondition, Selection};
 use crate::design::parameters::Unknown;
 use crate::design_file::plausible::{finite, short};
 use crate::model::System;
@@ -67,6 +67,9 @@ pub struct SweepRequest {
     pub by: Option<By>,
     /// `k/n`: compute only part k of n of the designs.
     pub shard: Option<String>,
+    /// The reading of the frame condition (31) for `--preset 4` and `--condition frame`: the
+    /// model's or the print's; the print's when `None`, as `solve` reads it.
+    pub frame_condition: Option<FrameCondition>,
 }
 
 /// What `top` ranks by.
@@ -174,7 +177,36 @@ pub fn plan(args: &SweepRequest, design: Option<&Loaded>) -> Result<Plan, Report
             setup::selection_on(selection, system, origin)
         }
     };
-    Ok(plan?)
+    read_frame_condition(plan?, args)
+}
+
+/// `--frame-condition` applied as `solve` applies it: refused for other conditions, and for a
+/// named kernel when it names the other reading than the kernel's.
+fn read_frame_condition(plan: Plan, args: &SweepRequest) -> Result<Plan, ReportError> {
+    let named_kernel = args.preset.is_none() && args.kernel.is_some();
+    match (plan.selection.condition, args.frame_condition) {
+        (Condition::Frame(own), Some(chosen)) if named_kernel && own != chosen => Err(flag(
+            "--frame-condition",
+            format!(
+                "kernel `{}` solves the {} frame condition, not the {} one: drop one of \
+                 --kernel, --frame-condition",
+                args.kernel.as_deref().unwrap_or_default(),
+                own.name(),
+                chosen.name()
+            ),
+        )),
+        (Condition::Frame(_), _) if named_kernel => Ok(plan),
+        (Condition::Frame(_), chosen) => Ok(plan.read_frame_condition(chosen.unwrap_or_default())),
+        (other, Some(_)) => Err(flag(
+            "--frame-condition",
+            format!(
+                "applies to the frame condition (--condition frame, --preset 4), not to the {} \
+                 condition",
+                other.name()
+            ),
+        )),
+        (_, None) => Ok(plan),
+    }
 }
 
 /// --design (or the embedded one) with --fix applied, as `solve` applies it, and its origin.

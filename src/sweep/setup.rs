@@ -2,7 +2,7 @@
 //! the design in γ, the selection, and the evaluator. Shared by `rollaxis sweep` and `bench`.
 
 use crate::design;
-use crate::design::numeric::{self, Selection};
+use crate::design::numeric::{self, Condition, FrameCondition, Selection};
 use crate::design::parameters::{GammaDesign, MountSet};
 use crate::design::presets;
 use crate::design_file;
@@ -207,6 +207,26 @@ pub fn selection_on(
 }
 
 impl Plan {
+    /// The plan with its frame condition read as `frame` (Eq. 31: the model's rows or the
+    /// print's (31a–e)) and the kernel generated for that reading; a plan of another condition is
+    /// returned as it is.
+    pub fn read_frame_condition(mut self, frame: FrameCondition) -> Plan {
+        let Condition::Frame(own) = self.selection.condition else {
+            return self;
+        };
+        if own != frame {
+            self.selection.condition = Condition::Frame(frame);
+            let mounts = designed_mounts(&self.design, &self.selection);
+            self.kernel = design::kernel::find_for(&self.selection, mounts);
+            self.template = self
+                .kernel
+                .is_none()
+                .then(|| design::kernel::find_template_for(&self.selection, mounts))
+                .flatten();
+        }
+        self
+    }
+
     /// The mount set the selection designs.
     pub fn set(&self) -> MountSet {
         self.selection
