@@ -55,47 +55,54 @@ pub struct SolveRequest {
     pub sensitivity: bool,
 }
 
-/// The selection's frame condition read as `--frame-condition` asks; the flag is refused for
-/// other conditions and, for a named kernel, when it names the other reading than the kernel's.
+/// The selection's frame condition read as `--frame-condition` asks ([`frame_reading`]).
 fn with_frame_condition(
     mut preset: Preset,
     args: &SolveRequest,
     kernel: Option<&KernelInfo>,
 ) -> Result<Preset, ReportError> {
-    let Condition::Frame(_) = preset.selection.condition else {
-        return match args.frame_condition {
+    let named = kernel.map(|info| (info.name, kernel::condition_of(info.problem)));
+    if let Some(frame) = frame_reading(preset.selection.condition, named, args.frame_condition)? {
+        preset.selection.condition = Condition::Frame(frame);
+    }
+    Ok(preset)
+}
+
+/// The reading of the frame condition (31) that `--frame-condition` (`chosen`) asks of a
+/// selection of `condition`: `None` for another condition, where the flag is refused; a named
+/// kernel's own reading (`kernel`: its name and condition), where the flag is refused when it
+/// names the other one; otherwise the chosen reading, printed by default.
+pub(super) fn frame_reading(
+    condition: Condition,
+    kernel: Option<(&str, Condition)>,
+    chosen: Option<FrameCondition>,
+) -> Result<Option<FrameCondition>, ReportError> {
+    let Condition::Frame(_) = condition else {
+        return match chosen {
             Some(_) => Err(flag(
                 "--frame-condition",
                 format!(
                     "applies to the frame condition (--condition frame, --preset 4), not to the {} \
                      condition",
-                    preset.selection.condition.name()
+                    condition.name()
                 ),
             )),
-            None => Ok(preset),
+            None => Ok(None),
         };
     };
-    let frame = match (
-        kernel.map(|info| (info, kernel::condition_of(info.problem))),
-        args.frame_condition,
-    ) {
-        (Some((info, Condition::Frame(own))), Some(chosen)) if own != chosen => {
-            return Err(flag(
-                "--frame-condition",
-                format!(
-                    "kernel `{}` solves the {} frame condition, not the {} one: drop one of \
-                     --kernel, --frame-condition",
-                    info.name,
-                    own.name(),
-                    chosen.name()
-                ),
-            ));
-        }
-        (Some((_, Condition::Frame(own))), _) => own,
-        (_, chosen) => chosen.unwrap_or_default(),
-    };
-    preset.selection.condition = Condition::Frame(frame);
-    Ok(preset)
+    match (kernel, chosen) {
+        (Some((name, Condition::Frame(own))), Some(chosen)) if own != chosen => Err(flag(
+            "--frame-condition",
+            format!(
+                "kernel `{name}` solves the {} frame condition, not the {} one: drop one of \
+                 --kernel, --frame-condition",
+                own.name(),
+                chosen.name()
+            ),
+        )),
+        (Some((_, Condition::Frame(own))), _) => Ok(Some(own)),
+        (_, chosen) => Ok(Some(chosen.unwrap_or_default())),
+    }
 }
 
 /// The `solve --json` contract: `example` (the preset, or null), `solutions` ascending by

@@ -180,33 +180,19 @@ pub fn plan(args: &SweepRequest, design: Option<&Loaded>) -> Result<Plan, Report
     read_frame_condition(plan?, args)
 }
 
-/// `--frame-condition` applied as `solve` applies it: refused for other conditions, and for a
-/// named kernel when it names the other reading than the kernel's.
+/// `--frame-condition` applied as `solve` applies it ([`super::solve::frame_reading`]); a
+/// named kernel's plan already has the kernel's own reading.
 fn read_frame_condition(plan: Plan, args: &SweepRequest) -> Result<Plan, ReportError> {
-    let named_kernel = args.preset.is_none() && args.kernel.is_some();
-    match (plan.selection.condition, args.frame_condition) {
-        (Condition::Frame(own), Some(chosen)) if named_kernel && own != chosen => Err(flag(
-            "--frame-condition",
-            format!(
-                "kernel `{}` solves the {} frame condition, not the {} one: drop one of \
-                 --kernel, --frame-condition",
-                args.kernel.as_deref().unwrap_or_default(),
-                own.name(),
-                chosen.name()
-            ),
-        )),
-        (Condition::Frame(_), _) if named_kernel => Ok(plan),
-        (Condition::Frame(_), chosen) => Ok(plan.read_frame_condition(chosen.unwrap_or_default())),
-        (other, Some(_)) => Err(flag(
-            "--frame-condition",
-            format!(
-                "applies to the frame condition (--condition frame, --preset 4), not to the {} \
-                 condition",
-                other.name()
-            ),
-        )),
-        (_, None) => Ok(plan),
-    }
+    let named = match (args.preset, &args.kernel) {
+        (None, Some(name)) => Some((name.as_str(), plan.selection.condition)),
+        _ => None,
+    };
+    let reading =
+        super::solve::frame_reading(plan.selection.condition, named, args.frame_condition)?;
+    Ok(match reading {
+        Some(frame) if named.is_none() => plan.read_frame_condition(frame),
+        _ => plan,
+    })
 }
 
 /// --design (or the embedded one) with --fix applied, as `solve` applies it, and its origin.
