@@ -16,7 +16,6 @@ use std::sync::Arc;
 use arrow_array::RecordBatch;
 use arrow_schema::SchemaRef;
 use parquet::arrow::ArrowSchemaConverter;
-use parquet::arrow::ArrowWriter;
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 use parquet::file::metadata::{FileMetaData, ParquetMetaData, ParquetMetaDataWriter};
 use serde::Serialize;
@@ -25,10 +24,12 @@ use serde::de::DeserializeOwned;
 use crate::output::atomic::{OutputError, Staged};
 use crate::output::destination::{self, Destination};
 use crate::sweep::rows::{Columns, RowBuffer};
+use parquet_writer::ColumnParallelWriter;
 
 pub mod concat;
 pub mod csv_format;
 pub mod parquet_format;
+pub mod parquet_writer;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -143,7 +144,7 @@ fn hash_prefix(file: &mut File, bytes: u64) -> std::io::Result<twox_hash::XxHash
 enum Writer {
     // Boxed: the hasher's state is a few hundred bytes.
     Csv(BufWriter<Box<Hashed>>),
-    Parquet(Box<ArrowWriter<Hashed>>),
+    Parquet(Box<ColumnParallelWriter<Hashed>>),
 }
 
 /// The state saved at a checkpoint. `S` is the sweep's own running summary.
@@ -252,13 +253,10 @@ impl SweepFile {
         let writer = match encoder.format {
             Format::Csv => Writer::Csv(BufWriter::with_capacity(1 << 20, Box::new(file))),
             Format::Parquet => Writer::Parquet(Box::new(
-                ArrowWriter::try_new(
+                ColumnParallelWriter::try_new(
                     file,
                     encoder.schema.clone(),
-                    Some(parquet_format::properties(
-                        &encoder.columns,
-                        &encoder.metadata,
-                    )),
+                    parquet_format::properties(&encoder.columns, &encoder.metadata),
                 )
                 .map_err(|e| OutputError::new(destination, e))?,
             )),

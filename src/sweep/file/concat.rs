@@ -7,9 +7,9 @@ use std::fs::File;
 use std::io::{BufRead, BufReader, Read, Write};
 use std::path::Path;
 
-use parquet::arrow::ArrowWriter;
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 
+use crate::sweep::file::parquet_writer::ColumnParallelWriter;
 use crate::sweep::file::{Format, parquet_format};
 use crate::sweep::provenance;
 use crate::sweep::rows::Columns;
@@ -112,10 +112,10 @@ fn merged_metadata(first: Option<&Part<'_>>) -> Result<Vec<(String, String)>, St
 fn parquet(parts: &[Part<'_>], columns: &Columns, out: &mut File) -> Result<(), String> {
     let schema = parquet_format::schema(columns);
     let metadata = merged_metadata(parts.first())?;
-    let mut writer = ArrowWriter::try_new(
+    let mut writer = ColumnParallelWriter::try_new(
         out,
         schema.clone(),
-        Some(parquet_format::properties(columns, &metadata)),
+        parquet_format::properties(columns, &metadata),
     )
     .map_err(|e| e.to_string())?;
     for part in parts {
@@ -142,6 +142,6 @@ fn parquet(parts: &[Part<'_>], columns: &Columns, out: &mut File) -> Result<(), 
             return Err(count_mismatch(part, rows));
         }
     }
-    writer.close().map_err(|e| e.to_string())?;
+    writer.into_inner().map_err(|e| e.to_string())?;
     Ok(())
 }
