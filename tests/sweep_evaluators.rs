@@ -486,3 +486,74 @@ fn block_rows_equal_design_by_design_rows() {
         );
     }
 }
+
+/// The full path (each design built from its values, every input looked up) solves blocks of
+/// designs through the batched kernel too: every design's status and roots, bit for bit, are
+/// the scalar kernel's on that design alone. Swept inertias (Example II, reaching unphysical
+/// inertias, which have no inputs) and the frame kernel following swept powertrain mounts
+/// (Example IV).
+#[test]
+fn full_path_blocks_equal_scalar_evaluations() {
+    let cases: [(u8, &[&str], Status); 2] = [
+        (
+            2,
+            &[
+                "ixy1_kg_m2=-0.6:0.6:13",
+                "ix1_kg_m2=1.0:7.0:9",
+                "gz_m3=0.6:1.2:3",
+            ],
+            Status::UnphysicalInertia,
+        ),
+        (
+            4,
+            &["gz_m3=0.5:1.2:20", "kz_m1_n_per_m=4e5:1.5e6:19"],
+            Status::Roots,
+        ),
+    ];
+    for (preset, axes, reached) in cases {
+        let plan = setup::preset(preset).expect("preset");
+        let kernel = plan.kernel.expect("kernel");
+        assert!(
+            kernel.eval_batch.is_some(),
+            "{} is not batched",
+            kernel.name
+        );
+        let axes: Vec<Axis> = axes.iter().map(|s| s.parse().expect("axis")).collect();
+        let swept = axes.iter().map(|a| a.parameter).collect();
+        let space = DesignSpace::new(axes, Sampling::Grid).expect("space");
+        let variation = plan.variation(swept).expect("variation");
+        let k = KernelEvaluator::new(kernel, &variation).expect("kernel evaluator");
+        assert!(!k.is_direct(), "preset {preset}");
+        let mut statuses = Vec::new();
+        let (mut values, mut from_block, mut scalar) = (Vec::new(), Vec::new(), Vec::new());
+        let blocks = k.evaluate_blocks(&space, 0..space.len(), &mut |block| {
+            values.resize(k.swept().len(), 0.0);
+            for d in 0..block.len {
+                let index = block.first + d as u64;
+                let status = block.design(d, &mut values, &mut from_block);
+                let expected = k.evaluate(&values, &mut scalar);
+                assert_eq!(status, expected, "preset {preset}, design {index}");
+                assert_eq!(from_block.len(), scalar.len(), "design {index}");
+                for (a, b) in from_block.iter().zip(&scalar) {
+                    assert_eq!(
+                        a.lambda_rad2_per_s2.to_bits(),
+                        b.lambda_rad2_per_s2.to_bits(),
+                        "preset {preset}, design {index}: λ"
+                    );
+                    for (x, y) in a.solved_gamma.iter().zip(&b.solved_gamma) {
+                        assert_eq!(x.to_bits(), y.to_bits(), "design {index}: γ");
+                    }
+                }
+                statuses.push(status);
+            }
+        });
+        assert!(blocks, "preset {preset}: the full path runs in blocks");
+        assert_eq!(statuses.len() as u64, space.len());
+        for status in [Status::Roots, reached] {
+            assert!(
+                statuses.contains(&status),
+                "preset {preset}: the ranges should reach {status:?} designs"
+            );
+        }
+    }
+}

@@ -9,6 +9,8 @@
 //! - full: when a swept value reaches inputs that are not its own (an inertia entry moves Γ_TRA
 //!   and the inertia inputs; a powertrain mount moves the known column K_g2,m q_TRA of Eq. 11), the
 //!   design is built from the values (`Variation::design`) and every input looked up again.
+//!
+//! Either way, a kernel with a batched variant solves a block of designs per call (`batched`).
 
 use std::ops::Range;
 
@@ -352,11 +354,15 @@ impl DesignEvaluator for KernelEvaluator {
     }
 
     fn evaluate_designs(&self, space: &DesignSpace, designs: Range<u64>, record: &mut Record<'_>) {
-        match (&self.direct, self.kernel.eval_batch) {
-            (Some(direct), Some(eval_batch)) => {
-                self.evaluate_batched_designs(direct, eval_batch, space, designs, record);
-            }
-            _ => evaluate_one_by_one(self, space, designs, record),
+        match self.kernel.eval_batch {
+            Some(eval_batch) => self.evaluate_batched_designs(
+                self.direct.as_ref(),
+                eval_batch,
+                space,
+                designs,
+                record,
+            ),
+            None => evaluate_one_by_one(self, space, designs, record),
         }
     }
 
@@ -366,10 +372,10 @@ impl DesignEvaluator for KernelEvaluator {
         designs: Range<u64>,
         record: &mut RecordBlock<'_>,
     ) -> bool {
-        let (Some(direct), Some(eval_batch)) = (&self.direct, self.kernel.eval_batch) else {
+        let Some(eval_batch) = self.kernel.eval_batch else {
             return false;
         };
-        self.evaluate_batched(direct, eval_batch, space, designs, record);
+        self.evaluate_batched(self.direct.as_ref(), eval_batch, space, designs, record);
         true
     }
 }

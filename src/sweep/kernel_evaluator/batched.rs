@@ -1,7 +1,9 @@
-//! The direct path through a batched kernel: designs are laid out as input columns (structure of
-//! arrays) in blocks, and each block is solved by one call that runs several designs per SIMD
-//! register. The generated batched kernels return the scalar kernel's results bit for bit, so a
-//! sweep reports the same rows either way.
+//! Designs through a batched kernel: laid out as input columns (structure of arrays) in blocks,
+//! each block solved by one call that runs several designs per SIMD register. The generated
+//! batched kernels return the scalar kernel's results bit for bit, so a sweep reports the same
+//! rows either way. On the direct path the swept values are written into the columns in place; on
+//! the full path each design's inputs (and r/γ of its solved locations) are looked up as the
+//! scalar path looks them up (`KernelEvaluator::inputs`) and written into its lane.
 
 use std::ops::Range;
 
@@ -21,7 +23,10 @@ struct Block {
     columns: Vec<f64>,
     /// The swept values as columns of the block's length.
     swept: Vec<f64>,
-    applicable: [bool; BLOCK_DESIGNS],
+    /// The status of a design that has no kernel inputs (`None`: the kernel's result stands).
+    preset: [Option<Status>; BLOCK_DESIGNS],
+    /// r/γ of solved location j of design d at `scale_m[j * BLOCK_DESIGNS + d]`.
+    scale_m: Vec<f64>,
     lambda: Vec<f64>,
     positions: Vec<f64>,
     kernel_status: [DesignStatus; BLOCK_DESIGNS],
@@ -30,61 +35,58 @@ struct Block {
 }
 
 impl KernelEvaluator {
-    /// Every design of `designs` through the batched kernel, one [`SolvedBlock`] per call.
+    /// Every design of `designs` through the batched kernel, one [`SolvedBlock`] per call;
+    /// `direct` is the direct path, `None` the full one.
     pub(super) fn evaluate_batched(
         &self,
-        direct: &Direct,
+        direct: Option<&Direct>,
         eval_batch: BatchFn,
         space: &DesignSpace,
         designs: Range<u64>,
         record: &mut RecordBlock<'_>,
     ) {
-        let n_inputs = direct.template.len();
+        let n_inputs = self.kernel.inputs.len();
         let n_swept = self.variation.swept().len();
         let n_solved = self.solved.len();
-        // The inputs that no swept value reaches keep the base design's value in every block.
-        let mut columns = vec![0.0; n_inputs * BLOCK_DESIGNS];
-        for (column, value) in columns
-            .chunks_exact_mut(BLOCK_DESIGNS)
-            .zip(&direct.template)
-        {
-            column.fill(*value);
-        }
         let mut block = Block {
-            columns,
+            columns: vec![0.0; n_inputs * BLOCK_DESIGNS],
             swept: vec![0.0; n_swept * BLOCK_DESIGNS],
-            applicable: [false; BLOCK_DESIGNS],
+            preset: [None; BLOCK_DESIGNS],
+            scale_m: vec![0.0; n_solved * BLOCK_DESIGNS],
             lambda: vec![0.0; ROOT_SLOTS * BLOCK_DESIGNS],
             positions: vec![0.0; ROOT_SLOTS * MAX_SOLVED * BLOCK_DESIGNS],
             kernel_status: [DesignStatus::default(); BLOCK_DESIGNS],
             status: [Status::Roots; BLOCK_DESIGNS],
             roots: [0; BLOCK_DESIGNS],
         };
+        if let Some(direct) = direct {
+            // The inputs that no swept value reaches keep the base design's value in every
+            // block, and so do the scales.
+            for (column, value) in block
+                .columns
+                .chunks_exact_mut(BLOCK_DESIGNS)
+                .zip(&direct.template)
+            {
+                column.fill(*value);
+            }
+            for (column, scale) in block
+                .scale_m
+                .chunks_exact_mut(BLOCK_DESIGNS)
+                .zip(&direct.solved_scale_m)
+            {
+                column.fill(*scale);
+            }
+        }
         let mut values = vec![0.0; n_swept];
         let mut scratch = BlockScratch::default();
         let mut start = designs.start;
         while start < designs.end {
             let end = designs.end.min(start + BLOCK_DESIGNS as u64);
             let len = (end - start) as usize;
-            let swept = &mut block.swept[..len * n_swept];
-            space.values_block(start, swept, &mut scratch);
-            // Swept values are columns too: a location's input is one scaled column.
-            for &(i, input, scale) in &direct.locations {
-                let column = &mut block.columns[input * BLOCK_DESIGNS..][..len];
-                for (x, v) in column.iter_mut().zip(&swept[i * len..(i + 1) * len]) {
-                    *x = scale * v;
-                }
-            }
-            for d in 0..len {
-                block.applicable[d] = direct.mounts.is_empty() || {
-                    for (v, column) in values.iter_mut().zip(swept.chunks_exact(len)) {
-                        *v = column[d];
-                    }
-                    let columns = &mut block.columns;
-                    direct.write_mounts(self.kernel, &values, |input, value| {
-                        columns[input * BLOCK_DESIGNS + d] = value;
-                    })
-                };
+            space.values_block(start, &mut block.swept[..len * n_swept], &mut scratch);
+            match direct {
+                Some(direct) => block.write_direct(self, direct, len, &mut values),
+                None => block.write_full(self, len, &mut values),
             }
             let columns: [&[f64]; MAX_INPUTS] = std::array::from_fn(|i| {
                 block
@@ -100,7 +102,7 @@ impl KernelEvaluator {
             // The columns have the kernel's count and the block's length, the only two ways a
             // batched call fails; should it fail anyway, the scalar kernel fills the block.
             if eval_batch(&columns[..n_inputs], &mut out).is_ok() {
-                block.read_roots(len, n_solved, &direct.solved_scale_m);
+                block.read_roots(len, n_solved);
             } else {
                 block.solve_one_by_one(self, len, n_solved, &mut values);
             }
@@ -121,7 +123,7 @@ impl KernelEvaluator {
     /// [`DesignEvaluator::evaluate_designs`] through the batched kernel.
     pub(super) fn evaluate_batched_designs(
         &self,
-        direct: &Direct,
+        direct: Option<&Direct>,
         eval_batch: BatchFn,
         space: &DesignSpace,
         designs: Range<u64>,
@@ -139,22 +141,82 @@ impl KernelEvaluator {
 }
 
 impl Block {
+    /// Direct path: a location's input is one scaled swept column; a swept mount's K_mi
+    /// entries are written design by design (and the mounting plane checked).
+    fn write_direct(
+        &mut self,
+        evaluator: &KernelEvaluator,
+        direct: &Direct,
+        len: usize,
+        values: &mut [f64],
+    ) {
+        let swept = &self.swept[..len * values.len()];
+        for &(i, input, scale) in &direct.locations {
+            let column = &mut self.columns[input * BLOCK_DESIGNS..][..len];
+            for (x, v) in column.iter_mut().zip(&swept[i * len..(i + 1) * len]) {
+                *x = scale * v;
+            }
+        }
+        for d in 0..len {
+            let applicable = direct.mounts.is_empty() || {
+                for (v, column) in values.iter_mut().zip(swept.chunks_exact(len)) {
+                    *v = column[d];
+                }
+                let columns = &mut self.columns;
+                direct.write_mounts(evaluator.kernel, values, |input, value| {
+                    columns[input * BLOCK_DESIGNS + d] = value;
+                })
+            };
+            self.preset[d] = (!applicable).then_some(Status::NotApplicable);
+        }
+    }
+
+    /// Full path: each design built from its values and its inputs looked up, into its lane. A
+    /// design without inputs keeps the previous lane contents (finite inputs of another design)
+    /// and its status.
+    fn write_full(&mut self, evaluator: &KernelEvaluator, len: usize, values: &mut [f64]) {
+        let mut inputs = [0.0; MAX_INPUTS];
+        let mut scale_m = [0.0; MAX_SOLVED];
+        for d in 0..len {
+            for (v, column) in values.iter_mut().zip(self.swept.chunks_exact(len)) {
+                *v = column[d];
+            }
+            self.preset[d] = match evaluator.inputs(values, &mut inputs, &mut scale_m) {
+                Ok(n) => {
+                    for (column, x) in self
+                        .columns
+                        .chunks_exact_mut(BLOCK_DESIGNS)
+                        .zip(&inputs[..n])
+                    {
+                        column[d] = *x;
+                    }
+                    for (column, s) in self.scale_m.chunks_exact_mut(BLOCK_DESIGNS).zip(&scale_m) {
+                        column[d] = *s;
+                    }
+                    None
+                }
+                Err(status) => Some(status),
+            };
+        }
+    }
+
     /// The kernel's results read as `KernelEvaluator::solve` reads a scalar solution: r → γ
     /// (a column per division), the status of each design and its roots with λ > 0 moved to the
     /// first slots.
-    fn read_roots(&mut self, len: usize, n_solved: usize, solved_scale_m: &[f64]) {
+    fn read_roots(&mut self, len: usize, n_solved: usize) {
+        let scales = self.scale_m.chunks_exact(BLOCK_DESIGNS).take(n_solved);
         for (column, scale) in self.positions[..ROOT_SLOTS * n_solved * len]
             .chunks_exact_mut(len)
-            .zip(solved_scale_m.iter().cycle())
+            .zip(scales.cycle())
         {
-            for r in column.iter_mut() {
-                *r /= scale;
+            for (r, s) in column.iter_mut().zip(scale) {
+                *r /= s;
             }
         }
         for d in 0..len {
             let status = self.kernel_status[d];
-            let (status, kept) = if !self.applicable[d] {
-                (Status::NotApplicable, 0)
+            let (status, kept) = if let Some(preset) = self.preset[d] {
+                (preset, 0)
             } else if status.non_finite_input() || status.singular() {
                 (Status::Singular, 0)
             } else if status.complex_roots() && status.n_roots() == 0 {
