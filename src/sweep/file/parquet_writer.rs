@@ -253,9 +253,10 @@ mod tests {
     #[test]
     fn the_sweep_file_is_arrow_writers_byte_for_byte() {
         let properties = parquet_format::properties(&sweep_columns(), &[("k".into(), "v".into())]);
-        // About 2.3 · 10⁵ rows: one full row group of 2¹⁷ rows, split inside a batch, and a rest.
+        // About 3 · 10⁵ rows (2.2 · 10⁵ designs, 4/3 rows each): two full row groups of 2¹⁷
+        // rows, each closed inside a batch, and a rest.
         let (sequential, parallel, groups) = both(&properties, 45);
-        assert!(groups >= 1, "a row group closed before the end");
+        assert_eq!(groups, 2, "row groups closed before the end");
         assert_eq!(sequential.len(), parallel.len());
         assert!(sequential == parallel, "the files differ");
     }
