@@ -389,7 +389,7 @@ impl DesignEvaluator for DesignByDesign<'_> {
         self.0.swept()
     }
 
-    fn solved(&self) -> &[rollaxis::design::parameters::GammaParameter] {
+    fn solved(&self) -> &[rollaxis::design::parameters::Unknown] {
         self.0.solved()
     }
 
@@ -414,7 +414,7 @@ impl DesignEvaluator for DesignByDesign<'_> {
 fn block_rows_equal_design_by_design_rows() {
     use arrow_array::{Array, BooleanArray};
     use rollaxis::sweep::design_rows::RowMaker;
-    use rollaxis::sweep::feasibility::Feasibility;
+    use rollaxis::sweep::feasibility::{Bounds, Feasibility};
     use rollaxis::sweep::run::Sweep;
     use rollaxis::sweep::top::RankBy;
 
@@ -441,8 +441,13 @@ fn block_rows_equal_design_by_design_rows() {
     let variation = plan.variation(swept.clone()).expect("variation");
     let k = KernelEvaluator::new(kernel, &variation).expect("kernel evaluator");
     assert!(k.is_direct());
-    let feasibility =
-        Feasibility::new(&plan.design, &swept, k.solved(), Some((-1.0, 1.0))).expect("feasibility");
+    let feasibility = Feasibility::new(
+        &plan.design,
+        &swept,
+        k.solved(),
+        Bounds::gamma(Some((-1.0, 1.0))),
+    )
+    .expect("feasibility");
     let rows = RowMaker::new(feasibility, k.solved(), &variation, false);
     assert!(rows.takes_blocks());
     let one_by_one = DesignByDesign(&k);

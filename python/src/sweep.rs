@@ -141,7 +141,10 @@ pub fn sweep<'py>(
         random,
         lhs,
         seed,
-        bounds: bounds.map(|(lo, hi)| format!("{lo}:{hi}")),
+        bounds: bounds
+            .map(|(lo, hi)| format!("{lo}:{hi}"))
+            .into_iter()
+            .collect(),
         score,
         top,
         by,

@@ -7,7 +7,7 @@ use std::path::PathBuf;
 use clap::Args;
 use serde::Serialize;
 
-use rollaxis::sweep::feasibility::Feasibility;
+use rollaxis::sweep::feasibility::{Bounds, Feasibility};
 use rollaxis::sweep::optimize::{self, Candidate, Objective, Problem, Settings};
 use rollaxis::sweep::parameter::SweepParameter;
 use rollaxis::sweep::space::Axis;
@@ -197,7 +197,12 @@ pub fn run(args: &OptimizeArgs, design: Option<&Loaded>) -> Result<OptimizeRepor
     let swept: Vec<SweepParameter> = axes.iter().map(|a| a.parameter).collect();
     let variation = plan.variation(swept.clone())?;
     let evaluator = plan.evaluator(flags.numeric, &variation)?;
-    let feasibility = Feasibility::new(&plan.design, &swept, evaluator.solved(), bounds)?;
+    let feasibility = Feasibility::new(
+        &plan.design,
+        &swept,
+        evaluator.solved(),
+        Bounds::gamma(bounds),
+    )?;
     let problem = Problem::new(
         evaluator.as_ref(),
         &variation,

@@ -11,7 +11,7 @@ use clap::{Args, ValueEnum};
 use serde::Serialize;
 
 use rollaxis::design::numeric::{Condition, FrameCondition};
-use rollaxis::design::parameters::{GammaParameter, Unknown};
+use rollaxis::design::parameters::Unknown;
 use rollaxis::design_file::plausible::short;
 use rollaxis::output::atomic::{OutputError, Staged};
 use rollaxis::report::sweep::{self as request, Prepared, SweepRequest, prepare};
@@ -38,7 +38,8 @@ use super::table::Table;
 
 #[derive(Debug, Default, Args)]
 pub struct SweepArgs {
-    /// A generated closed-form kernel by name (see `generated/kernels.rs`), applied to --design.
+    /// A generated kernel by name (closed-form or elimination-template, see `solve
+    /// --list-kernels`), applied to --design.
     #[arg(long, value_name = "NAME", conflicts_with_all = ["preset", "condition", "solved"])]
     pub kernel: Option<String>,
     /// One of the paper's examples with its inputs: 2, 3 or 4. Uses its kernel when one exists.
@@ -49,8 +50,8 @@ pub struct SweepArgs {
     /// --numeric the numeric solver.
     #[arg(long, value_parser = super::solve::condition_name, requires = "solved")]
     pub condition: Option<Condition>,
-    /// The γ to solve per design, comma-separated, as `solve --solved` (stiffness unknowns are
-    /// solved by `rollaxis solve` only).
+    /// The unknowns to solve per design, comma-separated, as `solve --solved`: locations γ
+    /// (`gy_m2`) and principal stiffnesses in N/m (`kz_m4_n_per_m`), each a column of the rows.
     #[arg(
         long,
         value_name = "NAMES",
@@ -82,9 +83,11 @@ pub struct SweepArgs {
     /// Seed of --random and --lhs; the same seed gives the same designs.
     #[arg(long, value_name = "S", default_value_t = 0)]
     pub seed: u64,
-    /// Feasible only when every solved γ lies in [lo, hi].
-    #[arg(long, value_name = "LO:HI", allow_hyphen_values = true)]
-    pub bounds: Option<String>,
+    /// Feasible only when every solved γ lies in [lo, hi] (`LO:HI`), and a named solved γ or
+    /// principal stiffness in N/m in its own range (`NAME=LO:HI`, instead of LO:HI for it);
+    /// repeatable.
+    #[arg(long, value_name = "[NAME=]LO:HI", allow_hyphen_values = true)]
+    pub bounds: Vec<String>,
     /// Compute the decoupling score (θx energy fraction of the roll mode, 12-DOF model) per root.
     #[arg(long)]
     pub score: bool,
@@ -371,7 +374,7 @@ pub fn run(args: &SweepArgs, design: Option<&Loaded>) -> Result<SweepReport, Cli
         ..
     } = &prepared;
     let sweep = prepared.sweep();
-    let identity = SweepIdentity::new(evaluator.name(), plan, space, *bounds, *score);
+    let identity = SweepIdentity::new(evaluator.name(), plan, space, bounds, *score);
     let output = match (&args.out, format) {
         (Some(path), Some(format)) => Some(OutputPlan {
             destination: path,
@@ -443,7 +446,7 @@ fn report(
     space: &DesignSpace,
     shard: Shard,
     swept: &[SweepParameter],
-    solved: &[GammaParameter],
+    solved: &[Unknown],
     outcome: &Outcome,
 ) -> SweepReport {
     let tally = &outcome.summary.tally;

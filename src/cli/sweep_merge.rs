@@ -10,6 +10,7 @@ use std::time::Instant;
 use clap::{Args, Subcommand};
 use serde::Serialize;
 
+use rollaxis::design::parameters::Unknown;
 use rollaxis::output::atomic::{self, OutputError, Staged};
 use rollaxis::sweep::design_rows::Tally;
 use rollaxis::sweep::file::Format;
@@ -199,7 +200,7 @@ fn columns(record: &PartRecord) -> Result<Columns, CliError> {
         solved: record
             .solved
             .iter()
-            .map(|n| n.parse().map_err(|e| bad(&e)))
+            .map(|n| n.parse::<Unknown>().map_err(|e| bad(&e)))
             .collect::<Result<_, _>>()?,
         score: record.score,
     })

@@ -14,7 +14,7 @@ use crate::model::System;
 use crate::output::atomic::OutputError;
 use crate::sweep::design_rows::RowMaker;
 use crate::sweep::evaluator::DesignEvaluator;
-use crate::sweep::feasibility::Feasibility;
+use crate::sweep::feasibility::{Bounds, Feasibility};
 use crate::sweep::file::Format;
 use crate::sweep::kernel_evaluator::KernelSetupError;
 use crate::sweep::parameter::SweepParameter;
@@ -39,7 +39,7 @@ pub struct SweepRequest {
     pub preset: Option<u8>,
     /// The condition of a selection, with `solved`.
     pub condition: Option<Condition>,
-    /// The γ to solve per design.
+    /// The unknowns to solve per design: locations γ and principal stiffnesses (N/m).
     pub solved: Vec<Unknown>,
     /// γ or principal stiffnesses (N/m) of the design set before the sweep.
     pub fix: Vec<(Unknown, f64)>,
@@ -53,8 +53,9 @@ pub struct SweepRequest {
     pub lhs: Option<u64>,
     /// Seed of `random` and `lhs`.
     pub seed: u64,
-    /// `lo:hi`: feasible only when every solved γ lies in it.
-    pub bounds: Option<String>,
+    /// `lo:hi`: feasible only when every solved γ lies in it; `name=lo:hi`: when the solved γ
+    /// or principal stiffness (N/m) `name` does (instead of the γ range for that γ).
+    pub bounds: Vec<String>,
     /// The decoupling score per root.
     pub score: bool,
     /// The file every row goes to (.csv or .parquet); it decides the format.
@@ -102,6 +103,33 @@ pub fn parse_bounds(text: &str) -> Result<(f64, f64), ReportError> {
         }
         _ => Err(flag("--bounds", format!("expected lo:hi, got `{text}`"))),
     }
+}
+
+/// `--bounds`, each `LO:HI` (every solved γ; at most once) or `NAME=LO:HI` (one solved γ or
+/// principal stiffness in N/m). Whether each name is solved is the plan's to check.
+pub fn parse_bounds_list(texts: &[String]) -> Result<Bounds, ReportError> {
+    let mut bounds = Bounds::default();
+    for text in texts {
+        match text.split_once('=') {
+            Some((name, range)) => {
+                let name: Unknown = name
+                    .trim()
+                    .parse()
+                    .map_err(|e| flag("--bounds", format!("`{text}`: {e}")))?;
+                bounds.named.push((name, parse_bounds(range)?));
+            }
+            None if bounds.gamma.is_some() => {
+                return Err(flag(
+                    "--bounds",
+                    format!(
+                        "`{text}`: a second LO:HI range for every solved γ; name the parameter (NAME=LO:HI)"
+                    ),
+                ));
+            }
+            None => bounds.gamma = Some(parse_bounds(text)?),
+        }
+    }
+    Ok(bounds)
 }
 
 /// The plausible magnitude of a swept value (`design_file::plausible`), so that no grid step
@@ -247,7 +275,7 @@ pub fn check_png(path: &std::path::Path) -> Result<(), ReportError> {
 pub struct Prepared {
     pub space: DesignSpace,
     pub shard: Shard,
-    pub bounds: Option<(f64, f64)>,
+    pub bounds: Bounds,
     pub format: Option<Format>,
     pub plan: Plan,
     pub swept: Vec<SweepParameter>,
@@ -285,7 +313,7 @@ pub fn prepare(args: &SweepRequest, design: Option<&Loaded>) -> Result<Prepared,
         Some(s) => s.parse::<Shard>()?,
         None => Shard::WHOLE,
     };
-    let bounds = args.bounds.as_deref().map(parse_bounds).transpose()?;
+    let bounds = parse_bounds_list(&args.bounds)?;
     let format = args.out.as_deref().map(Format::from_path).transpose()?;
     if let Some(path) = &args.plot {
         check_plot(path, &space)?;
@@ -295,7 +323,7 @@ pub fn prepare(args: &SweepRequest, design: Option<&Loaded>) -> Result<Prepared,
     let variation = plan.variation(swept.clone())?;
     let evaluator = plan.evaluator(args.numeric, &variation)?;
     let score = args.score || args.by == Some(By::Score);
-    let feasibility = Feasibility::new(&plan.design, &swept, evaluator.solved(), bounds)?;
+    let feasibility = Feasibility::new(&plan.design, &swept, evaluator.solved(), bounds.clone())?;
     let rows = RowMaker::new(feasibility, evaluator.solved(), &variation, score);
     let top_by = args.top.map(|_| match args.by {
         Some(By::Score) => RankBy::Score,

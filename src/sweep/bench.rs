@@ -11,7 +11,7 @@ use serde::Serialize;
 use crate::kernels::{BatchFn, BatchOutput, DesignStatus, InstructionSet, KernelError, KernelInfo};
 use crate::sweep::design_rows::RowMaker;
 use crate::sweep::evaluator::{DesignEvaluator, MAX_SOLVED, Root};
-use crate::sweep::feasibility::Feasibility;
+use crate::sweep::feasibility::{Bounds, Feasibility};
 use crate::sweep::file::{Encoder, Format};
 use crate::sweep::kernel_evaluator::{KernelEvaluator, MAX_INPUTS};
 use crate::sweep::numeric_evaluator::NumericEvaluator;
@@ -296,7 +296,7 @@ impl BenchCase {
             &self.plan.design,
             self.variation.swept(),
             self.evaluator.solved(),
-            None,
+            Bounds::default(),
         )
         .map_err(setup_error)?;
         let rows = RowMaker::new(feasibility, self.evaluator.solved(), &self.variation, false);

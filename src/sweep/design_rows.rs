@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::design::parameters::{GammaDesign, GammaParameter};
+use crate::design::parameters::{GammaDesign, Unknown};
 use crate::sweep::evaluator::{MAX_SOLVED, ROOT_SLOTS, Root, SolvedBlock, Status};
 use crate::sweep::feasibility::{BlockFacts, BlockIn, Feasibility};
 use crate::sweep::rows::{RootValues, RowBuffer};
@@ -53,7 +53,9 @@ pub struct Sinks<'a> {
 
 pub struct RowMaker {
     feasibility: Feasibility,
-    solved: Vec<GammaParameter>,
+    solved: Vec<Unknown>,
+    /// How many of `solved` are locations: the γ' per root.
+    locations: usize,
     variation: Variation,
     score: bool,
 }
@@ -71,13 +73,14 @@ impl RowMaker {
     /// `feasibility` judges the base design; with a swept inertia every design gets its own.
     pub fn new(
         feasibility: Feasibility,
-        solved: &[GammaParameter],
+        solved: &[Unknown],
         variation: &Variation,
         score: bool,
     ) -> Self {
         Self {
             feasibility,
             solved: solved.to_vec(),
+            locations: solved.iter().filter(|p| p.location().is_some()).count(),
             variation: variation.clone(),
             score,
         }
@@ -111,7 +114,7 @@ impl RowMaker {
         })
     }
 
-    fn score(design: &GammaDesign, solved: &[GammaParameter], solved_gamma: &[f64]) -> Option<f64> {
+    fn score(design: &GammaDesign, solved: &[Unknown], solved_gamma: &[f64]) -> Option<f64> {
         let mut design = design.clone();
         for (p, v) in solved.iter().zip(solved_gamma) {
             design.set(*p, *v);
@@ -156,7 +159,7 @@ impl RowMaker {
                 index: u8::try_from(i).unwrap_or(u8::MAX),
                 lambda_rad2_per_s2: root.lambda_rad2_per_s2,
                 solved_gamma,
-                solved_gamma_inertial: &facts.gamma_inertial[..solved_count],
+                solved_gamma_inertial: &facts.gamma_inertial[..self.locations],
                 in_bounds: facts.in_bounds,
                 outside_body: facts.outside_body,
                 score: judged
@@ -268,7 +271,7 @@ impl RowMaker {
                             index: slot as u8,
                             lambda_rad2_per_s2: block.lambda[slot * len + d],
                             solved_gamma: &solved_gamma[..n],
-                            solved_gamma_inertial: &root.gamma_inertial[..n],
+                            solved_gamma_inertial: &root.gamma_inertial[..self.locations],
                             in_bounds: true,
                             outside_body: true,
                             score: None,
@@ -292,14 +295,19 @@ impl RowMaker {
                     .iter()
                     .map(|l| l.sqrt() / std::f64::consts::TAU),
             );
-            push_block_rows(rows, block, scratch);
+            push_block_rows(rows, block, scratch, self.locations);
         }
     }
 }
 
 /// The rows of a block into `rows`, one column at a time (the values [`RowBuffer::push_root`]
 /// and [`RowBuffer::push_rootless`] push row by row).
-fn push_block_rows(rows: &mut RowBuffer, block: &SolvedBlock<'_>, scratch: &BlockRows) {
+fn push_block_rows(
+    rows: &mut RowBuffer,
+    block: &SolvedBlock<'_>,
+    scratch: &BlockRows,
+    locations: usize,
+) {
     let len = block.len;
     let n = block.solved;
     let order = &scratch.order;
@@ -326,7 +334,7 @@ fn push_block_rows(rows: &mut RowBuffer, block: &SolvedBlock<'_>, scratch: &Bloc
         float(column, block.gamma, n, j);
     }
     for (j, column) in rows.solved_gamma_inertial.iter_mut().enumerate() {
-        float(column, &facts.gamma_inertial, n, j);
+        float(column, &facts.gamma_inertial, locations, j);
     }
     let flag = |column: &mut Vec<bool>, value: &dyn Fn(usize) -> bool| {
         column.extend(order.iter().map(|&(d, slot)| match slot {

@@ -1,10 +1,10 @@
 //! What a sweep asks of a solver: given the swept values of one design, every real root with
-//! λ_TRA > 0 and the solved γ. Closed-form kernels and the numeric solver both implement it, so
+//! λ_TRA > 0 and the solved values (γ, or N/m for a principal stiffness). Closed-form kernels and the numeric solver both implement it, so
 //! the sweep, its tests and `rollaxis bench` run either one unchanged.
 
 use std::ops::Range;
 
-use crate::design::parameters::GammaParameter;
+use crate::design::parameters::Unknown;
 use crate::sweep::parameter::SweepParameter;
 use crate::sweep::space::DesignSpace;
 
@@ -16,7 +16,8 @@ pub const MAX_SOLVED: usize = 8;
 pub struct Root {
     /// λ_TRA in rad²/s², positive.
     pub lambda_rad2_per_s2: f64,
-    /// The solved γ in the order of [`DesignEvaluator::solved`]; entries past it are unused.
+    /// The solved values in the order of [`DesignEvaluator::solved`]: γ (dimensionless), or N/m
+    /// for a principal stiffness; entries past it are unused.
     pub solved_gamma: [f64; MAX_SOLVED],
 }
 
@@ -143,8 +144,9 @@ pub trait DesignEvaluator: Sync {
     /// The swept parameters, in the order `evaluate` receives their values.
     fn swept(&self) -> &[SweepParameter];
 
-    /// The solved parameters, in the order of [`Root::solved_gamma`].
-    fn solved(&self) -> &[GammaParameter];
+    /// The solved parameters (locations and principal stiffnesses), in the order of
+    /// [`Root::solved_gamma`].
+    fn solved(&self) -> &[Unknown];
 
     /// Solves one design. `out` is cleared, then receives the roots ascending in λ.
     fn evaluate(&self, swept_values: &[f64], out: &mut Vec<Root>) -> Status;
@@ -202,20 +204,20 @@ mod tests {
     "--vary `{parameter}`: {solver} solves this parameter rather than fixing it; solved: {solved}"
 )]
 pub struct SweptSolved {
-    pub parameter: GammaParameter,
+    pub parameter: Unknown,
     pub solver: String,
     pub solved: String,
 }
 
-/// A swept γ must be one the solver keeps fixed.
+/// A swept γ or principal stiffness must be one the solver keeps fixed.
 pub fn check_swept(
     solver: &str,
-    solved: &[GammaParameter],
+    solved: &[Unknown],
     swept: &[SweepParameter],
 ) -> Result<(), SweptSolved> {
     match swept
         .iter()
-        .filter_map(SweepParameter::gamma)
+        .filter_map(SweepParameter::unknown)
         .find(|p| solved.contains(p))
     {
         Some(parameter) => Err(SweptSolved {

@@ -1,12 +1,14 @@
-//! Whether a solved design can be built: its solved γ lie within the user's bounds, and every mount
-//! of the designed set sits outside its body, modelled (as the paper does for Fig. 2) as the
-//! rectangular prism with the body's mass and moments of inertia, Eq. (19). Also the inertial γ'
-//! of the solved parameters, which is how the paper's tables report locations.
+//! Whether a solved design can be built: its solved values (γ, principal stiffnesses) lie within
+//! the user's bounds, and every mount of the designed set sits outside its body, modelled (as the
+//! paper does for Fig. 2) as the rectangular prism with the body's mass and moments of inertia,
+//! Eq. (19). Also the inertial γ' of the solved locations, which is how the paper's tables report
+//! locations. (A solved stiffness ≤ 0 is no mount: the solvers drop such a root, as one with
+//! λ_TRA ≤ 0, before it gets here.)
 
 use nalgebra::{Matrix3, Vector3};
 
 use crate::design::layout::sign_pattern;
-use crate::design::parameters::{GammaDesign, GammaParameter, MountSet};
+use crate::design::parameters::{GammaDesign, GammaParameter, MountSet, Unknown};
 use crate::design_file::plausible::short;
 use crate::model::RigidBody;
 use crate::sweep::evaluator::MAX_SOLVED;
@@ -40,11 +42,68 @@ pub enum FeasibilityError {
     ZeroReference,
     #[error("--bounds: lo must not exceed hi, got {}:{}", short(*.lo), short(*.hi))]
     Bounds { lo: f64, hi: f64 },
+    #[error(
+        "--bounds `{name}`: not a solved parameter (solved: {solved}); bounds judge solved values only"
+    )]
+    NotSolved { name: Unknown, solved: String },
+    #[error("--bounds `{0}`: given twice")]
+    Repeated(Unknown),
+}
+
+/// What `--bounds` asks of the solved values: a range for every solved γ (`LO:HI`), and ranges
+/// by name (`NAME=LO:HI`: a γ, or a principal stiffness in N/m), a named range taking precedence
+/// over the γ one. A solved value without a range is always in bounds.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Bounds {
+    pub gamma: Option<(f64, f64)>,
+    pub named: Vec<(Unknown, (f64, f64))>,
+}
+
+impl Bounds {
+    /// One range for every solved γ, as `--bounds LO:HI`.
+    pub fn gamma(range: Option<(f64, f64)>) -> Self {
+        Self {
+            gamma: range,
+            named: Vec::new(),
+        }
+    }
+
+    /// The range each of `solved` must lie in, in its order.
+    fn per_value(&self, solved: &[Unknown]) -> Result<Vec<Option<(f64, f64)>>, FeasibilityError> {
+        let ranges = self.gamma.iter().chain(self.named.iter().map(|(_, r)| r));
+        if let Some(&(lo, hi)) = ranges.into_iter().find(|(lo, hi)| lo > hi) {
+            return Err(FeasibilityError::Bounds { lo, hi });
+        }
+        for (i, (name, _)) in self.named.iter().enumerate() {
+            if self.named[..i].iter().any(|(n, _)| n == name) {
+                return Err(FeasibilityError::Repeated(*name));
+            }
+            if !solved.contains(name) {
+                return Err(FeasibilityError::NotSolved {
+                    name: *name,
+                    solved: solved
+                        .iter()
+                        .map(|p| p.to_string())
+                        .collect::<Vec<_>>()
+                        .join(", "),
+                });
+            }
+        }
+        Ok(solved
+            .iter()
+            .map(|p| {
+                let named = self.named.iter().find(|(n, _)| n == p).map(|(_, r)| *r);
+                named.or(self.gamma.filter(|_| p.location().is_some()))
+            })
+            .collect())
+    }
 }
 
 /// The facts about one root that the sweep reports.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RootFacts {
+    /// γ' of the solved locations, in their order among the solved values (stiffnesses have
+    /// none).
     pub gamma_inertial: [f64; MAX_SOLVED],
     pub in_bounds: bool,
     pub outside_body: bool,
@@ -75,8 +134,9 @@ impl Wide for BlockFactsJob<'_> {
     }
 }
 
-/// [`Feasibility::block_facts`] of a block: root slot r of design d at `[r * len + d]`, γ' j of
-/// that slot at `gamma_inertial[(r * solved + j) * len + d]` (when asked for).
+/// [`Feasibility::block_facts`] of a block: root slot r of design d at `[r * len + d]`, γ' k of
+/// that slot (the k-th solved location) at `gamma_inertial[(r * locations + k) * len + d]` (when
+/// asked for).
 #[derive(Debug, Clone, Default)]
 pub struct BlockFacts {
     pub in_bounds: Vec<bool>,
@@ -103,7 +163,7 @@ enum Source {
     Base(f64),
     /// A swept value, by its index.
     Swept(usize),
-    /// A solved value, by its index.
+    /// A solved value, by its index among the solved values.
     Solved(usize),
 }
 
@@ -112,38 +172,44 @@ pub struct Feasibility {
     set: MountSet,
     /// The γ of every mount of the set, flat `[3 * mount + axis]`.
     sources: Vec<Source>,
-    solved: Vec<GammaParameter>,
-    solved_slots: Vec<usize>,
-    /// Mounts with a solved slot (judged per root), each with the index of the solved value
-    /// on each axis, and the other mounts (judged once per design).
+    solved: Vec<Unknown>,
+    /// The range of each solved value, if it has one.
+    value_bounds: Vec<Option<(f64, f64)>>,
+    /// The number of solved locations: the γ' per root.
+    locations: usize,
+    /// Mounts with a solved slot (judged per root), each with, on each axis, the index of its
+    /// solved γ among the locations (its γ' column), and the other mounts (judged once per
+    /// design).
     solved_mounts: Vec<(usize, [Option<usize>; 3])>,
     other_mounts: Vec<usize>,
     /// s_i ⊙ r_0 in Γ_TRA per mount (Eq. 25), flat like `sources`.
     scale_tra_m: Vec<f64>,
     /// ℜ'ᵀ: Γ_TRA → Γ'.
     to_inertial: Matrix3<f64>,
-    /// s_i ⊙ r'_0 per solved parameter: the denominators of γ'.
+    /// s_i ⊙ r'_0 per solved location: the denominators of γ'.
     inertial_scale_m: Vec<f64>,
     half_lengths_m: Vector3<f64>,
-    bounds: Option<(f64, f64)>,
+    bounds: Bounds,
 }
 
 impl Feasibility {
     pub fn new(
         design: &GammaDesign,
         swept: &[SweepParameter],
-        solved: &[GammaParameter],
-        bounds: Option<(f64, f64)>,
+        solved: &[Unknown],
+        bounds: Bounds,
     ) -> Result<Self, FeasibilityError> {
-        if let Some((lo, hi)) = bounds
-            && lo > hi
-        {
-            return Err(FeasibilityError::Bounds { lo, hi });
-        }
-        let set = solved.first().map_or(MountSet::Powertrain, |p| p.set);
-        if solved.iter().any(|p| p.set != set) {
+        let value_bounds = bounds.per_value(solved)?;
+        let set = solved.first().map_or(MountSet::Powertrain, |p| p.mount().0);
+        if solved.iter().any(|p| p.mount().0 != set) {
             return Err(FeasibilityError::MixedSets);
         }
+        // (index among the solved values, location)
+        let locations: Vec<(usize, GammaParameter)> = solved
+            .iter()
+            .enumerate()
+            .filter_map(|(j, p)| Some((j, p.location()?)))
+            .collect();
         let (body, body_name, reference) = match set {
             MountSet::Powertrain => (
                 &design.base.powertrain,
@@ -173,16 +239,16 @@ impl Feasibility {
         let tra = TraFrame::from_inertia(&design.base.powertrain.inertia_kg_m2, design.base.y_axis);
         let to_inertial = tra.rotation.transpose();
         let reference_inertial = to_inertial * reference;
-        let inertial_scale_m: Vec<f64> = solved
+        let inertial_scale_m: Vec<f64> = locations
             .iter()
-            .map(|p| sign_pattern(p.mount, count)[p.axis] * reference_inertial[p.axis])
+            .map(|(_, p)| sign_pattern(p.mount, count)[p.axis] * reference_inertial[p.axis])
             .collect();
         if inertial_scale_m.contains(&0.0) {
             return Err(FeasibilityError::ZeroReference);
         }
-        let solved_slots: Vec<usize> = solved.iter().map(slot).collect();
-        for (j, s) in solved_slots.iter().enumerate() {
-            sources[*s] = Source::Solved(j);
+        let solved_slots: Vec<usize> = locations.iter().map(|(_, p)| slot(p)).collect();
+        for ((j, _), s) in locations.iter().zip(&solved_slots) {
+            sources[*s] = Source::Solved(*j);
         }
         let (solved_mounts, other_mounts): (Vec<usize>, Vec<usize>) =
             (0..count).partition(|m| solved_slots.iter().any(|s| s / 3 == *m));
@@ -198,7 +264,8 @@ impl Feasibility {
             set,
             sources,
             solved: solved.to_vec(),
-            solved_slots,
+            value_bounds,
+            locations: locations.len(),
             solved_mounts,
             other_mounts,
             scale_tra_m,
@@ -213,7 +280,7 @@ impl Feasibility {
     /// inertia moves the prism of Eq. 19, Γ_TRA and the references): `facts` then ignores the
     /// swept values it is given.
     pub fn for_design(&self, design: &GammaDesign) -> Result<Self, FeasibilityError> {
-        Self::new(design, &[], &self.solved, self.bounds)
+        Self::new(design, &[], &self.solved, self.bounds.clone())
     }
 
     /// The mount set whose layout is designed.
@@ -238,19 +305,19 @@ impl Feasibility {
         others_outside: bool,
         solved_gamma: &[f64],
     ) -> RootFacts {
-        let in_bounds = self.bounds.is_none_or(|(lo, hi)| {
-            solved_gamma[..self.solved_slots.len()]
-                .iter()
-                .all(|g| (lo..=hi).contains(g))
-        });
+        let in_bounds = self
+            .value_bounds
+            .iter()
+            .zip(solved_gamma)
+            .all(|(b, g)| b.is_none_or(|(lo, hi)| lo <= *g && *g <= hi));
         let mut outside_body = others_outside;
         let mut gamma_inertial = [0.0; MAX_SOLVED];
         for (m, axes) in &self.solved_mounts {
             let r = self.inertial_location_m(*m, swept_values, solved_gamma);
             outside_body &= self.outside(&r);
-            for (r, j) in r.iter().zip(axes) {
-                if let Some(j) = *j {
-                    gamma_inertial[j] = r / self.inertial_scale_m[j];
+            for (r, k) in r.iter().zip(axes) {
+                if let Some(k) = *k {
+                    gamma_inertial[k] = r / self.inertial_scale_m[k];
                 }
             }
         }
@@ -285,7 +352,8 @@ impl Feasibility {
             len,
             slots,
         } = block;
-        let n = self.solved_slots.len();
+        let n = self.solved.len();
+        let locations = self.locations;
         for column in facts.tra.iter_mut().chain(facts.inertial.iter_mut()) {
             column.resize(len, 0.0);
         }
@@ -301,12 +369,12 @@ impl Feasibility {
         facts.gamma_inertial.clear();
         facts
             .gamma_inertial
-            .resize(if inertial { slots * n * len } else { 0 }, 0.0);
+            .resize(if inertial { slots * locations * len } else { 0 }, 0.0);
         for slot in 0..slots {
             let solved = &gamma[slot * n * len..(slot + 1) * n * len];
             let in_bounds = &mut facts.in_bounds[slot * len..(slot + 1) * len];
-            if let Some((lo, hi)) = self.bounds {
-                for column in solved.chunks_exact(len) {
+            for (bounds, column) in self.value_bounds.iter().zip(solved.chunks_exact(len)) {
+                if let Some((lo, hi)) = *bounds {
                     for (b, g) in in_bounds.iter_mut().zip(column) {
                         *b &= lo <= *g && *g <= hi;
                     }
@@ -320,10 +388,11 @@ impl Feasibility {
                 if !inertial {
                     continue;
                 }
-                for (r, j) in facts.inertial.iter().zip(axes) {
-                    if let Some(j) = *j {
-                        let scale = self.inertial_scale_m[j];
-                        let column = &mut facts.gamma_inertial[(slot * n + j) * len..][..len];
+                for (r, k) in facts.inertial.iter().zip(axes) {
+                    if let Some(k) = *k {
+                        let scale = self.inertial_scale_m[k];
+                        let column =
+                            &mut facts.gamma_inertial[(slot * locations + k) * len..][..len];
                         for (g, r) in column.iter_mut().zip(r) {
                             *g = r / scale;
                         }
@@ -421,6 +490,10 @@ mod tests {
     use super::*;
     use crate::sweep::random::{stream_key, unit};
 
+    fn unknowns(locations: &[GammaParameter]) -> Vec<Unknown> {
+        locations.iter().copied().collect()
+    }
+
     /// The facts of random roots against the design itself: its mounts placed by Eq. (25) and
     /// turned into the inertial axes (`GammaDesign::gamma_inertial`), the prism of Eq. (19).
     #[test]
@@ -433,8 +506,13 @@ mod tests {
             .map(|n| n.parse().expect("name"))
             .collect();
         let bounds = Some((-0.9, 0.9));
-        let feasibility =
-            Feasibility::new(&plan.design, &swept, &solved, bounds).expect("feasibility");
+        let feasibility = Feasibility::new(
+            &plan.design,
+            &swept,
+            &unknowns(&solved),
+            Bounds::gamma(bounds),
+        )
+        .expect("feasibility");
         let half = prism_lengths_m(&plan.design.base.powertrain).expect("prism") / 2.0;
         let tra = TraFrame::from_inertia(
             &plan.design.base.powertrain.inertia_kg_m2,
@@ -502,8 +580,13 @@ mod tests {
         let swept_columns: Vec<f64> = (0..3 * len).map(draw).collect();
         let gamma: Vec<f64> = (0..slots * 4 * len).map(|i| draw(1000 + i)).collect();
         for bounds in [None, Some((-0.9, 0.9))] {
-            let feasibility =
-                Feasibility::new(&plan.design, &swept, &solved, bounds).expect("feasibility");
+            let feasibility = Feasibility::new(
+                &plan.design,
+                &swept,
+                &unknowns(&solved),
+                Bounds::gamma(bounds),
+            )
+            .expect("feasibility");
             let mut facts = BlockFacts::default();
             let block = BlockIn {
                 swept: &swept_columns,
@@ -544,7 +627,9 @@ mod tests {
             .iter()
             .map(|n| n.parse().expect("name"))
             .collect();
-        let feasibility = Feasibility::new(&plan.design, &[], &solved, None).expect("feasibility");
+        let feasibility =
+            Feasibility::new(&plan.design, &[], &unknowns(&solved), Bounds::default())
+                .expect("feasibility");
         let key = stream_key(6, 1);
         for i in 0..1000u64 {
             let solved_gamma = [

@@ -1,6 +1,7 @@
 //! The identity of a sweep's rows, hashed: a checkpoint or a part file of another sweep is not
 //! resumed or merged with this one.
 
+use crate::sweep::feasibility::Bounds;
 use crate::sweep::file::Format;
 use crate::sweep::provenance;
 use crate::sweep::run::CHUNK_DESIGNS;
@@ -15,14 +16,19 @@ pub struct SweepIdentity(Vec<String>);
 
 impl SweepIdentity {
     /// The solver (kernel name or `numeric`), the plan's base design and selection, the axes
-    /// and sampling of `space`, and the row options: γ bounds and the score column.
+    /// and sampling of `space`, and the row options: the bounds and the score column. (A sweep
+    /// with a γ range only keeps the fingerprint it had before ranges could be named.)
     pub fn new(
         solver: &str,
         plan: &Plan,
         space: &DesignSpace,
-        bounds: Option<(f64, f64)>,
+        bounds: &Bounds,
         score: bool,
     ) -> Self {
+        let mut row_options = format!("{:?} {score}", bounds.gamma);
+        if !bounds.named.is_empty() {
+            row_options += &format!(" {:?}", bounds.named);
+        }
         Self(vec![
             solver.to_string(),
             format!("{:?}", plan.design),
@@ -34,7 +40,7 @@ impl SweepIdentity {
                 .collect::<Vec<_>>()
                 .join(" "),
             space.sampling().to_string(),
-            format!("{bounds:?} {score}"),
+            row_options,
         ])
     }
 

@@ -203,6 +203,8 @@ pub struct KernelEvaluator {
     kernel: &'static KernelInfo,
     variation: Variation,
     solved: Vec<GammaParameter>,
+    /// `solved` as the sweep's unknowns (a closed form solves locations only).
+    unknowns: Vec<Unknown>,
     /// `None`: every design takes the full path.
     direct: Option<Direct>,
 }
@@ -217,9 +219,10 @@ impl KernelEvaluator {
             .iter()
             .filter_map(Unknown::location)
             .collect();
+        let unknowns: Vec<Unknown> = solved.iter().copied().collect();
         check_swept(
             &format!("kernel {}", kernel.name),
-            &solved,
+            &unknowns,
             variation.swept(),
         )?;
         if kernel.inputs.len() > MAX_INPUTS {
@@ -245,6 +248,7 @@ impl KernelEvaluator {
             direct: Direct::new(kernel, variation, template, solved_scale_m),
             variation: variation.clone(),
             solved,
+            unknowns,
         })
     }
 
@@ -337,8 +341,8 @@ impl DesignEvaluator for KernelEvaluator {
         self.variation.swept()
     }
 
-    fn solved(&self) -> &[GammaParameter] {
-        &self.solved
+    fn solved(&self) -> &[Unknown] {
+        &self.unknowns
     }
 
     fn evaluate(&self, swept_values: &[f64], out: &mut Vec<Root>) -> Status {

@@ -2,7 +2,7 @@
 //! independent reference that the kernels are measured and checked against.
 
 use crate::design::numeric::{self, NumericError, Selection, Solution};
-use crate::design::parameters::{GammaParameter, Unknown};
+use crate::design::parameters::Unknown;
 use crate::sweep::evaluator::{
     DesignEvaluator, MAX_SOLVED, Root, Status, SweptSolved, check_swept,
 };
@@ -12,8 +12,6 @@ use crate::sweep::variation::Variation;
 pub struct NumericEvaluator {
     variation: Variation,
     selection: Selection,
-    /// The solved locations, the sweep's solved columns (a sweep solves locations only).
-    locations: Vec<GammaParameter>,
 }
 
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -24,11 +22,6 @@ pub enum NumericSetupError {
     TooManySolved(usize),
     #[error("the selection solves `{0}` twice")]
     Repeated(Unknown),
-    #[error(
-        "a sweep solves mount locations only; `{0}` is a stiffness: solve it with `rollaxis solve`, \
-         or sweep it with --vary"
-    )]
-    NotALocation(Unknown),
 }
 
 impl NumericEvaluator {
@@ -40,20 +33,15 @@ impl NumericEvaluator {
         if let Some(i) = (1..solved.len()).find(|&i| solved[..i].contains(&solved[i])) {
             return Err(NumericSetupError::Repeated(solved[i]));
         }
-        let locations = solved
-            .iter()
-            .map(|p| p.location().ok_or(NumericSetupError::NotALocation(*p)))
-            .collect::<Result<Vec<_>, _>>()?;
-        check_swept("the numeric solver", &locations, variation.swept())?;
+        check_swept("the numeric solver", solved, variation.swept())?;
         Ok(Self {
             variation: variation.clone(),
             selection,
-            locations,
         })
     }
 }
 
-/// A solver's solution as a sweep row's root (its solved γ in the selection's order).
+/// A solver's solution as a sweep row's root (its solved values in the selection's order).
 pub(crate) fn root_of(s: &Solution) -> Root {
     let mut solved_gamma = [0.0; MAX_SOLVED];
     solved_gamma[..s.solved.len()].copy_from_slice(&s.solved);
@@ -72,8 +60,8 @@ impl DesignEvaluator for NumericEvaluator {
         self.variation.swept()
     }
 
-    fn solved(&self) -> &[GammaParameter] {
-        &self.locations
+    fn solved(&self) -> &[Unknown] {
+        &self.selection.solved
     }
 
     fn evaluate(&self, swept_values: &[f64], out: &mut Vec<Root>) -> Status {

@@ -8,7 +8,7 @@ use std::fmt;
 use std::str::FromStr;
 
 use crate::design::layout::AXES;
-use crate::design::parameters::{GammaParameter, MountSet, PrincipalStiffness};
+use crate::design::parameters::{GammaParameter, MountSet, PrincipalStiffness, Unknown};
 
 /// Which rigid body an inertia entry belongs to.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -71,6 +71,18 @@ impl SweepParameter {
         match self {
             SweepParameter::Gamma(p) => Some(*p),
             _ => None,
+        }
+    }
+
+    /// The parameter as a selection's unknown, when a selection can solve it (a location γ or a
+    /// principal stiffness).
+    pub fn unknown(&self) -> Option<Unknown> {
+        match *self {
+            SweepParameter::Gamma(p) => Some(Unknown::Location(p)),
+            SweepParameter::Stiffness(k) => Some(Unknown::Stiffness(k)),
+            SweepParameter::Angle { .. }
+            | SweepParameter::Inertia(_)
+            | SweepParameter::Offset { .. } => None,
         }
     }
 

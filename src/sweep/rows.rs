@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::design::parameters::GammaParameter;
+use crate::design::parameters::{GammaParameter, Unknown};
 use crate::sweep::evaluator::Status;
 use crate::sweep::parameter::SweepParameter;
 
@@ -12,7 +12,8 @@ use crate::sweep::parameter::SweepParameter;
 #[derive(Debug, Clone, PartialEq)]
 pub struct Columns {
     pub swept: Vec<SweepParameter>,
-    pub solved: Vec<GammaParameter>,
+    /// Solved locations γ and principal stiffnesses (N/m), in the solver's order.
+    pub solved: Vec<Unknown>,
     pub score: bool,
 }
 
@@ -27,14 +28,23 @@ impl Columns {
     pub const FEASIBLE: &'static str = "feasible";
     pub const SCORE: &'static str = "roll_energy_fraction";
 
-    /// Header order: design, swept parameters, root, status, λ, Ω, solved γ (Γ_TRA), solved γ' (inertial),
-    /// feasibility, score.
+    /// The solved locations, each with its index among the solved values: the γ' columns (a
+    /// stiffness has no inertial ratio).
+    pub fn inertial(&self) -> impl Iterator<Item = (usize, GammaParameter)> + '_ {
+        self.solved
+            .iter()
+            .enumerate()
+            .filter_map(|(j, p)| Some((j, p.location()?)))
+    }
+
+    /// Header order: design, swept parameters, root, status, λ, Ω, solved values (γ in Γ_TRA,
+    /// stiffnesses in N/m), solved γ' (inertial, locations only), feasibility, score.
     pub fn names(&self) -> Vec<String> {
         let mut names = vec![Self::DESIGN.to_string()];
         names.extend(self.swept.iter().map(|p| p.to_string()));
         names.extend([Self::ROOT, Self::STATUS, Self::LAMBDA, Self::OMEGA].map(String::from));
         names.extend(self.solved.iter().map(|p| p.to_string()));
-        names.extend(self.solved.iter().map(|p| format!("{p}_inertial")));
+        names.extend(self.inertial().map(|(_, p)| format!("{p}_inertial")));
         names.extend([Self::IN_BOUNDS, Self::OUTSIDE_BODY, Self::FEASIBLE].map(String::from));
         if self.score {
             names.push(Self::SCORE.to_string());
@@ -52,7 +62,9 @@ pub struct Row {
     pub status: String,
     pub lambda_rad2_per_s2: Option<f64>,
     pub omega_hz: Option<f64>,
+    /// Every solved value, in the order of [`Columns::solved`].
     pub solved_gamma: Vec<f64>,
+    /// γ' of the solved locations, in the order of [`Columns::inertial`].
     pub solved_gamma_inertial: Vec<f64>,
     pub in_bounds: Option<bool>,
     pub outside_body: Option<bool>,
@@ -65,7 +77,9 @@ pub struct Row {
 pub struct RootValues<'a> {
     pub index: u8,
     pub lambda_rad2_per_s2: f64,
+    /// Every solved value (γ, or N/m for a stiffness).
     pub solved_gamma: &'a [f64],
+    /// γ' of the solved locations only, in the order of [`Columns::inertial`].
     pub solved_gamma_inertial: &'a [f64],
     pub in_bounds: bool,
     pub outside_body: bool,
@@ -94,7 +108,9 @@ pub struct RowBuffer {
     pub status: Vec<Status>,
     pub lambda_rad2_per_s2: Vec<f64>,
     pub omega_hz: Vec<f64>,
+    /// One column per solved value.
     pub solved_gamma: Vec<Vec<f64>>,
+    /// One column per solved location ([`Columns::inertial`]).
     pub solved_gamma_inertial: Vec<Vec<f64>>,
     pub in_bounds: Vec<bool>,
     pub outside_body: Vec<bool>,
@@ -117,7 +133,7 @@ impl RowBuffer {
             lambda_rad2_per_s2: column(),
             omega_hz: column(),
             solved_gamma: (0..columns.solved.len()).map(|_| column()).collect(),
-            solved_gamma_inertial: (0..columns.solved.len()).map(|_| column()).collect(),
+            solved_gamma_inertial: columns.inertial().map(|_| column()).collect(),
             in_bounds: Vec::with_capacity(rows),
             outside_body: Vec::with_capacity(rows),
             feasible: Vec::with_capacity(rows),

@@ -252,11 +252,16 @@ impl Plan {
                 self.check_selection()?;
                 Ok(Box::new(TemplateEvaluator::new(template, variation)?))
             }
-            (None, None) if !numeric => Err(PlanError::NoKernel {
-                condition: self.selection.condition.name(),
-                solved: self.solved_names(),
-                mounts: self.design.gammas(self.set()).len(),
-            }),
+            (None, None) if !numeric => {
+                // A selection no solver could answer says so (with the counts) before it is
+                // told to try the numeric one.
+                self.check_selection()?;
+                Err(PlanError::NoKernel {
+                    condition: self.selection.condition.name(),
+                    solved: self.solved_names(),
+                    mounts: self.design.gammas(self.set()).len(),
+                })
+            }
             _ => {
                 self.check_selection()?;
                 Ok(Box::new(NumericEvaluator::new(

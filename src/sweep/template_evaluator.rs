@@ -3,9 +3,9 @@
 //! degenerate template, or a mount outside the mounting plane it assumes), as `solve` does.
 
 use crate::design::kernel::{self, KernelApplyError};
-use crate::design::parameters::GammaParameter;
+use crate::design::parameters::Unknown;
 use crate::kernels::TemplateInfo;
-use crate::sweep::evaluator::{DesignEvaluator, Root, Status};
+use crate::sweep::evaluator::{DesignEvaluator, Root, Status, check_swept};
 use crate::sweep::numeric_evaluator::{NumericEvaluator, NumericSetupError, root_of};
 use crate::sweep::parameter::SweepParameter;
 use crate::sweep::variation::Variation;
@@ -14,7 +14,7 @@ pub struct TemplateEvaluator {
     info: &'static TemplateInfo,
     variation: Variation,
     /// Answers the designs the template refuses; also checks the selection as a sweep needs it
-    /// (locations only, none swept).
+    /// (no solved parameter swept).
     fallback: NumericEvaluator,
 }
 
@@ -23,10 +23,17 @@ impl TemplateEvaluator {
         info: &'static TemplateInfo,
         variation: &Variation,
     ) -> Result<Self, NumericSetupError> {
+        let selection = kernel::template_selection_of(info);
+        // Named as the solver the user chose, before its fallback would name itself.
+        check_swept(
+            &format!("kernel {}", info.name),
+            &selection.solved,
+            variation.swept(),
+        )?;
         Ok(Self {
             info,
             variation: variation.clone(),
-            fallback: NumericEvaluator::new(variation, kernel::template_selection_of(info))?,
+            fallback: NumericEvaluator::new(variation, selection)?,
         })
     }
 }
@@ -40,7 +47,7 @@ impl DesignEvaluator for TemplateEvaluator {
         self.variation.swept()
     }
 
-    fn solved(&self) -> &[GammaParameter] {
+    fn solved(&self) -> &[Unknown] {
         self.fallback.solved()
     }
 

@@ -27,7 +27,8 @@ pub fn schema(columns: &Columns) -> SchemaRef {
         (DataType::Float64, true),
         (DataType::Float64, true),
     ]);
-    types.extend((0..2 * columns.solved.len()).map(|_| (DataType::Float64, true)));
+    let solved = columns.solved.len() + columns.inertial().count();
+    types.extend((0..solved).map(|_| (DataType::Float64, true)));
     types.extend(std::iter::repeat_n((DataType::Boolean, true), 3));
     if columns.score {
         types.push((DataType::Float64, true));
