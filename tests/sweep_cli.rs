@@ -704,8 +704,8 @@ fn bad_selection_flags_of_a_sweep_are_refused_by_name() {
         &["gy_m2", "fixed or solved"],
     );
     refused(
-        &with(&["gy_m2,gy_m4,gz_m2,kz_m4_n_per_m", "--numeric"]),
-        &["kz_m4_n_per_m", "stiffness"],
+        &with(&["gy_m2,gy_m4,gz_m2,kz_m7_n_per_m", "--numeric"]),
+        &["kz_m7_n_per_m", "does not exist"],
     );
     refused(
         &[

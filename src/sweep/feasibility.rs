@@ -619,6 +619,88 @@ mod tests {
         }
     }
 
+    /// A solved stiffness moves no mount and has no γ': a mixed selection's locations get the
+    /// facts of the locations alone, its stiffness only its own named range, in the block as
+    /// per root.
+    #[test]
+    fn a_solved_stiffness_is_judged_by_its_named_range_only() {
+        let plan = crate::sweep::setup::preset(2).expect("Example II");
+        let mixed: Vec<Unknown> = ["gy_m2", "kz_m4_n_per_m", "gz_m2"]
+            .iter()
+            .map(|n| n.parse::<Unknown>().expect("name"))
+            .collect();
+        let locations: Vec<GammaParameter> = ["gy_m2", "gz_m2"]
+            .iter()
+            .map(|n| n.parse().expect("name"))
+            .collect();
+        let (gamma, stiffness) = ((-0.9, 0.9), (5e5, 9e5));
+        let bounds = Bounds {
+            gamma: Some(gamma),
+            named: vec![(mixed[1], stiffness)],
+        };
+        let feasibility = Feasibility::new(&plan.design, &[], &mixed, bounds).expect("feasibility");
+        let alone = Feasibility::new(
+            &plan.design,
+            &[],
+            &unknowns(&locations),
+            Bounds::gamma(Some(gamma)),
+        )
+        .expect("feasibility");
+        let key = stream_key(9, 3);
+        let len = 64;
+        let draw = |i: usize| unit(key, i as u64);
+        // Column j of the block: γ in [-1.2, 1.2], the stiffness in [3e5, 1.1e6] N/m.
+        let values: Vec<f64> = (0..3 * len)
+            .map(|i| match i / len {
+                1 => 3e5 + 8e5 * draw(i),
+                _ => 2.4 * draw(i) - 1.2,
+            })
+            .collect();
+        let mut facts = BlockFacts::default();
+        let block = BlockIn {
+            swept: &[],
+            gamma: &values,
+            len,
+            slots: 1,
+        };
+        feasibility.block_facts(block, true, &mut facts);
+        let mut verdicts = [0; 2];
+        for d in 0..len {
+            let root = [values[d], values[len + d], values[2 * len + d]];
+            let facts_of = feasibility.root_facts(&[], feasibility.design_facts(&[]), &root);
+            let of_locations = alone.root_facts(&[], alone.design_facts(&[]), &[root[0], root[2]]);
+            let in_range = |(lo, hi): (f64, f64), v: f64| lo <= v && v <= hi;
+            let expected = in_range(gamma, root[0])
+                && in_range(stiffness, root[1])
+                && in_range(gamma, root[2]);
+            assert_eq!(facts_of.in_bounds, expected, "design {d}: {root:?}");
+            verdicts[usize::from(expected)] += 1;
+            assert_eq!(facts_of.outside_body, of_locations.outside_body);
+            assert_eq!(
+                facts_of.gamma_inertial[..2],
+                of_locations.gamma_inertial[..2]
+            );
+            assert_eq!(facts.in_bounds[d], facts_of.in_bounds);
+            assert_eq!(facts.outside_body[d], facts_of.outside_body);
+            for k in 0..2 {
+                let got = facts.gamma_inertial[k * len + d];
+                assert_eq!(got.to_bits(), facts_of.gamma_inertial[k].to_bits());
+            }
+        }
+        assert!(
+            verdicts.iter().all(|v| *v > 0),
+            "both verdicts: {verdicts:?}"
+        );
+        let not_solved = Bounds {
+            gamma: None,
+            named: vec![("kz_m3_n_per_m".parse().expect("name"), stiffness)],
+        };
+        assert!(matches!(
+            Feasibility::new(&plan.design, &[], &mixed, not_solved),
+            Err(FeasibilityError::NotSolved { .. })
+        ));
+    }
+
     /// The written-out product is nalgebra's `ℜ'ᵀ · r`, to the last bit.
     #[test]
     fn inertial_locations_are_the_matrix_product_bit_for_bit() {
