@@ -457,3 +457,72 @@ fn an_overdetermined_stiffness_selection_is_refused_with_the_counts() {
         );
     }
 }
+
+#[test]
+fn a_design_whose_roots_need_a_non_positive_stiffness_has_its_own_status() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let design = decoupled_design(dir.path());
+    let base = [
+        "sweep",
+        "--design",
+        design,
+        "--condition",
+        "powertrain",
+        "--solved",
+        STIFFNESSES,
+        "--vary",
+        "gz_m3=0.5:0.6:6",
+    ];
+    let run = |extra: &[&'static str], out: &str| {
+        let args = [&base[..], extra, &["--out", out]].concat();
+        sweep_json(dir.path(), &args);
+        csv_rows(&dir.path().join(out)).1
+    };
+    let kernel = run(&[], "k.csv");
+    let numeric = run(&["--numeric"], "n.csv");
+    let statuses = |rows: &[HashMap<String, String>]| -> Vec<String> {
+        rows.iter().map(|r| r["status"].clone()).collect()
+    };
+    assert_eq!(statuses(&kernel), statuses(&numeric));
+    let no_mount: Vec<&HashMap<String, String>> = kernel
+        .iter()
+        .filter(|r| r["status"] == "non_positive_stiffness")
+        .collect();
+    assert!(
+        !no_mount.is_empty() && no_mount.len() < kernel.len(),
+        "{kernel:?}"
+    );
+    for row in &kernel {
+        if row["status"] == "roots" {
+            assert!(
+                STIFFNESSES.split(',').all(|k| number(row, k) > 0.0),
+                "{row:?}"
+            );
+        }
+    }
+    // The solver of `solve`, on that design, names the same reason.
+    for row in no_mount {
+        assert!(
+            row["lambda_rad2_per_s2"].is_empty(),
+            "no root columns: {row:?}"
+        );
+        let fix = format!("gz_m3={}", row["gz_m3"]);
+        let err = refused(
+            dir.path(),
+            &[
+                "solve",
+                "--design",
+                design,
+                "--condition",
+                "powertrain",
+                "--solved",
+                STIFFNESSES,
+                "--fix",
+                &fix,
+                "--numeric",
+            ],
+            &["with a solved stiffness ≤ 0 (no mount)"],
+        );
+        assert!(!err.contains(", 0 with a solved stiffness"), "{err}");
+    }
+}

@@ -71,6 +71,10 @@ pub enum KernelApplyError {
     ComplexRoots(&'static str),
     #[error("kernel `{0}`: no real positive λ_TRA")]
     NoPositiveRoot(&'static str),
+    #[error(
+        "kernel `{0}`: every real root with λ_TRA > 0 has a solved stiffness ≤ 0, which is no mount"
+    )]
+    NoMount(&'static str),
 }
 
 /// The condition a kernel problem solves.
@@ -557,6 +561,7 @@ pub fn template_roots(
     let selection = template_selection_of(info);
     let mut solutions = Vec::new();
     let mut non_positive = 0;
+    let mut no_mounts = 0;
     for (lambda, values) in out.roots() {
         // A stiffness ≤ 0 is no mount, as λ ≤ 0 is no roll mode (the numeric solver's rule).
         let no_mount = selection
@@ -564,8 +569,12 @@ pub fn template_roots(
             .iter()
             .zip(values)
             .any(|(u, v)| matches!(u, Unknown::Stiffness(_)) && *v <= 0.0);
-        if lambda <= 0.0 || no_mount {
+        if lambda <= 0.0 {
             non_positive += 1;
+            continue;
+        }
+        if no_mount {
+            no_mounts += 1;
             continue;
         }
         let (candidate, gammas, a) = place(design, &selection, values);
@@ -585,13 +594,17 @@ pub fn template_roots(
         if out.n_roots == 0 && out.n_complex > 0 {
             return Err(KernelApplyError::ComplexRoots(info.name));
         }
+        if no_mounts > 0 {
+            return Err(KernelApplyError::NoMount(info.name));
+        }
         return Err(KernelApplyError::NoPositiveRoot(info.name));
     }
     Ok(Roots {
         solutions,
+        // `solve` reports both kinds as non-positive roots.
         discarded: Discarded {
             complex: out.n_complex,
-            non_positive,
+            non_positive: non_positive + no_mounts,
         },
     })
 }

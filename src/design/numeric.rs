@@ -194,12 +194,15 @@ pub enum NumericError {
         unknowns: usize,
     },
     #[error(
-        "no real root with λ_TRA > 0: {complex} complex, {non_positive} with λ_TRA ≤ 0, \
+        "no real root with λ_TRA > 0 and every solved stiffness > 0: {complex} complex, \
+         {non_positive} with λ_TRA ≤ 0, {no_mount} with a solved stiffness ≤ 0 (no mount), \
          {not_confirmed} not confirmed by the assembled model"
     )]
     NoRealRoot {
         complex: usize,
         non_positive: usize,
+        /// Real roots with λ_TRA > 0 but a solved principal stiffness ≤ 0.
+        no_mount: usize,
         not_confirmed: usize,
     },
     /// The Jacobian of the conditions in the solved γ is rank deficient everywhere (or at every

@@ -122,6 +122,7 @@ pub fn example_iv_powertrain_on(base: &GammaDesign) -> Result<GammaDesign, Solve
         .ok_or(SolveError::Numeric(NumericError::NoRealRoot {
             complex: 0,
             non_positive: 0,
+            no_mount: 0,
             not_confirmed: 0,
         }))
 }

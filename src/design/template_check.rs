@@ -285,9 +285,11 @@ pub fn compare(design: &GammaDesign, info: &'static TemplateInfo) -> Comparison 
         numeric::solve(design, &kernel::template_selection_of(info)).unwrap_or_default();
     let (template, refused) = match kernel::template_roots(design, info) {
         Ok(r) => (r.solutions, None),
-        Err(KernelApplyError::NoPositiveRoot(_) | KernelApplyError::ComplexRoots(_)) => {
-            (Vec::new(), None)
-        }
+        Err(
+            KernelApplyError::NoPositiveRoot(_)
+            | KernelApplyError::NoMount(_)
+            | KernelApplyError::ComplexRoots(_),
+        ) => (Vec::new(), None),
         Err(e) => (Vec::new(), Some(e)),
     };
     let nearest = |s: &Solution, among: &[Solution]| {

@@ -47,10 +47,13 @@ pub enum Status {
     Overdetermined,
     /// The selection has fewer independent equations than unknowns on this design.
     Underdetermined,
+    /// Real roots with λ > 0, but each with a solved principal stiffness ≤ 0: no rubber mount
+    /// has it, so the root is no design (as λ ≤ 0 is no roll mode).
+    NonPositiveStiffness,
 }
 
 impl Status {
-    pub const ALL: [Status; 9] = [
+    pub const ALL: [Status; 10] = [
         Status::Roots,
         Status::ComplexRoots,
         Status::NoPositiveRoot,
@@ -60,6 +63,7 @@ impl Status {
         Status::NotApplicable,
         Status::Overdetermined,
         Status::Underdetermined,
+        Status::NonPositiveStiffness,
     ];
 
     /// The position in [`Status::ALL`], which lists the statuses in their order here.
@@ -78,6 +82,7 @@ impl Status {
             Status::NotApplicable => "not_applicable",
             Status::Overdetermined => "overdetermined",
             Status::Underdetermined => "underdetermined",
+            Status::NonPositiveStiffness => "non_positive_stiffness",
         }
     }
 

@@ -76,6 +76,10 @@ impl DesignEvaluator for NumericEvaluator {
                 out.extend(solutions.iter().map(root_of));
                 Status::Roots
             }
+            // The more specific reason first: roll modes exist, but none on buildable mounts.
+            Err(NumericError::NoRealRoot { no_mount, .. }) if no_mount > 0 => {
+                Status::NonPositiveStiffness
+            }
             Err(NumericError::NoRealRoot { non_positive, .. }) if non_positive > 0 => {
                 Status::NoPositiveRoot
             }

@@ -63,6 +63,7 @@ impl DesignEvaluator for TemplateEvaluator {
                 Status::Roots
             }
             Err(KernelApplyError::NoPositiveRoot(_)) => Status::NoPositiveRoot,
+            Err(KernelApplyError::NoMount(_)) => Status::NonPositiveStiffness,
             Err(KernelApplyError::ComplexRoots(_)) => Status::ComplexRoots,
             Err(_) => self.fallback.evaluate(swept_values, out),
         }

@@ -173,6 +173,7 @@ pub(super) fn solve(design: &GammaDesign, selection: &Selection) -> Result<Roots
     let equations = equations(design, selection)?;
     let (roots, complex) = homotopy::real_roots(&equations);
     let mut non_positive = 0;
+    let mut no_mounts = 0;
     let mut not_confirmed = 0;
     let mut not_all_equations = 0;
     let mut found: Vec<Solution> = Vec::new();
@@ -192,8 +193,12 @@ pub(super) fn solve(design: &GammaDesign, selection: &Selection) -> Result<Roots
             .iter()
             .zip(&solution.solved)
             .any(|(p, v)| matches!(p, Unknown::Stiffness(_)) && *v <= 0.0);
-        if solution.lambda <= 0.0 || no_mount {
+        if solution.lambda <= 0.0 {
             non_positive += 1;
+            continue;
+        }
+        if no_mount {
+            no_mounts += 1;
             continue;
         }
         let z_star = equations.z_of(&solution.solved);
@@ -215,9 +220,10 @@ pub(super) fn solve(design: &GammaDesign, selection: &Selection) -> Result<Roots
     if !found.is_empty() {
         return Ok(Roots {
             solutions: found,
+            // `solve` reports both kinds as non-positive roots.
             discarded: Discarded {
                 complex,
-                non_positive,
+                non_positive: non_positive + no_mounts,
             },
         });
     }
@@ -227,6 +233,7 @@ pub(super) fn solve(design: &GammaDesign, selection: &Selection) -> Result<Roots
     Err(NumericError::NoRealRoot {
         complex,
         non_positive,
+        no_mount: no_mounts,
         not_confirmed: not_confirmed + not_all_equations,
     })
 }

@@ -183,6 +183,7 @@ pub(super) fn solve(
         return Err(NumericError::NoRealRoot {
             complex,
             non_positive,
+            no_mount: 0,
             not_confirmed: 0,
         });
     }
