@@ -39,7 +39,7 @@ pub struct OptimizeArgs {
     /// Only roots with Ω_TRA in lo:hi Hz count.
     #[arg(long, value_name = "LO:HI", allow_hyphen_values = true)]
     pub omega_band_hz: Option<String>,
-    /// Range of acceptable solved γ, as `sweep --bounds`.
+    /// Range of acceptable solved γ, as `sweep --bounds LO:HI` (named ranges are the sweep's only).
     #[arg(long, value_name = "LO:HI", allow_hyphen_values = true)]
     pub bounds: Option<String>,
     /// Latin-hypercube designs of the first sweep.
