@@ -205,6 +205,8 @@ pub struct KernelEvaluator {
     kernel: &'static KernelInfo,
     variation: Variation,
     solved: Vec<GammaParameter>,
+    /// `solved` as the sweep's unknowns (a closed form solves locations only).
+    unknowns: Vec<Unknown>,
     /// `None`: every design takes the full path.
     direct: Option<Direct>,
 }
@@ -219,9 +221,10 @@ impl KernelEvaluator {
             .iter()
             .filter_map(Unknown::location)
             .collect();
+        let unknowns: Vec<Unknown> = solved.iter().copied().collect();
         check_swept(
             &format!("kernel {}", kernel.name),
-            &solved,
+            &unknowns,
             variation.swept(),
         )?;
         if kernel.inputs.len() > MAX_INPUTS {
@@ -247,6 +250,7 @@ impl KernelEvaluator {
             direct: Direct::new(kernel, variation, template, solved_scale_m),
             variation: variation.clone(),
             solved,
+            unknowns,
         })
     }
 
@@ -339,8 +343,8 @@ impl DesignEvaluator for KernelEvaluator {
         self.variation.swept()
     }
 
-    fn solved(&self) -> &[GammaParameter] {
-        &self.solved
+    fn solved(&self) -> &[Unknown] {
+        &self.unknowns
     }
 
     fn evaluate(&self, swept_values: &[f64], out: &mut Vec<Root>) -> Status {

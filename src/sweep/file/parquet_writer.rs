@@ -153,7 +153,7 @@ impl<W: Write + Send> ColumnParallelWriter<W> {
 #[cfg(test)]
 mod tests {
     use super::ColumnParallelWriter;
-    use crate::design::parameters::{GammaParameter, MountSet};
+    use crate::design::parameters::{GammaParameter, MountSet, Unknown};
     use crate::sweep::evaluator::Status;
     use crate::sweep::file::parquet_format;
     use crate::sweep::parameter::SweepParameter;
@@ -219,7 +219,10 @@ mod tests {
                 SweepParameter::Gamma(gamma(0, 1)),
                 SweepParameter::Gamma(gamma(2, 2)),
             ],
-            solved: vec![gamma(1, 1), gamma(1, 2)],
+            solved: vec![
+                Unknown::Location(gamma(1, 1)),
+                Unknown::Location(gamma(1, 2)),
+            ],
             score: false,
         }
     }
