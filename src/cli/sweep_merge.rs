@@ -15,6 +15,7 @@ use rollaxis::sweep::design_rows::Tally;
 use rollaxis::sweep::file::Format;
 use rollaxis::sweep::file::concat::{self as sweep_concat, Part};
 use rollaxis::sweep::part::PartRecord;
+use rollaxis::sweep::provenance;
 use rollaxis::sweep::rows::Columns;
 use rollaxis::sweep::run::Summary;
 use rollaxis::sweep::top::{RankBy, TopK};
@@ -267,7 +268,9 @@ pub fn merge(args: &MergeArgs, design: Option<&Path>) -> Result<MergeReport, Cli
             rows: r.summary.tally.rows,
         })
         .collect();
-    sweep_concat::concatenate(&inputs, first.format, &columns, file.file()).map_err(refuse)?;
+    let command_line = provenance::command_line(std::env::args());
+    sweep_concat::concatenate(&inputs, first.format, &columns, &command_line, file.file())
+        .map_err(refuse)?;
     let bytes = std::fs::metadata(file.temp_path())
         .map_err(|e| file.error(e))?
         .len();

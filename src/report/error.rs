@@ -13,6 +13,7 @@ use crate::sweep::run::RunError;
 use crate::sweep::setup::PlanError;
 use crate::sweep::shard::ShardError;
 use crate::sweep::space::SpaceError;
+use crate::sweep::table::TableError;
 
 #[derive(Debug, thiserror::Error)]
 pub enum ReportError {
@@ -50,8 +51,8 @@ pub enum ReportError {
     #[error(transparent)]
     Feasibility(#[from] FeasibilityError),
     /// The rows of a sweep in memory, or their heat map, could not be built.
-    #[error("{0}")]
-    SweepTable(String),
+    #[error(transparent)]
+    SweepTable(#[from] TableError),
     /// Parts of a sweep that cannot be merged into one file.
     #[error("sweep merge: {reason}")]
     SweepMerge { reason: String },

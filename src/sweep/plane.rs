@@ -5,6 +5,7 @@ use arrow_array::{Array, BooleanArray, Float64Array, RecordBatch, UInt64Array};
 
 use crate::sweep::rows::Columns;
 use crate::sweep::space::Axis;
+use crate::sweep::table::TableError;
 
 /// A grid axis of the plane: (name, lo, hi, points).
 pub type PlaneAxis = (String, f64, f64, u64);
@@ -24,11 +25,11 @@ fn axis(a: &Axis) -> Option<PlaneAxis> {
     Some((a.parameter.to_string(), a.lo, a.hi, a.count?))
 }
 
-fn column<'a, T: 'static>(batch: &'a RecordBatch, name: &str) -> Result<&'a T, String> {
+fn column<'a, T: 'static>(batch: &'a RecordBatch, name: &'static str) -> Result<&'a T, TableError> {
     batch
         .column_by_name(name)
         .and_then(|c| c.as_any().downcast_ref::<T>())
-        .ok_or_else(|| format!("the sweep table has no column `{name}` of the expected type"))
+        .ok_or(TableError::MissingColumn(name))
 }
 
 impl Plane {
@@ -44,9 +45,13 @@ impl Plane {
     }
 
     /// The plane of a whole grid sweep's rows (every design of the grid, in design order).
-    pub fn from_rows(axes: &[Axis], batches: &[RecordBatch], score: bool) -> Result<Self, String> {
-        let (x, y) = Self::axes(axes).ok_or("a plane needs two grid axes of 2 or more points")?;
-        let designs = usize::try_from(x.3 * y.3).map_err(|e| e.to_string())?;
+    pub fn from_rows(
+        axes: &[Axis],
+        batches: &[RecordBatch],
+        score: bool,
+    ) -> Result<Self, TableError> {
+        let (x, y) = Self::axes(axes).ok_or(TableError::NotAPlane)?;
+        let designs = usize::try_from(x.3 * y.3)?;
         let mut omega_hz: Vec<Option<f64>> = vec![None; designs];
         let mut scores: Vec<Option<f64>> = vec![None; designs];
         for batch in batches {
@@ -62,10 +67,8 @@ impl Plane {
                 if !(feasible.is_valid(i) && feasible.value(i)) {
                     continue;
                 }
-                let d = usize::try_from(design.value(i)).map_err(|e| e.to_string())?;
-                let slot = omega_hz
-                    .get_mut(d)
-                    .ok_or("a design index outside the grid")?;
+                let d = usize::try_from(design.value(i))?;
+                let slot = omega_hz.get_mut(d).ok_or(TableError::DesignOutsideGrid)?;
                 if slot.is_none_or(|o| omega.value(i) < o) {
                     *slot = Some(omega.value(i));
                     scores[d] = score_column.and_then(|c| c.is_valid(i).then(|| c.value(i)));

@@ -6,12 +6,42 @@ use std::collections::HashMap;
 use std::sync::Arc;
 
 use arrow_array::{Array, RecordBatch, UInt8Array, UInt64Array};
-use arrow_schema::Schema;
+use arrow_schema::{ArrowError, Schema};
 use rayon::prelude::*;
 
 use crate::sweep::file::{Encoded, Encoder, Format};
 use crate::sweep::run::{CHUNK_DESIGNS, Sweep};
 use crate::sweep::top::{RankBy, TopK};
+
+/// Why the rows of a sweep in memory, or the plane of a grid sweep drawn from them, could not be
+/// built.
+#[derive(Debug, thiserror::Error)]
+pub enum TableError {
+    /// A chunk's rows could not be encoded as an Arrow batch (the encoder's reason).
+    #[error("{0}")]
+    Encode(String),
+    /// Arrow refused the batches (a schema with the metadata, or their concatenation).
+    #[error("{0}")]
+    Arrow(#[from] ArrowError),
+    /// A column of the sweep's own schema is missing or of another type than it writes.
+    #[error("the {column} column is not {expected}")]
+    ColumnType {
+        column: &'static str,
+        expected: &'static str,
+    },
+    /// A column the plane reads is missing or of another type than expected.
+    #[error("the sweep table has no column `{0}` of the expected type")]
+    MissingColumn(&'static str),
+    /// A plane is drawn from a grid over exactly two parameters.
+    #[error("a plane needs two grid axes of 2 or more points")]
+    NotAPlane,
+    /// More grid designs than this machine can index.
+    #[error("{0}")]
+    GridSize(#[from] std::num::TryFromIntError),
+    /// A row whose design index is not a design of the grid.
+    #[error("a design index outside the grid")]
+    DesignOutsideGrid,
+}
 
 impl Sweep<'_> {
     /// Every row (or, with `top`, the ranked rows, best first), the schema carrying `metadata`.
@@ -19,7 +49,7 @@ impl Sweep<'_> {
         &self,
         top: Option<(usize, RankBy)>,
         metadata: Vec<(String, String)>,
-    ) -> Result<Vec<RecordBatch>, String> {
+    ) -> Result<Vec<RecordBatch>, TableError> {
         let encoder = Encoder::new(Format::Parquet, self.columns());
         let schema = Arc::new(Schema::new_with_metadata(
             encoder.schema().fields().clone(),
@@ -33,15 +63,12 @@ impl Sweep<'_> {
         let outs = chunks
             .into_par_iter()
             .map(|c| self.chunk(c, Some(&encoder), ranked.as_ref()))
-            .collect::<Result<Vec<_>, _>>()?;
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(TableError::Encode)?;
         let mut batches = Vec::with_capacity(outs.len());
         for out in outs {
             if let Some(Encoded::Parquet(batch)) = out.encoded {
-                batches.push(
-                    batch
-                        .with_schema(schema.clone())
-                        .map_err(|e| e.to_string())?,
-                );
+                batches.push(batch.with_schema(schema.clone())?);
             }
             if let (Some(all), Some(part)) = (ranked.as_mut(), out.top) {
                 all.merge(part);
@@ -61,11 +88,17 @@ impl Sweep<'_> {
                 .column(0)
                 .as_any()
                 .downcast_ref::<UInt64Array>()
-                .ok_or("the design column is not UInt64")?;
+                .ok_or(TableError::ColumnType {
+                    column: crate::sweep::rows::Columns::DESIGN,
+                    expected: "UInt64",
+                })?;
             let roots = batch
                 .column_by_name(crate::sweep::rows::Columns::ROOT)
                 .and_then(|c| c.as_any().downcast_ref::<UInt8Array>())
-                .ok_or("the root column is not UInt8")?;
+                .ok_or(TableError::ColumnType {
+                    column: crate::sweep::rows::Columns::ROOT,
+                    expected: "UInt8",
+                })?;
             for i in 0..batch.num_rows() {
                 if roots.is_valid(i) {
                     at.insert((designs.value(i), roots.value(i)), (b, i));
@@ -78,8 +111,6 @@ impl Sweep<'_> {
             .filter_map(|e| e.row.root.and_then(|r| at.get(&(e.row.design, r))))
             .map(|&(b, i)| batches[b].slice(i, 1))
             .collect::<Vec<_>>();
-        let one =
-            arrow_select::concat::concat_batches(&schema, &rows).map_err(|e| e.to_string())?;
-        Ok(vec![one])
+        Ok(vec![arrow_select::concat::concat_batches(&schema, &rows)?])
     }
 }

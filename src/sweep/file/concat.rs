@@ -23,16 +23,18 @@ pub struct Part<'a> {
     pub rows: u64,
 }
 
-/// Appends `parts` in order to `out` as one file of `format`.
+/// Appends `parts` in order to `out` as one file of `format`; a Parquet file's metadata records
+/// `command_line` (the merge's, as the caller quotes it) in place of the first part's.
 pub fn concatenate(
     parts: &[Part<'_>],
     format: Format,
     columns: &Columns,
+    command_line: &str,
     out: &mut File,
 ) -> Result<(), String> {
     match format {
         Format::Csv => csv(parts, out),
-        Format::Parquet => parquet(parts, columns, out),
+        Format::Parquet => parquet(parts, columns, command_line, out),
     }
 }
 
@@ -89,13 +91,15 @@ fn csv(parts: &[Part<'_>], out: &mut File) -> Result<(), String> {
 
 /// The first part's key-value metadata (the parts are shards of one sweep, so they agree but
 /// for their command lines), with the command line of the merge.
-fn merged_metadata(first: Option<&Part<'_>>) -> Result<Vec<(String, String)>, String> {
+fn merged_metadata(
+    first: Option<&Part<'_>>,
+    command_line: &str,
+) -> Result<Vec<(String, String)>, String> {
     let Some(part) = first else {
         return Ok(Vec::new());
     };
     let builder = ParquetRecordBatchReaderBuilder::try_new(open(part)?)
         .map_err(|e| format!("reading {}: {e}", part.path.display()))?;
-    let command_line = provenance::command_line(std::env::args());
     Ok(builder
         .metadata()
         .file_metadata()
@@ -103,15 +107,20 @@ fn merged_metadata(first: Option<&Part<'_>>) -> Result<Vec<(String, String)>, St
         .into_iter()
         .flatten()
         .map(|kv| match kv.key.as_str() {
-            provenance::COMMAND_LINE_KEY => (kv.key.clone(), command_line.clone()),
+            provenance::COMMAND_LINE_KEY => (kv.key.clone(), command_line.to_string()),
             _ => (kv.key.clone(), kv.value.clone().unwrap_or_default()),
         })
         .collect())
 }
 
-fn parquet(parts: &[Part<'_>], columns: &Columns, out: &mut File) -> Result<(), String> {
+fn parquet(
+    parts: &[Part<'_>],
+    columns: &Columns,
+    command_line: &str,
+    out: &mut File,
+) -> Result<(), String> {
     let schema = parquet_format::schema(columns);
-    let metadata = merged_metadata(parts.first())?;
+    let metadata = merged_metadata(parts.first(), command_line)?;
     let mut writer = ArrowWriter::try_new(
         out,
         schema.clone(),
