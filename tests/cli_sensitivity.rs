@@ -6,7 +6,7 @@
 
 use std::path::Path;
 
-use crate::common::cli::{json, refused};
+use crate::common::cli::{json, ok, refused};
 
 #[test]
 fn example_ii_sensitivities_obey_the_scaling_identities_and_are_sorted() {
@@ -245,6 +245,59 @@ fn bad_tolerances_are_refused_naming_the_flag_and_reason() {
         &with(&["--tol", "gy_m3=±0.1", "--root", "7"]),
         &["--root"],
     );
+}
+
+/// Tolerances wider than a built part deviates are refused naming the `--tol` entry and the
+/// limit (`design_file::plausible`), and one just inside each limit is analysed: a relative
+/// tolerance at most 100 % of the value, a location at most γ ± 1 (one reference distance,
+/// Eq. 25), r_g1,g2 at most the reference distance |r_0| (0.74 m for Example II), and the
+/// as-built range within the design file's range (φx of Example II's mount 1 is 30°, so ±300°
+/// stays within ±360° and ±400° does not).
+#[test]
+fn implausible_tolerances_are_refused_naming_the_entry_and_the_limit() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let with = |tol: &'static str| {
+        [
+            "tolerance",
+            "--preset",
+            "2",
+            "--tol",
+            tol,
+            "--samples",
+            "20",
+        ]
+    };
+    let wider = "wider than a tolerance";
+    let cases: [(&str, &str, &[&str]); 5] = [
+        (
+            "gy_m*=±100%",
+            "gy_m*=±10000%",
+            &[wider, "10000 %", "at most 100 %"],
+        ),
+        (
+            "gy_m3=±1",
+            "gy_m3=±1e3",
+            &[wider, "gy_m3 ± 1000", "± 1 in γ", "Eq. 25"],
+        ),
+        ("gy_m3=±1", "gy_m3=±1.001", &[wider, "± 1 in γ"]),
+        (
+            "rz_g1g2_m=±0.7",
+            "rz_g1g2_m=±1e3",
+            &[wider, "± 1000 m", "reference distance"],
+        ),
+        (
+            "phix_m1_deg=±300",
+            "phix_m1_deg=±400",
+            &["as built", "plausible range"],
+        ),
+    ];
+    for (inside, outside, reasons) in cases {
+        ok(d, &with(inside));
+        let entry = outside.split('=').next().unwrap();
+        let names: Vec<&str> = ["--tol", entry].iter().chain(reasons).copied().collect();
+        refused(d, &with(outside), &names);
+    }
 }
 
 /// The optimiser's best design is feasible (checked again from the design file it writes: the

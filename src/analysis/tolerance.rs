@@ -24,6 +24,7 @@ use crate::design::numeric::{Condition, condition_residual, roll_columns};
 use crate::design::parameters::GammaDesign;
 use crate::design::perturb;
 use crate::design::sensitivity::{Method, difference};
+use crate::design_file::plausible::{self, short};
 use crate::sweep::feasibility::prism_lengths_m;
 use crate::sweep::parameter::SweepParameter;
 use crate::sweep::random;
@@ -75,6 +76,13 @@ pub enum ToleranceError {
         parameter: String,
         width: f64,
         reason: &'static str,
+    },
+    /// Wider than a tolerance can plausibly be (`design_file::plausible`).
+    #[error("`{text}`: {parameter} {reason}")]
+    Implausible {
+        text: String,
+        parameter: String,
+        reason: String,
     },
 }
 
@@ -203,6 +211,10 @@ pub fn resolve(
             return Err(ToleranceError::NoMatch(spec.pattern.clone()));
         }
     }
+    let reference_m = design
+        .powertrain_reference_tra_m
+        .norm()
+        .max(design.frame_reference_tra_m.norm());
     let mut out = Vec::new();
     for (p, o) in all.iter().zip(owner) {
         let Some(s) = o else { continue };
@@ -219,6 +231,7 @@ pub fn resolve(
                 reason: "it must stay positive",
             });
         }
+        check_plausible(&specs[s], *p, nominal, half_width, reference_m)?;
         if half_width > 0.0 {
             out.push(Tolerance {
                 parameter: *p,
@@ -228,6 +241,57 @@ pub fn resolve(
         }
     }
     Ok(out)
+}
+
+/// A tolerance no wider than a built part plausibly deviates: a relative one at most 100 % of
+/// the value, one on a location γ at most the mount's reference distance (γ = 1, Eq. 25), one on
+/// r_g1,g2 at most `reference_m` (the longer of the two reference locations r_0), and the
+/// as-built range nominal ± half-width within the range a design file may give the quantity.
+fn check_plausible(
+    spec: &ToleranceSpec,
+    parameter: SweepParameter,
+    nominal: f64,
+    half_width: f64,
+    reference_m: f64,
+) -> Result<(), ToleranceError> {
+    let implausible = |reason: String| ToleranceError::Implausible {
+        text: spec.to_string(),
+        parameter: parameter.to_string(),
+        reason,
+    };
+    if let HalfWidth::Relative(f) = spec.half_width
+        && f > plausible::TOLERANCE_FRACTION_MAX
+    {
+        return Err(implausible(format!(
+            "± {} % is wider than a tolerance: a relative tolerance is at most {} % of the value",
+            short(100.0 * f),
+            short(100.0 * plausible::TOLERANCE_FRACTION_MAX)
+        )));
+    }
+    if parameter.gamma().is_some() && half_width > plausible::TOLERANCE_GAMMA_MAX {
+        return Err(implausible(format!(
+            "± {} is wider than a tolerance: a location tolerance is at most ± {} in γ (the \
+             mount's reference distance s r_0 from the c.g., Eq. 25)",
+            short(half_width),
+            short(plausible::TOLERANCE_GAMMA_MAX)
+        )));
+    }
+    if let SweepParameter::Offset { .. } = parameter
+        && half_width > plausible::TOLERANCE_OFFSET_REFERENCES_MAX * reference_m
+    {
+        return Err(implausible(format!(
+            "± {} m is wider than a tolerance: an offset tolerance is at most the design's \
+             reference distance |r_0| = {} m (Eq. 25)",
+            short(half_width),
+            short(plausible::TOLERANCE_OFFSET_REFERENCES_MAX * reference_m)
+        )));
+    }
+    for value in [nominal - half_width, nominal + half_width] {
+        parameter
+            .check_plausible(value)
+            .map_err(|reason| implausible(format!("± {} as built {reason}", short(half_width))))?;
+    }
+    Ok(())
 }
 
 /// The three responses of one as-built design.

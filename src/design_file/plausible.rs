@@ -123,6 +123,16 @@ pub const TORQUE_N_M: Range = Range::new(1e-6, 1e9, "N·m");
 pub const FREQUENCY_HZ: Range = Range::new(1e-3, 1e6, "Hz");
 /// An engine speed.
 pub const SPEED_RPM: Range = Range::new(1e-3, 1e6, "rpm");
+/// A relative tolerance (`--tol p=±W%`) as a fraction of the value: a part built more than its
+/// own value off is another design, not a tolerance.
+pub const TOLERANCE_FRACTION_MAX: f64 = 1.0;
+/// An absolute tolerance on a location γ (`--tol gy_m3=±W`): γ = 1 is the mount's reference
+/// distance s r_0 from the c.g. (Eq. 25), so a wider tolerance moves a mount by more than the
+/// distance the layout is written in.
+pub const TOLERANCE_GAMMA_MAX: f64 = 1.0;
+/// An absolute tolerance on a component of r_g1,g2 (`--tol rz_g1g2_m=±W`), in reference
+/// distances |r_0| of the design (Eq. 25), for the same reason as [`TOLERANCE_GAMMA_MAX`].
+pub const TOLERANCE_OFFSET_REFERENCES_MAX: f64 = 1.0;
 
 #[cfg(test)]
 mod tests {

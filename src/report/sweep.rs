@@ -107,19 +107,10 @@ pub fn parse_bounds(text: &str) -> Result<(f64, f64), ReportError> {
 /// The plausible magnitude of a swept value (`design_file::plausible`), so that no grid step
 /// overflows and no design leaves the ranges a design file may have.
 fn check_axis_range(axis: &Axis) -> Result<(), ReportError> {
-    use crate::design_file::plausible;
-    let check = |v: f64| -> Result<f64, String> {
-        match axis.parameter {
-            SweepParameter::Gamma(_) => plausible::GAMMA.check_magnitude(v),
-            SweepParameter::Stiffness { .. } => plausible::STIFFNESS_N_PER_M.check(v),
-            SweepParameter::Angle { .. } => plausible::ANGLE_DEG.check_magnitude(v),
-            SweepParameter::Inertia(e) if e.is_moment() => plausible::INERTIA_KG_M2.check(v),
-            SweepParameter::Inertia(_) => plausible::INERTIA_KG_M2.check_magnitude(v),
-            SweepParameter::Offset { .. } => plausible::POSITION_M.check_magnitude(v),
-        }
-    };
     for v in [axis.lo, axis.hi] {
-        check(v).map_err(|reason| flag("--vary", format!("`{}`: {reason}", axis.parameter)))?;
+        axis.parameter
+            .check_plausible(v)
+            .map_err(|reason| flag("--vary", format!("`{}`: {reason}", axis.parameter)))?;
     }
     Ok(())
 }

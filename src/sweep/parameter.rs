@@ -9,6 +9,7 @@ use std::str::FromStr;
 
 use crate::design::layout::AXES;
 use crate::design::parameters::{GammaParameter, MountSet, PrincipalStiffness};
+use crate::design_file::plausible;
 
 /// Which rigid body an inertia entry belongs to.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -89,6 +90,19 @@ impl SweepParameter {
             SweepParameter::Gamma(_)
             | SweepParameter::Angle { .. }
             | SweepParameter::Offset { .. } => false,
+        }
+    }
+
+    /// `Err(reason)` unless `value` lies in the parameter's plausible range
+    /// (`design_file::plausible`, the range a design file may give the same quantity).
+    pub fn check_plausible(&self, value: f64) -> Result<f64, String> {
+        match self {
+            SweepParameter::Gamma(_) => plausible::GAMMA.check_magnitude(value),
+            SweepParameter::Stiffness(_) => plausible::STIFFNESS_N_PER_M.check(value),
+            SweepParameter::Angle { .. } => plausible::ANGLE_DEG.check_magnitude(value),
+            SweepParameter::Inertia(e) if e.is_moment() => plausible::INERTIA_KG_M2.check(value),
+            SweepParameter::Inertia(_) => plausible::INERTIA_KG_M2.check_magnitude(value),
+            SweepParameter::Offset { .. } => plausible::POSITION_M.check_magnitude(value),
         }
     }
 }
