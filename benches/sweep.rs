@@ -1,12 +1,19 @@
 //! Criterion benches for the cases `rollaxis bench` reports, on the same prepared designs
-//! (`sweep::bench::BenchCase`): the Example II kernel scalar and batched, the kernel evaluator,
-//! the numeric solver, and a sweep on all cores.
+//! (`BenchCase` of the command's harness, `src/cli/bench/harness.rs`): the Example II kernel
+//! scalar and batched, the kernel evaluator, the numeric solver, and a sweep on all cores.
 
 use std::hint::black_box;
 
 use criterion::{BatchSize, Criterion, Throughput, criterion_group, criterion_main};
-use rollaxis::sweep::bench::BenchCase;
 use rollaxis::sweep::evaluator::DesignEvaluator;
+
+// The binary's harness on the library's public API, compiled into this bench as well; the
+// criterion cases use its prepared designs, not `rollaxis bench`'s report.
+#[allow(dead_code, reason = "the criterion benches time a part of the harness")]
+#[path = "../src/cli/bench/harness.rs"]
+mod harness;
+
+use harness::BenchCase;
 
 fn benches(c: &mut Criterion) {
     let case = BenchCase::new(1024).expect("Example II benchmark designs");

@@ -1,9 +1,11 @@
 //! `rollaxis bench`: speed of the Example II kernel, the numeric solver and a sweep, measured in
-//! one run (see `sweep::bench`). Build with `--release` for numbers worth quoting.
+//! one run (the harness in `bench/harness.rs`). Build with `--release` for numbers worth quoting.
+
+mod harness;
 
 use clap::Args;
 
-use rollaxis::sweep::bench::{self, BenchReport, BenchSettings};
+use harness::{BenchReport, BenchSettings};
 
 use super::CliError;
 use super::table::Table;
@@ -21,7 +23,7 @@ pub fn run(args: &BenchArgs) -> Result<BenchReport, CliError> {
         sweep_designs: args.sweep_designs,
         ..BenchSettings::default()
     };
-    Ok(bench::run(&settings)?)
+    harness::run(&settings).map_err(|e| CliError::Bench(Box::new(e)))
 }
 
 pub fn render(r: &BenchReport) -> String {

@@ -6,7 +6,6 @@ use crate::design::alignment::AlignmentError;
 use crate::design::solver::SolveError;
 use crate::design_file::DesignError;
 use crate::output::atomic::OutputError;
-use crate::sweep::bench::BenchError;
 use crate::sweep::feasibility::FeasibilityError;
 use crate::sweep::kernel_evaluator::KernelSetupError;
 use crate::sweep::run::RunError;
@@ -58,8 +57,9 @@ pub enum ReportError {
     SweepMerge { reason: String },
     #[error(transparent)]
     SweepRun(#[from] RunError),
+    /// A failure of `rollaxis bench`, whose harness lives with the command above the library.
     #[error(transparent)]
-    Bench(#[from] BenchError),
+    Bench(Box<dyn std::error::Error + Send + Sync>),
     /// A computed quantity came out NaN or infinite: the design is degenerate (e.g. singular).
     #[error("{origin}: {quantity} is not finite; the design is degenerate")]
     NotFinite { origin: String, quantity: String },

@@ -2,7 +2,6 @@
 //! its decoupling roots, with feasibility and an optional decoupling score, in parallel, streamed
 //! to CSV or Parquet, reproducible, shardable and resumable.
 
-pub mod bench;
 pub mod design_rows;
 pub mod evaluator;
 pub mod feasibility;

@@ -1,6 +1,8 @@
 //! `rollaxis bench`: the Example II kernel against the numeric solver on the same designs, in the
 //! same run, and the sweep throughput on all cores. Medians over repetitions, so a preempted
-//! repetition on a shared machine does not move the result.
+//! repetition on a shared machine does not move the result. A harness on the library's public
+//! API, not part of it: the binary's `bench` command and the criterion benches
+//! (`benches/sweep.rs`, which include this file) time the same prepared designs.
 
 use std::hint::black_box;
 use std::ops::Range;
@@ -8,20 +10,22 @@ use std::time::Instant;
 
 use serde::Serialize;
 
-use crate::kernels::{BatchFn, BatchOutput, DesignStatus, InstructionSet, KernelError, KernelInfo};
-use crate::sweep::design_rows::RowMaker;
-use crate::sweep::evaluator::{DesignEvaluator, MAX_SOLVED, Root};
-use crate::sweep::feasibility::Feasibility;
-use crate::sweep::file::{Encoder, Format};
-use crate::sweep::kernel_evaluator::{KernelEvaluator, MAX_INPUTS};
-use crate::sweep::numeric_evaluator::NumericEvaluator;
-use crate::sweep::parameter::SweepParameter;
-use crate::sweep::rows::Columns;
-use crate::sweep::run::{Options, Outcome, OutputPlan, Sweep};
-use crate::sweep::setup::{self, PlanError};
-use crate::sweep::space::{Axis, DesignSpace, Sampling};
-use crate::sweep::top::RankBy;
-use crate::sweep::variation::Variation;
+use rollaxis::kernels::{
+    BatchFn, BatchOutput, DesignStatus, InstructionSet, KernelError, KernelInfo,
+};
+use rollaxis::sweep::design_rows::RowMaker;
+use rollaxis::sweep::evaluator::{DesignEvaluator, MAX_SOLVED, Root};
+use rollaxis::sweep::feasibility::Feasibility;
+use rollaxis::sweep::file::{Encoder, Format};
+use rollaxis::sweep::kernel_evaluator::{KernelEvaluator, MAX_INPUTS};
+use rollaxis::sweep::numeric_evaluator::NumericEvaluator;
+use rollaxis::sweep::parameter::SweepParameter;
+use rollaxis::sweep::rows::Columns;
+use rollaxis::sweep::run::{Options, Outcome, OutputPlan, Sweep};
+use rollaxis::sweep::setup::{self, PlanError};
+use rollaxis::sweep::space::{Axis, DesignSpace, Sampling};
+use rollaxis::sweep::top::RankBy;
+use rollaxis::sweep::variation::Variation;
 
 /// The benchmark designs: Example II with its four fixed lateral and vertical locations varied by
 /// up to ±20 % around the paper's values (Latin hypercube, fixed seed).
@@ -279,6 +283,10 @@ impl BenchCase {
 
     /// A sweep of `count` Latin-hypercube designs over the same axes with a `--top 100`
     /// summary, on all cores.
+    #[allow(
+        dead_code,
+        reason = "timed by the criterion benches (benches/sweep.rs)"
+    )]
     pub fn sweep(&self, count: u64) -> Result<Outcome, BenchError> {
         let space = space(count)?;
         self.sweep_space(&space, 0..space.len(), None)
@@ -427,9 +435,9 @@ fn process_cpu_ns() -> f64 {
 /// The tilted-mount Example II template kernel and the numeric solver on the same random designs
 /// of its structure: (name, template ns/design, numeric ns/design), medians.
 fn template_timing(settings: &BenchSettings) -> Result<Option<(String, f64, f64)>, BenchError> {
-    use crate::design::kernel::{template_inputs_for, template_selection_of};
-    use crate::design::template_check::{Degeneracy, Lcg, random_design};
-    let Some(info) = crate::kernels::find_template("cond_i_general_plane_n4") else {
+    use rollaxis::design::kernel::{template_inputs_for, template_selection_of};
+    use rollaxis::design::template_check::{Degeneracy, Lcg, random_design};
+    let Some(info) = rollaxis::kernels::find_template("cond_i_general_plane_n4") else {
         return Ok(None);
     };
     let mut rng = Lcg(1);
@@ -452,7 +460,7 @@ fn template_timing(settings: &BenchSettings) -> Result<Option<(String, f64, f64)
         .iter()
         .map(|d| {
             let start = Instant::now();
-            let _ = black_box(crate::design::numeric::solve(black_box(d), &selection));
+            let _ = black_box(rollaxis::design::numeric::solve(black_box(d), &selection));
             start.elapsed().as_nanos() as f64
         })
         .collect();
