@@ -3,15 +3,16 @@
 //! Everything downstream (assembly, analysis, design) works in Γ_TRA; this module is the only place
 //! that knows how Γ_TRA sits in the inertial axes Γ'.
 
-use nalgebra::{Matrix3, Matrix6, Vector3};
+use nalgebra::{Matrix3, Matrix6, Rotation3, Vector3};
 
 use crate::model::{Coordinates, Position, YAxisChoice};
 
 /// The rotation ℜ' of Eq. (4) between Γ' and Γ_TRA.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TraFrame {
-    /// ℜ': rows x̂, ŷ, ẑ written in Γ', so that a vector transforms as r = ℜ' r'.
-    pub rotation: Matrix3<f64>,
+    /// ℜ': rows x̂, ŷ, ẑ written in Γ', so that a vector transforms as r = ℜ' r'; a proper
+    /// rotation by construction (orthonormal rows, ẑ = x̂ × ŷ).
+    pub rotation: Rotation3<f64>,
 }
 
 impl TraFrame {
@@ -32,17 +33,17 @@ impl TraFrame {
             YAxisChoice::MinimalRotation => minimal_rotation_y(&x_hat),
         };
         TraFrame {
-            rotation: Matrix3::from_rows(&[
+            rotation: Rotation3::from_matrix_unchecked(Matrix3::from_rows(&[
                 x_hat.transpose(),
                 y_hat.transpose(),
                 z_hat.transpose(),
-            ]),
+            ])),
         }
     }
 
     /// x̂, the TRA direction, written in Γ'.
     pub fn tra_axis_inertial(&self) -> Vector3<f64> {
-        self.rotation.row(0).transpose()
+        self.rotation.matrix().row(0).transpose()
     }
 
     /// r = ℜ' r'.
@@ -71,8 +72,10 @@ impl TraFrame {
     /// Π' = diag(ℜ', ℜ'), acting on a generalized vector {ε, θ} or force {F, T}.
     pub fn pi(&self) -> Matrix6<f64> {
         let mut pi = Matrix6::zeros();
-        pi.fixed_view_mut::<3, 3>(0, 0).copy_from(&self.rotation);
-        pi.fixed_view_mut::<3, 3>(3, 3).copy_from(&self.rotation);
+        pi.fixed_view_mut::<3, 3>(0, 0)
+            .copy_from(self.rotation.matrix());
+        pi.fixed_view_mut::<3, 3>(3, 3)
+            .copy_from(self.rotation.matrix());
         pi
     }
 }

@@ -43,7 +43,7 @@ fn assert_tra_axis(inertia: &Matrix3<f64>, tra: &TraFrame) {
 fn table1_frame_is_a_rotation_onto_the_tra() {
     for choice in CHOICES {
         let tra = TraFrame::from_inertia(&table1_inertia(), choice);
-        assert_proper_rotation(&tra.rotation);
+        assert_proper_rotation(tra.rotation.matrix());
         assert_tra_axis(&table1_inertia(), &tra);
     }
 }
@@ -51,7 +51,7 @@ fn table1_frame_is_a_rotation_onto_the_tra() {
 #[test]
 fn default_y_axis_is_horizontal() {
     let tra = TraFrame::from_inertia(&table1_inertia(), YAxisChoice::default());
-    let y_hat = tra.rotation.row(1);
+    let y_hat = tra.rotation.matrix().row(1);
     assert_eq!(YAxisChoice::default(), YAxisChoice::Horizontal);
     assert!(
         y_hat[2].abs() < 1e-15,
@@ -90,7 +90,7 @@ fn diagonal_inertia_gives_the_inertial_axes() {
     let inertia = Matrix3::from_diagonal(&Vector3::new(1.0, 2.0, 3.0));
     for choice in CHOICES {
         let tra = TraFrame::from_inertia(&inertia, choice);
-        assert!((tra.rotation - Matrix3::identity()).amax() < 1e-15);
+        assert!((tra.rotation.matrix() - Matrix3::identity()).amax() < 1e-15);
     }
 }
 
@@ -99,8 +99,14 @@ fn pi_is_block_rotation_and_positions_round_trip() {
     let tra = TraFrame::from_inertia(&table1_inertia(), YAxisChoice::Horizontal);
     let pi = tra.pi();
     assert!((pi * pi.transpose() - nalgebra::Matrix6::identity()).amax() < 1e-14);
-    assert_eq!(pi.fixed_view::<3, 3>(0, 0).into_owned(), tra.rotation);
-    assert_eq!(pi.fixed_view::<3, 3>(3, 3).into_owned(), tra.rotation);
+    assert_eq!(
+        pi.fixed_view::<3, 3>(0, 0).into_owned(),
+        *tra.rotation.matrix()
+    );
+    assert_eq!(
+        pi.fixed_view::<3, 3>(3, 3).into_owned(),
+        *tra.rotation.matrix()
+    );
     assert_eq!(pi.fixed_view::<3, 3>(0, 3).amax(), 0.0);
     let r_inertial = common::mm(-316.0, -197.0, -282.0);
     let r_tra = tra.position_in_tra(&Position::inertial(r_inertial));
@@ -123,7 +129,7 @@ proptest! {
         );
         for choice in CHOICES {
             let tra = TraFrame::from_inertia(&body.inertia_kg_m2, choice);
-            assert_proper_rotation(&tra.rotation);
+            assert_proper_rotation(tra.rotation.matrix());
             assert_tra_axis(&body.inertia_kg_m2, &tra);
         }
         let horizontal = TraFrame::from_inertia(&body.inertia_kg_m2, YAxisChoice::Horizontal);

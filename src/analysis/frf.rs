@@ -96,7 +96,7 @@ impl Spectrum {
 
 /// F = {Π' F'_g1, 0}: the torque T about x' on the powertrain, written in Γ_TRA (Eq. 15a).
 pub fn driveline_torque(a: &Assembled, torque_n_m: f64) -> SVector<f64, 12> {
-    let torque_tra = a.tra.rotation.column(0) * torque_n_m;
+    let torque_tra = a.tra.rotation.matrix().column(0) * torque_n_m;
     let mut f = SVector::<f64, 12>::zeros();
     f.fixed_rows_mut::<3>(3).copy_from(&torque_tra);
     f

@@ -171,7 +171,7 @@ impl Feasibility {
             })
             .collect();
         let tra = TraFrame::from_inertia(&design.base.powertrain.inertia_kg_m2, design.base.y_axis);
-        let to_inertial = tra.rotation.transpose();
+        let to_inertial = tra.rotation.matrix().transpose();
         let reference_inertial = to_inertial * reference;
         let inertial_scale_m: Vec<f64> = solved
             .iter()
