@@ -6,13 +6,13 @@ use crate::design::alignment::AlignmentError;
 use crate::design::solver::SolveError;
 use crate::design_file::DesignError;
 use crate::output::atomic::OutputError;
-use crate::sweep::bench::BenchError;
 use crate::sweep::feasibility::FeasibilityError;
 use crate::sweep::kernel_evaluator::KernelSetupError;
 use crate::sweep::run::RunError;
 use crate::sweep::setup::PlanError;
 use crate::sweep::shard::ShardError;
 use crate::sweep::space::SpaceError;
+use crate::sweep::table::TableError;
 
 #[derive(Debug, thiserror::Error)]
 pub enum ReportError {
@@ -50,15 +50,16 @@ pub enum ReportError {
     #[error(transparent)]
     Feasibility(#[from] FeasibilityError),
     /// The rows of a sweep in memory, or their heat map, could not be built.
-    #[error("{0}")]
-    SweepTable(String),
+    #[error(transparent)]
+    SweepTable(#[from] TableError),
     /// Parts of a sweep that cannot be merged into one file.
     #[error("sweep merge: {reason}")]
     SweepMerge { reason: String },
     #[error(transparent)]
     SweepRun(#[from] RunError),
+    /// A failure of `rollaxis bench`, whose harness lives with the command above the library.
     #[error(transparent)]
-    Bench(#[from] BenchError),
+    Bench(Box<dyn std::error::Error + Send + Sync>),
     /// A computed quantity came out NaN or infinite: the design is degenerate (e.g. singular).
     #[error("{origin}: {quantity} is not finite; the design is degenerate")]
     NotFinite { origin: String, quantity: String },
