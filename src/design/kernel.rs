@@ -1,13 +1,15 @@
 //! The generated closed-form kernels (`generated/kernels.rs`) applied to a `GammaDesign`.
 //!
-//! Every kernel input is looked up by its name in the assembled model, so the kernel sees exactly
-//! the numbers the numeric path sees; every root is then put back into the design and judged by
+//! Every kernel input is read from the assembled model through its typed descriptor
+//! (`design::kernel_input`, parsed once per kernel from the generated names), so the kernel sees
+//! exactly the numbers the numeric path sees; every root is then put back into the design and judged by
 //! the residuals of the assembled model, not by the kernel.
 
-use crate::assembly::{Assembled, assemble, mount_stiffness_tra};
+use crate::assembly::{Assembled, assemble};
 use crate::design::conditions::{
     condition_i, condition_i_scale, frame_condition, frame_condition_scale, least_squares_residuals,
 };
+use crate::design::kernel_input::{self, KernelPlan, designed_set};
 use crate::design::layout::AXES;
 use crate::design::null_space;
 use crate::design::numeric::{Condition, Discarded, FrameCondition, Roots, Selection, Solution};
@@ -173,22 +175,6 @@ fn selection_for(problem: Problem, solved: &[&str]) -> Selection {
     }
 }
 
-/// `dkyz_dkx_m2`: entry (y, z) of ∂K_m2/∂k''_x = ℜ e_x e_xᵀ ℜᵀ in Γ_TRA (Eq. 5), from the
-/// mount's own orientation.
-fn principal_direction(design: &GammaDesign, a: &Assembled, name: &str) -> Option<f64> {
-    let (stem, suffix) = name.rsplit_once('_')?;
-    let (entry, principal) = stem.strip_prefix('d')?.split_once("_dk")?;
-    let axis = match principal.as_bytes() {
-        [c] => axis(char::from(*c))?,
-        _ => return None,
-    };
-    let entry = stiffness_entry(&format!("{entry}_{suffix}"))?;
-    let mut element = *design.element(entry.set, entry.mount)?;
-    element.stiffness_n_per_m = nalgebra::Vector3::zeros();
-    element.stiffness_n_per_m[axis] = 1.0;
-    Some(mount_stiffness_tra(&element, &a.tra)[(entry.row, entry.col)])
-}
-
 /// The selection a kernel solves, in γ.
 pub fn selection_of(info: &KernelInfo) -> Selection {
     selection_for(info.problem, info.solved)
@@ -233,114 +219,35 @@ pub fn find_template_for(selection: &Selection, n_mounts: usize) -> Option<&'sta
         .find(|k| k.n_mounts == n_mounts && same_selection(selection, k.problem, k.solved))
 }
 
-fn mount_set(problem: Problem) -> MountSet {
-    match problem {
-        Problem::Frame | Problem::FramePrinted => MountSet::Frame,
-        Problem::ConditionI | Problem::LeastSquares => MountSet::Powertrain,
-    }
-}
-
 fn axis(c: char) -> Option<usize> {
     AXES.iter().position(|&a| a == c)
-}
-
-/// Entry of the Eq. (2b) inertia layout: ix = M[0][0], ixy = −M[0][1], …
-fn inertia_entry(m: &nalgebra::Matrix6<f64>, which: &str) -> Option<f64> {
-    let theta = m.fixed_view::<3, 3>(3, 3);
-    let (i, j) = match which {
-        "ix" => (0, 0),
-        "iy" => (1, 1),
-        "iz" => (2, 2),
-        "ixy" => (0, 1),
-        "ixz" => (0, 2),
-        "iyz" => (1, 2),
-        _ => return None,
-    };
-    Some(if i == j {
-        theta[(i, j)]
-    } else {
-        -theta[(i, j)]
-    })
-}
-
-/// The value of one named kernel input for `design` (assembled as `a`).
-fn input_value(design: &GammaDesign, a: &Assembled, name: &str) -> Option<f64> {
-    let (stem, suffix) = name.rsplit_once('_')?;
-    if let Some(number) = suffix.strip_prefix('g').filter(|n| n.len() == 1) {
-        let m = match number {
-            "1" => &a.m_g1,
-            "2" => &a.m_g2,
-            _ => return None,
-        };
-        return inertia_entry(m, stem);
-    }
-    if suffix == "g1g2" {
-        let c = axis(stem.strip_prefix('r')?.chars().next()?)?;
-        return Some(a.r_g1_g2_m[c]);
-    }
-    if is_known_column(name) {
-        // k24_g2m: row 2, column 4 (1-based) of K_g2,m.
-        let digits: Vec<usize> = stem
-            .strip_prefix('k')?
-            .chars()
-            .map(|c| c.to_digit(10).map(|d| d as usize))
-            .collect::<Option<_>>()?;
-        let [row, col] = digits[..] else { return None };
-        return Some(a.k_g2_m[(row.checked_sub(1)?, col.checked_sub(1)?)]);
-    }
-    if let Some(k) = principal_stiffness(name) {
-        return design.get(Unknown::Stiffness(k));
-    }
-    if stem.starts_with("dk") {
-        return principal_direction(design, a, name);
-    }
-    let (set, mount) = MountSet::parse_mount(suffix)?;
-    let count = design.gammas(set).len();
-    if mount >= count {
-        return None;
-    }
-    if let Some(scaled) = stem.strip_prefix("s_r") {
-        let axis = axis(scaled.chars().next()?)?;
-        return Some(design.metres_per_gamma(GammaParameter { set, mount, axis }));
-    }
-    if let Some(entry) = stiffness_entry(name) {
-        let k = match entry.set {
-            MountSet::Powertrain => a.mounts.get(entry.mount)?.k_tra_n_per_m,
-            MountSet::Frame => a.frame_mounts.get(entry.mount)?.k_tra_n_per_m,
-        };
-        return Some(k[(entry.row, entry.col)]);
-    }
-    let p = location_parameter(name)?;
-    Some(design.position_tra(p.set, p.mount)[p.axis])
 }
 
 /// Whether mount `mount` of `set` with K_mi = `k` (Γ_TRA) meets the kernel's assumption: a
 /// mount of the designed set lies in the mounting plane (k_xy = k_xz = 0, Eq. 24) unless the
 /// kernel takes those entries as inputs. Mounts of the other set are not the kernel's concern.
 pub fn accepts_mount_stiffness(
-    info: &KernelInfo,
+    info: &'static KernelInfo,
     set: MountSet,
     mount: usize,
     k: &nalgebra::Matrix3<f64>,
 ) -> bool {
-    accepts_stiffness(Shape::of(info), set, mount, k)
+    // A kernel whose names do not parse takes no inputs at all (`inputs_for` refuses it), so
+    // it exempts no mount either.
+    let takes_off_plane = kernel_input::plan(info.inputs, designed_set(info.problem))
+        .is_ok_and(|plan| plan.takes_off_plane(mount));
+    accepts_stiffness(designed_set(info.problem), takes_off_plane, set, k)
 }
 
-fn accepts_stiffness(info: Shape, set: MountSet, mount: usize, k: &nalgebra::Matrix3<f64>) -> bool {
-    if set != mount_set(info.problem) {
-        return true;
-    }
-    let takes = |entry: &str| {
-        info.inputs
-            .contains(&format!("{entry}_{}{}", set.letter(), mount + 1).as_str())
-    };
-    // A mount written in its principal stiffnesses takes K_mi's entries as directions `dkxy_dkx`.
-    let takes_direction = |entry: &str| {
-        ["x", "y", "z"]
-            .iter()
-            .any(|a| takes(&format!("d{entry}_dk{a}")))
-    };
-    if takes("kxy") || takes("kxz") || takes_direction("kxy") || takes_direction("kxz") {
+/// `takes_off_plane`: the kernel takes this mount's k_xy or k_xz (directly, or as principal
+/// directions `dkxy_dkx` of a mount written in its principal stiffnesses).
+fn accepts_stiffness(
+    designed: MountSet,
+    takes_off_plane: bool,
+    set: MountSet,
+    k: &nalgebra::Matrix3<f64>,
+) -> bool {
+    if set != designed || takes_off_plane {
         return true;
     }
     let scale = k.abs().max();
@@ -352,8 +259,9 @@ fn check_applicable(
     design: &GammaDesign,
     a: &Assembled,
     info: Shape,
+    plan: &KernelPlan,
 ) -> Result<(), KernelApplyError> {
-    let set = mount_set(info.problem);
+    let set = designed_set(info.problem);
     let found = design.gammas(set).len();
     if found != info.n_mounts {
         return Err(KernelApplyError::MountCount {
@@ -367,7 +275,7 @@ fn check_applicable(
         MountSet::Frame => a.frame_mounts.iter().map(|m| m.k_tra_n_per_m).collect(),
     };
     for (i, k) in stiffness.iter().enumerate() {
-        if !accepts_stiffness(info, set, i, k) {
+        if !accepts_stiffness(set, plan.takes_off_plane(i), set, k) {
             let (k_xy, k_xz) = (k[(0, 1)], k[(0, 2)]);
             return Err(KernelApplyError::NotMountingPlane {
                 kernel: info.name,
@@ -408,12 +316,11 @@ pub fn inputs_for(
 }
 
 fn shape_inputs(design: &GammaDesign, info: Shape) -> Result<Vec<f64>, KernelApplyError> {
+    let plan = kernel_input::plan(info.inputs, designed_set(info.problem))?;
     let a = assemble(&design.system());
-    check_applicable(design, &a, info)?;
-    info.inputs
-        .iter()
-        .map(|name| input_value(design, &a, name).ok_or(KernelApplyError::UnknownInput(name)))
-        .collect()
+    check_applicable(design, &a, info, &plan)?;
+    plan.values(design, &a)
+        .map_err(|i| KernelApplyError::UnknownInput(info.inputs[i]))
 }
 
 /// Residual of the kernel's condition on the assembled model, relative to its terms.

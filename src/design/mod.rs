@@ -6,6 +6,7 @@ pub mod conditions;
 pub mod coupled_roll;
 pub mod homotopy;
 pub mod kernel;
+pub mod kernel_input;
 pub mod layout;
 pub mod levenberg_marquardt;
 pub mod null_space;
