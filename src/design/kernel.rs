@@ -2,8 +2,8 @@
 //!
 //! Every kernel input is read from the assembled model through its typed descriptor
 //! (`design::kernel_input`, parsed once per kernel from the generated names), so the kernel sees
-//! exactly the numbers the numeric path sees; every root is then put back into the design and judged by
-//! the residuals of the assembled model, not by the kernel.
+//! exactly the numbers the numeric path sees; every root is then put back into the design and
+//! judged by the residuals of the assembled model, not by the kernel.
 
 use crate::assembly::{Assembled, assemble};
 use crate::design::conditions::{
