@@ -5,6 +5,7 @@
 
 pub mod build;
 pub mod field;
+pub mod fixed_order;
 pub mod ideal;
 pub mod system;
 
@@ -20,6 +21,8 @@ const SEED: u64 = 0x2014_1107;
 pub struct TemplatePlan {
     pub system: PolySystem,
     pub template: build::Template,
+    /// The template's elimination in a pivot order fixed at gen time.
+    pub order: fixed_order::FixedOrder,
 }
 
 impl TemplatePlan {
@@ -78,7 +81,13 @@ pub fn plan(equations: &[Equation], solved: &[String]) -> Result<TemplatePlan, N
     match ideal::generic_shape(&system, SEED).map_err(NoTemplate::Failed)? {
         Shape::Finite { basis } => {
             let template = build::build(&system, &basis, SEED).map_err(NoTemplate::Failed)?;
-            Ok(TemplatePlan { system, template })
+            let order = fixed_order::fixed_order(&system, &template, SEED)
+                .map_err(NoTemplate::Failed)?;
+            Ok(TemplatePlan {
+                system,
+                template,
+                order,
+            })
         }
         Shape::PositiveDimensional { dimension, free } => {
             Err(NoTemplate::PositiveDimensional { dimension, free })
