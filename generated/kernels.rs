@@ -13356,8 +13356,13 @@ const TEMPLATE_PIVOT_TOLERANCE: f64 = 1e-11;
 
 /// A fixed-order pivot below this fraction of the largest entry of its column sends the design
 /// to the partially pivoted elimination: each step then grows the entries by at most
-/// 1 + 1/ratio, as threshold pivoting in sparse LU codes bounds it.
-pub const FIXED_PIVOT_RATIO: f64 = 1e-2;
+/// 1 + 1/ratio, as threshold pivoting in sparse LU codes bounds it. Far looser than their usual
+/// 0.1: the Markowitz order's smallest pivot is below 4e-4 of its column for half the tilted
+/// four-mount designs (below 1e-6 for about 5 %), and the digits a small pivot costs the action
+/// matrix come back in the Newton polish on the equations themselves (the roots of the fixed and
+/// the pivoted path differ by 2e-11 at most on 1000 random designs per kernel;
+/// generated/STABILITY.md measures the result).
+pub const FIXED_PIVOT_RATIO: f64 = 1e-6;
 
 /// QR sweeps allowed for the action matrix's Schur form (a few dozen suffice when it converges).
 const MAX_SCHUR_ITERATIONS: usize = 1000;

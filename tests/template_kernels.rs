@@ -147,3 +147,55 @@ fn the_tilted_design_of_issue_9_gets_the_numeric_solvers_roots_from_its_template
     let c = compare(&design, info);
     assert!(!c.failed && c.refused.is_none(), "{c:?}");
 }
+
+/// The two eliminations of a template kernel: the fixed pivot order (most designs) and the
+/// partially pivoted one (a design whose fixed pivot is below `FIXED_PIVOT_RATIO` of its column).
+/// Random tilted four-mount designs until both occur: a design on the pivoted path gets exactly
+/// what the forced pivoted kernel gives, a design on the fixed path gets the pivoted kernel's
+/// roots to 1e-10, and both agree with the numeric solver (`compare`).
+#[test]
+fn the_fixed_order_and_the_pivoted_elimination_give_the_numeric_solvers_roots() {
+    let info = kernels::find_template("cond_i_general_plane_n4").expect("generated");
+    let mut rng = Lcg(0x0F1E_D0DE);
+    let (mut fixed, mut pivoted) = (0usize, 0usize);
+    for _ in 0..2000 {
+        if fixed >= 3 && pivoted >= 1 {
+            break;
+        }
+        let design = random_design(info, &mut rng, Degeneracy::Generic);
+        let inputs = kernel::template_inputs_for(&design, info).expect("inputs");
+        let a = (info.eval)(&inputs).expect("kernel");
+        let b = (info.eval_pivoted)(&inputs).expect("pivoted kernel");
+        let on_fixed_path = a.fixed_pivot_ratio >= kernels::FIXED_PIVOT_RATIO;
+        if on_fixed_path && fixed >= 3 || !on_fixed_path && pivoted >= 1 {
+            continue;
+        }
+        if on_fixed_path {
+            fixed += 1;
+            assert_eq!(a.n_roots, b.n_roots, "{a:?} vs {b:?}");
+            for (x, y) in a.roots().zip(b.roots()) {
+                assert!(
+                    (x.0 - y.0).abs() <= 1e-10 * y.0.abs(),
+                    "λ {} vs {}",
+                    x.0,
+                    y.0
+                );
+                for (p, q) in x.1.iter().zip(y.1) {
+                    assert!((p - q).abs() <= 1e-10 * q.abs(), "{p} vs {q}");
+                }
+            }
+        } else {
+            pivoted += 1;
+            assert_eq!(
+                a.values, b.values,
+                "the fallback is the pivoted elimination"
+            );
+        }
+        let c = compare(&design, info);
+        assert!(!c.failed && c.refused.is_none(), "{c:?}");
+    }
+    assert!(
+        fixed >= 3 && pivoted >= 1,
+        "both paths taken: {fixed} fixed, {pivoted} pivoted"
+    );
+}

@@ -155,3 +155,72 @@ note = "test""#;
         "{err}"
     );
 }
+
+/// The fixed pivot order of a template, checked by an elimination of its own on instances the
+/// generator never saw (another seed, every prime): each column's fixed pivot is nonzero, every
+/// row left with an entry in the column is one of the step's targets, and every column where the
+/// pivot row has an entry is one of its updates — so the kernel's fixed-order updates are the
+/// whole elimination.
+#[test]
+fn the_fixed_pivot_order_covers_the_elimination_of_unseen_instances() {
+    use rollaxis_derive::template::build::times;
+    use rollaxis_derive::template::field::{Field, PRIMES, Rng};
+    let (s, solved) = selection(
+        Plane::General,
+        4,
+        &["ry_m1", "ry_m2", "rz_m2", "ry_m4", "rz_m4"],
+    );
+    let plan = template::plan(&s.system.equations, &solved).expect("finite selection");
+    let (t, order) = (&plan.template, &plan.order);
+    assert_eq!(order.steps.len(), t.n_elim());
+    let mut pivots: Vec<usize> = order.steps.iter().map(|s| s.pivot).collect();
+    pivots.sort_unstable();
+    pivots.dedup();
+    assert_eq!(pivots.len(), t.n_elim(), "one pivot row per column");
+    let columns = t.columns();
+    let mut rng = Rng(0xC0FF_EE00);
+    for p in PRIMES {
+        let f = Field { p };
+        let instance = plan.system.instance(f, &mut rng);
+        let mut m: Vec<Vec<u64>> = t
+            .rows
+            .iter()
+            .map(|(eq, shift)| {
+                let mut row = vec![0u64; columns.len()];
+                for (mono, c) in &instance[*eq] {
+                    if let Some(k) = columns.iter().position(|x| *x == times(mono, shift)) {
+                        row[k] = (row[k] + c) % p;
+                    }
+                }
+                row
+            })
+            .collect();
+        let mut used = vec![false; m.len()];
+        for (k, step) in order.steps.iter().enumerate() {
+            let pivot = step.pivot;
+            assert!(m[pivot][k] != 0, "p = {p}: pivot of column {k} vanishes");
+            used[pivot] = true;
+            for j in k + 1..columns.len() {
+                assert!(
+                    m[pivot][j] == 0 || step.updates.contains(&j),
+                    "p = {p}: column {j} of pivot row {pivot} is not an update of step {k}"
+                );
+            }
+            let inv = f.inv(m[pivot][k]);
+            let pivot_row = m[pivot].clone();
+            for r in 0..m.len() {
+                if used[r] || m[r][k] == 0 {
+                    continue;
+                }
+                assert!(
+                    step.targets.contains(&r),
+                    "p = {p}: row {r} not a target of step {k}"
+                );
+                let factor = f.mul(m[r][k], inv);
+                for j in k..columns.len() {
+                    m[r][j] = f.sub(m[r][j], f.mul(factor, pivot_row[j]));
+                }
+            }
+        }
+    }
+}

@@ -255,7 +255,11 @@ fn slots(
             touched.insert((r, k));
         }
     }
-    touched.into_iter().enumerate().map(|(i, p)| (p, i)).collect()
+    touched
+        .into_iter()
+        .enumerate()
+        .map(|(i, p)| (p, i))
+        .collect()
 }
 
 /// The `FixedOrderTables` of a plan: the fill into the compact array, per step the pivot, the
@@ -286,7 +290,8 @@ fn fixed_order_tables(
             Ok(quote!((#s, #k)))
         })
         .collect::<Result<Vec<_>, String>>()?;
-    let (mut steps, mut rows, mut cols, mut dest) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let (mut steps, mut rows, mut cols, mut dest) =
+        (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     for (k, step) in order.steps.iter().enumerate() {
         let (r0, c0) = (rows.len(), cols.len());
         for &r in &step.targets {

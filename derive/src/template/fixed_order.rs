@@ -61,9 +61,7 @@ fn eliminate(
     let mut used = vec![false; m.len()];
     let mut steps = Vec::with_capacity(n_elim);
     for k in 0..n_elim {
-        let candidates: Vec<usize> = (0..m.len())
-            .filter(|&r| !used[r] && m[r][k] != 0)
-            .collect();
+        let candidates: Vec<usize> = (0..m.len()).filter(|&r| !used[r] && m[r][k] != 0).collect();
         let pivot = match pivots {
             Some(p) => p[k],
             None => *candidates

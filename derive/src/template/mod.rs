@@ -81,8 +81,8 @@ pub fn plan(equations: &[Equation], solved: &[String]) -> Result<TemplatePlan, N
     match ideal::generic_shape(&system, SEED).map_err(NoTemplate::Failed)? {
         Shape::Finite { basis } => {
             let template = build::build(&system, &basis, SEED).map_err(NoTemplate::Failed)?;
-            let order = fixed_order::fixed_order(&system, &template, SEED)
-                .map_err(NoTemplate::Failed)?;
+            let order =
+                fixed_order::fixed_order(&system, &template, SEED).map_err(NoTemplate::Failed)?;
             Ok(TemplatePlan {
                 system,
                 template,
