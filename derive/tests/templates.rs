@@ -200,9 +200,9 @@ fn the_fixed_pivot_order_covers_the_elimination_of_unseen_instances() {
             let pivot = step.pivot;
             assert!(m[pivot][k] != 0, "p = {p}: pivot of column {k} vanishes");
             used[pivot] = true;
-            for j in k + 1..columns.len() {
+            for (j, &v) in m[pivot].iter().enumerate().skip(k + 1) {
                 assert!(
-                    m[pivot][j] == 0 || step.updates.contains(&j),
+                    v == 0 || step.updates.contains(&j),
                     "p = {p}: column {j} of pivot row {pivot} is not an update of step {k}"
                 );
             }
