@@ -752,12 +752,12 @@ fn a_mixed_stiffness_and_location_selection_is_solved_by_its_template_kernel() {
     let dir = tempfile::tempdir().expect("tempdir");
     let ii = json(dir.path(), &["solve", "--preset", "2", "--json"]);
     let root = &ii["solutions"][0];
-    let solved_gamma = ["gy_m2", "gz_m2"];
+    let solved_locations = ["gy_m2", "gz_m2"];
     let mut fixes = Vec::new();
     for (axis, values) in root["gamma_tra"].as_object().expect("γ") {
         for (i, v) in f64s(values).iter().enumerate() {
             let name = format!("g{axis}_m{}", i + 1);
-            if !solved_gamma.contains(&name.as_str()) {
+            if !solved_locations.contains(&name.as_str()) {
                 fixes.push(format!("{name}={v:?}"));
             }
         }

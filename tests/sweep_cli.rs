@@ -207,7 +207,7 @@ fn top_is_the_best_feasible_rows_of_the_file() {
         .iter()
         .map(|t| {
             assert_eq!(t["feasible"], true);
-            let solved = t["solved_gamma"].as_object().expect("solved");
+            let solved = t["solved"].as_object().expect("solved");
             assert!(
                 solved
                     .values()
@@ -538,7 +538,7 @@ fn top_roots(v: &serde_json::Value) -> Vec<(u64, f64, Vec<f64>)> {
         .expect("top")
         .iter()
         .map(|r| {
-            let solved = r["solved_gamma"]
+            let solved = r["solved"]
                 .as_object()
                 .expect("solved")
                 .values()
@@ -673,7 +673,7 @@ fn tilted_mounts_sweep_a_square_selection_numerically_and_refuse_the_others_up_f
                 value.as_f64().expect("x"),
             );
         }
-        for (name, value) in row["solved_gamma"].as_object().expect("solved") {
+        for (name, value) in row["solved"].as_object().expect("solved") {
             d.set(
                 name.parse::<GammaParameter>().expect("γ"),
                 value.as_f64().expect("x"),

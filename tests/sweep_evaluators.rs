@@ -58,7 +58,7 @@ fn kernel_roots_equal_numeric_roots_and_satisfy_condition_i() {
             for (p, v) in swept().iter().zip(&values) {
                 design.set(p.gamma().expect("a γ"), *v);
             }
-            for (p, v) in k.solved().iter().zip(&root.solved_gamma) {
+            for (p, v) in k.solved().iter().zip(&root.solved) {
                 design.set(*p, *v);
             }
             let a = assemble(&design.system());
@@ -80,7 +80,7 @@ fn kernel_roots_equal_numeric_roots_and_satisfy_condition_i() {
                         panic!("design {i}: numeric root {r:?} not in {from_kernel:?}")
                     });
                 for j in 0..k.solved().len() {
-                    let (a, b) = (twin.solved_gamma[j], r.solved_gamma[j]);
+                    let (a, b) = (twin.solved[j], r.solved[j]);
                     assert!(
                         (a - b).abs() <= 1e-6 * (1.0 + b.abs()),
                         "design {i}: γ {a} vs {b}"
@@ -111,7 +111,7 @@ fn least_squares_kernel_matches_the_numeric_minimum_norm_solution() {
             let (lx, ly) = (x.lambda_rad2_per_s2, y.lambda_rad2_per_s2);
             assert!((lx - ly).abs() <= 1e-7 * ly, "{values:?}: λ {lx} vs {ly}");
             for j in 0..k.solved().len() {
-                let (g, h) = (x.solved_gamma[j], y.solved_gamma[j]);
+                let (g, h) = (x.solved[j], y.solved[j]);
                 assert!(
                     (g - h).abs() <= 1e-6 * (1.0 + h.abs()),
                     "{values:?}: γ {g} vs {h}"
@@ -147,7 +147,7 @@ fn assert_kernel_solves_the_varied_designs(axes: &[&str], expect_direct: bool) {
         let varied = variation.design(&values).expect("a physical design");
         for root in &from_kernel {
             let mut design = varied.clone();
-            for (p, v) in k.solved().iter().zip(&root.solved_gamma) {
+            for (p, v) in k.solved().iter().zip(&root.solved) {
                 design.set(*p, *v);
             }
             let a = assemble(&design.system());
@@ -243,7 +243,7 @@ fn direct_and_full_paths_give_the_same_roots() {
                     "{values:?}: λ {lx} vs {ly}"
                 );
                 for j in 0..direct.solved().len() {
-                    let (g, h) = (x.solved_gamma[j], y.solved_gamma[j]);
+                    let (g, h) = (x.solved[j], y.solved[j]);
                     assert!(
                         (g - h).abs() <= tolerance * (1.0 + h.abs()),
                         "{values:?}: γ {g} vs {h}"
@@ -359,7 +359,7 @@ fn batched_sweep_designs_equal_scalar_evaluations() {
                     b.lambda_rad2_per_s2.to_bits(),
                     "design {index}: λ"
                 );
-                for (x, y) in a.solved_gamma.iter().zip(&b.solved_gamma) {
+                for (x, y) in a.solved.iter().zip(&b.solved) {
                     assert_eq!(x.to_bits(), y.to_bits(), "design {index}: γ");
                 }
             }
@@ -545,7 +545,7 @@ fn full_path_blocks_equal_scalar_evaluations() {
                         b.lambda_rad2_per_s2.to_bits(),
                         "preset {preset}, design {index}: λ"
                     );
-                    for (x, y) in a.solved_gamma.iter().zip(&b.solved_gamma) {
+                    for (x, y) in a.solved.iter().zip(&b.solved) {
                         assert_eq!(x.to_bits(), y.to_bits(), "design {index}: γ");
                     }
                 }

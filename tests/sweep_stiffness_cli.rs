@@ -315,7 +315,7 @@ fn a_mixed_selection_has_inertial_ratios_for_its_locations_and_bounds_on_its_sti
         let top = report["top"].as_array().expect("top");
         assert!(
             top.iter().all(|t| {
-                let k = t["solved_gamma"]["kz_m4_n_per_m"].as_f64().expect("N/m");
+                let k = t["solved"]["kz_m4_n_per_m"].as_f64().expect("N/m");
                 let (lo, hi) = if feasible { (8e5, 8.8e5) } else { (8.5e5, 9e5) };
                 (lo..=hi).contains(&k) && t["feasible"] == true
             }),

@@ -261,7 +261,7 @@ pub struct TopRow {
     pub lambda_rad2_per_s2: Option<f64>,
     /// In --vary order, as the file's columns.
     pub swept: OrderedMap<f64>,
-    pub solved_gamma: OrderedMap<f64>,
+    pub solved: OrderedMap<f64>,
     pub solved_gamma_inertial: OrderedMap<f64>,
     pub in_bounds: Option<bool>,
     pub outside_body: Option<bool>,
@@ -315,7 +315,7 @@ fn top_row<S: Display, G: Display>(row: &Row, swept: &[S], solved: &[G]) -> TopR
         omega_hz: row.omega_hz,
         lambda_rad2_per_s2: row.lambda_rad2_per_s2,
         swept: named(swept, &row.swept, ""),
-        solved_gamma: named(solved, &row.solved_gamma, ""),
+        solved: named(solved, &row.solved, ""),
         solved_gamma_inertial: named(solved, &row.solved_gamma_inertial, "_inertial"),
         in_bounds: row.in_bounds,
         outside_body: row.outside_body,
@@ -525,7 +525,7 @@ pub fn render_top(top: &[TopRow], by: RankBy) -> String {
         let mut headers = vec!["design".to_string(), "root".to_string()];
         headers.extend(first.swept.0.iter().map(|(k, _)| k.clone()));
         headers.push("Ω_TRA [Hz]".to_string());
-        headers.extend(first.solved_gamma.0.iter().map(|(k, _)| k.clone()));
+        headers.extend(first.solved.0.iter().map(|(k, _)| k.clone()));
         headers.push("score".to_string());
         let mut t = Table::new(headers);
         for row in top {
@@ -535,7 +535,7 @@ pub fn render_top(top: &[TopRow], by: RankBy) -> String {
             ];
             cells.extend(row.swept.0.iter().map(|(_, v)| format!("{v:.4}")));
             cells.push(row.omega_hz.map_or(String::new(), |v| format!("{v:.3}")));
-            cells.extend(row.solved_gamma.0.iter().map(|(_, v)| format!("{v:.4}")));
+            cells.extend(row.solved.0.iter().map(|(_, v)| format!("{v:.4}")));
             cells.push(
                 row.roll_energy_fraction
                     .map_or("-".to_string(), |v| format!("{v:.5}")),

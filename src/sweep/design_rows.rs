@@ -114,9 +114,9 @@ impl RowMaker {
         })
     }
 
-    fn score(design: &GammaDesign, solved: &[Unknown], solved_gamma: &[f64]) -> Option<f64> {
+    fn score(design: &GammaDesign, solved: &[Unknown], solved_values: &[f64]) -> Option<f64> {
         let mut design = design.clone();
-        for (p, v) in solved.iter().zip(solved_gamma) {
+        for (p, v) in solved.iter().zip(solved_values) {
             design.set(*p, *v);
         }
         roll_energy_fraction(&design)
@@ -153,19 +153,19 @@ impl RowMaker {
         let feasibility = judged.feasibility.as_deref().unwrap_or(&self.feasibility);
         let others_outside = feasibility.design_facts(swept_values);
         for (i, root) in roots.iter().enumerate() {
-            let solved_gamma = &root.solved_gamma[..solved_count];
-            let facts = feasibility.root_facts(swept_values, others_outside, solved_gamma);
+            let solved_values = &root.solved[..solved_count];
+            let facts = feasibility.root_facts(swept_values, others_outside, solved_values);
             let values = RootValues {
                 index: u8::try_from(i).unwrap_or(u8::MAX),
                 lambda_rad2_per_s2: root.lambda_rad2_per_s2,
-                solved_gamma,
+                solved: solved_values,
                 solved_gamma_inertial: &facts.gamma_inertial[..self.locations],
                 in_bounds: facts.in_bounds,
                 outside_body: facts.outside_body,
                 score: judged
                     .design
                     .as_ref()
-                    .and_then(|d| Self::score(d, &self.solved, solved_gamma)),
+                    .and_then(|d| Self::score(d, &self.solved, solved_values)),
             };
             tally.rows += 1;
             tally.roots += 1;
@@ -256,21 +256,21 @@ impl RowMaker {
                     for (v, column) in swept.iter_mut().zip(block.swept.chunks_exact(len)) {
                         *v = column[d];
                     }
-                    let solved_gamma: [f64; MAX_SOLVED] = std::array::from_fn(|j| {
+                    let solved_values: [f64; MAX_SOLVED] = std::array::from_fn(|j| {
                         if j < n {
                             block.gamma[(slot * n + j) * len + d]
                         } else {
                             0.0
                         }
                     });
-                    let root = self.feasibility.root_facts(swept, true, &solved_gamma[..n]);
+                    let root = self.feasibility.root_facts(swept, true, &solved_values[..n]);
                     top.offer(
                         design,
                         swept,
                         &RootValues {
                             index: slot as u8,
                             lambda_rad2_per_s2: block.lambda[slot * len + d],
-                            solved_gamma: &solved_gamma[..n],
+                            solved: &solved_values[..n],
                             solved_gamma_inertial: &root.gamma_inertial[..self.locations],
                             in_bounds: true,
                             outside_body: true,
@@ -330,7 +330,7 @@ fn push_block_rows(
     };
     float(&mut rows.lambda_rad2_per_s2, block.lambda, 1, 0);
     float(&mut rows.omega_hz, &scratch.omega_hz, 1, 0);
-    for (j, column) in rows.solved_gamma.iter_mut().enumerate() {
+    for (j, column) in rows.solved.iter_mut().enumerate() {
         float(column, block.gamma, n, j);
     }
     for (j, column) in rows.solved_gamma_inertial.iter_mut().enumerate() {

@@ -18,7 +18,7 @@ pub struct Root {
     pub lambda_rad2_per_s2: f64,
     /// The solved values in the order of [`DesignEvaluator::solved`]: γ (dimensionless), or N/m
     /// for a principal stiffness; entries past it are unused.
-    pub solved_gamma: [f64; MAX_SOLVED],
+    pub solved: [f64; MAX_SOLVED],
 }
 
 /// Why a design has the roots it has.
@@ -128,9 +128,9 @@ impl SolvedBlock<'_> {
         for r in 0..usize::from(self.roots[d]) {
             let mut root = Root {
                 lambda_rad2_per_s2: self.lambda[r * self.len + d],
-                solved_gamma: [0.0; MAX_SOLVED],
+                solved: [0.0; MAX_SOLVED],
             };
-            for (j, g) in root.solved_gamma[..self.solved].iter_mut().enumerate() {
+            for (j, g) in root.solved[..self.solved].iter_mut().enumerate() {
                 *g = self.gamma[(r * self.solved + j) * self.len + d];
             }
             out.push(root);
@@ -150,7 +150,7 @@ pub trait DesignEvaluator: Sync {
     fn swept(&self) -> &[SweepParameter];
 
     /// The solved parameters (locations and principal stiffnesses), in the order of
-    /// [`Root::solved_gamma`].
+    /// [`Root::solved`].
     fn solved(&self) -> &[Unknown];
 
     /// Solves one design. `out` is cleared, then receives the roots ascending in λ.

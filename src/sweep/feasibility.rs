@@ -303,17 +303,17 @@ impl Feasibility {
         &self,
         swept_values: &[f64],
         others_outside: bool,
-        solved_gamma: &[f64],
+        solved_values: &[f64],
     ) -> RootFacts {
         let in_bounds = self
             .value_bounds
             .iter()
-            .zip(solved_gamma)
+            .zip(solved_values)
             .all(|(b, g)| b.is_none_or(|(lo, hi)| lo <= *g && *g <= hi));
         let mut outside_body = others_outside;
         let mut gamma_inertial = [0.0; MAX_SOLVED];
         for (m, axes) in &self.solved_mounts {
-            let r = self.inertial_location_m(*m, swept_values, solved_gamma);
+            let r = self.inertial_location_m(*m, swept_values, solved_values);
             outside_body &= self.outside(&r);
             for (r, k) in r.iter().zip(axes) {
                 if let Some(k) = *k {
@@ -461,12 +461,12 @@ impl Feasibility {
         &self,
         mount: usize,
         swept_values: &[f64],
-        solved_gamma: &[f64],
+        solved_values: &[f64],
     ) -> [f64; 3] {
         let gamma = |k: usize| match self.sources[3 * mount + k] {
             Source::Base(g) => g,
             Source::Swept(i) => swept_values[i],
-            Source::Solved(j) => solved_gamma[j],
+            Source::Solved(j) => solved_values[j],
         };
         let scale = &self.scale_tra_m[3 * mount..3 * mount + 3];
         let tra = [
@@ -523,16 +523,16 @@ mod tests {
         for i in 0..400u64 {
             let draw = |k: u64| 2.4 * unit(key, 8 * i + k) - 1.2;
             let swept_values: Vec<f64> = (0..3).map(draw).collect();
-            let solved_gamma: Vec<f64> = (3..7).map(draw).collect();
+            let solved_values: Vec<f64> = (3..7).map(draw).collect();
             let mut design = plan.design.clone();
             for (p, v) in swept.iter().zip(&swept_values) {
                 design.set(p.gamma().expect("γ"), *v);
             }
-            for (p, v) in solved.iter().zip(&solved_gamma) {
+            for (p, v) in solved.iter().zip(&solved_values) {
                 design.set(*p, *v);
             }
             let others = feasibility.design_facts(&swept_values);
-            let facts = feasibility.root_facts(&swept_values, others, &solved_gamma);
+            let facts = feasibility.root_facts(&swept_values, others, &solved_values);
             let inertial = design.gamma_inertial(MountSet::Powertrain);
             for (j, p) in solved.iter().enumerate() {
                 let expected = inertial[p.mount][p.axis].expect("γ'");
@@ -556,7 +556,7 @@ mod tests {
                 assert_eq!(facts.outside_body, outside, "design {i}: {margins:?}");
                 outside_seen[usize::from(outside)] = true;
             }
-            let in_bounds = solved_gamma.iter().all(|g| (-0.9..=0.9).contains(g));
+            let in_bounds = solved_values.iter().all(|g| (-0.9..=0.9).contains(g));
             assert_eq!(facts.in_bounds, in_bounds);
         }
         assert_eq!(outside_seen, [true, true], "both verdicts occur");
@@ -714,16 +714,16 @@ mod tests {
                 .expect("feasibility");
         let key = stream_key(6, 1);
         for i in 0..1000u64 {
-            let solved_gamma = [
+            let solved_values = [
                 4.0 * unit(key, 2 * i) - 2.0,
                 4.0 * unit(key, 2 * i + 1) - 2.0,
             ];
             for mount in 0..4 {
-                let got = feasibility.inertial_location_m(mount, &[], &solved_gamma);
+                let got = feasibility.inertial_location_m(mount, &[], &solved_values);
                 let gamma: Vec<f64> = (0..3)
                     .map(|k| match feasibility.sources[3 * mount + k] {
                         Source::Base(g) => g,
-                        Source::Solved(j) => solved_gamma[j],
+                        Source::Solved(j) => solved_values[j],
                         Source::Swept(_) => unreachable!("nothing is swept"),
                     })
                     .collect();

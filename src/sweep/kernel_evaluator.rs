@@ -313,13 +313,13 @@ impl KernelEvaluator {
 }
 
 /// Keeps a root with λ > 0 (a vibration mode) with its solved γ (r divided by r/γ).
-fn push_positive_root(lambda: f64, solved_gamma: impl Iterator<Item = f64>, out: &mut Vec<Root>) {
+fn push_positive_root(lambda: f64, solved_values: impl Iterator<Item = f64>, out: &mut Vec<Root>) {
     if lambda > 0.0 {
         let mut root = Root {
             lambda_rad2_per_s2: lambda,
-            solved_gamma: [0.0; MAX_SOLVED],
+            solved: [0.0; MAX_SOLVED],
         };
-        for (slot, g) in root.solved_gamma.iter_mut().zip(solved_gamma) {
+        for (slot, g) in root.solved.iter_mut().zip(solved_values) {
             *slot = g;
         }
         out.push(root);

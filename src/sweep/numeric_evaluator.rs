@@ -43,11 +43,11 @@ impl NumericEvaluator {
 
 /// A solver's solution as a sweep row's root (its solved values in the selection's order).
 pub(crate) fn root_of(s: &Solution) -> Root {
-    let mut solved_gamma = [0.0; MAX_SOLVED];
-    solved_gamma[..s.solved.len()].copy_from_slice(&s.solved);
+    let mut solved_values = [0.0; MAX_SOLVED];
+    solved_values[..s.solved.len()].copy_from_slice(&s.solved);
     Root {
         lambda_rad2_per_s2: s.lambda,
-        solved_gamma,
+        solved: solved_values,
     }
 }
 

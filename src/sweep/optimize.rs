@@ -169,7 +169,7 @@ impl<'a> Problem<'a> {
         let others_outside = feasibility.design_facts(values);
         let mut best: Option<Candidate> = None;
         for (k, root) in roots.iter().enumerate() {
-            let solved = &root.solved_gamma[..n];
+            let solved = &root.solved[..n];
             let facts = feasibility.root_facts(values, others_outside, solved);
             let omega = root.lambda_rad2_per_s2.sqrt() / (2.0 * std::f64::consts::PI);
             let in_band = self

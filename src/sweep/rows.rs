@@ -62,8 +62,10 @@ pub struct Row {
     pub status: String,
     pub lambda_rad2_per_s2: Option<f64>,
     pub omega_hz: Option<f64>,
-    /// Every solved value, in the order of [`Columns::solved`].
-    pub solved_gamma: Vec<f64>,
+    /// Every solved value, in the order of [`Columns::solved`]. Part records and checkpoints of
+    /// older binaries call it `solved_gamma`.
+    #[serde(alias = "solved_gamma")]
+    pub solved: Vec<f64>,
     /// γ' of the solved locations, in the order of [`Columns::inertial`].
     pub solved_gamma_inertial: Vec<f64>,
     pub in_bounds: Option<bool>,
@@ -78,7 +80,7 @@ pub struct RootValues<'a> {
     pub index: u8,
     pub lambda_rad2_per_s2: f64,
     /// Every solved value (γ, or N/m for a stiffness).
-    pub solved_gamma: &'a [f64],
+    pub solved: &'a [f64],
     /// γ' of the solved locations only, in the order of [`Columns::inertial`].
     pub solved_gamma_inertial: &'a [f64],
     pub in_bounds: bool,
@@ -109,7 +111,7 @@ pub struct RowBuffer {
     pub lambda_rad2_per_s2: Vec<f64>,
     pub omega_hz: Vec<f64>,
     /// One column per solved value.
-    pub solved_gamma: Vec<Vec<f64>>,
+    pub solved: Vec<Vec<f64>>,
     /// One column per solved location ([`Columns::inertial`]).
     pub solved_gamma_inertial: Vec<Vec<f64>>,
     pub in_bounds: Vec<bool>,
@@ -132,7 +134,7 @@ impl RowBuffer {
             status: Vec::with_capacity(rows),
             lambda_rad2_per_s2: column(),
             omega_hz: column(),
-            solved_gamma: (0..columns.solved.len()).map(|_| column()).collect(),
+            solved: (0..columns.solved.len()).map(|_| column()).collect(),
             solved_gamma_inertial: columns.inertial().map(|_| column()).collect(),
             in_bounds: Vec::with_capacity(rows),
             outside_body: Vec::with_capacity(rows),
@@ -167,7 +169,7 @@ impl RowBuffer {
         self.root.push(root.index);
         self.lambda_rad2_per_s2.push(root.lambda_rad2_per_s2);
         self.omega_hz.push(root.omega_hz());
-        for (column, v) in self.solved_gamma.iter_mut().zip(root.solved_gamma) {
+        for (column, v) in self.solved.iter_mut().zip(root.solved) {
             column.push(*v);
         }
         for (column, v) in self
@@ -193,7 +195,7 @@ impl RowBuffer {
         self.lambda_rad2_per_s2.push(0.0);
         self.omega_hz.push(0.0);
         for column in self
-            .solved_gamma
+            .solved
             .iter_mut()
             .chain(self.solved_gamma_inertial.iter_mut())
         {
@@ -217,12 +219,45 @@ impl Row {
             status: Status::Roots.name().to_string(),
             lambda_rad2_per_s2: Some(root.lambda_rad2_per_s2),
             omega_hz: Some(root.omega_hz()),
-            solved_gamma: root.solved_gamma.to_vec(),
+            solved: root.solved.to_vec(),
             solved_gamma_inertial: root.solved_gamma_inertial.to_vec(),
             in_bounds: Some(root.in_bounds),
             outside_body: Some(root.outside_body),
             feasible: Some(root.feasible()),
             roll_energy_fraction: root.score,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A row of a selection that solves a location and a stiffness: the record keeps both under
+    /// `solved`, and a record of an older binary (`solved_gamma`) reads back to the same row.
+    #[test]
+    fn a_row_keeps_its_solved_values_under_solved_and_reads_the_older_name() {
+        let solved = [0.37, 8.4e5];
+        let root = RootValues {
+            index: 1,
+            lambda_rad2_per_s2: 2.5e3,
+            solved: &solved,
+            solved_gamma_inertial: &[0.41],
+            in_bounds: true,
+            outside_body: false,
+            score: None,
+        };
+        let row = Row::from_root(7, &[0.9], &root);
+        let mut json = serde_json::to_value(&row).expect("json");
+        assert_eq!(json["solved"], serde_json::json!(solved));
+        assert!(json.get("solved_gamma").is_none(), "{json}");
+        let values = json
+            .as_object_mut()
+            .expect("object")
+            .remove("solved")
+            .expect("solved");
+        json["solved_gamma"] = values;
+        let older: Row = serde_json::from_value(json).expect("an older record");
+        assert_eq!(older, row);
     }
 }

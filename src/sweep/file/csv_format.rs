@@ -32,7 +32,7 @@ pub fn encode(rows: &RowBuffer) -> Vec<u8> {
         let _ = write!(out, ",{}", rows.status[i].name());
         optional(&mut out, &rows.lambda_rad2_per_s2[i]);
         optional(&mut out, &rows.omega_hz[i]);
-        for column in rows.solved_gamma.iter().chain(&rows.solved_gamma_inertial) {
+        for column in rows.solved.iter().chain(&rows.solved_gamma_inertial) {
             optional(&mut out, &column[i]);
         }
         optional(&mut out, &rows.in_bounds[i]);

@@ -90,7 +90,7 @@ pub fn encode(schema: &SchemaRef, rows: RowBuffer) -> Result<RecordBatch, ArrowE
     arrays.push(float(rows.lambda_rad2_per_s2));
     arrays.push(float(rows.omega_hz));
     arrays.extend(
-        rows.solved_gamma
+        rows.solved
             .into_iter()
             .chain(rows.solved_gamma_inertial)
             .map(float),

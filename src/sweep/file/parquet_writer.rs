@@ -191,13 +191,13 @@ mod tests {
                         rows.push_rootless(design, &swept, Status::NoPositiveRoot, false);
                     }
                     for index in 0..roots {
-                        let solved_gamma: Vec<f64> =
+                        let solved_values: Vec<f64> =
                             columns.solved.iter().map(|_| next()).collect();
-                        let inertial: Vec<f64> = solved_gamma.iter().map(|g| 2.0 * g).collect();
+                        let inertial: Vec<f64> = solved_values.iter().map(|g| 2.0 * g).collect();
                         let root = RootValues {
                             index,
                             lambda_rad2_per_s2: 1e3 * next(),
-                            solved_gamma: &solved_gamma,
+                            solved: &solved_values,
                             solved_gamma_inertial: &inertial,
                             in_bounds: next() < 0.5,
                             outside_body: next() < 0.5,

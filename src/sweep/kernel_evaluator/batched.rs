@@ -271,7 +271,7 @@ impl Block {
             for (r, root) in roots[..kept].iter().enumerate() {
                 self.lambda[r * len + d] = root.lambda_rad2_per_s2;
                 for j in 0..n_solved {
-                    self.positions[(r * n_solved + j) * len + d] = root.solved_gamma[j];
+                    self.positions[(r * n_solved + j) * len + d] = root.solved[j];
                 }
             }
             self.roots[d] = kept as u8;
