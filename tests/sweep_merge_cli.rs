@@ -233,3 +233,81 @@ fn parts_that_do_not_make_one_sweep_are_refused() {
     refused(d, &p, p[1], &["never replaced"]);
     refused(d, &p, "m.parquet", &["m.parquet", "Csv"]);
 }
+
+/// The part record of `part`, changed by `edit` and written back.
+fn edit_record(dir: &Path, part: &str, edit: impl FnOnce(&mut serde_json::Value)) {
+    let path = dir.join(format!("{part}.sweep.json"));
+    let mut record: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(&path).expect("record")).expect("JSON");
+    edit(&mut record["summary"]["tally"]["designs_by_status"]);
+    fs::write(&path, record.to_string()).expect("record");
+}
+
+/// The status tallies of a part record are a map by name: a part written by a binary that did
+/// not have a status yet (its name absent, or the list of the oldest records) merges as if that
+/// status had no design, and a status this binary does not know is refused, naming it.
+#[test]
+fn part_records_without_a_status_merge_and_with_an_unknown_one_are_refused() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let d = dir.path();
+    // Ranges wide enough for designs with complex roots: more than one nonzero count.
+    let base = [
+        "sweep",
+        "--preset",
+        "2",
+        "--vary",
+        "gy_m3=-3:3",
+        "--vary",
+        "gz_m3=-3:3",
+        "--random",
+        "3000",
+        "--top",
+        "3",
+    ];
+    let (whole, parts) = whole_and_shards(d, &base, "csv", 3);
+    let by_status = whole["designs_by_status"].as_object().expect("tallies");
+    assert!(by_status.values().filter(|n| n.as_u64() > Some(0)).count() >= 2);
+    // Only the newest status is left out: no Example II design has it.
+    assert_eq!(by_status["non_positive_stiffness"], 0, "{whole}");
+    edit_record(d, &parts[0], |counts| {
+        let counts = counts.as_object_mut().expect("a map by status name");
+        assert!(counts.remove("non_positive_stiffness").is_some());
+    });
+    // The positional list of the oldest records: the statuses of that binary, in its order.
+    edit_record(d, &parts[1], |counts| {
+        let map = counts.as_object().expect("a map by status name").clone();
+        let older = [
+            "roots",
+            "complex_roots",
+            "no_positive_root",
+            "singular",
+            "no_convergence",
+            "unphysical_inertia",
+            "not_applicable",
+            "overdetermined",
+            "underdetermined",
+        ]
+        .iter()
+        .map(|name| map[*name].clone())
+        .collect();
+        *counts = serde_json::Value::Array(older);
+    });
+    let p: Vec<&str> = parts.iter().map(String::as_str).collect();
+    let mut args = vec!["sweep", "merge"];
+    args.extend(&p);
+    args.extend(["--out", "merged.csv"]);
+    let merged = sweep_json(d, &args);
+    for key in KEYS {
+        assert_eq!(merged[key], whole[key], "{key}");
+    }
+
+    edit_record(d, &parts[2], |counts| {
+        counts["melted"] = serde_json::json!(0);
+    });
+    refused(
+        d,
+        &p,
+        "refused.csv",
+        &[p[2], "designs_by_status", "unknown status `melted`"],
+    );
+}

@@ -19,8 +19,87 @@ pub struct Tally {
     pub rows: u64,
     pub roots: u64,
     pub feasible_roots: u64,
-    /// Designs per status, in the order of `Status::ALL`.
+    /// Designs per status, in the order of `Status::ALL`; recorded as a map from status name to
+    /// count ([`status_counts`]), so that records stay readable when a status is added.
+    #[serde(with = "status_counts")]
     pub designs_by_status: [u64; Status::ALL.len()],
+}
+
+/// `designs_by_status` in a record: `{"roots": 12, …}`. A name missing from a record is a status
+/// its writer did not have (0 designs); a name this binary does not know is refused, because the
+/// record's designs would no longer add up. Records of older binaries hold a list in the order
+/// of their `Status::ALL`, which only ever grew at its end: its first entries.
+mod status_counts {
+    use std::fmt;
+
+    use serde::de::{self, MapAccess, SeqAccess, Visitor};
+    use serde::ser::SerializeMap;
+    use serde::{Deserializer, Serializer};
+
+    use crate::sweep::evaluator::Status;
+
+    type Counts = [u64; Status::ALL.len()];
+
+    pub fn serialize<S: Serializer>(counts: &Counts, serializer: S) -> Result<S::Ok, S::Error> {
+        let mut map = serializer.serialize_map(Some(counts.len()))?;
+        for (status, n) in Status::ALL.iter().zip(counts) {
+            map.serialize_entry(status.name(), n)?;
+        }
+        map.end()
+    }
+
+    struct CountsVisitor;
+
+    impl<'de> Visitor<'de> for CountsVisitor {
+        type Value = Counts;
+
+        fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+            f.write_str("a map from status name to number of designs")
+        }
+
+        fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Counts, A::Error> {
+            let mut counts = [0; Status::ALL.len()];
+            let mut seen = [false; Status::ALL.len()];
+            while let Some(name) = map.next_key::<String>()? {
+                let Some(status) = Status::from_name(&name) else {
+                    let known: Vec<&str> = Status::ALL.iter().map(|s| s.name()).collect();
+                    return Err(de::Error::custom(format!(
+                        "designs_by_status: unknown status `{name}` (written by a newer \
+                         rollaxis?); this one knows {}",
+                        known.join(", ")
+                    )));
+                };
+                if std::mem::replace(&mut seen[status.index()], true) {
+                    return Err(de::Error::custom(format!(
+                        "designs_by_status: status `{name}` twice"
+                    )));
+                }
+                counts[status.index()] = map.next_value()?;
+            }
+            Ok(counts)
+        }
+
+        fn visit_seq<A: SeqAccess<'de>>(self, mut list: A) -> Result<Counts, A::Error> {
+            let mut counts = [0; Status::ALL.len()];
+            let mut len = 0;
+            while let Some(n) = list.next_element::<u64>()? {
+                let Some(slot) = counts.get_mut(len) else {
+                    return Err(de::Error::custom(format!(
+                        "designs_by_status: more statuses than the {} this rollaxis knows \
+                         (written by a newer one?)",
+                        Status::ALL.len()
+                    )));
+                };
+                *slot = n;
+                len += 1;
+            }
+            Ok(counts)
+        }
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(deserializer: D) -> Result<Counts, D::Error> {
+        deserializer.deserialize_any(CountsVisitor)
+    }
 }
 
 impl Tally {
@@ -263,7 +342,9 @@ impl RowMaker {
                             0.0
                         }
                     });
-                    let root = self.feasibility.root_facts(swept, true, &solved_values[..n]);
+                    let root = self
+                        .feasibility
+                        .root_facts(swept, true, &solved_values[..n]);
                     top.offer(
                         design,
                         swept,
@@ -347,4 +428,52 @@ fn push_block_rows(
     flag(&mut rows.feasible, &|i| {
         facts.in_bounds[i] && facts.outside_body[i]
     });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn tally_from(counts: serde_json::Value) -> Result<Tally, serde_json::Error> {
+        serde_json::from_value(serde_json::json!({
+            "designs": 9, "rows": 9, "roots": 4, "feasible_roots": 2,
+            "designs_by_status": counts,
+        }))
+    }
+
+    /// Recorded by name, read back to the same counts; a name left out counts 0, an unknown
+    /// name or a list longer than `Status::ALL` is refused with the name or the count.
+    #[test]
+    fn status_tallies_are_recorded_by_name() {
+        let mut tally = Tally::default();
+        for (status, n) in [(Status::Roots, 4), (Status::NonPositiveStiffness, 5)] {
+            for _ in 0..n {
+                tally.count(status);
+            }
+        }
+        let json = serde_json::to_value(&tally).expect("json");
+        assert_eq!(json["designs_by_status"]["non_positive_stiffness"], 5);
+        assert_eq!(json["designs_by_status"]["singular"], 0);
+        assert_eq!(serde_json::from_value::<Tally>(json).expect("read"), tally);
+
+        let absent = tally_from(serde_json::json!({"roots": 4, "singular": 5})).expect("read");
+        let mut expected = [0; Status::ALL.len()];
+        expected[Status::Roots.index()] = 4;
+        expected[Status::Singular.index()] = 5;
+        assert_eq!(absent.designs_by_status, expected);
+        let listed = tally_from(serde_json::json!([4, 0, 0, 5])).expect("an oldest record");
+        assert_eq!(listed.designs_by_status, expected);
+
+        let unknown = tally_from(serde_json::json!({"roots": 4, "melted": 5})).unwrap_err();
+        assert!(
+            unknown.to_string().contains("unknown status `melted`"),
+            "{unknown}"
+        );
+        let twice = r#"{"designs": 0, "rows": 0, "roots": 0, "feasible_roots": 0,
+                        "designs_by_status": {"roots": 1, "roots": 2}}"#;
+        let twice = serde_json::from_str::<Tally>(twice).unwrap_err();
+        assert!(twice.to_string().contains("`roots` twice"), "{twice}");
+        let long = tally_from(serde_json::json!(vec![0; Status::ALL.len() + 1])).unwrap_err();
+        assert!(long.to_string().contains("more statuses"), "{long}");
+    }
 }

@@ -53,6 +53,8 @@ pub enum Status {
 }
 
 impl Status {
+    /// A new status goes at the end: the oldest part records list their tallies in this order
+    /// (`sweep::design_rows`).
     pub const ALL: [Status; 10] = [
         Status::Roots,
         Status::ComplexRoots,

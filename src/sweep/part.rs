@@ -68,7 +68,12 @@ impl PartRecord {
                 path.display()
             )
         })?;
-        serde_json::from_str(&text)
-            .map_err(|e| format!("the sweep record {} is unreadable: {e}", path.display()))
+        serde_json::from_str(&text).map_err(|e| {
+            format!(
+                "the sweep record {} of {} is unreadable: {e}",
+                path.display(),
+                output.display()
+            )
+        })
     }
 }
