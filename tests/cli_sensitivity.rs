@@ -421,3 +421,79 @@ fn bad_optimize_input_is_refused_naming_the_flag() {
         &["--vary", "Ω_TRA band"],
     );
 }
+
+/// `optimize --bounds` reads as `sweep --bounds`: a named range takes precedence over the range
+/// of every solved γ (here it lies outside it), the best design respects both, and the report
+/// gives both.
+#[test]
+fn optimize_takes_named_bounds_as_the_sweep_does() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let run = |bounds: &[&'static str]| {
+        let mut args = vec![
+            "optimize",
+            "--preset",
+            "2",
+            "--vary",
+            "gy_m3=0.5:1.0",
+            "--vary",
+            "gz_m3=0.6:1.2",
+            "--sweep-designs",
+            "32",
+            "--starts",
+            "2",
+            "--max-iterations",
+            "25",
+            "--json",
+        ];
+        args.extend(bounds);
+        json(d, &args)
+    };
+    let free = run(&[]);
+    let r = run(&["--bounds", "-0.5:0.5", "--bounds", "gz_m4=-1:-0.5"]);
+    assert_eq!(r["bounds"], serde_json::json!([-0.5, 0.5]));
+    assert_eq!(
+        r["named_bounds"],
+        serde_json::json!({"gz_m4": [-1.0, -0.5]})
+    );
+    // The bounds make some designs of the same first sweep infeasible.
+    let feasible = |r: &serde_json::Value| r["sweep_feasible"].as_u64().unwrap();
+    assert!(feasible(&r) < feasible(&free), "{r}\n{free}");
+    for c in [&r["best"], &r["best_of_sweep"]] {
+        for (name, v) in c["solved"].as_object().unwrap() {
+            let v = v.as_f64().unwrap();
+            let (lo, hi) = if name == "gz_m4" {
+                (-1.0, -0.5)
+            } else {
+                (-0.5, 0.5)
+            };
+            assert!((lo..=hi).contains(&v), "{name} = {v}: {c}");
+        }
+    }
+}
+
+/// A bad `--bounds` gets the sweep's own message from `optimize`.
+#[test]
+fn bad_optimize_bounds_are_refused_with_the_sweeps_message() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let cases: [&[&str]; 6] = [
+        &["1:0"],
+        &["-1:1", "-2:2"],
+        &["gq_m2=0:1"],
+        &["kz_m3_n_per_m=1:2"],
+        &["gy_m2=0:1", "gy_m2=0:2"],
+        &["gy_m2=0:x"],
+    ];
+    for bounds in cases {
+        let mut optimize = vec!["optimize", "--preset", "2", "--vary", "gy_m3=0.5:1.0"];
+        let mut sweep = vec!["sweep", "--preset", "2", "--vary", "gy_m3=0.5:1.0:3"];
+        for b in bounds {
+            optimize.extend(["--bounds", b]);
+            sweep.extend(["--bounds", b]);
+        }
+        let from_sweep = refused(d, &sweep, &["--bounds"]);
+        let from_optimize = refused(d, &optimize, &["--bounds"]);
+        assert_eq!(from_optimize, from_sweep, "{bounds:?}");
+    }
+}

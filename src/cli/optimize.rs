@@ -7,7 +7,7 @@ use std::path::PathBuf;
 use clap::Args;
 use serde::Serialize;
 
-use rollaxis::sweep::feasibility::{Bounds, Feasibility};
+use rollaxis::sweep::feasibility::Feasibility;
 use rollaxis::sweep::optimize::{self, Candidate, Objective, Problem, Settings};
 use rollaxis::sweep::parameter::SweepParameter;
 use rollaxis::sweep::space::Axis;
@@ -39,9 +39,11 @@ pub struct OptimizeArgs {
     /// Only roots with Ω_TRA in lo:hi Hz count.
     #[arg(long, value_name = "LO:HI", allow_hyphen_values = true)]
     pub omega_band_hz: Option<String>,
-    /// Range of acceptable solved γ, as `sweep --bounds LO:HI` (named ranges are the sweep's only).
-    #[arg(long, value_name = "LO:HI", allow_hyphen_values = true)]
-    pub bounds: Option<String>,
+    /// Feasible only when every solved γ lies in [lo, hi] (`LO:HI`), and a named solved γ or
+    /// principal stiffness in N/m in its own range (`NAME=LO:HI`, instead of LO:HI for it);
+    /// repeatable, as `sweep --bounds`.
+    #[arg(long, value_name = "[NAME=]LO:HI", allow_hyphen_values = true)]
+    pub bounds: Vec<String>,
     /// Latin-hypercube designs of the first sweep.
     #[arg(long, value_name = "N", default_value_t = 1000)]
     pub sweep_designs: u64,
@@ -85,7 +87,10 @@ pub struct OptimizeReport {
     /// Whether the objective is maximised (score) or minimised (a peak).
     pub maximise: bool,
     pub omega_band_hz: Option<(f64, f64)>,
+    /// The range of every solved γ (`--bounds LO:HI`).
     pub bounds: Option<(f64, f64)>,
+    /// The ranges by name (`--bounds NAME=LO:HI`; N/m for a stiffness), in flag order.
+    pub named_bounds: OrderedMap<(f64, f64)>,
     pub method: &'static str,
     pub sweep_designs: u64,
     pub sweep_feasible: u64,
@@ -157,11 +162,7 @@ pub fn run(args: &OptimizeArgs, design: Option<&Loaded>) -> Result<OptimizeRepor
         ));
     }
     let band_hz = args.omega_band_hz.as_deref().map(band).transpose()?;
-    let bounds = args
-        .bounds
-        .as_deref()
-        .map(sweep::parse_bounds)
-        .transpose()?;
+    let bounds = sweep::parse_bounds_list(&args.bounds)?;
     for (name, v, lo) in [
         ("--sweep-designs", args.sweep_designs, 1),
         ("--starts", args.starts as u64, 1),
@@ -197,12 +198,7 @@ pub fn run(args: &OptimizeArgs, design: Option<&Loaded>) -> Result<OptimizeRepor
     let swept: Vec<SweepParameter> = axes.iter().map(|a| a.parameter).collect();
     let variation = plan.variation(swept.clone())?;
     let evaluator = plan.evaluator(flags.numeric, &variation)?;
-    let feasibility = Feasibility::new(
-        &plan.design,
-        &swept,
-        evaluator.solved(),
-        Bounds::gamma(bounds),
-    )?;
+    let feasibility = Feasibility::new(&plan.design, &swept, evaluator.solved(), bounds.clone())?;
     let problem = Problem::new(
         evaluator.as_ref(),
         &variation,
@@ -244,7 +240,14 @@ pub fn run(args: &OptimizeArgs, design: Option<&Loaded>) -> Result<OptimizeRepor
         objective: args.objective.to_string(),
         maximise: args.objective.maximises(),
         omega_band_hz: band_hz,
-        bounds,
+        bounds: bounds.gamma,
+        named_bounds: OrderedMap(
+            bounds
+                .named
+                .iter()
+                .map(|(name, range)| (name.to_string(), *range))
+                .collect(),
+        ),
         method: METHOD,
         sweep_designs: outcome.sweep_designs,
         sweep_feasible: outcome.sweep_feasible,

@@ -87,7 +87,7 @@ fn flag(flag: &'static str, reason: impl ToString) -> ReportError {
     }
 }
 
-pub fn parse_bounds(text: &str) -> Result<(f64, f64), ReportError> {
+fn parse_bounds(text: &str) -> Result<(f64, f64), ReportError> {
     let parts: Vec<&str> = text.split(':').collect();
     let number = |s: &str| finite(s).map_err(|e| flag("--bounds", e));
     match parts[..] {
