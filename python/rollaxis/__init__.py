@@ -7,7 +7,8 @@ so the same numbers), with arrays as numpy arrays:
 - ``modes(design)``: natural modes and kinetic energy distribution (coupled and sub-systems)
 - ``frf(design, f_min_hz, f_max_hz, points, torque_n_m)``: powertrain spectra, complex, SI
 - ``solve(design, preset=..., condition=..., solved=..., fix=...)``: decoupled mount locations
-- ``sweep(vary, preset=..., kernel=..., lhs=..., random=...)``: a ``pyarrow.Table`` of every root
+- ``sweep(vary, preset=..., kernel=..., condition=..., solved=..., lhs=..., random=...)``: a
+  ``pyarrow.Table`` of every root
 - ``kernels()`` and ``kernel(name)``: the generated closed-form kernels on numpy columns
 
 A refused design raises ``DesignError`` (a ``ValueError``) naming the field; any other refused

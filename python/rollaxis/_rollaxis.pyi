@@ -7,6 +7,10 @@ import pyarrow
 
 __version__: str
 
+Range = Union[str, Tuple[float, float]]
+# "lo:hi" / (lo, hi) for every solved γ; "name=lo:hi" / {name: range} for one solved value.
+Bounds = Union[Range, Mapping[str, Range]]
+
 class DesignError(ValueError):
     """A design file or text was refused; the message names the field and the reason."""
 
@@ -83,11 +87,14 @@ def sweep(
     design: Optional[Design] = None,
     preset: Optional[int] = None,
     kernel: Optional[str] = None,
+    condition: Optional[str] = None,
+    solved: Optional[Sequence[str]] = None,
+    fix: Optional[Mapping[str, float]] = None,
     lhs: Optional[int] = None,
     random: Optional[int] = None,
     seed: int = 0,
     score: bool = False,
-    bounds: Optional[Tuple[float, float]] = None,
+    bounds: Optional[Union[Bounds, Sequence[Bounds]]] = None,
     top: Optional[int] = None,
     by: Optional[str] = None,
     numeric: bool = False,

@@ -14,13 +14,14 @@ use rollaxis::report::solve::{self as report_solve, SolveRequest};
 use crate::design::Design;
 use crate::errors::report_error;
 
-/// A location γ (`gy_m2`) or a principal stiffness in N/m (`ky_m2_n_per_m`), as `--solved`.
-fn parameter(name: &str) -> PyResult<Unknown> {
+/// A location γ (`gy_m2`) or a principal stiffness in N/m (`ky_m2_n_per_m`), as `--solved`;
+/// a refusal names the `argument` it came from.
+pub(crate) fn parameter(argument: &str, name: &str) -> PyResult<Unknown> {
     name.parse()
-        .map_err(|e: UnknownNameError| PyValueError::new_err(e.to_string()))
+        .map_err(|e: UnknownNameError| PyValueError::new_err(format!("{argument}: {e}")))
 }
 
-fn condition(name: &str) -> PyResult<Condition> {
+pub(crate) fn condition(name: &str) -> PyResult<Condition> {
     Condition::ALL
         .into_iter()
         .find(|c| c.name() == name)
@@ -90,12 +91,12 @@ pub fn solve<'py>(
         solved: solved
             .unwrap_or_default()
             .iter()
-            .map(|n| parameter(n))
+            .map(|n| parameter("solved", n))
             .collect::<PyResult<_>>()?,
         fix: fix
             .unwrap_or_default()
             .iter()
-            .map(|(n, v)| Ok((parameter(n)?, *v)))
+            .map(|(n, v)| Ok((parameter("fix", n)?, *v)))
             .collect::<PyResult<_>>()?,
         family: family.unwrap_or_default(),
         bounds,
