@@ -13,8 +13,8 @@ use serde::{Deserialize, Serialize};
 
 use self::plausible::Range;
 use crate::model::{
-    Damping, FrameMount, MountElement, MountOrientation, Position, PowertrainMount, RigidBody,
-    System, WheelSuspension, YAxisChoice,
+    Axis, Damping, FrameMount, MountElement, MountOrientation, Position, PowertrainMount,
+    RigidBody, System, WheelSuspension, YAxisChoice,
 };
 
 mod write;
@@ -290,7 +290,7 @@ fn magnitude(field: &str, value: f64, range: &Range) -> Result<f64, Refusal> {
 }
 
 fn vector(field: &str, v: [f64; 3], range: &Range) -> Result<Vector3<f64>, Refusal> {
-    for (axis, x) in ["x", "y", "z"].iter().zip(v) {
+    for (axis, x) in Axis::ALL.iter().zip(v) {
         magnitude(&format!("{field}.{axis}"), x, range)?;
     }
     Ok(Vector3::from(v))
@@ -375,7 +375,7 @@ fn element(
     stiffness: [f64; 3],
     orientation: OrientationField,
 ) -> Result<MountElement, Refusal> {
-    for (axis, k) in ["x", "y", "z"].iter().zip(stiffness) {
+    for (axis, k) in Axis::ALL.iter().zip(stiffness) {
         within(
             &format!("{field}.stiffness_n_per_m.{axis}"),
             k,
@@ -425,7 +425,7 @@ fn axes(
     let v = match value {
         AxesField::Vertical(z) => Vector3::new(0.0, 0.0, component(field, z)?),
         AxesField::Components(v) => {
-            for (axis, x) in ["x", "y", "z"].iter().zip(v) {
+            for (axis, x) in Axis::ALL.iter().zip(v) {
                 component(&format!("{field}.{axis}"), x)?;
             }
             Vector3::from(v)

@@ -7,6 +7,10 @@
 
 use nalgebra::{Matrix3, Vector3};
 
+mod axis;
+
+pub use axis::Axis;
+
 /// A rigid body: mass and rotational inertia about its centre of gravity.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RigidBody {

@@ -7,6 +7,7 @@ use rollaxis::assembly::assemble;
 use rollaxis::design::conditions::{condition_i, condition_i_scale};
 use rollaxis::design::parameters::{GammaDesign, GammaParameter, MountSet};
 use rollaxis::design::presets;
+use rollaxis::model::Axis;
 use serde_json::Value;
 
 use crate::common::cli::{entries, f64s, json, ok, rollaxis, stderr};
@@ -54,8 +55,9 @@ fn unknown_example_is_refused_with_the_available_ones() {
 /// Example I with the powertrain mount γ (Γ_TRA) of a reported root.
 fn design_of_root(root: &Value) -> GammaDesign {
     let mut design = presets::example_i();
-    for (axis, name) in ["x", "y", "z"].into_iter().enumerate() {
-        for (mount, gamma) in f64s(&root["gamma_tra"][name]).into_iter().enumerate() {
+    for axis in Axis::ALL {
+        let name = axis.to_string();
+        for (mount, gamma) in f64s(&root["gamma_tra"][&name]).into_iter().enumerate() {
             let p = GammaParameter {
                 set: MountSet::Powertrain,
                 mount,

@@ -10,7 +10,6 @@ use crate::design::conditions::{
     condition_i, condition_i_scale, frame_condition, frame_condition_scale, least_squares_residuals,
 };
 use crate::design::kernel_input::{self, KernelPlan, designed_set};
-use crate::design::layout::AXES;
 use crate::design::null_space;
 use crate::design::numeric::{Condition, Discarded, FrameCondition, Roots, Selection, Solution};
 use crate::design::parameters::{
@@ -18,6 +17,7 @@ use crate::design::parameters::{
 };
 use crate::design::printed_frame::{self, PrintedFrameError};
 use crate::kernels::{self, KernelInfo, MAX_NULLITY, MAX_SOLVED, Problem, TemplateInfo};
+use crate::model::Axis;
 
 /// Why a kernel cannot be applied to a design.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -101,9 +101,9 @@ pub struct StiffnessEntry {
     pub set: MountSet,
     /// 0-based.
     pub mount: usize,
-    /// Row and column in K_mi, 0 = x.
-    pub row: usize,
-    pub col: usize,
+    /// Row and column in K_mi.
+    pub row: Axis,
+    pub col: Axis,
 }
 
 /// `kyz_m3` as the entry (y, z) of K_m3; `None` for every other name.
@@ -111,7 +111,7 @@ pub fn stiffness_entry(name: &str) -> Option<StiffnessEntry> {
     let (stem, suffix) = name.rsplit_once('_')?;
     let mut chars = stem.strip_prefix('k')?.chars();
     let (row, col) = match (chars.next(), chars.next(), chars.next()) {
-        (Some(r), Some(c), None) => (axis(r)?, axis(c)?),
+        (Some(r), Some(c), None) => (Axis::from_name(r)?, Axis::from_name(c)?),
         _ => return None,
     };
     let (set, mount) = MountSet::parse_mount(suffix)?;
@@ -221,10 +221,6 @@ pub fn find_template_for(selection: &Selection, n_mounts: usize) -> Option<&'sta
     kernels::TEMPLATE_KERNELS
         .iter()
         .find(|k| k.n_mounts == n_mounts && same_selection(selection, k.problem, k.solved))
-}
-
-fn axis(c: char) -> Option<usize> {
-    AXES.iter().position(|&a| a == c)
 }
 
 /// Whether mount `mount` of `set` with K_mi = `k` (Γ_TRA) meets the kernel's assumption: a

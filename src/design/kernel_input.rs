@@ -16,30 +16,7 @@ use crate::design::parameters::{
     GammaDesign, GammaParameter, MountSet, PrincipalStiffness, Unknown,
 };
 use crate::kernels::{KERNELS, Problem, TEMPLATE_KERNELS};
-
-/// A coordinate axis of Γ_TRA (or of a mount's principal frame).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Axis {
-    X,
-    Y,
-    Z,
-}
-
-impl Axis {
-    fn parse(c: char) -> Option<Self> {
-        match c {
-            'x' => Some(Self::X),
-            'y' => Some(Self::Y),
-            'z' => Some(Self::Z),
-            _ => None,
-        }
-    }
-
-    /// Row/column of a 3-vector or 3 × 3 matrix.
-    pub fn index(self) -> usize {
-        self as usize
-    }
-}
+use crate::model::Axis;
 
 /// One of the two rigid bodies: g1 the powertrain, g2 the frame.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -149,7 +126,7 @@ impl KernelInput {
         }
         if let Some(scaled) = stem.strip_prefix("s_r") {
             let (set, mount) = MountSet::parse_mount(suffix)?;
-            let axis = single_axis(scaled)?.index();
+            let axis = single_axis(scaled)?;
             return Some(Self::MetresPerGamma(GammaParameter { set, mount, axis }));
         }
         if let Some(entry) = stiffness_entry(name) {
@@ -183,7 +160,7 @@ impl KernelInput {
                 let mut element = *design.element(entry.set, entry.mount)?;
                 element.stiffness_n_per_m = nalgebra::Vector3::zeros();
                 element.stiffness_n_per_m[principal.index()] = 1.0;
-                Some(mount_stiffness_tra(&element, &a.tra)[(entry.row, entry.col)])
+                Some(mount_stiffness_tra(&element, &a.tra)[(entry.row.index(), entry.col.index())])
             }
             Self::MetresPerGamma(p) => {
                 has_mount(p.set, p.mount).then(|| design.metres_per_gamma(p))
@@ -196,11 +173,10 @@ impl KernelInput {
                     MountSet::Powertrain => a.mounts.get(entry.mount)?.k_tra_n_per_m,
                     MountSet::Frame => a.frame_mounts.get(entry.mount)?.k_tra_n_per_m,
                 };
-                Some(k[(entry.row, entry.col)])
+                Some(k[(entry.row.index(), entry.col.index())])
             }
-            Self::Position(p) => {
-                has_mount(p.set, p.mount).then(|| design.position_tra(p.set, p.mount)[p.axis])
-            }
+            Self::Position(p) => has_mount(p.set, p.mount)
+                .then(|| design.position_tra(p.set, p.mount)[p.axis.index()]),
         }
     }
 
@@ -211,7 +187,7 @@ impl KernelInput {
             Self::Stiffness(entry) | Self::PrincipalDirection { entry, .. } => entry,
             _ => return None,
         };
-        let off_plane = entry.row == 0 && (entry.col == 1 || entry.col == 2);
+        let off_plane = entry.row == Axis::X && matches!(entry.col, Axis::Y | Axis::Z);
         (entry.set == set && off_plane).then_some(entry.mount)
     }
 }
@@ -219,7 +195,7 @@ impl KernelInput {
 fn single_axis(text: &str) -> Option<Axis> {
     let mut chars = text.chars();
     match (chars.next(), chars.next()) {
-        (Some(c), None) => Axis::parse(c),
+        (Some(c), None) => Axis::from_name(c),
         _ => None,
     }
 }
@@ -311,7 +287,6 @@ pub fn designed_set(problem: Problem) -> MountSet {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::design::layout::AXES;
 
     /// Every input of every shipped kernel is one of the descriptors, and its name is that
     /// descriptor's name written out again: the parse loses nothing.
@@ -336,7 +311,8 @@ mod tests {
 
     /// The generated naming convention, written independently of the parser.
     fn name_of(input: KernelInput) -> String {
-        let axis = |a: usize| AXES[a];
+        let axis = |a: Axis| a.name();
+        let index = |i: usize| Axis::from_index(i).expect("a Θ entry").name();
         let mount = |set: MountSet, m: usize| format!("{}{}", set.letter(), m + 1);
         let entry = |e: StiffnessEntry| format!("{}{}", axis(e.row), axis(e.col));
         match input {
@@ -348,9 +324,9 @@ mod tests {
             KernelInput::Inertia { body, entry } => {
                 let (i, j) = entry.position();
                 let which = if i == j {
-                    axis(i).to_string()
+                    index(i).to_string()
                 } else {
-                    format!("{}{}", axis(i), axis(j))
+                    format!("{}{}", index(i), index(j))
                 };
                 let body = match body {
                     Body::Powertrain => 1,
@@ -359,7 +335,7 @@ mod tests {
                 format!("i{which}_g{body}")
             }
             KernelInput::KnownColumn { row, col } => format!("k{}{}_g2m", row + 1, col + 1),
-            KernelInput::Offset(a) => format!("r{}_g1g2", axis(a.index())),
+            KernelInput::Offset(a) => format!("r{}_g1g2", axis(a)),
             KernelInput::PrincipalStiffness(k) => {
                 format!("k{}_{}", axis(k.axis), mount(k.set, k.mount))
             }
@@ -369,7 +345,7 @@ mod tests {
             } => format!(
                 "dk{}_dk{}_{}",
                 entry(e),
-                axis(principal.index()),
+                axis(principal),
                 mount(e.set, e.mount)
             ),
         }

@@ -8,9 +8,6 @@
 
 use nalgebra::Vector3;
 
-/// Which components of a mount location; the names used by kernels and sweeps (`gy_m2`, `ry_m2`).
-pub const AXES: [char; 3] = ['x', 'y', 'z'];
-
 /// The sign pattern of Eq. (25) for mount `index` (0-based) of `count` mounts.
 pub fn sign_pattern(index: usize, count: usize) -> Vector3<f64> {
     let x = if index < count.div_ceil(2) { 1.0 } else { -1.0 };

@@ -7,8 +7,8 @@ use std::str::FromStr;
 
 use nalgebra::Vector3;
 
-use crate::design::layout::{AXES, gamma_from_position, position_from_gamma, sign_pattern};
-use crate::model::{MountElement, Position, System};
+use crate::design::layout::{gamma_from_position, position_from_gamma, sign_pattern};
+use crate::model::{Axis, MountElement, Position, System};
 use crate::transform::TraFrame;
 
 /// Which set of mounts a parameter belongs to.
@@ -26,8 +26,8 @@ pub struct GammaParameter {
     pub set: MountSet,
     /// 0-based; shown 1-based as in the paper.
     pub mount: usize,
-    /// 0 = x, 1 = y, 2 = z.
-    pub axis: usize,
+    /// The component of the location in Γ_TRA.
+    pub axis: Axis,
 }
 
 impl MountSet {
@@ -57,13 +57,7 @@ impl MountSet {
 
 impl fmt::Display for GammaParameter {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "g{}_{}{}",
-            AXES[self.axis],
-            self.set.letter(),
-            self.mount + 1
-        )
+        write!(f, "g{}_{}{}", self.axis, self.set.letter(), self.mount + 1)
     }
 }
 
@@ -82,10 +76,7 @@ impl FromStr for GammaParameter {
         };
         let rest = name.strip_prefix('g').ok_or_else(err)?;
         let mut chars = rest.chars();
-        let axis = chars
-            .next()
-            .and_then(|c| AXES.iter().position(|&a| a == c))
-            .ok_or_else(err)?;
+        let axis = chars.next().and_then(Axis::from_name).ok_or_else(err)?;
         let rest = chars.as_str().strip_prefix('_').ok_or_else(err)?;
         let (set, mount) = MountSet::parse_mount(rest).ok_or_else(err)?;
         Ok(GammaParameter { set, mount, axis })
@@ -99,8 +90,8 @@ pub struct PrincipalStiffness {
     pub set: MountSet,
     /// 0-based; shown 1-based as in the paper.
     pub mount: usize,
-    /// 0 = k''_x, 1 = k''_y, 2 = k''_z.
-    pub axis: usize,
+    /// The principal axis: k''_x, k''_y or k''_z.
+    pub axis: Axis,
 }
 
 const STIFFNESS_UNIT: &str = "_n_per_m";
@@ -110,7 +101,7 @@ impl fmt::Display for PrincipalStiffness {
         write!(
             f,
             "k{}_{}{}{STIFFNESS_UNIT}",
-            AXES[self.axis],
+            self.axis,
             self.set.letter(),
             self.mount + 1
         )
@@ -125,7 +116,7 @@ impl PrincipalStiffness {
         let (a, mount) = rest.split_once('_')?;
         let mut chars = a.chars();
         let axis = match (chars.next(), chars.next()) {
-            (Some(c), None) => AXES.iter().position(|&x| x == c)?,
+            (Some(c), None) => Axis::from_name(c)?,
             _ => return None,
         };
         let (set, mount) = MountSet::parse_mount(mount)?;
@@ -278,10 +269,10 @@ impl GammaDesign {
     /// not exist.
     pub fn get(&self, p: impl Into<Unknown>) -> Option<f64> {
         match p.into() {
-            Unknown::Location(p) => self.gammas(p.set).get(p.mount).map(|g| g[p.axis]),
+            Unknown::Location(p) => self.gammas(p.set).get(p.mount).map(|g| g[p.axis.index()]),
             Unknown::Stiffness(k) => self
                 .element(k.set, k.mount)
-                .map(|e| e.stiffness_n_per_m[k.axis]),
+                .map(|e| e.stiffness_n_per_m[k.axis.index()]),
         }
     }
 
@@ -293,11 +284,11 @@ impl GammaDesign {
                     MountSet::Powertrain => &mut self.powertrain_gamma,
                     MountSet::Frame => &mut self.frame_gamma,
                 };
-                gammas.get_mut(p.mount).map(|g| g[p.axis] = value)
+                gammas.get_mut(p.mount).map(|g| g[p.axis.index()] = value)
             }
             Unknown::Stiffness(k) => self
                 .element_mut(k.set, k.mount)
-                .map(|e| e.stiffness_n_per_m[k.axis] = value),
+                .map(|e| e.stiffness_n_per_m[k.axis.index()] = value),
         }
     }
 
@@ -342,7 +333,7 @@ impl GammaDesign {
             MountSet::Powertrain => &self.powertrain_reference_tra_m,
             MountSet::Frame => &self.frame_reference_tra_m,
         };
-        sign_pattern(p.mount, self.gammas(p.set).len())[p.axis] * reference[p.axis]
+        sign_pattern(p.mount, self.gammas(p.set).len())[p.axis.index()] * reference[p.axis.index()]
     }
 
     /// The location in Γ_TRA of one mount, Eq. (25).
@@ -401,7 +392,7 @@ mod tests {
             Ok(Unknown::Stiffness(PrincipalStiffness {
                 set: MountSet::Powertrain,
                 mount: 2,
-                axis: 1
+                axis: Axis::Y
             }))
         );
         for bad in [

@@ -6,7 +6,7 @@
 //! decoupling conditions, written in Γ_TRA.
 
 use crate::design::parameters::{GammaDesign, MountSet};
-use crate::model::{MountOrientation, Position, RigidBody};
+use crate::model::{Axis, MountOrientation, Position, RigidBody};
 use crate::sweep::parameter::{Body, InertiaEntry, SweepParameter};
 use crate::transform::TraFrame;
 
@@ -39,10 +39,10 @@ pub fn get(design: &GammaDesign, p: SweepParameter) -> Option<f64> {
             MountOrientation::EulerTra { phi_rad } => Some(phi_rad.x.to_degrees()),
             MountOrientation::Inertial => None,
         },
-        SweepParameter::Inertia(e) => {
-            Some(inertia_sign(e) * body(design, e.body).inertia_kg_m2[(e.row, e.col)])
-        }
-        SweepParameter::Offset { axis } => Some(offset_tra_m(design)[axis]),
+        SweepParameter::Inertia(e) => Some(
+            inertia_sign(e) * body(design, e.body).inertia_kg_m2[(e.row.index(), e.col.index())],
+        ),
+        SweepParameter::Offset { axis } => Some(offset_tra_m(design)[axis.index()]),
     }
 }
 
@@ -65,15 +65,16 @@ pub fn set(design: &mut GammaDesign, p: SweepParameter, value: f64) -> Option<()
                 Body::Frame => &mut design.base.frame,
             };
             let entry = inertia_sign(e) * value;
-            body.inertia_kg_m2[(e.row, e.col)] = entry;
-            body.inertia_kg_m2[(e.col, e.row)] = entry;
+            let (row, col) = (e.row.index(), e.col.index());
+            body.inertia_kg_m2[(row, col)] = entry;
+            body.inertia_kg_m2[(col, row)] = entry;
             Some(())
         }
         // Written in Γ_TRA: the powertrain mounts stay put on the powertrain (`GammaDesign::system`
         // places them from it), so only where they sit on the frame moves (Eq. 20).
         SweepParameter::Offset { axis } => {
             let mut r = offset_tra_m(design);
-            r[axis] = value;
+            r[axis.index()] = value;
             design.base.r_g1_g2 = Position::tra(r);
             Some(())
         }
@@ -87,10 +88,10 @@ pub fn all(design: &GammaDesign) -> Vec<SweepParameter> {
     let mut out = Vec::new();
     for set in [MountSet::Powertrain, MountSet::Frame] {
         for mount in 0..design.gammas(set).len() {
-            for axis in 0..3 {
+            for axis in Axis::ALL {
                 out.push(SweepParameter::Gamma(GammaParameter { set, mount, axis }));
             }
-            for axis in 0..3 {
+            for axis in Axis::ALL {
                 out.push(SweepParameter::Stiffness(PrincipalStiffness {
                     set,
                     mount,
@@ -101,11 +102,12 @@ pub fn all(design: &GammaDesign) -> Vec<SweepParameter> {
         }
     }
     for b in [Body::Powertrain, Body::Frame] {
-        for (row, col) in [(0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)] {
+        use Axis::{X, Y, Z};
+        for (row, col) in [(X, X), (Y, Y), (Z, Z), (X, Y), (X, Z), (Y, Z)] {
             out.push(SweepParameter::Inertia(InertiaEntry { body: b, row, col }));
         }
     }
-    out.extend((0..3).map(|axis| SweepParameter::Offset { axis }));
+    out.extend(Axis::ALL.map(|axis| SweepParameter::Offset { axis }));
     out.retain(|p| get(design, *p).is_some());
     out
 }

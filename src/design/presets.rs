@@ -9,7 +9,7 @@ use crate::design::numeric::{Condition, FrameCondition, NumericError, Selection}
 use crate::design::parameters::{GammaDesign, GammaParameter, MountSet, Unknown};
 use crate::design::solver::{self, SolveError, Solved};
 use crate::design_file;
-use crate::model::MountOrientation;
+use crate::model::{Axis, MountOrientation};
 
 /// A preset: the starting design with its fixed γ in place, and what to solve.
 #[derive(Debug, Clone, PartialEq)]
@@ -36,7 +36,7 @@ pub fn example_i() -> GammaDesign {
     }
 }
 
-fn set_all(design: &mut GammaDesign, set: MountSet, axis: usize, values: [f64; 4]) {
+fn set_all(design: &mut GammaDesign, set: MountSet, axis: Axis, values: [f64; 4]) {
     for (mount, v) in values.into_iter().enumerate() {
         design.set(GammaParameter { set, mount, axis }, v);
     }
@@ -51,7 +51,7 @@ pub fn example_ii() -> Preset {
 /// γz_m1 = 1, γz_m3 = 0.9; solved γy_m2, γy_m4, γz_m2, γz_m4 and λ.
 pub fn example_ii_on(base: &GammaDesign) -> Preset {
     let mut design = base.clone();
-    set_all(&mut design, MountSet::Powertrain, 0, [1.0; 4]);
+    set_all(&mut design, MountSet::Powertrain, Axis::X, [1.0; 4]);
     for (name, v) in [
         ("gy_m1", 1.0),
         ("gy_m3", 0.7),
@@ -78,7 +78,12 @@ pub fn example_iii() -> Preset {
 /// γx = (1.25, 0.9, 1.0, 0.9), γz_m1 = 1.4; solved γy_m1..4, γz_m2..4 and λ.
 pub fn example_iii_on(base: &GammaDesign) -> Preset {
     let mut design = base.clone();
-    set_all(&mut design, MountSet::Powertrain, 0, [1.25, 0.9, 1.0, 0.9]);
+    set_all(
+        &mut design,
+        MountSet::Powertrain,
+        Axis::X,
+        [1.25, 0.9, 1.0, 0.9],
+    );
     design.set(parameters(&["gz_m1"])[0], 1.4);
     Preset {
         design,
@@ -136,7 +141,7 @@ pub fn example_iv_with(powertrain: &GammaDesign, frame: FrameCondition) -> Prese
             phi_x_rad: (sign * 10.0_f64).to_radians(),
         };
     }
-    set_all(&mut design, MountSet::Frame, 0, [1.0; 4]);
+    set_all(&mut design, MountSet::Frame, Axis::X, [1.0; 4]);
     for (name, v) in [
         ("gy_b1", 1.0),
         ("gy_b3", 0.7),

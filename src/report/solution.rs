@@ -6,6 +6,7 @@ use serde::Serialize;
 use crate::design::numeric::{Selection, Solution};
 use crate::design::parameters::{GammaDesign, MountSet, Unknown};
 use crate::design::solver::Solved;
+use crate::model::Axis;
 use crate::transform::TraFrame;
 
 use super::error::ReportError;
@@ -81,19 +82,19 @@ pub struct PerAxis<T> {
 
 impl<T: Copy> PerAxis<T> {
     pub fn from_mounts(mounts: &[[T; 3]]) -> Self {
-        let axis = |k: usize| mounts.iter().map(|m| m[k]).collect();
+        let axis = |a: Axis| mounts.iter().map(|m| m[a.index()]).collect();
         Self {
-            x: axis(0),
-            y: axis(1),
-            z: axis(2),
+            x: axis(Axis::X),
+            y: axis(Axis::Y),
+            z: axis(Axis::Z),
         }
     }
 
-    fn axis(&self, k: usize) -> &[T] {
-        match k {
-            0 => &self.x,
-            1 => &self.y,
-            _ => &self.z,
+    fn axis(&self, a: Axis) -> &[T] {
+        match a {
+            Axis::X => &self.x,
+            Axis::Y => &self.y,
+            Axis::Z => &self.z,
         }
     }
 }
@@ -249,9 +250,9 @@ fn gamma_table(
             .into_iter()
             .chain((1..=count).map(|i| format!("i={i}"))),
     );
-    for (k, axis) in ['x', 'y', 'z'].into_iter().enumerate() {
+    for axis in Axis::ALL {
         t.row([format!("γ{axis}_{tag}i (Γ_TRA)")].into_iter().chain(
-            tra.axis(k).iter().enumerate().map(|(i, v)| {
+            tra.axis(axis).iter().enumerate().map(|(i, v)| {
                 let mark = if solved.contains(&format!("g{axis}_{tag}{}", i + 1)) {
                     "*"
                 } else {
@@ -261,11 +262,11 @@ fn gamma_table(
             }),
         ));
     }
-    for (k, axis) in ['x', 'y', 'z'].into_iter().enumerate() {
+    for axis in Axis::ALL {
         t.row(
             [format!("γ'{axis}_{tag}i (inertial)")].into_iter().chain(
                 inertial
-                    .axis(k)
+                    .axis(axis)
                     .iter()
                     .map(|v| v.map_or("–".to_string(), |v| fixed(v, 3))),
             ),

@@ -15,6 +15,7 @@ use crate::design::solver::{self, SolveError, Solved};
 use crate::design_file::Design;
 use crate::design_file::plausible::short;
 use crate::kernels::{self, KernelInfo};
+use crate::model::Axis;
 
 use super::error::ReportError;
 use super::loaded::Loaded;
@@ -249,7 +250,7 @@ fn check_fixed_bounds(
         return Ok(());
     };
     for (mount, gamma) in design.gammas(set).iter().enumerate().skip(1) {
-        for (axis, &v) in gamma.iter().enumerate() {
+        for (axis, &v) in Axis::ALL.into_iter().zip(gamma.iter()) {
             let p = GammaParameter { set, mount, axis };
             if !selection.solved.contains(&Unknown::Location(p)) && !(lo..=hi).contains(&v) {
                 return Err(flag(

@@ -153,7 +153,7 @@ pub struct BlockFacts {
 
 /// Where a parameter sits in the flat γ array of one mount set.
 fn slot(p: &GammaParameter) -> usize {
-    3 * p.mount + p.axis
+    3 * p.mount + p.axis.index()
 }
 
 /// Where the γ of one slot of a design comes from.
@@ -241,7 +241,9 @@ impl Feasibility {
         let reference_inertial = to_inertial * reference;
         let inertial_scale_m: Vec<f64> = locations
             .iter()
-            .map(|(_, p)| sign_pattern(p.mount, count)[p.axis] * reference_inertial[p.axis])
+            .map(|(_, p)| {
+                sign_pattern(p.mount, count)[p.axis.index()] * reference_inertial[p.axis.index()]
+            })
             .collect();
         if inertial_scale_m.contains(&0.0) {
             return Err(FeasibilityError::ZeroReference);
@@ -535,7 +537,7 @@ mod tests {
             let facts = feasibility.root_facts(&swept_values, others, &solved_values);
             let inertial = design.gamma_inertial(MountSet::Powertrain);
             for (j, p) in solved.iter().enumerate() {
-                let expected = inertial[p.mount][p.axis].expect("γ'");
+                let expected = inertial[p.mount][p.axis.index()].expect("γ'");
                 let got = facts.gamma_inertial[j];
                 assert!(
                     (got - expected).abs() <= 1e-12 * expected.abs().max(1.0),

@@ -130,7 +130,11 @@ impl Direct {
                 .enumerate()
                 .filter_map(|(input, n)| {
                     let e = kernel::stiffness_entry(n)?;
-                    ((e.set, e.mount) == (set, mount)).then_some((input, e.row, e.col))
+                    ((e.set, e.mount) == (set, mount)).then_some((
+                        input,
+                        e.row.index(),
+                        e.col.index(),
+                    ))
                 })
                 .collect();
             mounts.push(MountInputs {

@@ -7,9 +7,9 @@
 use std::fmt;
 use std::str::FromStr;
 
-use crate::design::layout::AXES;
 use crate::design::parameters::{GammaParameter, MountSet, PrincipalStiffness, Unknown};
 use crate::design_file::plausible;
+use crate::model::Axis;
 
 /// Which rigid body an inertia entry belongs to.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -26,8 +26,8 @@ pub enum Body {
 pub struct InertiaEntry {
     pub body: Body,
     /// Row and column of M'θ, `row <= col`; a moment when equal.
-    pub row: usize,
-    pub col: usize,
+    pub row: Axis,
+    pub col: Axis,
 }
 
 impl InertiaEntry {
@@ -49,7 +49,7 @@ pub enum SweepParameter {
     Inertia(InertiaEntry),
     /// A component of r_g1,g2 in Γ_TRA in metres (Eqs. 14, 20): where the powertrain mounts sit
     /// on the frame, `rx_g1g2_m`.
-    Offset { axis: usize },
+    Offset { axis: Axis },
 }
 
 const ANGLE_UNIT: &str = "_deg";
@@ -129,9 +129,9 @@ impl fmt::Display for SweepParameter {
             }
             SweepParameter::Inertia(e) => {
                 let axes: String = if e.is_moment() {
-                    AXES[e.row].to_string()
+                    e.row.to_string()
                 } else {
-                    [AXES[e.row], AXES[e.col]].iter().collect()
+                    format!("{}{}", e.row, e.col)
                 };
                 let body = match e.body {
                     Body::Powertrain => 1,
@@ -139,7 +139,7 @@ impl fmt::Display for SweepParameter {
                 };
                 write!(f, "i{axes}{body}{INERTIA_UNIT}")
             }
-            SweepParameter::Offset { axis } => write!(f, "r{}{OFFSET_SUFFIX}", AXES[axis]),
+            SweepParameter::Offset { axis } => write!(f, "r{axis}{OFFSET_SUFFIX}"),
         }
     }
 }
@@ -153,10 +153,6 @@ impl fmt::Display for SweepParameter {
 )]
 pub struct SweepParameterError {
     pub name: String,
-}
-
-fn axis(c: char) -> Option<usize> {
-    AXES.iter().position(|&a| a == c)
 }
 
 fn angle(name: &str) -> Option<SweepParameter> {
@@ -173,8 +169,8 @@ fn inertia(name: &str) -> Option<SweepParameter> {
         "2" => Body::Frame,
         _ => return None,
     };
-    let indices: Vec<usize> = axes.chars().map(axis).collect::<Option<_>>()?;
-    let (row, col) = match indices[..] {
+    let parsed: Vec<Axis> = axes.chars().map(Axis::from_name).collect::<Option<_>>()?;
+    let (row, col) = match parsed[..] {
         [k] => (k, k),
         [r, c] if r < c => (r, c),
         _ => return None,
@@ -185,7 +181,7 @@ fn inertia(name: &str) -> Option<SweepParameter> {
 fn offset(name: &str) -> Option<SweepParameter> {
     let axis_name = name.strip_prefix('r')?.strip_suffix(OFFSET_SUFFIX)?;
     let mut chars = axis_name.chars();
-    let a = axis(chars.next()?)?;
+    let a = Axis::from_name(chars.next()?)?;
     chars
         .next()
         .is_none()
@@ -219,7 +215,7 @@ mod tests {
         let mut names = Vec::new();
         for set in ['m', 'b'] {
             for mount in 1..=5 {
-                for a in AXES {
+                for a in Axis::ALL {
                     names.push(format!("g{a}_{set}{mount}"));
                     names.push(format!("k{a}_{set}{mount}_n_per_m"));
                 }
@@ -231,7 +227,7 @@ mod tests {
                 names.push(format!("i{axes}{body}_kg_m2"));
             }
         }
-        for a in AXES {
+        for a in Axis::ALL {
             names.push(format!("r{a}_g1g2_m"));
         }
         let mut parsed = Vec::new();

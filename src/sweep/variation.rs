@@ -61,7 +61,7 @@ fn element_mut(system: &mut System, set: MountSet, mount: usize) -> Option<&mut 
 /// parameter, and for an angle of a mount aligned with the inertial axes.
 pub fn set_element(element: &mut MountElement, p: SweepParameter, value: f64) -> bool {
     match (p, &mut element.orientation) {
-        (SweepParameter::Stiffness(k), _) => element.stiffness_n_per_m[k.axis] = value,
+        (SweepParameter::Stiffness(k), _) => element.stiffness_n_per_m[k.axis.index()] = value,
         (SweepParameter::Angle { .. }, MountOrientation::MountingPlane { phi_x_rad }) => {
             *phi_x_rad = value.to_radians();
         }
@@ -80,8 +80,9 @@ fn set_inertia(system: &mut System, e: InertiaEntry, value: f64) {
         Body::Frame => &mut system.frame,
     };
     let entry = if e.is_moment() { value } else { -value };
-    body.inertia_kg_m2[(e.row, e.col)] = entry;
-    body.inertia_kg_m2[(e.col, e.row)] = entry;
+    let (row, col) = (e.row.index(), e.col.index());
+    body.inertia_kg_m2[(row, col)] = entry;
+    body.inertia_kg_m2[(col, row)] = entry;
 }
 
 /// Positive definite, with moments that some rigid body has (Eq. 19 fits a prism).

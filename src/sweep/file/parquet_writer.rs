@@ -154,6 +154,7 @@ impl<W: Write + Send> ColumnParallelWriter<W> {
 mod tests {
     use super::ColumnParallelWriter;
     use crate::design::parameters::{GammaParameter, MountSet, Unknown};
+    use crate::model::Axis;
     use crate::sweep::evaluator::Status;
     use crate::sweep::file::parquet_format;
     use crate::sweep::parameter::SweepParameter;
@@ -161,7 +162,7 @@ mod tests {
     use parquet::arrow::ArrowWriter;
     use parquet::file::properties::WriterProperties;
 
-    fn gamma(mount: usize, axis: usize) -> GammaParameter {
+    fn gamma(mount: usize, axis: Axis) -> GammaParameter {
         GammaParameter {
             set: MountSet::Powertrain,
             mount,
@@ -216,12 +217,12 @@ mod tests {
     fn sweep_columns() -> Columns {
         Columns {
             swept: vec![
-                SweepParameter::Gamma(gamma(0, 1)),
-                SweepParameter::Gamma(gamma(2, 2)),
+                SweepParameter::Gamma(gamma(0, Axis::Y)),
+                SweepParameter::Gamma(gamma(2, Axis::Z)),
             ],
             solved: vec![
-                Unknown::Location(gamma(1, 1)),
-                Unknown::Location(gamma(1, 2)),
+                Unknown::Location(gamma(1, Axis::Y)),
+                Unknown::Location(gamma(1, Axis::Z)),
             ],
             score: false,
         }
