@@ -477,23 +477,28 @@ fn optimize_takes_named_bounds_as_the_sweep_does() {
 fn bad_optimize_bounds_are_refused_with_the_sweeps_message() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    let cases: [&[&str]; 6] = [
-        &["1:0"],
-        &["-1:1", "-2:2"],
-        &["gq_m2=0:1"],
-        &["kz_m3_n_per_m=1:2"],
-        &["gy_m2=0:1", "gy_m2=0:2"],
-        &["gy_m2=0:x"],
+    // Each with what the message names: the range or the entry, and the reason.
+    let cases: [(&[&str], &[&str]); 6] = [
+        (&["1:0"], &["1:0", "empty range"]),
+        (&["-1:1", "-2:2"], &["-2:2", "second"]),
+        (&["gq_m2=0:1"], &["gq_m2"]),
+        (
+            &["kz_m3_n_per_m=1:2"],
+            &["kz_m3_n_per_m", "not a solved parameter"],
+        ),
+        (&["gy_m2=0:1", "gy_m2=0:2"], &["gy_m2", "twice"]),
+        (&["gy_m2=0:x"], &["gy_m2=0:x", "not a number"]),
     ];
-    for bounds in cases {
+    for (bounds, names) in cases {
         let mut optimize = vec!["optimize", "--preset", "2", "--vary", "gy_m3=0.5:1.0"];
         let mut sweep = vec!["sweep", "--preset", "2", "--vary", "gy_m3=0.5:1.0:3"];
         for b in bounds {
             optimize.extend(["--bounds", b]);
             sweep.extend(["--bounds", b]);
         }
-        let from_sweep = refused(d, &sweep, &["--bounds"]);
-        let from_optimize = refused(d, &optimize, &["--bounds"]);
+        let names: Vec<&str> = ["--bounds"].iter().chain(names).copied().collect();
+        let from_sweep = refused(d, &sweep, &names);
+        let from_optimize = refused(d, &optimize, &names);
         assert_eq!(from_optimize, from_sweep, "{bounds:?}");
     }
 }

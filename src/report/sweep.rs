@@ -87,21 +87,18 @@ fn flag(flag: &'static str, reason: impl ToString) -> ReportError {
     }
 }
 
-fn parse_bounds(text: &str) -> Result<(f64, f64), ReportError> {
+/// `lo:hi`, finite, lo ≤ hi; `Err` is the reason.
+fn parse_range(text: &str) -> Result<(f64, f64), String> {
     let parts: Vec<&str> = text.split(':').collect();
-    let number = |s: &str| finite(s).map_err(|e| flag("--bounds", e));
     match parts[..] {
         [lo, hi] => {
-            let (lo, hi) = (number(lo)?, number(hi)?);
+            let (lo, hi) = (finite(lo)?, finite(hi)?);
             if lo > hi {
-                return Err(flag(
-                    "--bounds",
-                    format!("empty range {}:{} (lo > hi)", short(lo), short(hi)),
-                ));
+                return Err(format!("empty range {}:{} (lo > hi)", short(lo), short(hi)));
             }
             Ok((lo, hi))
         }
-        _ => Err(flag("--bounds", format!("expected lo:hi, got `{text}`"))),
+        _ => Err(format!("expected lo:hi, got `{text}`")),
     }
 }
 
@@ -116,7 +113,9 @@ pub fn parse_bounds_list(texts: &[String]) -> Result<Bounds, ReportError> {
                     .trim()
                     .parse()
                     .map_err(|e| flag("--bounds", format!("`{text}`: {e}")))?;
-                bounds.named.push((name, parse_bounds(range)?));
+                let range =
+                    parse_range(range).map_err(|e| flag("--bounds", format!("`{text}`: {e}")))?;
+                bounds.named.push((name, range));
             }
             None if bounds.gamma.is_some() => {
                 return Err(flag(
@@ -126,7 +125,7 @@ pub fn parse_bounds_list(texts: &[String]) -> Result<Bounds, ReportError> {
                     ),
                 ));
             }
-            None => bounds.gamma = Some(parse_bounds(text)?),
+            None => bounds.gamma = Some(parse_range(text).map_err(|e| flag("--bounds", e))?),
         }
     }
     Ok(bounds)
