@@ -16,6 +16,7 @@ use crate::common::cli::{
     self, EXAMPLE_II_SWEEP, entries, example_ii_sweep, ok_on_threads, rollaxis_on_threads, stderr,
     stdout, sweep_json,
 };
+use crate::common::tables::csv;
 
 const GRID: [&str; 6] = [
     "sweep",
@@ -47,22 +48,6 @@ fn grid(z_points: &str) -> Vec<String> {
 
 fn strs(v: &[String]) -> Vec<&str> {
     v.iter().map(String::as_str).collect()
-}
-
-/// CSV as a header and records of fields.
-fn csv(path: &Path) -> (Vec<String>, Vec<Vec<String>>) {
-    let text = fs::read_to_string(path).expect("csv");
-    let mut lines = text.lines();
-    let header = lines
-        .next()
-        .expect("header")
-        .split(',')
-        .map(String::from)
-        .collect();
-    let rows = lines
-        .map(|l| l.split(',').map(String::from).collect())
-        .collect();
-    (header, rows)
 }
 
 fn column(header: &[String], name: &str) -> usize {

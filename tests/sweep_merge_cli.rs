@@ -5,12 +5,12 @@
 use std::fs;
 use std::path::Path;
 
-use arrow_array::RecordBatch;
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 
 use crate::common::cli::{
     self, entries, example_ii_sweep, rollaxis_on_threads, stderr, stdout, sweep_json,
 };
+use crate::common::tables::parquet;
 
 /// The file's key-value metadata.
 fn key_values(path: &Path) -> std::collections::BTreeMap<String, String> {
@@ -23,20 +23,6 @@ fn key_values(path: &Path) -> std::collections::BTreeMap<String, String> {
         .flatten()
         .map(|kv| (kv.key.clone(), kv.value.clone().unwrap_or_default()))
         .collect()
-}
-
-/// The whole file as one record batch (a batch size above its row count).
-fn parquet(path: &Path) -> RecordBatch {
-    let mut batches: Vec<RecordBatch> =
-        ParquetRecordBatchReaderBuilder::try_new(fs::File::open(path).expect("parquet"))
-            .expect("a valid Parquet file")
-            .with_batch_size(1 << 20)
-            .build()
-            .expect("reader")
-            .collect::<Result<_, _>>()
-            .expect("batches");
-    assert_eq!(batches.len(), 1, "{}", path.display());
-    batches.remove(0)
 }
 
 /// Writes the whole sweep and its `count` shards; returns the whole sweep's report.

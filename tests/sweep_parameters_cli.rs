@@ -8,27 +8,7 @@ use std::path::Path;
 use rollaxis::design_file::DEFAULT_DESIGN_TOML;
 
 use crate::common::cli::{entries, json, ok, rollaxis, stderr};
-
-/// The CSV rows as maps from the header's names to the fields.
-fn csv_rows(path: &Path) -> Vec<std::collections::HashMap<String, String>> {
-    let text = fs::read_to_string(path).expect("csv");
-    let mut lines = text.lines();
-    let header: Vec<String> = lines
-        .next()
-        .expect("header")
-        .split(',')
-        .map(String::from)
-        .collect();
-    lines
-        .map(|l| {
-            header
-                .iter()
-                .cloned()
-                .zip(l.split(',').map(String::from))
-                .collect()
-        })
-        .collect()
-}
+use crate::common::tables::csv_records;
 
 fn number(row: &std::collections::HashMap<String, String>, name: &str) -> f64 {
     row[name]
@@ -56,7 +36,7 @@ fn assert_rows_equal_solve(
     design_for: impl Fn(&std::collections::HashMap<String, String>) -> String,
     solve_args: &[&str],
 ) {
-    let rows = csv_rows(csv);
+    let rows = csv_records(csv).1;
     let designs: std::collections::BTreeSet<String> =
         rows.iter().map(|r| r["design"].clone()).collect();
     assert!(designs.len() > 1, "the sweep has {} designs", designs.len());
@@ -187,7 +167,7 @@ fn unphysical_inertias_are_rows_with_a_status() {
             "--json",
         ],
     );
-    let rows = csv_rows(&dir.path().join("s.csv"));
+    let rows = csv_records(&dir.path().join("s.csv")).1;
     let unphysical = rows
         .iter()
         .filter(|r| r["status"] == "unphysical_inertia")

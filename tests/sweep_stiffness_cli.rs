@@ -9,10 +9,8 @@ use std::collections::HashMap;
 use std::fs;
 use std::path::Path;
 
-use arrow_array::RecordBatch;
-use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
-
 use crate::common::cli::{json, ok, refused, sweep_json};
+use crate::common::tables::{csv_records, parquet};
 
 const STIFFNESSES: &str = "ky_m2_n_per_m,kz_m2_n_per_m,ky_m4_n_per_m,kz_m4_n_per_m";
 const MIXED: &str = "gy_m2,gz_m2,ky_m4_n_per_m,kz_m4_n_per_m";
@@ -25,27 +23,6 @@ fn decoupled_design(dir: &Path) -> &'static str {
         &["solve", "--preset", "2", "--save-design", "ex2.toml"],
     );
     "ex2.toml"
-}
-
-fn csv_rows(path: &Path) -> (Vec<String>, Vec<HashMap<String, String>>) {
-    let text = fs::read_to_string(path).expect("csv");
-    let mut lines = text.lines();
-    let header: Vec<String> = lines
-        .next()
-        .expect("header")
-        .split(',')
-        .map(String::from)
-        .collect();
-    let rows = lines
-        .map(|l| {
-            header
-                .iter()
-                .cloned()
-                .zip(l.split(',').map(String::from))
-                .collect()
-        })
-        .collect();
-    (header, rows)
 }
 
 fn number(row: &HashMap<String, String>, name: &str) -> f64 {
@@ -117,7 +94,7 @@ fn a_one_design_stiffness_sweep_finds_the_roots_of_solve() {
             ],
         );
         assert_eq!(report["solver"], "cond_i_stiffness_m2_m4_n4", "{report}");
-        let (header, rows) = csv_rows(&dir.path().join("s.csv"));
+        let (header, rows) = csv_records(&dir.path().join("s.csv"));
         for name in STIFFNESSES.split(',') {
             assert!(header.iter().any(|h| h == name), "{header:?}");
             assert!(!header.iter().any(|h| *h == format!("{name}_inertial")));
@@ -171,7 +148,7 @@ fn template_kernel_and_numeric_stiffness_sweeps_agree() {
         args.extend(selection);
         args.extend(["--out", out]);
         let report = sweep_json(dir.path(), &args);
-        (report, csv_rows(&dir.path().join(out)).1)
+        (report, csv_records(&dir.path().join(out)).1)
     };
     let selection = ["--condition", "powertrain", "--solved", STIFFNESSES];
     let (kernel_report, kernel) = run(&selection, "kernel.csv");
@@ -208,20 +185,6 @@ fn template_kernel_and_numeric_stiffness_sweeps_agree() {
             );
         }
     }
-}
-
-/// The whole file as one record batch.
-fn parquet(path: &Path) -> RecordBatch {
-    let mut batches: Vec<RecordBatch> =
-        ParquetRecordBatchReaderBuilder::try_new(fs::File::open(path).expect("parquet"))
-            .expect("a valid Parquet file")
-            .with_batch_size(1 << 20)
-            .build()
-            .expect("reader")
-            .collect::<Result<_, _>>()
-            .expect("batches");
-    assert_eq!(batches.len(), 1, "{}", path.display());
-    batches.remove(0)
 }
 
 #[test]
@@ -301,7 +264,7 @@ fn a_mixed_selection_has_inertial_ratios_for_its_locations_and_bounds_on_its_sti
             "--bounds", "-1:1", "--bounds", &bound, "--out", "b.csv", "--top", "5",
         ]);
         let report = sweep_json(dir.path(), &args);
-        let (_, rows) = csv_rows(&dir.path().join("b.csv"));
+        let (_, rows) = csv_records(&dir.path().join("b.csv"));
         let row = rows
             .iter()
             .find(|r| {
@@ -476,7 +439,7 @@ fn a_design_whose_roots_need_a_non_positive_stiffness_has_its_own_status() {
     let run = |extra: &[&'static str], out: &str| {
         let args = [&base[..], extra, &["--out", out]].concat();
         sweep_json(dir.path(), &args);
-        csv_rows(&dir.path().join(out)).1
+        csv_records(&dir.path().join(out)).1
     };
     let kernel = run(&[], "k.csv");
     let numeric = run(&["--numeric"], "n.csv");

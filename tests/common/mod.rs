@@ -1,7 +1,9 @@
 //! Helpers shared by the test modules: systems built directly from the model types (not a
-//! preset, not the design file), and [`cli`] for running the `rollaxis` binary.
+//! preset, not the design file), [`cli`] for running the `rollaxis` binary and [`tables`] for
+//! reading the files it writes.
 
 pub mod cli;
+pub mod tables;
 
 use nalgebra::{Matrix3, Rotation3, Vector3};
 use proptest::prelude::*;
