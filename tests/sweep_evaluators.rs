@@ -10,7 +10,7 @@ use rollaxis::sweep::kernel_evaluator::KernelEvaluator;
 use rollaxis::sweep::numeric_evaluator::NumericEvaluator;
 use rollaxis::sweep::parameter::SweepParameter;
 use rollaxis::sweep::setup;
-use rollaxis::sweep::space::{Axis, DesignSpace, Sampling};
+use rollaxis::sweep::space::{DesignSpace, Sampling, SweepAxis};
 
 fn names(names: &[&str]) -> Vec<SweepParameter> {
     names.iter().map(|n| n.parse().expect("name")).collect()
@@ -21,7 +21,7 @@ fn swept() -> Vec<SweepParameter> {
 }
 
 fn space() -> DesignSpace {
-    let axes: Vec<Axis> = ["gy_m3=0.5:1.0", "gz_m3=0.6:1.2", "gx_m1=0.8:1.2"]
+    let axes: Vec<SweepAxis> = ["gy_m3=0.5:1.0", "gz_m3=0.6:1.2", "gx_m1=0.8:1.2"]
         .iter()
         .map(|s| s.parse().expect("axis"))
         .collect();
@@ -126,7 +126,7 @@ fn least_squares_kernel_matches_the_numeric_minimum_norm_solution() {
 fn assert_kernel_solves_the_varied_designs(axes: &[&str], expect_direct: bool) {
     let plan = setup::preset(2).expect("Example II");
     let kernel = plan.kernel.expect("kernel");
-    let parsed: Vec<Axis> = axes.iter().map(|s| s.parse().expect("axis")).collect();
+    let parsed: Vec<SweepAxis> = axes.iter().map(|s| s.parse().expect("axis")).collect();
     let swept = parsed.iter().map(|a| a.parameter).collect();
     let space =
         DesignSpace::new(parsed, Sampling::LatinHypercube { count: 10, seed: 3 }).expect("space");
@@ -327,7 +327,7 @@ fn batched_sweep_designs_equal_scalar_evaluations() {
     );
     // 961 designs: seven full blocks and a partial one; the wide longitudinal ranges reach
     // singular systems and complex roots as well as real ones.
-    let axes: Vec<Axis> = [
+    let axes: Vec<SweepAxis> = [
         "gx_m1=-3:3:31",
         "gx_m4=-3:3:31",
         "kz_m2_n_per_m=9e5:9e5:1",
@@ -420,7 +420,7 @@ fn block_rows_equal_design_by_design_rows() {
 
     let plan = setup::preset(2).expect("Example II");
     let kernel = plan.kernel.expect("kernel");
-    let axes: Vec<Axis> = [
+    let axes: Vec<SweepAxis> = [
         "gy_m1=0.3:1.5",
         "gz_m1=0.3:1.5",
         "gy_m3=0.2:1.2",
@@ -523,7 +523,7 @@ fn full_path_blocks_equal_scalar_evaluations() {
             "{} is not batched",
             kernel.name
         );
-        let axes: Vec<Axis> = axes.iter().map(|s| s.parse().expect("axis")).collect();
+        let axes: Vec<SweepAxis> = axes.iter().map(|s| s.parse().expect("axis")).collect();
         let swept = axes.iter().map(|a| a.parameter).collect();
         let space = DesignSpace::new(axes, Sampling::Grid).expect("space");
         let variation = plan.variation(swept).expect("variation");

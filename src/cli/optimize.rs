@@ -10,7 +10,7 @@ use serde::Serialize;
 use rollaxis::sweep::feasibility::Feasibility;
 use rollaxis::sweep::optimize::{self, Candidate, Objective, Problem, Settings};
 use rollaxis::sweep::parameter::SweepParameter;
-use rollaxis::sweep::space::Axis;
+use rollaxis::sweep::space::SweepAxis;
 
 use super::CliError;
 use super::loaded::Loaded;
@@ -145,7 +145,7 @@ fn candidate(names: &[String], solved: &[String], c: &Candidate) -> CandidateRep
 }
 
 pub fn run(args: &OptimizeArgs, design: Option<&Loaded>) -> Result<OptimizeReport, CliError> {
-    let axes: Vec<Axis> = sweep::axes(&args.vary)?;
+    let axes: Vec<SweepAxis> = sweep::axes(&args.vary)?;
     if let Some(a) = axes.iter().find(|a| a.count.is_some()) {
         return Err(flag(
             "--vary",

@@ -23,7 +23,7 @@ use crate::sweep::provenance::Provenance;
 use crate::sweep::run::Sweep;
 use crate::sweep::setup::{self, Plan};
 use crate::sweep::shard::Shard;
-use crate::sweep::space::{Axis, DesignSpace, Sampling};
+use crate::sweep::space::{DesignSpace, Sampling, SweepAxis};
 use crate::sweep::top::RankBy;
 
 use super::error::ReportError;
@@ -133,7 +133,7 @@ pub fn parse_bounds_list(texts: &[String]) -> Result<Bounds, ReportError> {
 
 /// The plausible magnitude of a swept value (`design_file::plausible`), so that no grid step
 /// overflows and no design leaves the ranges a design file may have.
-fn check_axis_range(axis: &Axis) -> Result<(), ReportError> {
+fn check_axis_range(axis: &SweepAxis) -> Result<(), ReportError> {
     for v in [axis.lo, axis.hi] {
         axis.parameter
             .check_plausible(v)
@@ -276,10 +276,10 @@ pub struct Prepared {
 }
 
 /// The `--vary` axes, each within the plausible range of its parameter.
-pub fn axes(vary: &[String]) -> Result<Vec<Axis>, ReportError> {
-    let axes: Vec<Axis> = vary
+pub fn axes(vary: &[String]) -> Result<Vec<SweepAxis>, ReportError> {
+    let axes: Vec<SweepAxis> = vary
         .iter()
-        .map(|s| s.parse::<Axis>())
+        .map(|s| s.parse::<SweepAxis>())
         .collect::<Result<_, _>>()?;
     axes.iter().try_for_each(check_axis_range)?;
     Ok(axes)

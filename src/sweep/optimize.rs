@@ -19,7 +19,7 @@ use crate::design::parameters::GammaDesign;
 use crate::sweep::evaluator::{DesignEvaluator, Root};
 use crate::sweep::feasibility::Feasibility;
 use crate::sweep::score::roll_energy_fraction;
-use crate::sweep::space::{Axis, DesignSpace, Sampling};
+use crate::sweep::space::{DesignSpace, Sampling, SweepAxis};
 use crate::sweep::variation::Variation;
 
 /// What is optimised.
@@ -102,7 +102,7 @@ pub struct Problem<'a> {
     pub evaluator: &'a dyn DesignEvaluator,
     pub variation: &'a Variation,
     pub feasibility: &'a Feasibility,
-    pub axes: &'a [Axis],
+    pub axes: &'a [SweepAxis],
     pub objective: Objective,
     /// Ω_TRA of the chosen root must lie in [lo, hi] Hz.
     pub band_hz: Option<(f64, f64)>,
@@ -118,7 +118,7 @@ impl<'a> Problem<'a> {
         evaluator: &'a dyn DesignEvaluator,
         variation: &'a Variation,
         feasibility: &'a Feasibility,
-        axes: &'a [Axis],
+        axes: &'a [SweepAxis],
         objective: Objective,
         band_hz: Option<(f64, f64)>,
     ) -> Self {
@@ -315,7 +315,7 @@ fn better(objective: Objective, a: &Candidate, b: &Candidate) -> bool {
 /// The best `count` of `ranked` (best first) that lie `separation` apart, filled up with the
 /// next best when too few do.
 fn distinct(
-    axes: &[Axis],
+    axes: &[SweepAxis],
     ranked: Vec<Candidate>,
     count: usize,
     separation: f64,
@@ -343,7 +343,7 @@ fn distinct(
 
 /// The first simplex at `x`: one vertex per axis a step of `fraction` of its width away, towards
 /// the inside of the box.
-fn simplex(axes: &[Axis], x: &[f64], fraction: f64) -> Vec<Vec<f64>> {
+fn simplex(axes: &[SweepAxis], x: &[f64], fraction: f64) -> Vec<Vec<f64>> {
     let mut out = vec![x.to_vec()];
     for (j, a) in axes.iter().enumerate() {
         let step = fraction * (a.hi - a.lo);
@@ -359,10 +359,10 @@ fn simplex(axes: &[Axis], x: &[f64], fraction: f64) -> Vec<Vec<f64>> {
 }
 
 pub fn optimize(problem: &Problem<'_>, settings: &Settings) -> Result<Outcome, OptimizeError> {
-    let axes: Vec<Axis> = problem
+    let axes: Vec<SweepAxis> = problem
         .axes
         .iter()
-        .map(|a| Axis {
+        .map(|a| SweepAxis {
             count: None,
             ..a.clone()
         })

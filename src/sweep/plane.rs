@@ -4,7 +4,7 @@
 use arrow_array::{Array, BooleanArray, Float64Array, RecordBatch, UInt64Array};
 
 use crate::sweep::rows::Columns;
-use crate::sweep::space::Axis;
+use crate::sweep::space::SweepAxis;
 use crate::sweep::table::TableError;
 
 /// A grid axis of the plane: (name, lo, hi, points).
@@ -21,7 +21,7 @@ pub struct Plane {
     pub score: Option<Vec<Option<f64>>>,
 }
 
-fn axis(a: &Axis) -> Option<PlaneAxis> {
+fn axis(a: &SweepAxis) -> Option<PlaneAxis> {
     Some((a.parameter.to_string(), a.lo, a.hi, a.count?))
 }
 
@@ -34,7 +34,7 @@ fn column<'a, T: 'static>(batch: &'a RecordBatch, name: &'static str) -> Result<
 
 impl Plane {
     /// `None` unless the axes are two grid axes of at least two points each.
-    pub fn axes(axes: &[Axis]) -> Option<(PlaneAxis, PlaneAxis)> {
+    pub fn axes(axes: &[SweepAxis]) -> Option<(PlaneAxis, PlaneAxis)> {
         match axes {
             [a, b] => {
                 let (x, y) = (axis(a)?, axis(b)?);
@@ -46,7 +46,7 @@ impl Plane {
 
     /// The plane of a whole grid sweep's rows (every design of the grid, in design order).
     pub fn from_rows(
-        axes: &[Axis],
+        axes: &[SweepAxis],
         batches: &[RecordBatch],
         score: bool,
     ) -> Result<Self, TableError> {

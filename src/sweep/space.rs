@@ -11,7 +11,7 @@ use crate::sweep::random::{Permutation, Walk, stream_key, unit, units};
 
 /// One swept parameter: `name=lo:hi` (random, Latin hypercube) or `name=lo:hi:count` (grid).
 #[derive(Debug, Clone, PartialEq)]
-pub struct Axis {
+pub struct SweepAxis {
     pub parameter: SweepParameter,
     pub lo: f64,
     pub hi: f64,
@@ -39,7 +39,7 @@ pub enum SpaceError {
     TooLarge,
 }
 
-impl FromStr for Axis {
+impl FromStr for SweepAxis {
     type Err = SpaceError;
 
     fn from_str(spec: &str) -> Result<Self, Self::Err> {
@@ -96,7 +96,7 @@ impl FromStr for Axis {
         if count.is_none() && lo == hi {
             return Err(err("a sampled range needs lo < hi"));
         }
-        Ok(Axis {
+        Ok(SweepAxis {
             parameter,
             lo,
             hi,
@@ -105,7 +105,7 @@ impl FromStr for Axis {
     }
 }
 
-impl fmt::Display for Axis {
+impl fmt::Display for SweepAxis {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "{}={}:{}", self.parameter, self.lo, self.hi)?;
         match self.count {
@@ -138,7 +138,7 @@ impl fmt::Display for Sampling {
 
 #[derive(Debug, Clone)]
 pub struct DesignSpace {
-    axes: Vec<Axis>,
+    axes: Vec<SweepAxis>,
     sampling: Sampling,
     len: u64,
     /// Per axis: the key of its random stream (random and Latin hypercube sampling).
@@ -148,7 +148,7 @@ pub struct DesignSpace {
 }
 
 impl DesignSpace {
-    pub fn new(axes: Vec<Axis>, sampling: Sampling) -> Result<Self, SpaceError> {
+    pub fn new(axes: Vec<SweepAxis>, sampling: Sampling) -> Result<Self, SpaceError> {
         if axes.is_empty() {
             return Err(SpaceError::NoAxes);
         }
@@ -200,7 +200,7 @@ impl DesignSpace {
         })
     }
 
-    pub fn axes(&self) -> &[Axis] {
+    pub fn axes(&self) -> &[SweepAxis] {
         &self.axes
     }
 
@@ -246,7 +246,7 @@ impl DesignSpace {
 }
 
 /// Point `k` of a grid axis: both ends included.
-fn grid_point(axis: &Axis, k: u64) -> f64 {
+fn grid_point(axis: &SweepAxis, k: u64) -> f64 {
     match axis.count.unwrap_or(1) {
         1 => axis.lo,
         n => axis.lo + (axis.hi - axis.lo) * (k as f64 / (n - 1) as f64),
@@ -333,7 +333,7 @@ fn nonzero(count: u64, flag: &'static str) -> Result<u64, SpaceError> {
 mod tests {
     use super::*;
 
-    fn axes(specs: &[&str]) -> Vec<Axis> {
+    fn axes(specs: &[&str]) -> Vec<SweepAxis> {
         specs.iter().map(|s| s.parse().expect("axis")).collect()
     }
 
@@ -422,14 +422,14 @@ mod tests {
             "ix1_kg_m2=0:2",
             "kyy_m2=1e5:8e5:3",
         ] {
-            assert!(bad.parse::<Axis>().is_err(), "{bad}");
+            assert!(bad.parse::<SweepAxis>().is_err(), "{bad}");
         }
         for good in [
             "ixy1_kg_m2=-0.2:0.2",
             "phix_m2_deg=-45:45",
             "kz_m2_n_per_m=6e5:1e6",
         ] {
-            assert!(good.parse::<Axis>().is_ok(), "{good}");
+            assert!(good.parse::<SweepAxis>().is_ok(), "{good}");
         }
         let sampled = axes(&["gy_m3=0.5:1.0"]);
         assert!(DesignSpace::new(sampled.clone(), Sampling::Grid).is_err());

@@ -23,7 +23,7 @@ use rollaxis::sweep::parameter::SweepParameter;
 use rollaxis::sweep::rows::Columns;
 use rollaxis::sweep::run::{Options, Outcome, OutputPlan, Sweep};
 use rollaxis::sweep::setup::{self, PlanError};
-use rollaxis::sweep::space::{Axis, DesignSpace, Sampling};
+use rollaxis::sweep::space::{DesignSpace, Sampling, SweepAxis};
 use rollaxis::sweep::top::RankBy;
 use rollaxis::sweep::variation::Variation;
 
@@ -159,7 +159,7 @@ fn space(count: u64) -> Result<DesignSpace, BenchError> {
 
 /// The benchmark's axes sampled as `sampling` (a grid gets about `count` points).
 fn sampled_space(sampling: Sampling) -> Result<DesignSpace, BenchError> {
-    let mut axes: Vec<Axis> = AXES
+    let mut axes: Vec<SweepAxis> = AXES
         .iter()
         .map(|s| s.parse())
         .collect::<Result<_, _>>()
