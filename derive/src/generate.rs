@@ -59,7 +59,7 @@ pub fn template_kernel(spec: &KernelSpec, refusal: Refusal) -> Result<TemplateSe
             t.reducible.len(),
             t.basis.len(),
         ),
-        "Non-dimensionalised (lengths by the largest fixed location, λ by k L²/I), filled, eliminated by LU with partial pivoting; the action matrix is a fixed linear form of the multiplication matrices of every unknown (one unknown may take the same value at every solution), its real eigenvalues give the real roots, its eigenvectors the unknowns; each real root gets two Newton steps on the selection's own equations and is kept only if its residual vanishes.".to_string(),
+        "Non-dimensionalised (lengths by the largest fixed location, λ by k L²/I), filled and eliminated in a pivot order fixed at gen time (a second fixed order, then LU with partial pivoting, when a pivot is below 1e-6 of its column); the action matrix is a fixed linear form of the multiplication matrices of every unknown (one unknown may take the same value at every solution), its real eigenvalues give the real roots, its eigenvectors the unknowns; each real root gets one Newton step on the selection's own equations, a second where the first still moved it by more than 1e-9, and is kept only if its residual vanishes.".to_string(),
         format!("Fixed: {}.", selection.fixed.join(", ")),
         format!("Solved: {}, λ.", spec.solved.join(", ")),
         format!(

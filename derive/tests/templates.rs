@@ -160,7 +160,7 @@ note = "test""#;
 /// generator never saw (another seed, every prime): each column's fixed pivot is nonzero, every
 /// row left with an entry in the column is one of the step's targets, and every column where the
 /// pivot row has an entry is one of its updates — so the kernel's fixed-order updates are the
-/// whole elimination.
+/// whole elimination. The same for the alternative order, which has pivot rows of its own.
 #[test]
 fn the_fixed_pivot_order_covers_the_elimination_of_unseen_instances() {
     use rollaxis_derive::template::build::times;
@@ -171,54 +171,64 @@ fn the_fixed_pivot_order_covers_the_elimination_of_unseen_instances() {
         &["ry_m1", "ry_m2", "rz_m2", "ry_m4", "rz_m4"],
     );
     let plan = template::plan(&s.system.equations, &solved).expect("finite selection");
-    let (t, order) = (&plan.template, &plan.order);
-    assert_eq!(order.steps.len(), t.n_elim());
-    let mut pivots: Vec<usize> = order.steps.iter().map(|s| s.pivot).collect();
-    pivots.sort_unstable();
-    pivots.dedup();
-    assert_eq!(pivots.len(), t.n_elim(), "one pivot row per column");
-    let columns = t.columns();
-    let mut rng = Rng(0xC0FF_EE00);
-    for p in PRIMES {
-        let f = Field { p };
-        let instance = plan.system.instance(f, &mut rng);
-        let mut m: Vec<Vec<u64>> = t
-            .rows
-            .iter()
-            .map(|(eq, shift)| {
-                let mut row = vec![0u64; columns.len()];
-                for (mono, c) in &instance[*eq] {
-                    if let Some(k) = columns.iter().position(|x| *x == times(mono, shift)) {
-                        row[k] = (row[k] + c) % p;
+    let t = &plan.template;
+    let differ = plan
+        .order
+        .steps
+        .iter()
+        .zip(&plan.alternative.steps)
+        .filter(|(a, b)| a.pivot != b.pivot)
+        .count();
+    assert!(differ > 0, "the alternative order has pivots of its own");
+    for order in [&plan.order, &plan.alternative] {
+        assert_eq!(order.steps.len(), t.n_elim());
+        let mut pivots: Vec<usize> = order.steps.iter().map(|s| s.pivot).collect();
+        pivots.sort_unstable();
+        pivots.dedup();
+        assert_eq!(pivots.len(), t.n_elim(), "one pivot row per column");
+        let columns = t.columns();
+        let mut rng = Rng(0xC0FF_EE00);
+        for p in PRIMES {
+            let f = Field { p };
+            let instance = plan.system.instance(f, &mut rng);
+            let mut m: Vec<Vec<u64>> = t
+                .rows
+                .iter()
+                .map(|(eq, shift)| {
+                    let mut row = vec![0u64; columns.len()];
+                    for (mono, c) in &instance[*eq] {
+                        if let Some(k) = columns.iter().position(|x| *x == times(mono, shift)) {
+                            row[k] = (row[k] + c) % p;
+                        }
                     }
+                    row
+                })
+                .collect();
+            let mut used = vec![false; m.len()];
+            for (k, step) in order.steps.iter().enumerate() {
+                let pivot = step.pivot;
+                assert!(m[pivot][k] != 0, "p = {p}: pivot of column {k} vanishes");
+                used[pivot] = true;
+                for (j, &v) in m[pivot].iter().enumerate().skip(k + 1) {
+                    assert!(
+                        v == 0 || step.updates.contains(&j),
+                        "p = {p}: column {j} of pivot row {pivot} is not an update of step {k}"
+                    );
                 }
-                row
-            })
-            .collect();
-        let mut used = vec![false; m.len()];
-        for (k, step) in order.steps.iter().enumerate() {
-            let pivot = step.pivot;
-            assert!(m[pivot][k] != 0, "p = {p}: pivot of column {k} vanishes");
-            used[pivot] = true;
-            for (j, &v) in m[pivot].iter().enumerate().skip(k + 1) {
-                assert!(
-                    v == 0 || step.updates.contains(&j),
-                    "p = {p}: column {j} of pivot row {pivot} is not an update of step {k}"
-                );
-            }
-            let inv = f.inv(m[pivot][k]);
-            let pivot_row = m[pivot].clone();
-            for r in 0..m.len() {
-                if used[r] || m[r][k] == 0 {
-                    continue;
-                }
-                assert!(
-                    step.targets.contains(&r),
-                    "p = {p}: row {r} not a target of step {k}"
-                );
-                let factor = f.mul(m[r][k], inv);
-                for j in k..columns.len() {
-                    m[r][j] = f.sub(m[r][j], f.mul(factor, pivot_row[j]));
+                let inv = f.inv(m[pivot][k]);
+                let pivot_row = m[pivot].clone();
+                for r in 0..m.len() {
+                    if used[r] || m[r][k] == 0 {
+                        continue;
+                    }
+                    assert!(
+                        step.targets.contains(&r),
+                        "p = {p}: row {r} not a target of step {k}"
+                    );
+                    let factor = f.mul(m[r][k], inv);
+                    for j in k..columns.len() {
+                        m[r][j] = f.sub(m[r][j], f.mul(factor, pivot_row[j]));
+                    }
                 }
             }
         }

@@ -10,6 +10,8 @@ pub mod lu;
 pub mod meta;
 pub mod ops;
 pub mod template;
+pub mod template_elim;
+pub mod template_residuals;
 pub mod terms;
 
 use proc_macro2::TokenStream;
@@ -92,8 +94,10 @@ pub fn kernels_file(
         //! - `ALIGNMENT_KERNELS`: the TRA alignment conditions (30a–c) for three unknowns among
         //!   τ and the frame inertia in inertial coordinates; τ < 0 means antiparallel axes.
         //! - `TEMPLATE_KERNELS`: selections with finitely many solutions but no closed form,
-        //!   solved by an elimination template (coefficients, template fill, LU with partial
-        //!   pivoting, action matrix, its real eigenpairs, two Newton steps per real root).
+        //!   solved by an elimination template (coefficients, template fill and elimination in
+        //!   fixed pivot orders as straight-line code, LU with partial pivoting when their
+        //!   pivots are too small, action matrix, its real eigenpairs, one or two Newton steps
+        //!   per real root).
         //!   `eval` returns a `TemplateSolution` with every real root (solved names, then λ).
         #![allow(
             clippy::excessive_precision,

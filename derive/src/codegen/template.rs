@@ -1,13 +1,19 @@
-//! Template kernels: the coefficients of the selection's equations as optimised straight-line
-//! code, and the static tables of its elimination template (the scatter of the coefficients into
-//! the template, the action matrix and the read-out of the unknowns in the quotient basis). The
-//! elimination, eigen-decomposition and Newton polish are the support code's `solve_template`.
+//! Template kernels: the coefficients of the selection's equations, the elimination of the
+//! template in its fixed pivot order and the equations with their Jacobian as straight-line
+//! code, and the static tables of the template (the scatter of the coefficients into the dense
+//! template for the pivoted path, the action matrix and the read-out of the unknowns in the
+//! quotient basis). The eigen-decomposition and the Newton polish around them are the support
+//! code's `solve_template`.
+
+use std::collections::{BTreeMap, BTreeSet};
 
 use proc_macro2::TokenStream;
 use quote::quote;
 
 use super::evaluator::{emit, index};
 use super::meta::{Input, ident};
+use super::template_elim::elimination_body;
+use super::template_residuals::{relative_residual_body, residuals_body};
 use crate::template::TemplatePlan;
 use crate::template::build::times;
 use crate::template::fixed_order::FixedOrder;
@@ -23,6 +29,11 @@ const MAX_COLUMNS: usize = 256;
 
 /// Solutions (the action matrix's size) the support code has room for: `MAX_TEMPLATE_ROOTS`.
 const MAX_ROOTS: usize = 16;
+
+/// Coefficients of the equations and entries of the reducible monomials in the basis the
+/// support code has room for: `MAX_TEMPLATE_COEFFICIENTS`, `MAX_TEMPLATE_REDUCED`.
+const MAX_COEFFICIENTS: usize = 128;
+const MAX_REDUCED: usize = 256;
 
 /// A template kernel's tokens and registry entry.
 pub struct TemplateKernel {
@@ -71,6 +82,13 @@ pub fn kernel(plan: &TemplatePlan, meta: &TemplateMeta) -> Result<TemplateKernel
             t.columns().len()
         ));
     }
+    let n_coefficients: usize = system.equations.iter().map(|e| e.terms.len()).sum();
+    if n_coefficients > MAX_COEFFICIENTS || t.reducible.len() * t.basis.len() > MAX_REDUCED {
+        return Err(format!(
+            "{n_coefficients} coefficients or {} reduced entries exceed the capacity {MAX_COEFFICIENTS} / {MAX_REDUCED}",
+            t.reducible.len() * t.basis.len()
+        ));
+    }
     if t.basis.len() > MAX_ROOTS {
         return Err(format!(
             "{} solutions exceed the action-matrix capacity {MAX_ROOTS}",
@@ -115,7 +133,16 @@ pub fn kernel(plan: &TemplatePlan, meta: &TemplateMeta) -> Result<TemplateKernel
             }
         }
     }
-    let fixed = fixed_order_tables(plan, &fill_positions)?;
+    let filled: BTreeSet<usize> = fill_positions.iter().map(|&(_, _, k)| k).collect();
+    let filled = filled.into_iter().map(index);
+    let mut eliminations = Vec::new();
+    for order in [&plan.order, &plan.alternative] {
+        let (at, compact) = compact_fill(order, &fill_positions)?;
+        eliminations.push(elimination_body(plan, order, &at, &compact)?);
+    }
+    let (elimination, alternative) = (&eliminations[0], &eliminations[1]);
+    let residuals = residuals_body(system);
+    let relative = relative_residual_body(system);
     // Per action unknown i: x_i · basis j in the basis (the multiplication matrix of x_i).
     let multiplication = t
         .actions
@@ -156,6 +183,10 @@ pub fn kernel(plan: &TemplatePlan, meta: &TemplateMeta) -> Result<TemplateKernel
     let coeff_ident = ident(&format!("{}_coefficients", meta.name));
     let pivoted_ident = ident(&format!("{}_pivoted", meta.name));
     let tables_ident = ident(&format!("{}_TABLES", meta.name.to_uppercase()));
+    let elim_ident = ident(&format!("{}_eliminate", meta.name));
+    let alternative_ident = ident(&format!("{}_eliminate_alternative", meta.name));
+    let residuals_ident = ident(&format!("{}_residuals", meta.name));
+    let relative_ident = ident(&format!("{}_relative_residual", meta.name));
     let statements = emitted.statements;
     let (n_eq, n_rows, n_cols, n_elim, n_red) = (
         index(system.equations.len()),
@@ -191,6 +222,42 @@ pub fn kernel(plan: &TemplatePlan, meta: &TemplateMeta) -> Result<TemplateKernel
             o
         }
 
+        /// The elimination in the pivot order fixed at gen time: the reducible monomials in the
+        /// basis into `tr`, and the smallest pivot ratio (`Err` when a pivot is too small).
+        fn #elim_ident(
+            c: &[f64; MAX_TEMPLATE_COEFFICIENTS],
+            scale: f64,
+            tr: &mut [f64; MAX_TEMPLATE_REDUCED],
+        ) -> Result<f64, f64> {
+            #elimination
+        }
+
+        /// The same in the alternative order, for a design whose pivot in the first is too small.
+        fn #alternative_ident(
+            c: &[f64; MAX_TEMPLATE_COEFFICIENTS],
+            scale: f64,
+            tr: &mut [f64; MAX_TEMPLATE_REDUCED],
+        ) -> Result<f64, f64> {
+            #alternative
+        }
+
+        fn #residuals_ident(
+            c: &[f64; MAX_TEMPLATE_COEFFICIENTS],
+            u: &[f64; MAX_TEMPLATE_UNKNOWNS],
+        ) -> (
+            [f64; MAX_TEMPLATE_EQUATIONS],
+            [[f64; MAX_TEMPLATE_UNKNOWNS]; MAX_TEMPLATE_EQUATIONS],
+        ) {
+            #residuals
+        }
+
+        fn #relative_ident(
+            c: &[f64; MAX_TEMPLATE_COEFFICIENTS],
+            u: &[f64; MAX_TEMPLATE_UNKNOWNS],
+        ) -> f64 {
+            #relative
+        }
+
         static #tables_ident: TemplateTables = TemplateTables {
             unknowns: &[#(#kinds),*],
             term_equation: &[#(#term_equation),*],
@@ -201,7 +268,10 @@ pub fn kernel(plan: &TemplatePlan, meta: &TemplateMeta) -> Result<TemplateKernel
             n_elim: #n_elim,
             n_reducible: #n_red,
             fill: &[#(#fill),*],
-            fixed: #fixed,
+            filled: &[#(#filled),*],
+            eliminate: [#elim_ident, #alternative_ident],
+            residuals: #residuals_ident,
+            relative_residual: #relative_ident,
             multiplication: &[#(#multiplication),*],
             readout: &[#(#readout),*],
             length_inputs: &[#(#lengths),*],
@@ -241,12 +311,8 @@ pub fn kernel(plan: &TemplatePlan, meta: &TemplateMeta) -> Result<TemplateKernel
 
 /// The compact storage of the fixed-order elimination: every (row, column) it reads or writes,
 /// row-major, and the position of each in that array.
-fn slots(
-    order: &FixedOrder,
-    fill: &[(usize, usize, usize)],
-) -> std::collections::BTreeMap<(usize, usize), usize> {
-    let mut touched: std::collections::BTreeSet<(usize, usize)> =
-        fill.iter().map(|&(r, c, _)| (r, c)).collect();
+fn slots(order: &FixedOrder, fill: &[(usize, usize, usize)]) -> BTreeMap<(usize, usize), usize> {
+    let mut touched: BTreeSet<(usize, usize)> = fill.iter().map(|&(r, c, _)| (r, c)).collect();
     for (k, step) in order.steps.iter().enumerate() {
         for &r in &step.targets {
             for &j in &step.updates {
@@ -262,72 +328,20 @@ fn slots(
         .collect()
 }
 
-/// The `FixedOrderTables` of a plan: the fill into the compact array, per step the pivot, the
-/// rows' entries in the pivot column, the pivot row's entries at the updated columns and the
-/// updated entries of every row (row after row), and the back substitution's entries.
-fn fixed_order_tables(
-    plan: &TemplatePlan,
+/// The fill into the compact array of `order`'s elimination (slot, coefficient index) and the
+/// slot of every touched (row, column).
+fn compact_fill(
+    order: &FixedOrder,
     fill: &[(usize, usize, usize)],
-) -> Result<TokenStream, String> {
-    let t = &plan.template;
-    let order = &plan.order;
+) -> Result<(BTreeMap<(usize, usize), usize>, Vec<(usize, usize)>), String> {
     let at = slots(order, fill);
-    if at.len() >= usize::from(u16::MAX) {
-        return Err(format!(
-            "{} positions exceed the fixed-order elimination's u16 indices",
-            at.len()
-        ));
-    }
-    let slot = |r: usize, c: usize| -> Result<proc_macro2::Literal, String> {
-        at.get(&(r, c))
-            .map(|&s| index(s))
-            .ok_or_else(|| format!("template entry ({r}, {c}) has no slot"))
-    };
-    let fill_slots = fill
+    let fill = fill
         .iter()
         .map(|&(r, c, k)| {
-            let (s, k) = (slot(r, c)?, index(k));
-            Ok(quote!((#s, #k)))
+            at.get(&(r, c))
+                .map(|&s| (s, k))
+                .ok_or_else(|| format!("template entry ({r}, {c}) has no slot"))
         })
         .collect::<Result<Vec<_>, String>>()?;
-    let (mut steps, mut rows, mut cols, mut dest) =
-        (Vec::new(), Vec::new(), Vec::new(), Vec::new());
-    for (k, step) in order.steps.iter().enumerate() {
-        let (r0, c0) = (rows.len(), cols.len());
-        for &r in &step.targets {
-            rows.push(slot(r, k)?);
-            for &j in &step.updates {
-                dest.push(slot(r, j)?);
-            }
-        }
-        for &j in &step.updates {
-            cols.push(slot(step.pivot, j)?);
-        }
-        let pivot = slot(step.pivot, k)?;
-        let (r0, r1, c0, c1) = (index(r0), index(rows.len()), index(c0), index(cols.len()));
-        steps.push(quote!(FixedStep { pivot: #pivot, rows: (#r0, #r1), cols: (#c0, #c1) }));
-    }
-    // Reducible i is the pivot row of column n_excessive + i: its entries from that column on.
-    let n_excessive = t.excessive.len();
-    let n_cols = t.columns().len();
-    let mut back = Vec::new();
-    for i in 0..t.reducible.len() {
-        let row = order.steps[n_excessive + i].pivot;
-        for c in n_excessive..n_cols {
-            back.push(match at.get(&(row, c)) {
-                Some(&s) => index(s),
-                None => index(usize::from(u16::MAX)),
-            });
-        }
-    }
-    let n_slots = index(at.len());
-    Ok(quote!(FixedOrderTables {
-        n_slots: #n_slots,
-        fill: &[#(#fill_slots),*],
-        steps: &[#(#steps),*],
-        rows: &[#(#rows),*],
-        cols: &[#(#cols),*],
-        dest: &[#(#dest),*],
-        back: &[#(#back),*],
-    }))
+    Ok((at, fill))
 }

@@ -51,21 +51,27 @@ fn dense(f: Field, instance: &Instance, t: &Template) -> Vec<Vec<u64>> {
 }
 
 /// Eliminates `m` in the order `pivots` (or, when `None`, chooses each pivot by the Markowitz
-/// rule: the candidate row with the fewest nonzeros left, ties to the first); returns the steps.
+/// rule: the candidate row with the fewest nonzeros left, ties to the first, other than the
+/// row `avoid` gives for the column when there is another candidate); returns the steps.
 fn eliminate(
     f: Field,
     mut m: Vec<Vec<u64>>,
     n_elim: usize,
     pivots: Option<&[usize]>,
+    avoid: Option<&[usize]>,
 ) -> Result<Vec<Step>, String> {
     let mut used = vec![false; m.len()];
     let mut steps = Vec::with_capacity(n_elim);
     for k in 0..n_elim {
         let candidates: Vec<usize> = (0..m.len()).filter(|&r| !used[r] && m[r][k] != 0).collect();
+        let avoided = avoid
+            .map(|a| a[k])
+            .filter(|&a| candidates.iter().any(|&r| r != a));
         let pivot = match pivots {
             Some(p) => p[k],
             None => *candidates
                 .iter()
+                .filter(|&&r| Some(r) != avoided)
                 .min_by_key(|&&r| m[r][k..].iter().filter(|&&v| v != 0).count())
                 .ok_or_else(|| format!("column {k} of the template has no pivot over Z_p"))?,
         };
@@ -98,13 +104,26 @@ fn eliminate(
     Ok(steps)
 }
 
-/// The fixed pivot order of `t` (Markowitz over Z_p at one instance) with the union of the fill
+/// The fixed pivot order of `t` (Markowitz over Z_p at one instance; with `avoid`, another
+/// pivot row than its order's in every column that has one) with the union of the fill
 /// patterns it gives at instances over every prime.
-pub fn fixed_order(system: &PolySystem, t: &Template, seed: u64) -> Result<FixedOrder, String> {
+pub fn fixed_order(
+    system: &PolySystem,
+    t: &Template,
+    seed: u64,
+    avoid: Option<&FixedOrder>,
+) -> Result<FixedOrder, String> {
     let mut rng = Rng(seed ^ 0x5EED_F1ED);
     let n_elim = t.n_elim();
     let f = Field { p: PRIMES[1] };
-    let first = eliminate(f, dense(f, &system.instance(f, &mut rng), t), n_elim, None)?;
+    let avoid: Option<Vec<usize>> = avoid.map(|o| o.steps.iter().map(|s| s.pivot).collect());
+    let first = eliminate(
+        f,
+        dense(f, &system.instance(f, &mut rng), t),
+        n_elim,
+        None,
+        avoid.as_deref(),
+    )?;
     let pivots: Vec<usize> = first.iter().map(|s| s.pivot).collect();
     let mut targets: Vec<BTreeSet<usize>> = first
         .iter()
@@ -122,6 +141,7 @@ pub fn fixed_order(system: &PolySystem, t: &Template, seed: u64) -> Result<Fixed
                 dense(g, &system.instance(g, &mut rng), t),
                 n_elim,
                 Some(&pivots),
+                None,
             )?;
             for (k, s) in steps.iter().enumerate() {
                 targets[k].extend(s.targets.iter().copied());

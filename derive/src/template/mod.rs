@@ -23,6 +23,9 @@ pub struct TemplatePlan {
     pub template: build::Template,
     /// The template's elimination in a pivot order fixed at gen time.
     pub order: fixed_order::FixedOrder,
+    /// A second fixed order whose pivot row differs from `order`'s in every column that has
+    /// another candidate: the kernel tries it when a pivot of `order` is too small for a design.
+    pub alternative: fixed_order::FixedOrder,
 }
 
 impl TemplatePlan {
@@ -81,12 +84,15 @@ pub fn plan(equations: &[Equation], solved: &[String]) -> Result<TemplatePlan, N
     match ideal::generic_shape(&system, SEED).map_err(NoTemplate::Failed)? {
         Shape::Finite { basis } => {
             let template = build::build(&system, &basis, SEED).map_err(NoTemplate::Failed)?;
-            let order =
-                fixed_order::fixed_order(&system, &template, SEED).map_err(NoTemplate::Failed)?;
+            let order = fixed_order::fixed_order(&system, &template, SEED, None)
+                .map_err(NoTemplate::Failed)?;
+            let alternative = fixed_order::fixed_order(&system, &template, SEED, Some(&order))
+                .map_err(NoTemplate::Failed)?;
             Ok(TemplatePlan {
                 system,
                 template,
                 order,
+                alternative,
             })
         }
         Shape::PositiveDimensional { dimension, free } => {
