@@ -13744,10 +13744,7 @@ fn cond_i_general_plane_n4_eliminate_alternative(
 fn cond_i_general_plane_n4_residuals(
     c: &[f64; MAX_TEMPLATE_COEFFICIENTS],
     u: &[f64; MAX_TEMPLATE_UNKNOWNS],
-) -> (
-    [f64; MAX_TEMPLATE_EQUATIONS],
-    [[f64; MAX_TEMPLATE_UNKNOWNS]; MAX_TEMPLATE_EQUATIONS],
-) {
+) -> ([f64; MAX_TEMPLATE_EQUATIONS], TemplateJacobian) {
     let mut f = [0.0_f64; MAX_TEMPLATE_EQUATIONS];
     let mut j = [[0.0_f64; MAX_TEMPLATE_UNKNOWNS]; MAX_TEMPLATE_EQUATIONS];
     f[0] = c[0] + c[1] * u[4] + c[2] * u[3] + c[3] * u[2] + c[4] * u[1] + c[5] * u[0];
@@ -23499,10 +23496,7 @@ fn cond_i_general_plane_n3_eliminate_alternative(
 fn cond_i_general_plane_n3_residuals(
     c: &[f64; MAX_TEMPLATE_COEFFICIENTS],
     u: &[f64; MAX_TEMPLATE_UNKNOWNS],
-) -> (
-    [f64; MAX_TEMPLATE_EQUATIONS],
-    [[f64; MAX_TEMPLATE_UNKNOWNS]; MAX_TEMPLATE_EQUATIONS],
-) {
+) -> ([f64; MAX_TEMPLATE_EQUATIONS], TemplateJacobian) {
     let mut f = [0.0_f64; MAX_TEMPLATE_EQUATIONS];
     let mut j = [[0.0_f64; MAX_TEMPLATE_UNKNOWNS]; MAX_TEMPLATE_EQUATIONS];
     f[0] = c[0] + c[1] * u[4] + c[2] * u[3] + c[3] * u[2] + c[4] * u[1] + c[5] * u[0];
@@ -24603,10 +24597,7 @@ fn cond_i_stiffness_m2_m4_n4_eliminate_alternative(
 fn cond_i_stiffness_m2_m4_n4_residuals(
     c: &[f64; MAX_TEMPLATE_COEFFICIENTS],
     u: &[f64; MAX_TEMPLATE_UNKNOWNS],
-) -> (
-    [f64; MAX_TEMPLATE_EQUATIONS],
-    [[f64; MAX_TEMPLATE_UNKNOWNS]; MAX_TEMPLATE_EQUATIONS],
-) {
+) -> ([f64; MAX_TEMPLATE_EQUATIONS], TemplateJacobian) {
     let mut f = [0.0_f64; MAX_TEMPLATE_EQUATIONS];
     let mut j = [[0.0_f64; MAX_TEMPLATE_UNKNOWNS]; MAX_TEMPLATE_EQUATIONS];
     f[0] = c[0] + c[1] * u[3] + c[2] * u[2] + c[3] * u[1] + c[4] * u[0];
@@ -25400,10 +25391,7 @@ fn cond_i_general_plane_stiffness_m2_m4_n4_eliminate_alternative(
 fn cond_i_general_plane_stiffness_m2_m4_n4_residuals(
     c: &[f64; MAX_TEMPLATE_COEFFICIENTS],
     u: &[f64; MAX_TEMPLATE_UNKNOWNS],
-) -> (
-    [f64; MAX_TEMPLATE_EQUATIONS],
-    [[f64; MAX_TEMPLATE_UNKNOWNS]; MAX_TEMPLATE_EQUATIONS],
-) {
+) -> ([f64; MAX_TEMPLATE_EQUATIONS], TemplateJacobian) {
     let mut f = [0.0_f64; MAX_TEMPLATE_EQUATIONS];
     let mut j = [[0.0_f64; MAX_TEMPLATE_UNKNOWNS]; MAX_TEMPLATE_EQUATIONS];
     f[0] = c[0] + c[1] * u[4] + c[2] * u[3] + c[3] * u[2] + c[4] * u[1] + c[5] * u[0];
@@ -26820,10 +26808,7 @@ fn cond_i_mixed_stiffness_location_n4_eliminate_alternative(
 fn cond_i_mixed_stiffness_location_n4_residuals(
     c: &[f64; MAX_TEMPLATE_COEFFICIENTS],
     u: &[f64; MAX_TEMPLATE_UNKNOWNS],
-) -> (
-    [f64; MAX_TEMPLATE_EQUATIONS],
-    [[f64; MAX_TEMPLATE_UNKNOWNS]; MAX_TEMPLATE_EQUATIONS],
-) {
+) -> ([f64; MAX_TEMPLATE_EQUATIONS], TemplateJacobian) {
     let mut f = [0.0_f64; MAX_TEMPLATE_EQUATIONS];
     let mut j = [[0.0_f64; MAX_TEMPLATE_UNKNOWNS]; MAX_TEMPLATE_EQUATIONS];
     f[0] = c[0] + c[1] * u[3] + c[2] * u[2] + c[3] * u[1] + c[4] * u[0];
@@ -28475,10 +28460,7 @@ fn cond_i_same_mount_x_and_y_n4_eliminate_alternative(
 fn cond_i_same_mount_x_and_y_n4_residuals(
     c: &[f64; MAX_TEMPLATE_COEFFICIENTS],
     u: &[f64; MAX_TEMPLATE_UNKNOWNS],
-) -> (
-    [f64; MAX_TEMPLATE_EQUATIONS],
-    [[f64; MAX_TEMPLATE_UNKNOWNS]; MAX_TEMPLATE_EQUATIONS],
-) {
+) -> ([f64; MAX_TEMPLATE_EQUATIONS], TemplateJacobian) {
     let mut f = [0.0_f64; MAX_TEMPLATE_EQUATIONS];
     let mut j = [[0.0_f64; MAX_TEMPLATE_UNKNOWNS]; MAX_TEMPLATE_EQUATIONS];
     f[0] = c[0] + c[1] * u[3] + c[2] * u[2] + c[3] * u[1];
@@ -37836,10 +37818,7 @@ fn cond_i_general_plane_n5_eliminate_alternative(
 fn cond_i_general_plane_n5_residuals(
     c: &[f64; MAX_TEMPLATE_COEFFICIENTS],
     u: &[f64; MAX_TEMPLATE_UNKNOWNS],
-) -> (
-    [f64; MAX_TEMPLATE_EQUATIONS],
-    [[f64; MAX_TEMPLATE_UNKNOWNS]; MAX_TEMPLATE_EQUATIONS],
-) {
+) -> ([f64; MAX_TEMPLATE_EQUATIONS], TemplateJacobian) {
     let mut f = [0.0_f64; MAX_TEMPLATE_EQUATIONS];
     let mut j = [[0.0_f64; MAX_TEMPLATE_UNKNOWNS]; MAX_TEMPLATE_EQUATIONS];
     f[0] = c[0] + c[1] * u[4] + c[2] * u[3] + c[3] * u[2] + c[4] * u[1] + c[5] * u[0];
@@ -40016,13 +39995,7 @@ pub struct TemplateTables {
     /// its column or below the rank tolerance (then the next order, or the pivoted path, decides).
     pub eliminate: [TemplateElimination; 2],
     /// Residuals and Jacobian (row-major) of the (scaled) equations at `u`.
-    pub residuals: fn(
-        &[f64; MAX_TEMPLATE_COEFFICIENTS],
-        &[f64; MAX_TEMPLATE_UNKNOWNS],
-    ) -> (
-        [f64; MAX_TEMPLATE_EQUATIONS],
-        [[f64; MAX_TEMPLATE_UNKNOWNS]; MAX_TEMPLATE_EQUATIONS],
-    ),
+    pub residuals: TemplateResiduals,
     /// Largest residual of the (scaled) equations at `u`, each relative to the sum of its terms.
     pub relative_residual: fn(&[f64; MAX_TEMPLATE_COEFFICIENTS], &[f64; MAX_TEMPLATE_UNKNOWNS]) -> f64,
     /// Action unknown k times basis monomial j at `k * basis + j`: the multiplication matrices.
@@ -40039,6 +40012,16 @@ pub struct TemplateTables {
 /// magnitude, the reducible monomials in the basis) → the smallest pivot ratio, `Err` if too small.
 pub type TemplateElimination =
     fn(&[f64; MAX_TEMPLATE_COEFFICIENTS], f64, &mut [f64; MAX_TEMPLATE_REDUCED]) -> Result<f64, f64>;
+
+/// A template's equations at `u` (scaled coefficients, non-dimensional unknowns): the residuals
+/// and the Jacobian (row-major).
+pub type TemplateResiduals = fn(
+    &[f64; MAX_TEMPLATE_COEFFICIENTS],
+    &[f64; MAX_TEMPLATE_UNKNOWNS],
+) -> ([f64; MAX_TEMPLATE_EQUATIONS], TemplateJacobian);
+
+/// The Jacobian of a template's equations, row-major.
+pub type TemplateJacobian = [[f64; MAX_TEMPLATE_UNKNOWNS]; MAX_TEMPLATE_EQUATIONS];
 
 /// Every real solution of a template kernel.
 ///
@@ -40058,9 +40041,10 @@ pub struct TemplateSolution {
     /// The template lost rank for these inputs (a degenerate design): no root is reported.
     pub singular: bool,
     /// The smallest pivot of the fixed-order elimination relative to the largest entry of its
-    /// column (1 when each is its column's largest; 0 when the pivoted path was asked for), of
-    /// the first order that passed, or the larger of the two orders' when neither did: below
-    /// [`FIXED_PIVOT_RATIO`] the design took the partially pivoted elimination instead.
+    /// column (1 when each is its column's largest; 0 when the pivoted path was asked for, or
+    /// taken because a root of the fixed order failed its polish), of the first order that
+    /// passed, or the larger of the two orders' when neither did: below [`FIXED_PIVOT_RATIO`]
+    /// the design took the partially pivoted elimination instead.
     pub fixed_pivot_ratio: f64,
 }
 
@@ -40544,6 +40528,11 @@ fn solve_template(t: &TemplateTables, p: &[f64], raw: &[f64], pivoted: bool) -> 
             found[n_found][..n].copy_from_slice(u);
             n_found += 1;
         }
+    }
+    // A real eigenvalue whose root fails the polish after a fixed-order elimination may be the
+    // price of a small fixed pivot: the pivoted path decides for that design.
+    if out.rejected > 0 && !pivoted {
+        return solve_template(t, p, raw, true);
     }
     let found = &mut found[..n_found];
     found.sort_by(|x, y| x[n - 1].total_cmp(&y[n - 1]));

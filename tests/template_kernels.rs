@@ -148,8 +148,8 @@ fn the_tilted_design_of_issue_9_gets_the_numeric_solvers_roots_from_its_template
     assert!(!c.failed && c.refused.is_none(), "{c:?}");
 }
 
-/// The two eliminations of a template kernel: the fixed pivot order (most designs) and the
-/// partially pivoted one (a design whose fixed pivot is below `FIXED_PIVOT_RATIO` of its column).
+/// The eliminations of a template kernel: the two fixed pivot orders (most designs) and the
+/// partially pivoted one (a design with a pivot below `FIXED_PIVOT_RATIO` of its column in both).
 /// Random tilted four-mount designs until both occur: a design on the pivoted path gets exactly
 /// what the forced pivoted kernel gives, a design on the fixed path gets the pivoted kernel's
 /// roots to 1e-10, and both agree with the numeric solver (`compare`).

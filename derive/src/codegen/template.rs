@@ -244,10 +244,7 @@ pub fn kernel(plan: &TemplatePlan, meta: &TemplateMeta) -> Result<TemplateKernel
         fn #residuals_ident(
             c: &[f64; MAX_TEMPLATE_COEFFICIENTS],
             u: &[f64; MAX_TEMPLATE_UNKNOWNS],
-        ) -> (
-            [f64; MAX_TEMPLATE_EQUATIONS],
-            [[f64; MAX_TEMPLATE_UNKNOWNS]; MAX_TEMPLATE_EQUATIONS],
-        ) {
+        ) -> ([f64; MAX_TEMPLATE_EQUATIONS], TemplateJacobian) {
             #residuals
         }
 
@@ -309,9 +306,12 @@ pub fn kernel(plan: &TemplatePlan, meta: &TemplateMeta) -> Result<TemplateKernel
     })
 }
 
+/// The position of each (row, column) of the template in the compact storage.
+type Slots = BTreeMap<(usize, usize), usize>;
+
 /// The compact storage of the fixed-order elimination: every (row, column) it reads or writes,
 /// row-major, and the position of each in that array.
-fn slots(order: &FixedOrder, fill: &[(usize, usize, usize)]) -> BTreeMap<(usize, usize), usize> {
+fn slots(order: &FixedOrder, fill: &[(usize, usize, usize)]) -> Slots {
     let mut touched: BTreeSet<(usize, usize)> = fill.iter().map(|&(r, c, _)| (r, c)).collect();
     for (k, step) in order.steps.iter().enumerate() {
         for &r in &step.targets {
@@ -333,7 +333,7 @@ fn slots(order: &FixedOrder, fill: &[(usize, usize, usize)]) -> BTreeMap<(usize,
 fn compact_fill(
     order: &FixedOrder,
     fill: &[(usize, usize, usize)],
-) -> Result<(BTreeMap<(usize, usize), usize>, Vec<(usize, usize)>), String> {
+) -> Result<(Slots, Vec<(usize, usize)>), String> {
     let at = slots(order, fill);
     let fill = fill
         .iter()
