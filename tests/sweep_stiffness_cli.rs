@@ -25,6 +25,20 @@ fn decoupled_design(dir: &Path) -> &'static str {
     "ex2.toml"
 }
 
+/// `rollaxis sweep` of `design` with condition (i) and `solved` solved, then `extra`.
+fn selection_sweep<'a>(design: &'a str, solved: &'a str, extra: &[&'a str]) -> Vec<&'a str> {
+    let selection = [
+        "sweep",
+        "--design",
+        design,
+        "--condition",
+        "powertrain",
+        "--solved",
+        solved,
+    ];
+    selection.iter().chain(extra).copied().collect()
+}
+
 fn number(row: &HashMap<String, String>, name: &str) -> f64 {
     row[name]
         .parse()
@@ -79,19 +93,7 @@ fn a_one_design_stiffness_sweep_finds_the_roots_of_solve() {
         let vary = format!("gz_m3={gz_m3}:{gz_m3}:1");
         let report = sweep_json(
             dir.path(),
-            &[
-                "sweep",
-                "--design",
-                design,
-                "--condition",
-                "powertrain",
-                "--solved",
-                STIFFNESSES,
-                "--vary",
-                &vary,
-                "--out",
-                "s.csv",
-            ],
+            &selection_sweep(design, STIFFNESSES, &["--vary", &vary, "--out", "s.csv"]),
         );
         assert_eq!(report["solver"], "cond_i_stiffness_m2_m4_n4", "{report}");
         let (header, rows) = csv_records(&dir.path().join("s.csv"));
@@ -194,17 +196,7 @@ fn a_mixed_selection_has_inertial_ratios_for_its_locations_and_bounds_on_its_sti
     // Example II's own γ of mount 2 (Table 1's stiffness of mount 4) decouple the design.
     let own = json(dir.path(), &["solve", "--preset", "2", "--json"]);
     let own = &own["solutions"][0]["solved"];
-    let base = [
-        "sweep",
-        "--design",
-        design,
-        "--condition",
-        "powertrain",
-        "--solved",
-        MIXED,
-        "--vary",
-        "gz_m3=0.9:1.1:3",
-    ];
+    let base = selection_sweep(design, MIXED, &["--vary", "gz_m3=0.9:1.1:3"]);
     let mut args = base.to_vec();
     args.extend(["--out", "m.parquet"]);
     let report = sweep_json(dir.path(), &args);
@@ -300,17 +292,7 @@ fn a_mixed_selection_has_inertial_ratios_for_its_locations_and_bounds_on_its_sti
 fn shards_of_a_stiffness_sweep_merge_into_the_whole_and_other_selections_do_not() {
     let dir = tempfile::tempdir().expect("tempdir");
     let design = decoupled_design(dir.path());
-    let base = [
-        "sweep",
-        "--design",
-        design,
-        "--condition",
-        "powertrain",
-        "--solved",
-        STIFFNESSES,
-        "--vary",
-        "gz_m3=0.6:1.2:7",
-    ];
+    let base = selection_sweep(design, STIFFNESSES, &["--vary", "gz_m3=0.6:1.2:7"]);
     let with = |extra: &[&'static str]| [&base[..], extra].concat();
     sweep_json(dir.path(), &with(&["--out", "whole.csv"]));
     sweep_json(dir.path(), &with(&["--shard", "1/2", "--out", "p1.csv"]));
@@ -324,21 +306,18 @@ fn shards_of_a_stiffness_sweep_merge_into_the_whole_and_other_selections_do_not(
         fs::read(dir.path().join("whole.csv")).expect("whole")
     );
     // The same axes with a location solved instead of a stiffness are another sweep.
-    let other = [
-        "sweep",
-        "--design",
+    let other = selection_sweep(
         design,
-        "--condition",
-        "powertrain",
-        "--solved",
         MIXED,
-        "--vary",
-        "gz_m3=0.6:1.2:7",
-        "--shard",
-        "2/2",
-        "--out",
-        "q2.csv",
-    ];
+        &[
+            "--vary",
+            "gz_m3=0.6:1.2:7",
+            "--shard",
+            "2/2",
+            "--out",
+            "q2.csv",
+        ],
+    );
     sweep_json(dir.path(), &other);
     refused(
         dir.path(),
@@ -351,17 +330,7 @@ fn shards_of_a_stiffness_sweep_merge_into_the_whole_and_other_selections_do_not(
 fn a_stiffness_both_solved_and_varied_or_fixed_is_refused() {
     let dir = tempfile::tempdir().expect("tempdir");
     let design = decoupled_design(dir.path());
-    let selection = [
-        "sweep",
-        "--design",
-        design,
-        "--condition",
-        "powertrain",
-        "--solved",
-        STIFFNESSES,
-        "--out",
-        "s.csv",
-    ];
+    let selection = selection_sweep(design, STIFFNESSES, &["--out", "s.csv"]);
     for numeric in [false, true] {
         let mut args = selection.to_vec();
         args.extend(["--vary", "kz_m4_n_per_m=5e5:9e5:3"]);
@@ -425,17 +394,7 @@ fn an_overdetermined_stiffness_selection_is_refused_with_the_counts() {
 fn a_design_whose_roots_need_a_non_positive_stiffness_has_its_own_status() {
     let dir = tempfile::tempdir().expect("tempdir");
     let design = decoupled_design(dir.path());
-    let base = [
-        "sweep",
-        "--design",
-        design,
-        "--condition",
-        "powertrain",
-        "--solved",
-        STIFFNESSES,
-        "--vary",
-        "gz_m3=0.5:0.6:6",
-    ];
+    let base = selection_sweep(design, STIFFNESSES, &["--vary", "gz_m3=0.5:0.6:6"]);
     let run = |extra: &[&'static str], out: &str| {
         let args = [&base[..], extra, &["--out", out]].concat();
         sweep_json(dir.path(), &args);
