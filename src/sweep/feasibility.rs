@@ -491,22 +491,25 @@ impl Feasibility {
 mod tests {
     use super::*;
     use crate::sweep::random::{stream_key, unit};
+    use crate::sweep::setup::Plan;
 
     fn unknowns(locations: &[GammaParameter]) -> Vec<Unknown> {
         locations.iter().copied().collect()
+    }
+
+    /// Example II with three swept locations and its kernel's four solved ones.
+    fn example_ii_swept_and_solved() -> (Plan, Vec<SweepParameter>, Vec<GammaParameter>) {
+        let plan = crate::sweep::setup::preset(2).expect("Example II");
+        let swept = ["gy_m1", "gz_m3", "gx_m4"].map(|n| n.parse().expect("name"));
+        let solved = ["gy_m2", "gy_m4", "gz_m2", "gz_m4"].map(|n| n.parse().expect("name"));
+        (plan, swept.to_vec(), solved.to_vec())
     }
 
     /// The facts of random roots against the design itself: its mounts placed by Eq. (25) and
     /// turned into the inertial axes (`GammaDesign::gamma_inertial`), the prism of Eq. (19).
     #[test]
     fn root_facts_are_those_of_the_design_with_the_swept_and_solved_values() {
-        let plan = crate::sweep::setup::preset(2).expect("Example II");
-        let names = ["gy_m1", "gz_m3", "gx_m4"];
-        let swept: Vec<SweepParameter> = names.iter().map(|n| n.parse().expect("name")).collect();
-        let solved: Vec<GammaParameter> = ["gy_m2", "gy_m4", "gz_m2", "gz_m4"]
-            .iter()
-            .map(|n| n.parse().expect("name"))
-            .collect();
+        let (plan, swept, solved) = example_ii_swept_and_solved();
         let bounds = Some((-0.9, 0.9));
         let feasibility = Feasibility::new(
             &plan.design,
@@ -567,15 +570,7 @@ mod tests {
     /// The block's columns give the facts of each design and root slot, bit for bit.
     #[test]
     fn block_facts_are_root_facts_bit_for_bit() {
-        let plan = crate::sweep::setup::preset(2).expect("Example II");
-        let swept: Vec<SweepParameter> = ["gy_m1", "gz_m3", "gx_m4"]
-            .iter()
-            .map(|n| n.parse().expect("name"))
-            .collect();
-        let solved: Vec<GammaParameter> = ["gy_m2", "gy_m4", "gz_m2", "gz_m4"]
-            .iter()
-            .map(|n| n.parse().expect("name"))
-            .collect();
+        let (plan, swept, solved) = example_ii_swept_and_solved();
         let key = stream_key(8, 2);
         let (len, slots) = (37, 2);
         let draw = |i: usize| 2.4 * unit(key, i as u64) - 1.2;
