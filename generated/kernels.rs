@@ -40236,11 +40236,10 @@ fn template_newton(
 /// vector of a − shift·I by Gaussian elimination with complete pivoting, whose last pivot is the
 /// one that vanishes; `None` if an earlier pivot vanishes too (no simple eigenvalue). A fraction
 /// of an SVD's cost, and as accurate for a simple eigenvalue; the Newton polish refines it anyway.
-fn null_vector(
-    a: &[f64; MAX_TEMPLATE_ROOTS * MAX_TEMPLATE_ROOTS],
-    n: usize,
-    shift: f64,
-) -> Option<[f64; MAX_TEMPLATE_ROOTS]> {
+pub fn null_vector(a: &[f64], n: usize, shift: f64) -> Option<[f64; MAX_TEMPLATE_ROOTS]> {
+    if n == 0 || n > MAX_TEMPLATE_ROOTS || a.len() < n * n {
+        return None;
+    }
     let mut b = [0.0_f64; MAX_TEMPLATE_ROOTS * MAX_TEMPLATE_ROOTS];
     for r in 0..n {
         for c in 0..n {
@@ -40383,6 +40382,229 @@ fn action_eigenvalues(
     }
 }
 
+/// The largest action matrix whose real eigenvalues come from its characteristic polynomial;
+/// larger ones take nalgebra's Schur form.
+pub const SMALL_EIGEN_MAX: usize = 4;
+
+/// Two roots of the characteristic polynomial closer than this (relative to the largest entry of
+/// the action matrix; estimated at the extremum between them) send the matrix to the Schur form:
+/// there a near-double real root and a complex pair of small imaginary part look alike, and the
+/// Schur form with [`IMAGINARY_TOLERANCE`] tells them apart as it always has. Far above that
+/// tolerance, so that every pair whose reading could differ goes there.
+const CLUSTER_TOLERANCE: f64 = 1e-4;
+
+/// Iterations of the bracketed Newton–bisection on one monotone interval (bisection alone needs
+/// 64 at most: an f64 interval halves to a point in fewer).
+const MAX_BRACKET_ITERATIONS: usize = 100;
+
+/// The real eigenvalues of a small matrix and the number of the others.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RealEigenvalues {
+    /// The first `n_real`, ascending.
+    pub values: [f64; MAX_TEMPLATE_ROOTS],
+    pub n_real: usize,
+    /// Eigenvalues that are not real (in conjugate pairs).
+    pub n_complex: usize,
+}
+
+/// p(x) and p'(x) of the monic polynomial xᵈ + Σ_{k<d} c_k x^k (Horner).
+#[inline(always)]
+fn monic_value(c: &[f64], d: usize, x: f64) -> (f64, f64) {
+    let (mut p, mut dp) = (1.0, 0.0);
+    for k in (0..d).rev() {
+        dp = dp * x + p;
+        p = p * x + c[k];
+    }
+    (p, dp)
+}
+
+/// The root of the monic polynomial in (lo, hi), where it is monotone and changes sign (`p_lo`,
+/// `p_hi` its values at the ends): Newton steps from the secant's zero, kept inside the bracket,
+/// bisection when one would leave it; converged when a step is at most `tolerance` of the larger
+/// of |x| and `unit` (roots near zero are determined to that absolute precision).
+fn bracketed_root(
+    c: &[f64],
+    d: usize,
+    (mut lo, mut hi): (f64, f64),
+    (p_lo, p_hi): (f64, f64),
+    (tolerance, unit): (f64, f64),
+) -> f64 {
+    let mut x = lo - p_lo * (hi - lo) / (p_hi - p_lo);
+    if !(x > lo && x < hi) {
+        x = 0.5 * (lo + hi);
+    }
+    for _ in 0..MAX_BRACKET_ITERATIONS {
+        let (p, dp) = monic_value(c, d, x);
+        if p == 0.0 {
+            return x;
+        }
+        if (p < 0.0) == (p_lo < 0.0) {
+            lo = x;
+        } else {
+            hi = x;
+        }
+        let step = p / dp;
+        if step.abs() <= tolerance * x.abs().max(unit) {
+            return x - step;
+        }
+        let newton = x - step;
+        x = if newton > lo && newton < hi { newton } else { 0.5 * (lo + hi) };
+        if x <= lo || x >= hi {
+            return x;
+        }
+    }
+    x
+}
+
+/// The real roots (ascending, into `roots`) of the monic polynomial of degree `d` whose roots lie
+/// inside ±`bound`: the roots of its derivative split ±bound into intervals on which it is
+/// monotone, and each interval over which it changes sign holds one root (a quadratic's roots in
+/// closed form). With `clusters`, `None` when two roots lie within [`CLUSTER_TOLERANCE`] of an
+/// extremum (estimated from p and p'' there: p ≈ p(x₀) + p''(x₀) (x − x₀)²/2).
+fn monic_real_roots(
+    c: &[f64],
+    d: usize,
+    bound: f64,
+    clusters: bool,
+    roots: &mut [f64; SMALL_EIGEN_MAX],
+) -> Option<usize> {
+    if d == 1 {
+        roots[0] = -c[0];
+        return Some(1);
+    }
+    if d == 2 {
+        // x² + c₁x + c₀: half the gap is √|c₁²/4 − c₀|; the larger root without cancellation.
+        let half = 0.5 * c[1];
+        let discriminant = half * half - c[0];
+        if clusters && !(discriminant.abs().sqrt() > CLUSTER_TOLERANCE) {
+            return None;
+        }
+        if !(discriminant >= 0.0) {
+            return Some(0);
+        }
+        let q = -half - discriminant.sqrt().copysign(half);
+        let (x, y) = if q == 0.0 { (0.0, 0.0) } else { (q, c[0] / q) };
+        (roots[0], roots[1]) = (x.min(y), x.max(y));
+        return Some(2);
+    }
+    // p'/d, monic.
+    let mut derivative = [0.0_f64; SMALL_EIGEN_MAX];
+    for k in 0..d - 1 {
+        derivative[k] = (k + 1) as f64 * c[k + 1] / d as f64;
+    }
+    let mut critical = [0.0_f64; SMALL_EIGEN_MAX];
+    let n_critical = monic_real_roots(&derivative, d - 1, bound, false, &mut critical)?;
+    // The eigenvalues to a few rounding units; the extrema (which only split ±bound and locate
+    // clusters, where p is flat to second order) to 1e-10.
+    let convergence = if clusters { (4.0 * f64::EPSILON, 1e-8 * bound) } else { (1e-10, 1e-3 * bound) };
+    let mut n = 0;
+    let mut lo = -bound;
+    let mut p_lo = monic_value(c, d, lo).0;
+    for j in 0..=n_critical {
+        let hi = if j < n_critical { critical[j].clamp(lo, bound) } else { bound };
+        let (p_hi, _) = monic_value(c, d, hi);
+        if j < n_critical && clusters {
+            // p'' = d · (p'/d)' at the extremum.
+            let curvature = d as f64 * monic_value(&derivative, d - 1, hi).1;
+            let half_gap = (2.0 * p_hi / curvature).abs().sqrt();
+            if !(half_gap > CLUSTER_TOLERANCE) {
+                return None;
+            }
+        }
+        if p_hi == 0.0 {
+            roots[n] = hi;
+            n += 1;
+        } else if (p_lo < 0.0) != (p_hi < 0.0) && p_lo != 0.0 {
+            roots[n] = bracketed_root(c, d, (lo, hi), (p_lo, p_hi), convergence);
+            n += 1;
+        }
+        (lo, p_lo) = (hi, p_hi);
+    }
+    Some(n)
+}
+
+/// The real eigenvalues of `a` (n × n, row-major, n ≤ [`SMALL_EIGEN_MAX`]) as the real roots of
+/// its characteristic polynomial (Faddeev–LeVerrier on b = a / max |a_ij|, whose eigenvalues lie
+/// inside ±‖b‖_∞); `None` when the matrix is not finite or two roots are
+/// close ([`CLUSTER_TOLERANCE`]): the caller's Schur form decides those. About a tenth of the
+/// Schur form's work, which also accumulates the orthogonal factor nobody reads here.
+pub fn small_real_eigenvalues(a: &[f64], n: usize) -> Option<RealEigenvalues> {
+    if n == 0 || n > SMALL_EIGEN_MAX || a.len() < n * n {
+        return None;
+    }
+    let s = a[..n * n].iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+    if !(s > 0.0 && s.is_finite()) {
+        return None;
+    }
+    let mut values = [0.0_f64; MAX_TEMPLATE_ROOTS];
+    if n == 1 {
+        values[0] = a[0];
+        return Some(RealEigenvalues { values, n_real: 1, n_complex: 0 });
+    }
+    const N: usize = SMALL_EIGEN_MAX;
+    let mut b = [[0.0_f64; N]; N];
+    for r in 0..n {
+        for col in 0..n {
+            b[r][col] = a[r * n + col] / s;
+        }
+    }
+    // M₁ = I; c_{n−k} = −tr(B M_k)/k; M_{k+1} = B M_k + c_{n−k} I.
+    let mut c = [0.0_f64; N];
+    let mut m = [[0.0_f64; N]; N];
+    for (k, row) in m.iter_mut().enumerate().take(n) {
+        row[k] = 1.0;
+    }
+    for k in 1..=n {
+        let mut bm = [[0.0_f64; N]; N];
+        for r in 0..n {
+            for col in 0..n {
+                bm[r][col] = (0..n).map(|j| b[r][j] * m[j][col]).sum();
+            }
+        }
+        let trace: f64 = (0..n).map(|j| bm[j][j]).sum();
+        c[n - k] = -trace / k as f64;
+        if k < n {
+            m = bm;
+            for (j, row) in m.iter_mut().enumerate().take(n) {
+                row[j] += c[n - k];
+            }
+        }
+    }
+    // |λ| ≤ ‖b‖_∞ ≥ 1: ±bound is strictly outside every root.
+    let row_sum = |r: &[f64; N]| r[..n].iter().map(|x| x.abs()).sum::<f64>();
+    let bound = 1.0625 * b[..n].iter().map(row_sum).fold(0.0_f64, f64::max);
+    let mut roots = [0.0_f64; N];
+    let n_real = monic_real_roots(&c, n, bound, true, &mut roots)?;
+    for (v, r) in values.iter_mut().zip(&roots[..n_real]) {
+        *v = r * s;
+    }
+    Some(RealEigenvalues { values, n_real, n_complex: n - n_real })
+}
+
+/// The real eigenvalues of the action matrix: from its characteristic polynomial up to
+/// [`SMALL_EIGEN_MAX`], else (and when that reports close roots) from its Schur form, reading
+/// an eigenvalue with |Im| ≤ [`IMAGINARY_TOLERANCE`] of the largest |λ| (and 1) as real; `None`
+/// if the Schur iteration does not converge.
+pub fn action_real_eigenvalues(a: &[f64], n: usize) -> Option<RealEigenvalues> {
+    if let Some(e) = small_real_eigenvalues(a, n) {
+        return Some(e);
+    }
+    let (eigenvalues, n_eigenvalues) = action_eigenvalues(a, n)?;
+    let eigenvalues = &eigenvalues[..n_eigenvalues];
+    let spread = eigenvalues.iter().fold(1.0_f64, |s, e| s.max(e.norm()));
+    let mut out = RealEigenvalues { values: [0.0; MAX_TEMPLATE_ROOTS], n_real: 0, n_complex: 0 };
+    for e in eigenvalues {
+        if e.im.abs() > IMAGINARY_TOLERANCE * spread {
+            out.n_complex += 1;
+        } else {
+            out.values[out.n_real] = e.re;
+            out.n_real += 1;
+        }
+    }
+    out.values[..out.n_real].sort_by(f64::total_cmp);
+    Some(out)
+}
+
 /// The template kernel: non-dimensionalise, fill, eliminate (in the fixed order, or with
 /// partial pivoting when a fixed pivot is too small or `pivoted` asks for it), build the action
 /// matrix, take its real eigenvalues and eigenvectors, read the unknowns, polish each root by
@@ -40475,21 +40697,15 @@ fn solve_template(t: &TemplateTables, p: &[f64], raw: &[f64], pivoted: bool) -> 
         out.singular = true;
         return out;
     }
-    let Some((eigenvalues, n_eigenvalues)) = action_eigenvalues(&a[..n_basis * n_basis], n_basis)
-    else {
+    let Some(eigenvalues) = action_real_eigenvalues(&a[..n_basis * n_basis], n_basis) else {
         out.singular = true;
         return out;
     };
-    let eigenvalues = &eigenvalues[..n_eigenvalues];
-    let spread = eigenvalues.iter().fold(1.0_f64, |s, e| s.max(e.norm()));
+    out.n_complex = eigenvalues.n_complex;
     let mut found = [[0.0_f64; MAX_TEMPLATE_UNKNOWNS]; MAX_TEMPLATE_ROOTS];
     let mut n_found = 0;
-    for e in eigenvalues {
-        if e.im.abs() > IMAGINARY_TOLERANCE * spread {
-            out.n_complex += 1;
-            continue;
-        }
-        let Some(v) = null_vector(&a, n_basis, e.re) else {
+    for &e in &eigenvalues.values[..eigenvalues.n_real] {
+        let Some(v) = null_vector(&a, n_basis, e) else {
             out.rejected += 1;
             continue;
         };

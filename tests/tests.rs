@@ -41,5 +41,6 @@ mod sweep_files;
 mod sweep_merge_cli;
 mod sweep_parameters_cli;
 mod sweep_stiffness_cli;
+mod template_eigen;
 mod template_kernels;
 mod transform;

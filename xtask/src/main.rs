@@ -2,9 +2,10 @@
 //! report). `cargo xtask gen --check`: regenerate in memory and fail if `generated/` is stale.
 //! `cargo xtask test`: every test (cargo tests single-threaded, then the Python package; see `test`).
 //! `cargo xtask slurm-test`: a sharded sweep on a one-node Slurm cluster (see `slurm_test`).
-//! `cargo xtask stability [designs]`: the template kernels against the numeric solver on random
-//! designs (default 10⁵ per kernel), written to `generated/STABILITY.md` (release build of the
-//! runtime only; no Symbolica).
+//! `cargo xtask stability [designs] [--kernel NAME]…`: the template kernels against the numeric
+//! solver on random designs (default 10⁵ per kernel), written to `generated/STABILITY.md`
+//! (release build of the runtime only; no Symbolica); with `--kernel`, only those kernels, the
+//! other rows kept from the report.
 
 mod slurm_test;
 mod test;
@@ -73,8 +74,9 @@ fn run(check: bool) -> Result<bool, String> {
     Ok(true)
 }
 
-/// Runs the runtime's `template_stability` example in release mode.
-fn stability(designs: &str) -> ExitCode {
+/// Runs the runtime's `template_stability` example in release mode; `rest` (`--kernel NAME`…)
+/// goes to it as given, and it checks the names.
+fn stability(designs: &str, rest: &[String]) -> ExitCode {
     let root = workspace_root();
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".to_string());
     let status = std::process::Command::new(cargo)
@@ -91,6 +93,7 @@ fn stability(designs: &str) -> ExitCode {
             designs,
             "generated/STABILITY.md",
         ])
+        .args(rest)
         .status();
     match status {
         Ok(s) if s.success() => ExitCode::SUCCESS,
@@ -109,8 +112,10 @@ fn main() -> ExitCode {
         ["test", rest @ ..] => {
             return test::main(&workspace_root(), &args[args.len() - rest.len()..]);
         }
-        ["stability"] => return stability("100000"),
-        ["stability", n] if n.parse::<usize>().is_ok_and(|n| n > 0) => return stability(n),
+        ["stability", n, ..] if n.parse::<usize>().is_ok_and(|n| n > 0) => {
+            return stability(n, &args[2..]);
+        }
+        ["stability", ..] => return stability("100000", &args[1..]),
         ["slurm-test"] => {
             return match slurm_test::run(&workspace_root()) {
                 Ok(()) => ExitCode::SUCCESS,
@@ -125,7 +130,8 @@ fn main() -> ExitCode {
         _ => {
             eprintln!(
                 "usage: cargo xtask gen [--check] | cargo xtask test | \
-                 cargo xtask stability [designs per kernel] | cargo xtask slurm-test"
+                 cargo xtask stability [designs per kernel] [--kernel NAME]… | \
+                 cargo xtask slurm-test"
             );
             return ExitCode::from(2);
         }
