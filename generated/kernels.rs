@@ -40496,7 +40496,11 @@ fn monic_real_roots(
     let n_critical = monic_real_roots(&derivative, d - 1, bound, false, &mut critical)?;
     // The eigenvalues to a few rounding units; the extrema (which only split ±bound and locate
     // clusters, where p is flat to second order) to 1e-10.
-    let convergence = if clusters { (4.0 * f64::EPSILON, 1e-8 * bound) } else { (1e-10, 1e-3 * bound) };
+    let convergence = if clusters {
+        (4.0 * f64::EPSILON, 1e-8 * bound)
+    } else {
+        (1e-10, 1e-3 * bound)
+    };
     let mut n = 0;
     let mut lo = -bound;
     let mut p_lo = monic_value(c, d, lo).0;

@@ -72,13 +72,13 @@ fn with_eigenvalues(rng: &mut Lcg, lambda: &[f64]) -> Vec<f64> {
     let n = lambda.len();
     loop {
         let v = DMatrix::from_fn(n, n, |_, _| rng.uniform(-1.0, 1.0));
-        if let Some(inverse) = v.clone().try_inverse() {
-            if v.norm() * inverse.norm() < 1e3 {
-                let a = &v
-                    * DMatrix::from_diagonal(&nalgebra::DVector::from_row_slice(lambda))
-                    * inverse;
-                return (0..n * n).map(|k| a[(k / n, k % n)]).collect();
-            }
+        let Some(inverse) = v.clone().try_inverse() else {
+            continue;
+        };
+        if v.norm() * inverse.norm() < 1e3 {
+            let a =
+                &v * DMatrix::from_diagonal(&nalgebra::DVector::from_row_slice(lambda)) * inverse;
+            return (0..n * n).map(|k| a[(k / n, k % n)]).collect();
         }
     }
 }
