@@ -38,6 +38,10 @@
 //! - Least squares: A_γ is rank deficient (see `rank`, `nullity`); the kernel solves the
 //!   reduced 4×4 normal equations in (P2, P3, P5, P6), returns the minimum-norm locations
 //!   in γ (r = s γ) and λ from (17d); `null_space` gives a basis in the locations.
+//! - `EQUATION_JACOBIANS`: per closed-form, least-squares and template kernel, its own
+//!   equations F(u, λ; p) linearised at a point (∂F/∂(u, λ), ∂F/∂p for every input),
+//!   by the kernel's entry code run in forward mode (dual numbers): the sensitivities of
+//!   a root are ∂(u, λ)/∂p = −[∂F/∂u ∂F/∂λ]⁻¹ ∂F/∂p.
 //! - `ALIGNMENT_KERNELS`: the TRA alignment conditions (30a–c) for three unknowns among
 //!   τ and the frame inertia in inertial coordinates; τ < 0 means antiparallel axes.
 //! - `TEMPLATE_KERNELS`: selections with finitely many solutions but no closed form,
@@ -926,6 +930,96 @@ pub static TEMPLATE_KERNELS: &[TemplateInfo] = &[
         eval_pivoted: cond_i_general_plane_n5_pivoted,
     },
 ];
+/// The linearisation of every closed-form, least-squares and template kernel's own
+/// equations F(u, λ; p) = 0 (∂F/∂(u, λ) and ∂F/∂p at a point), for the sensitivities
+/// of its roots.
+pub static EQUATION_JACOBIANS: &[JacobianInfo] = &[
+    JacobianInfo {
+        kernel: "cond_i_example_ii_n4",
+        equations: "(17b), (17c), (17e), (17f) linear, (17d) quadratic",
+        jacobian: cond_i_example_ii_n4_equation_jacobian,
+    },
+    JacobianInfo {
+        kernel: "cond_i_odd_mounts_n4",
+        equations: "(17b), (17c), (17e), (17f) linear, (17d) quadratic",
+        jacobian: cond_i_odd_mounts_n4_equation_jacobian,
+    },
+    JacobianInfo {
+        kernel: "cond_i_front_y_rear_z_n4",
+        equations: "(17b), (17c), (17e), (17f) linear, (17d) quadratic",
+        jacobian: cond_i_front_y_rear_z_n4_equation_jacobian,
+    },
+    JacobianInfo {
+        kernel: "cond_i_example_ii_n3",
+        equations: "(17b), (17c), (17e), (17f) linear, (17d) quadratic",
+        jacobian: cond_i_example_ii_n3_equation_jacobian,
+    },
+    JacobianInfo {
+        kernel: "cond_i_example_ii_n5",
+        equations: "(17b), (17c), (17e), (17f) linear, (17d) quadratic",
+        jacobian: cond_i_example_ii_n5_equation_jacobian,
+    },
+    JacobianInfo {
+        kernel: "frame_example_iv_n4",
+        equations: "(31a), (31b), (31d), (31e) linear, (31c) quadratic",
+        jacobian: frame_example_iv_n4_equation_jacobian,
+    },
+    JacobianInfo {
+        kernel: "frame_example_iv_printed_n4",
+        equations: "(31a), (31b), (31d), (31e) linear, (31c) quadratic",
+        jacobian: frame_example_iv_printed_n4_equation_jacobian,
+    },
+    JacobianInfo {
+        kernel: "frame_example_iv_n3",
+        equations: "(31a), (31b), (31d), (31e) linear, (31c) quadratic",
+        jacobian: frame_example_iv_n3_equation_jacobian,
+    },
+    JacobianInfo {
+        kernel: "least_squares_example_iii_n4",
+        equations: "x − (x0 + λ x1) (the minimum-norm solution of the normal equations at λ), (17d)",
+        jacobian: least_squares_example_iii_n4_equation_jacobian,
+    },
+    JacobianInfo {
+        kernel: "least_squares_example_iii_n3",
+        equations: "x − (x0 + λ x1) (the minimum-norm solution of the normal equations at λ), (17d)",
+        jacobian: least_squares_example_iii_n3_equation_jacobian,
+    },
+    JacobianInfo {
+        kernel: "cond_i_general_plane_n4",
+        equations: "(17a), (17b), (17c), (17d), (17e), (17f) in the solved values and λ",
+        jacobian: cond_i_general_plane_n4_equation_jacobian,
+    },
+    JacobianInfo {
+        kernel: "cond_i_general_plane_n3",
+        equations: "(17a), (17b), (17c), (17d), (17e), (17f) in the solved values and λ",
+        jacobian: cond_i_general_plane_n3_equation_jacobian,
+    },
+    JacobianInfo {
+        kernel: "cond_i_stiffness_m2_m4_n4",
+        equations: "(17b), (17c), (17d), (17e), (17f) in the solved values and λ",
+        jacobian: cond_i_stiffness_m2_m4_n4_equation_jacobian,
+    },
+    JacobianInfo {
+        kernel: "cond_i_general_plane_stiffness_m2_m4_n4",
+        equations: "(17a), (17b), (17c), (17d), (17e), (17f) in the solved values and λ",
+        jacobian: cond_i_general_plane_stiffness_m2_m4_n4_equation_jacobian,
+    },
+    JacobianInfo {
+        kernel: "cond_i_mixed_stiffness_location_n4",
+        equations: "(17b), (17c), (17d), (17e), (17f) in the solved values and λ",
+        jacobian: cond_i_mixed_stiffness_location_n4_equation_jacobian,
+    },
+    JacobianInfo {
+        kernel: "cond_i_same_mount_x_and_y_n4",
+        equations: "(17b), (17c), (17d), (17e), (17f) in the solved values and λ",
+        jacobian: cond_i_same_mount_x_and_y_n4_equation_jacobian,
+    },
+    JacobianInfo {
+        kernel: "cond_i_general_plane_n5",
+        equations: "(17a), (17b), (17c), (17d), (17e), (17f) in the solved values and λ",
+        jacobian: cond_i_general_plane_n5_equation_jacobian,
+    },
+];
 /// Every generated TRA alignment kernel (Eqs. 30a–c), for dispatch by name.
 pub static ALIGNMENT_KERNELS: &[AlignmentInfo] = &[
     AlignmentInfo {
@@ -1113,9 +1207,9 @@ pub fn cond_i_example_ii_n4(input: &CondIExampleIiN4Input) -> Solution {
 pub fn cond_i_example_ii_n4_flat(inputs: &[f64]) -> Result<Solution, KernelError> {
     Ok(cond_i_example_ii_n4_core(&check_inputs::<23>(inputs)?))
 }
-/// The kernel for one design (`V = f64`) or a block of designs (`V = F64x2` …).
+/// The entries of A, b0, b1 and of the final row from the inputs.
 #[inline(always)]
-fn cond_i_example_ii_n4_lanes<V: Lane>(p: &[V; 23]) -> AffineRoots<V, 4> {
+fn cond_i_example_ii_n4_entries<V: Lane>(p: &[V; 23]) -> [V; 30] {
     let mut o = [V::splat(0.0); 30];
     let mut t = [V::splat(0.0); 24];
     o[2] = -(p[3]);
@@ -1186,6 +1280,12 @@ fn cond_i_example_ii_n4_lanes<V: Lane>(p: &[V; 23]) -> AffineRoots<V, 4> {
     o[25] = p[10];
     o[27] = p[3];
     o[28] = p[9];
+    o
+}
+/// The kernel for one design (`V = f64`) or a block of designs (`V = F64x2` …).
+#[inline(always)]
+fn cond_i_example_ii_n4_lanes<V: Lane>(p: &[V; 23]) -> AffineRoots<V, 4> {
+    let o = cond_i_example_ii_n4_entries(p);
     let lu = lu_factor_4([
         [o[0], o[1], o[2], o[3]],
         [o[4], o[5], o[6], o[7]],
@@ -1242,6 +1342,19 @@ fn cond_i_example_ii_n4_residuals<V: Lane>(
 }
 fn cond_i_example_ii_n4_core(p: &[f64; 23]) -> Solution {
     cond_i_example_ii_n4_lanes::<f64>(p).to_solution()
+}
+fn cond_i_example_ii_n4_equation_jacobian(
+    inputs: &[f64],
+    solved: &[f64],
+    lambda: f64,
+) -> Result<EquationJacobian, JacobianError> {
+    affine_jacobian(
+        inputs,
+        solved,
+        lambda,
+        cond_i_example_ii_n4_entries::<Dual>,
+        cond_i_example_ii_n4_residuals::<Dual>,
+    )
 }
 /// Inputs of [`cond_i_example_ii_n4_batch`] for many designs, one slice per input (all the same length), SI units.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -1452,9 +1565,9 @@ pub fn cond_i_odd_mounts_n4(input: &CondIOddMountsN4Input) -> Solution {
 pub fn cond_i_odd_mounts_n4_flat(inputs: &[f64]) -> Result<Solution, KernelError> {
     Ok(cond_i_odd_mounts_n4_core(&check_inputs::<23>(inputs)?))
 }
-/// The kernel for one design (`V = f64`) or a block of designs (`V = F64x2` …).
+/// The entries of A, b0, b1 and of the final row from the inputs.
 #[inline(always)]
-fn cond_i_odd_mounts_n4_lanes<V: Lane>(p: &[V; 23]) -> AffineRoots<V, 4> {
+fn cond_i_odd_mounts_n4_entries<V: Lane>(p: &[V; 23]) -> [V; 30] {
     let mut o = [V::splat(0.0); 30];
     let mut t = [V::splat(0.0); 25];
     o[2] = -(p[0]);
@@ -1525,6 +1638,12 @@ fn cond_i_odd_mounts_n4_lanes<V: Lane>(p: &[V; 23]) -> AffineRoots<V, 4> {
     o[25] = p[7];
     o[27] = p[0];
     o[28] = p[6];
+    o
+}
+/// The kernel for one design (`V = f64`) or a block of designs (`V = F64x2` …).
+#[inline(always)]
+fn cond_i_odd_mounts_n4_lanes<V: Lane>(p: &[V; 23]) -> AffineRoots<V, 4> {
+    let o = cond_i_odd_mounts_n4_entries(p);
     let lu = lu_factor_4([
         [o[0], o[1], o[2], o[3]],
         [o[4], o[5], o[6], o[7]],
@@ -1581,6 +1700,19 @@ fn cond_i_odd_mounts_n4_residuals<V: Lane>(
 }
 fn cond_i_odd_mounts_n4_core(p: &[f64; 23]) -> Solution {
     cond_i_odd_mounts_n4_lanes::<f64>(p).to_solution()
+}
+fn cond_i_odd_mounts_n4_equation_jacobian(
+    inputs: &[f64],
+    solved: &[f64],
+    lambda: f64,
+) -> Result<EquationJacobian, JacobianError> {
+    affine_jacobian(
+        inputs,
+        solved,
+        lambda,
+        cond_i_odd_mounts_n4_entries::<Dual>,
+        cond_i_odd_mounts_n4_residuals::<Dual>,
+    )
 }
 /// Inputs of [`cond_i_odd_mounts_n4_batch`] for many designs, one slice per input (all the same length), SI units.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -1791,9 +1923,9 @@ pub fn cond_i_front_y_rear_z_n4(input: &CondIFrontYRearZN4Input) -> Solution {
 pub fn cond_i_front_y_rear_z_n4_flat(inputs: &[f64]) -> Result<Solution, KernelError> {
     Ok(cond_i_front_y_rear_z_n4_core(&check_inputs::<23>(inputs)?))
 }
-/// The kernel for one design (`V = f64`) or a block of designs (`V = F64x2` …).
+/// The entries of A, b0, b1 and of the final row from the inputs.
 #[inline(always)]
-fn cond_i_front_y_rear_z_n4_lanes<V: Lane>(p: &[V; 23]) -> AffineRoots<V, 4> {
+fn cond_i_front_y_rear_z_n4_entries<V: Lane>(p: &[V; 23]) -> [V; 32] {
     let mut o = [V::splat(0.0); 32];
     let mut t = [V::splat(0.0); 27];
     o[2] = -(p[6]);
@@ -1860,6 +1992,12 @@ fn cond_i_front_y_rear_z_n4_lanes<V: Lane>(p: &[V; 23]) -> AffineRoots<V, 4> {
     o[28] = p[4];
     o[29] = p[6];
     o[30] = p[9];
+    o
+}
+/// The kernel for one design (`V = f64`) or a block of designs (`V = F64x2` …).
+#[inline(always)]
+fn cond_i_front_y_rear_z_n4_lanes<V: Lane>(p: &[V; 23]) -> AffineRoots<V, 4> {
+    let o = cond_i_front_y_rear_z_n4_entries(p);
     let lu = lu_factor_4([
         [o[0], o[1], o[2], o[3]],
         [o[4], o[5], o[6], o[7]],
@@ -1915,6 +2053,19 @@ fn cond_i_front_y_rear_z_n4_residuals<V: Lane>(
 }
 fn cond_i_front_y_rear_z_n4_core(p: &[f64; 23]) -> Solution {
     cond_i_front_y_rear_z_n4_lanes::<f64>(p).to_solution()
+}
+fn cond_i_front_y_rear_z_n4_equation_jacobian(
+    inputs: &[f64],
+    solved: &[f64],
+    lambda: f64,
+) -> Result<EquationJacobian, JacobianError> {
+    affine_jacobian(
+        inputs,
+        solved,
+        lambda,
+        cond_i_front_y_rear_z_n4_entries::<Dual>,
+        cond_i_front_y_rear_z_n4_residuals::<Dual>,
+    )
 }
 /// Inputs of [`cond_i_front_y_rear_z_n4_batch`] for many designs, one slice per input (all the same length), SI units.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -2107,9 +2258,9 @@ pub fn cond_i_example_ii_n3(input: &CondIExampleIiN3Input) -> Solution {
 pub fn cond_i_example_ii_n3_flat(inputs: &[f64]) -> Result<Solution, KernelError> {
     Ok(cond_i_example_ii_n3_core(&check_inputs::<17>(inputs)?))
 }
-/// The kernel for one design (`V = f64`) or a block of designs (`V = F64x2` …).
+/// The entries of A, b0, b1 and of the final row from the inputs.
 #[inline(always)]
-fn cond_i_example_ii_n3_lanes<V: Lane>(p: &[V; 17]) -> AffineRoots<V, 4> {
+fn cond_i_example_ii_n3_entries<V: Lane>(p: &[V; 17]) -> [V; 30] {
     let mut o = [V::splat(0.0); 30];
     o[2] = -(p[3]);
     o[3] = -(p[6]);
@@ -2156,6 +2307,12 @@ fn cond_i_example_ii_n3_lanes<V: Lane>(p: &[V; 17]) -> AffineRoots<V, 4> {
     o[25] = p[7];
     o[27] = p[3];
     o[28] = p[6];
+    o
+}
+/// The kernel for one design (`V = f64`) or a block of designs (`V = F64x2` …).
+#[inline(always)]
+fn cond_i_example_ii_n3_lanes<V: Lane>(p: &[V; 17]) -> AffineRoots<V, 4> {
+    let o = cond_i_example_ii_n3_entries(p);
     let lu = lu_factor_4([
         [o[0], o[1], o[2], o[3]],
         [o[4], o[5], o[6], o[7]],
@@ -2212,6 +2369,19 @@ fn cond_i_example_ii_n3_residuals<V: Lane>(
 }
 fn cond_i_example_ii_n3_core(p: &[f64; 17]) -> Solution {
     cond_i_example_ii_n3_lanes::<f64>(p).to_solution()
+}
+fn cond_i_example_ii_n3_equation_jacobian(
+    inputs: &[f64],
+    solved: &[f64],
+    lambda: f64,
+) -> Result<EquationJacobian, JacobianError> {
+    affine_jacobian(
+        inputs,
+        solved,
+        lambda,
+        cond_i_example_ii_n3_entries::<Dual>,
+        cond_i_example_ii_n3_residuals::<Dual>,
+    )
 }
 /// Inputs of [`cond_i_example_ii_n3_batch`] for many designs, one slice per input (all the same length), SI units.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -2422,9 +2592,9 @@ pub fn cond_i_example_ii_n5(input: &CondIExampleIiN5Input) -> Solution {
 pub fn cond_i_example_ii_n5_flat(inputs: &[f64]) -> Result<Solution, KernelError> {
     Ok(cond_i_example_ii_n5_core(&check_inputs::<29>(inputs)?))
 }
-/// The kernel for one design (`V = f64`) or a block of designs (`V = F64x2` …).
+/// The entries of A, b0, b1 and of the final row from the inputs.
 #[inline(always)]
-fn cond_i_example_ii_n5_lanes<V: Lane>(p: &[V; 29]) -> AffineRoots<V, 4> {
+fn cond_i_example_ii_n5_entries<V: Lane>(p: &[V; 29]) -> [V; 30] {
     let mut o = [V::splat(0.0); 30];
     let mut t = [V::splat(0.0); 28];
     o[2] = -(p[3]);
@@ -2510,6 +2680,12 @@ fn cond_i_example_ii_n5_lanes<V: Lane>(p: &[V; 29]) -> AffineRoots<V, 4> {
     o[25] = p[10];
     o[27] = p[3];
     o[28] = p[9];
+    o
+}
+/// The kernel for one design (`V = f64`) or a block of designs (`V = F64x2` …).
+#[inline(always)]
+fn cond_i_example_ii_n5_lanes<V: Lane>(p: &[V; 29]) -> AffineRoots<V, 4> {
+    let o = cond_i_example_ii_n5_entries(p);
     let lu = lu_factor_4([
         [o[0], o[1], o[2], o[3]],
         [o[4], o[5], o[6], o[7]],
@@ -2566,6 +2742,19 @@ fn cond_i_example_ii_n5_residuals<V: Lane>(
 }
 fn cond_i_example_ii_n5_core(p: &[f64; 29]) -> Solution {
     cond_i_example_ii_n5_lanes::<f64>(p).to_solution()
+}
+fn cond_i_example_ii_n5_equation_jacobian(
+    inputs: &[f64],
+    solved: &[f64],
+    lambda: f64,
+) -> Result<EquationJacobian, JacobianError> {
+    affine_jacobian(
+        inputs,
+        solved,
+        lambda,
+        cond_i_example_ii_n5_entries::<Dual>,
+        cond_i_example_ii_n5_residuals::<Dual>,
+    )
 }
 /// Inputs of [`cond_i_example_ii_n5_batch`] for many designs, one slice per input (all the same length), SI units.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -2809,9 +2998,9 @@ pub fn frame_example_iv_n4(input: &FrameExampleIvN4Input) -> Solution {
 pub fn frame_example_iv_n4_flat(inputs: &[f64]) -> Result<Solution, KernelError> {
     Ok(frame_example_iv_n4_core(&check_inputs::<28>(inputs)?))
 }
-/// The kernel for one design (`V = f64`) or a block of designs (`V = F64x2` …).
+/// The entries of A, b0, b1 and of the final row from the inputs.
 #[inline(always)]
-fn frame_example_iv_n4_lanes<V: Lane>(p: &[V; 28]) -> AffineRoots<V, 4> {
+fn frame_example_iv_n4_entries<V: Lane>(p: &[V; 28]) -> [V; 30] {
     let mut o = [V::splat(0.0); 30];
     let mut t = [V::splat(0.0); 24];
     o[2] = -(p[3]);
@@ -2882,6 +3071,12 @@ fn frame_example_iv_n4_lanes<V: Lane>(p: &[V; 28]) -> AffineRoots<V, 4> {
     o[25] = p[10];
     o[27] = p[3];
     o[28] = p[9];
+    o
+}
+/// The kernel for one design (`V = f64`) or a block of designs (`V = F64x2` …).
+#[inline(always)]
+fn frame_example_iv_n4_lanes<V: Lane>(p: &[V; 28]) -> AffineRoots<V, 4> {
+    let o = frame_example_iv_n4_entries(p);
     let lu = lu_factor_4([
         [o[0], o[1], o[2], o[3]],
         [o[4], o[5], o[6], o[7]],
@@ -2938,6 +3133,19 @@ fn frame_example_iv_n4_residuals<V: Lane>(
 }
 fn frame_example_iv_n4_core(p: &[f64; 28]) -> Solution {
     frame_example_iv_n4_lanes::<f64>(p).to_solution()
+}
+fn frame_example_iv_n4_equation_jacobian(
+    inputs: &[f64],
+    solved: &[f64],
+    lambda: f64,
+) -> Result<EquationJacobian, JacobianError> {
+    affine_jacobian(
+        inputs,
+        solved,
+        lambda,
+        frame_example_iv_n4_entries::<Dual>,
+        frame_example_iv_n4_residuals::<Dual>,
+    )
 }
 /// Inputs of [`frame_example_iv_n4_batch`] for many designs, one slice per input (all the same length), SI units.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -3180,9 +3388,9 @@ pub fn frame_example_iv_printed_n4_flat(
 ) -> Result<Solution, KernelError> {
     Ok(frame_example_iv_printed_n4_core(&check_inputs::<28>(inputs)?))
 }
-/// The kernel for one design (`V = f64`) or a block of designs (`V = F64x2` …).
+/// The entries of A, b0, b1 and of the final row from the inputs.
 #[inline(always)]
-fn frame_example_iv_printed_n4_lanes<V: Lane>(p: &[V; 28]) -> AffineRoots<V, 4> {
+fn frame_example_iv_printed_n4_entries<V: Lane>(p: &[V; 28]) -> [V; 30] {
     let mut o = [V::splat(0.0); 30];
     let mut t = [V::splat(0.0); 24];
     o[2] = -(p[3]);
@@ -3253,6 +3461,12 @@ fn frame_example_iv_printed_n4_lanes<V: Lane>(p: &[V; 28]) -> AffineRoots<V, 4> 
     o[25] = p[10];
     o[27] = p[3];
     o[28] = p[9];
+    o
+}
+/// The kernel for one design (`V = f64`) or a block of designs (`V = F64x2` …).
+#[inline(always)]
+fn frame_example_iv_printed_n4_lanes<V: Lane>(p: &[V; 28]) -> AffineRoots<V, 4> {
+    let o = frame_example_iv_printed_n4_entries(p);
     let lu = lu_factor_4([
         [o[0], o[1], o[2], o[3]],
         [o[4], o[5], o[6], o[7]],
@@ -3309,6 +3523,19 @@ fn frame_example_iv_printed_n4_residuals<V: Lane>(
 }
 fn frame_example_iv_printed_n4_core(p: &[f64; 28]) -> Solution {
     frame_example_iv_printed_n4_lanes::<f64>(p).to_solution()
+}
+fn frame_example_iv_printed_n4_equation_jacobian(
+    inputs: &[f64],
+    solved: &[f64],
+    lambda: f64,
+) -> Result<EquationJacobian, JacobianError> {
+    affine_jacobian(
+        inputs,
+        solved,
+        lambda,
+        frame_example_iv_printed_n4_entries::<Dual>,
+        frame_example_iv_printed_n4_residuals::<Dual>,
+    )
 }
 /// Inputs of [`frame_example_iv_printed_n4_batch`] for many designs, one slice per input (all the same length), SI units.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -3531,9 +3758,9 @@ pub fn frame_example_iv_n3(input: &FrameExampleIvN3Input) -> Solution {
 pub fn frame_example_iv_n3_flat(inputs: &[f64]) -> Result<Solution, KernelError> {
     Ok(frame_example_iv_n3_core(&check_inputs::<22>(inputs)?))
 }
-/// The kernel for one design (`V = f64`) or a block of designs (`V = F64x2` …).
+/// The entries of A, b0, b1 and of the final row from the inputs.
 #[inline(always)]
-fn frame_example_iv_n3_lanes<V: Lane>(p: &[V; 22]) -> AffineRoots<V, 4> {
+fn frame_example_iv_n3_entries<V: Lane>(p: &[V; 22]) -> [V; 30] {
     let mut o = [V::splat(0.0); 30];
     o[2] = -(p[3]);
     o[3] = -(p[6]);
@@ -3588,6 +3815,12 @@ fn frame_example_iv_n3_lanes<V: Lane>(p: &[V; 22]) -> AffineRoots<V, 4> {
     o[25] = p[7];
     o[27] = p[3];
     o[28] = p[6];
+    o
+}
+/// The kernel for one design (`V = f64`) or a block of designs (`V = F64x2` …).
+#[inline(always)]
+fn frame_example_iv_n3_lanes<V: Lane>(p: &[V; 22]) -> AffineRoots<V, 4> {
+    let o = frame_example_iv_n3_entries(p);
     let lu = lu_factor_4([
         [o[0], o[1], o[2], o[3]],
         [o[4], o[5], o[6], o[7]],
@@ -3644,6 +3877,19 @@ fn frame_example_iv_n3_residuals<V: Lane>(
 }
 fn frame_example_iv_n3_core(p: &[f64; 22]) -> Solution {
     frame_example_iv_n3_lanes::<f64>(p).to_solution()
+}
+fn frame_example_iv_n3_equation_jacobian(
+    inputs: &[f64],
+    solved: &[f64],
+    lambda: f64,
+) -> Result<EquationJacobian, JacobianError> {
+    affine_jacobian(
+        inputs,
+        solved,
+        lambda,
+        frame_example_iv_n3_entries::<Dual>,
+        frame_example_iv_n3_residuals::<Dual>,
+    )
 }
 /// Inputs of [`frame_example_iv_n3_batch`] for many designs, one slice per input (all the same length), SI units.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -3874,11 +4120,16 @@ pub fn least_squares_example_iii_n4_flat(
 ) -> Result<Solution, KernelError> {
     Ok(least_squares_example_iii_n4_core(&check_inputs::<30>(inputs)?))
 }
-fn least_squares_example_iii_n4_core(p: &[f64; 30]) -> Solution {
-    let mut o = [0.0_f64; 59];
+/// The entries and the minimum-norm locations x0 + λ x1 of the normal equations at λ
+/// (`None`: a solve is singular).
+#[inline(always)]
+fn least_squares_example_iii_n4_affine<V: Lane<Mask = bool>>(
+    p: &[V; 30],
+) -> Option<([V; 59], [V; 7], [V; 7])> {
+    let mut o = [V::splat(0.0); 59];
     o[4] = p[20] * p[20];
     o[0] = p[22] * p[22];
-    o[4] = 1.0 + o[4];
+    o[4] = V::splat(1.0) + o[4];
     o[0] = o[0] + o[4];
     o[10] = -(p[22]);
     o[1] = p[21] * o[10];
@@ -3929,17 +4180,17 @@ fn least_squares_example_iii_n4_core(p: &[f64; 30]) -> Solution {
     o[45] = p[0] * p[12] * p[13];
     o[46] = p[13] * p[13];
     o[46] = p[0] * o[46];
-    o[47] = p[2] * p[13] * (-2.0);
-    o[50] = p[5] * (-2.0);
-    o[52] = p[8] * (-2.0);
-    o[54] = p[11] * (-2.0);
+    o[47] = p[2] * p[13] * V::splat(-2.0);
+    o[50] = p[5] * V::splat(-2.0);
+    o[52] = p[8] * V::splat(-2.0);
+    o[54] = p[11] * V::splat(-2.0);
     o[58] = -(p[17]);
     o[2] = p[20];
     o[3] = o[1];
     o[6] = o[5];
-    o[7] = 2.0;
+    o[7] = V::splat(2.0);
     o[8] = p[20];
-    o[9] = 2.0;
+    o[9] = V::splat(2.0);
     o[12] = p[18];
     o[13] = p[19];
     o[48] = p[1];
@@ -3950,14 +4201,19 @@ fn least_squares_example_iii_n4_core(p: &[f64; 30]) -> Solution {
     o[56] = p[6];
     o[57] = p[9];
     let mut g = [
-        [o[0], o[1], 0.0, o[2]],
-        [o[3], o[4], o[5], 0.0],
-        [0.0, o[6], o[7], 0.0],
-        [o[8], 0.0, 0.0, o[9]],
+        [o[0], o[1], V::splat(0.0), o[2]],
+        [o[3], o[4], o[5], V::splat(0.0)],
+        [V::splat(0.0), o[6], o[7], V::splat(0.0)],
+        [o[8], V::splat(0.0), V::splat(0.0), o[9]],
     ];
-    let mut h = [[0.0, o[10]], [0.0, o[11]], [0.0, o[12]], [0.0, o[13]]];
+    let mut h = [
+        [V::splat(0.0), o[10]],
+        [V::splat(0.0), o[11]],
+        [V::splat(0.0), o[12]],
+        [V::splat(0.0), o[13]],
+    ];
     if !solve_in_place(&mut g, &mut h) {
-        return Solution::singular(7);
+        return None;
     }
     let dg = [
         [o[14], o[15], o[16], o[17], o[18], o[19], o[20]],
@@ -3973,54 +4229,62 @@ fn least_squares_example_iii_n4_core(p: &[f64; 30]) -> Solution {
         [h[3][0] - o[45], h[3][1]],
     ];
     if !solve_in_place(&mut m, &mut w) {
-        return Solution::singular(7);
+        return None;
     }
-    let x0 = [
-        p[23]
-            * (dg[0][0] * w[0][0] + dg[1][0] * w[1][0] + dg[2][0] * w[2][0]
-                + dg[3][0] * w[3][0]),
-        p[24]
-            * (dg[0][1] * w[0][0] + dg[1][1] * w[1][0] + dg[2][1] * w[2][0]
-                + dg[3][1] * w[3][0]),
-        p[25]
-            * (dg[0][2] * w[0][0] + dg[1][2] * w[1][0] + dg[2][2] * w[2][0]
-                + dg[3][2] * w[3][0]),
-        p[26]
-            * (dg[0][3] * w[0][0] + dg[1][3] * w[1][0] + dg[2][3] * w[2][0]
-                + dg[3][3] * w[3][0]),
-        p[27]
-            * (dg[0][4] * w[0][0] + dg[1][4] * w[1][0] + dg[2][4] * w[2][0]
-                + dg[3][4] * w[3][0]),
-        p[28]
-            * (dg[0][5] * w[0][0] + dg[1][5] * w[1][0] + dg[2][5] * w[2][0]
-                + dg[3][5] * w[3][0]),
-        p[29]
-            * (dg[0][6] * w[0][0] + dg[1][6] * w[1][0] + dg[2][6] * w[2][0]
-                + dg[3][6] * w[3][0]),
-    ];
-    let x1 = [
-        p[23]
-            * (dg[0][0] * w[0][1] + dg[1][0] * w[1][1] + dg[2][0] * w[2][1]
-                + dg[3][0] * w[3][1]),
-        p[24]
-            * (dg[0][1] * w[0][1] + dg[1][1] * w[1][1] + dg[2][1] * w[2][1]
-                + dg[3][1] * w[3][1]),
-        p[25]
-            * (dg[0][2] * w[0][1] + dg[1][2] * w[1][1] + dg[2][2] * w[2][1]
-                + dg[3][2] * w[3][1]),
-        p[26]
-            * (dg[0][3] * w[0][1] + dg[1][3] * w[1][1] + dg[2][3] * w[2][1]
-                + dg[3][3] * w[3][1]),
-        p[27]
-            * (dg[0][4] * w[0][1] + dg[1][4] * w[1][1] + dg[2][4] * w[2][1]
-                + dg[3][4] * w[3][1]),
-        p[28]
-            * (dg[0][5] * w[0][1] + dg[1][5] * w[1][1] + dg[2][5] * w[2][1]
-                + dg[3][5] * w[3][1]),
-        p[29]
-            * (dg[0][6] * w[0][1] + dg[1][6] * w[1][1] + dg[2][6] * w[2][1]
-                + dg[3][6] * w[3][1]),
-    ];
+    Some((
+        o,
+        [
+            p[23]
+                * (dg[0][0] * w[0][0] + dg[1][0] * w[1][0] + dg[2][0] * w[2][0]
+                    + dg[3][0] * w[3][0]),
+            p[24]
+                * (dg[0][1] * w[0][0] + dg[1][1] * w[1][0] + dg[2][1] * w[2][0]
+                    + dg[3][1] * w[3][0]),
+            p[25]
+                * (dg[0][2] * w[0][0] + dg[1][2] * w[1][0] + dg[2][2] * w[2][0]
+                    + dg[3][2] * w[3][0]),
+            p[26]
+                * (dg[0][3] * w[0][0] + dg[1][3] * w[1][0] + dg[2][3] * w[2][0]
+                    + dg[3][3] * w[3][0]),
+            p[27]
+                * (dg[0][4] * w[0][0] + dg[1][4] * w[1][0] + dg[2][4] * w[2][0]
+                    + dg[3][4] * w[3][0]),
+            p[28]
+                * (dg[0][5] * w[0][0] + dg[1][5] * w[1][0] + dg[2][5] * w[2][0]
+                    + dg[3][5] * w[3][0]),
+            p[29]
+                * (dg[0][6] * w[0][0] + dg[1][6] * w[1][0] + dg[2][6] * w[2][0]
+                    + dg[3][6] * w[3][0]),
+        ],
+        [
+            p[23]
+                * (dg[0][0] * w[0][1] + dg[1][0] * w[1][1] + dg[2][0] * w[2][1]
+                    + dg[3][0] * w[3][1]),
+            p[24]
+                * (dg[0][1] * w[0][1] + dg[1][1] * w[1][1] + dg[2][1] * w[2][1]
+                    + dg[3][1] * w[3][1]),
+            p[25]
+                * (dg[0][2] * w[0][1] + dg[1][2] * w[1][1] + dg[2][2] * w[2][1]
+                    + dg[3][2] * w[3][1]),
+            p[26]
+                * (dg[0][3] * w[0][1] + dg[1][3] * w[1][1] + dg[2][3] * w[2][1]
+                    + dg[3][3] * w[3][1]),
+            p[27]
+                * (dg[0][4] * w[0][1] + dg[1][4] * w[1][1] + dg[2][4] * w[2][1]
+                    + dg[3][4] * w[3][1]),
+            p[28]
+                * (dg[0][5] * w[0][1] + dg[1][5] * w[1][1] + dg[2][5] * w[2][1]
+                    + dg[3][5] * w[3][1]),
+            p[29]
+                * (dg[0][6] * w[0][1] + dg[1][6] * w[1][1] + dg[2][6] * w[2][1]
+                    + dg[3][6] * w[3][1]),
+        ],
+    ))
+}
+fn least_squares_example_iii_n4_core(p: &[f64; 30]) -> Solution {
+    let Some((o, x0, x1)) = least_squares_example_iii_n4_affine::<f64>(p) else {
+        return Solution::singular(7);
+    };
     let qa = o[48] * x1[0] * x1[0] + o[49] * x1[1] * x1[1] + o[50] * x1[1] * x1[4]
         + o[51] * x1[2] * x1[2] + o[52] * x1[2] * x1[5] + o[53] * x1[3] * x1[3]
         + o[54] * x1[3] * x1[6] + o[55] * x1[4] * x1[4] + o[56] * x1[5] * x1[5]
@@ -4036,6 +4300,27 @@ fn least_squares_example_iii_n4_core(p: &[f64; 30]) -> Solution {
         + o[53] * x0[3] * x0[3] + o[54] * x0[3] * x0[6] + o[55] * x0[4] * x0[4]
         + o[56] * x0[5] * x0[5] + o[57] * x0[6] * x0[6];
     Solution::from_affine(qa, qb, qc, &x0, &x1)
+}
+/// (17d) at (x, λ), from the entries `o`.
+#[inline(always)]
+fn least_squares_example_iii_n4_final_row<V: Lane>(o: &[V; 59], x: &[V; 7], l: V) -> V {
+    o[46] + o[47] * x[0] + o[48] * x[0] * x[0] + o[49] * x[1] * x[1]
+        + o[50] * x[1] * x[4] + o[51] * x[2] * x[2] + o[52] * x[2] * x[5]
+        + o[53] * x[3] * x[3] + o[54] * x[3] * x[6] + o[55] * x[4] * x[4]
+        + o[56] * x[5] * x[5] + o[57] * x[6] * x[6] + o[58] * l
+}
+fn least_squares_example_iii_n4_equation_jacobian(
+    inputs: &[f64],
+    solved: &[f64],
+    lambda: f64,
+) -> Result<EquationJacobian, JacobianError> {
+    least_squares_jacobian(
+        inputs,
+        solved,
+        lambda,
+        least_squares_example_iii_n4_affine::<Dual>,
+        least_squares_example_iii_n4_final_row::<Dual>,
+    )
 }
 /// Null-space basis of the normal equations of [`least_squares_example_iii_n4`] in the solved locations.
 pub fn least_squares_example_iii_n4_null_space(
@@ -4210,11 +4495,16 @@ pub fn least_squares_example_iii_n3_flat(
 ) -> Result<Solution, KernelError> {
     Ok(least_squares_example_iii_n3_core(&check_inputs::<24>(inputs)?))
 }
-fn least_squares_example_iii_n3_core(p: &[f64; 24]) -> Solution {
-    let mut o = [0.0_f64; 48];
+/// The entries and the minimum-norm locations x0 + λ x1 of the normal equations at λ
+/// (`None`: a solve is singular).
+#[inline(always)]
+fn least_squares_example_iii_n3_affine<V: Lane<Mask = bool>>(
+    p: &[V; 24],
+) -> Option<([V; 48], [V; 5], [V; 5])> {
+    let mut o = [V::splat(0.0); 48];
     o[4] = p[16] * p[16];
     o[0] = p[18] * p[18];
-    o[4] = 1.0 + o[4];
+    o[4] = V::splat(1.0) + o[4];
     o[0] = o[0] + o[4];
     o[10] = -(p[18]);
     o[1] = p[17] * o[10];
@@ -4255,16 +4545,16 @@ fn least_squares_example_iii_n3_core(p: &[f64; 24]) -> Solution {
     o[37] = p[0] * p[9] * p[10];
     o[38] = p[10] * p[10];
     o[38] = p[0] * o[38];
-    o[39] = p[2] * p[10] * (-2.0);
-    o[42] = p[5] * (-2.0);
-    o[44] = p[8] * (-2.0);
+    o[39] = p[2] * p[10] * V::splat(-2.0);
+    o[42] = p[5] * V::splat(-2.0);
+    o[44] = p[8] * V::splat(-2.0);
     o[47] = -(p[13]);
     o[2] = p[16];
     o[3] = o[1];
     o[6] = o[5];
-    o[7] = 2.0;
+    o[7] = V::splat(2.0);
     o[8] = p[16];
-    o[9] = 2.0;
+    o[9] = V::splat(2.0);
     o[12] = p[14];
     o[13] = p[15];
     o[40] = p[1];
@@ -4273,14 +4563,19 @@ fn least_squares_example_iii_n3_core(p: &[f64; 24]) -> Solution {
     o[45] = p[3];
     o[46] = p[6];
     let mut g = [
-        [o[0], o[1], 0.0, o[2]],
-        [o[3], o[4], o[5], 0.0],
-        [0.0, o[6], o[7], 0.0],
-        [o[8], 0.0, 0.0, o[9]],
+        [o[0], o[1], V::splat(0.0), o[2]],
+        [o[3], o[4], o[5], V::splat(0.0)],
+        [V::splat(0.0), o[6], o[7], V::splat(0.0)],
+        [o[8], V::splat(0.0), V::splat(0.0), o[9]],
     ];
-    let mut h = [[0.0, o[10]], [0.0, o[11]], [0.0, o[12]], [0.0, o[13]]];
+    let mut h = [
+        [V::splat(0.0), o[10]],
+        [V::splat(0.0), o[11]],
+        [V::splat(0.0), o[12]],
+        [V::splat(0.0), o[13]],
+    ];
     if !solve_in_place(&mut g, &mut h) {
-        return Solution::singular(5);
+        return None;
     }
     let dg = [
         [o[14], o[15], o[16], o[17], o[18]],
@@ -4296,42 +4591,50 @@ fn least_squares_example_iii_n3_core(p: &[f64; 24]) -> Solution {
         [h[3][0] - o[37], h[3][1]],
     ];
     if !solve_in_place(&mut m, &mut w) {
-        return Solution::singular(5);
+        return None;
     }
-    let x0 = [
-        p[19]
-            * (dg[0][0] * w[0][0] + dg[1][0] * w[1][0] + dg[2][0] * w[2][0]
-                + dg[3][0] * w[3][0]),
-        p[20]
-            * (dg[0][1] * w[0][0] + dg[1][1] * w[1][0] + dg[2][1] * w[2][0]
-                + dg[3][1] * w[3][0]),
-        p[21]
-            * (dg[0][2] * w[0][0] + dg[1][2] * w[1][0] + dg[2][2] * w[2][0]
-                + dg[3][2] * w[3][0]),
-        p[22]
-            * (dg[0][3] * w[0][0] + dg[1][3] * w[1][0] + dg[2][3] * w[2][0]
-                + dg[3][3] * w[3][0]),
-        p[23]
-            * (dg[0][4] * w[0][0] + dg[1][4] * w[1][0] + dg[2][4] * w[2][0]
-                + dg[3][4] * w[3][0]),
-    ];
-    let x1 = [
-        p[19]
-            * (dg[0][0] * w[0][1] + dg[1][0] * w[1][1] + dg[2][0] * w[2][1]
-                + dg[3][0] * w[3][1]),
-        p[20]
-            * (dg[0][1] * w[0][1] + dg[1][1] * w[1][1] + dg[2][1] * w[2][1]
-                + dg[3][1] * w[3][1]),
-        p[21]
-            * (dg[0][2] * w[0][1] + dg[1][2] * w[1][1] + dg[2][2] * w[2][1]
-                + dg[3][2] * w[3][1]),
-        p[22]
-            * (dg[0][3] * w[0][1] + dg[1][3] * w[1][1] + dg[2][3] * w[2][1]
-                + dg[3][3] * w[3][1]),
-        p[23]
-            * (dg[0][4] * w[0][1] + dg[1][4] * w[1][1] + dg[2][4] * w[2][1]
-                + dg[3][4] * w[3][1]),
-    ];
+    Some((
+        o,
+        [
+            p[19]
+                * (dg[0][0] * w[0][0] + dg[1][0] * w[1][0] + dg[2][0] * w[2][0]
+                    + dg[3][0] * w[3][0]),
+            p[20]
+                * (dg[0][1] * w[0][0] + dg[1][1] * w[1][0] + dg[2][1] * w[2][0]
+                    + dg[3][1] * w[3][0]),
+            p[21]
+                * (dg[0][2] * w[0][0] + dg[1][2] * w[1][0] + dg[2][2] * w[2][0]
+                    + dg[3][2] * w[3][0]),
+            p[22]
+                * (dg[0][3] * w[0][0] + dg[1][3] * w[1][0] + dg[2][3] * w[2][0]
+                    + dg[3][3] * w[3][0]),
+            p[23]
+                * (dg[0][4] * w[0][0] + dg[1][4] * w[1][0] + dg[2][4] * w[2][0]
+                    + dg[3][4] * w[3][0]),
+        ],
+        [
+            p[19]
+                * (dg[0][0] * w[0][1] + dg[1][0] * w[1][1] + dg[2][0] * w[2][1]
+                    + dg[3][0] * w[3][1]),
+            p[20]
+                * (dg[0][1] * w[0][1] + dg[1][1] * w[1][1] + dg[2][1] * w[2][1]
+                    + dg[3][1] * w[3][1]),
+            p[21]
+                * (dg[0][2] * w[0][1] + dg[1][2] * w[1][1] + dg[2][2] * w[2][1]
+                    + dg[3][2] * w[3][1]),
+            p[22]
+                * (dg[0][3] * w[0][1] + dg[1][3] * w[1][1] + dg[2][3] * w[2][1]
+                    + dg[3][3] * w[3][1]),
+            p[23]
+                * (dg[0][4] * w[0][1] + dg[1][4] * w[1][1] + dg[2][4] * w[2][1]
+                    + dg[3][4] * w[3][1]),
+        ],
+    ))
+}
+fn least_squares_example_iii_n3_core(p: &[f64; 24]) -> Solution {
+    let Some((o, x0, x1)) = least_squares_example_iii_n3_affine::<f64>(p) else {
+        return Solution::singular(5);
+    };
     let qa = o[40] * x1[0] * x1[0] + o[41] * x1[1] * x1[1] + o[42] * x1[1] * x1[3]
         + o[43] * x1[2] * x1[2] + o[44] * x1[2] * x1[4] + o[45] * x1[3] * x1[3]
         + o[46] * x1[4] * x1[4];
@@ -4343,6 +4646,26 @@ fn least_squares_example_iii_n3_core(p: &[f64; 24]) -> Solution {
         + o[42] * x0[1] * x0[3] + o[43] * x0[2] * x0[2] + o[44] * x0[2] * x0[4]
         + o[45] * x0[3] * x0[3] + o[46] * x0[4] * x0[4];
     Solution::from_affine(qa, qb, qc, &x0, &x1)
+}
+/// (17d) at (x, λ), from the entries `o`.
+#[inline(always)]
+fn least_squares_example_iii_n3_final_row<V: Lane>(o: &[V; 48], x: &[V; 5], l: V) -> V {
+    o[38] + o[39] * x[0] + o[40] * x[0] * x[0] + o[41] * x[1] * x[1]
+        + o[42] * x[1] * x[3] + o[43] * x[2] * x[2] + o[44] * x[2] * x[4]
+        + o[45] * x[3] * x[3] + o[46] * x[4] * x[4] + o[47] * l
+}
+fn least_squares_example_iii_n3_equation_jacobian(
+    inputs: &[f64],
+    solved: &[f64],
+    lambda: f64,
+) -> Result<EquationJacobian, JacobianError> {
+    least_squares_jacobian(
+        inputs,
+        solved,
+        lambda,
+        least_squares_example_iii_n3_affine::<Dual>,
+        least_squares_example_iii_n3_final_row::<Dual>,
+    )
 }
 /// Null-space basis of the normal equations of [`least_squares_example_iii_n3`] in the solved locations.
 pub fn least_squares_example_iii_n3_null_space(
@@ -4699,9 +5022,10 @@ fn cond_i_general_plane_n4_pivoted(
     let raw = cond_i_general_plane_n4_coefficients(&p);
     Ok(solve_template(&COND_I_GENERAL_PLANE_N4_TABLES, &p, &raw, true))
 }
-fn cond_i_general_plane_n4_coefficients(p: &[f64; 30]) -> [f64; 51] {
-    let mut o = [0.0_f64; 51];
-    let mut t = [0.0_f64; 31];
+#[inline(always)]
+fn cond_i_general_plane_n4_coefficients<V: Lane>(p: &[V; 30]) -> [V; 51] {
+    let mut o = [V::splat(0.0); 51];
+    let mut t = [V::splat(0.0); 31];
     o[45] = p[13] * p[24];
     t[1] = p[2] * p[21];
     o[48] = p[12] * p[25];
@@ -4730,14 +5054,14 @@ fn cond_i_general_plane_n4_coefficients(p: &[f64; 30]) -> [f64; 51] {
     o[21] = p[0] * o[21];
     o[24] = p[25] * p[25];
     o[24] = p[10] * o[24];
-    o[19] = (-2.0) * o[19];
+    o[19] = V::splat(-2.0) * o[19];
     o[18] = o[18] + o[19];
     o[19] = p[24] * o[18];
     o[18] = o[21] + o[24] + o[19];
     o[19] = -(p[27]);
-    o[21] = p[19] * (-2.0);
-    o[24] = p[9] * (-2.0);
-    o[26] = (-2.0) * o[26];
+    o[21] = p[19] * V::splat(-2.0);
+    o[24] = p[9] * V::splat(-2.0);
+    o[26] = V::splat(-2.0) * o[26];
     o[28] = -(t[1]);
     t[20] = p[4] * p[20];
     o[28] = o[28] + t[20];
@@ -4799,6 +5123,20 @@ fn cond_i_general_plane_n4_coefficients(p: &[f64; 30]) -> [f64; 51] {
     o[46] = o[34];
     o[47] = p[7];
     o
+}
+fn cond_i_general_plane_n4_equation_jacobian(
+    inputs: &[f64],
+    solved: &[f64],
+    lambda: f64,
+) -> Result<EquationJacobian, JacobianError> {
+    template_jacobian(
+        inputs,
+        solved,
+        lambda,
+        6,
+        cond_i_general_plane_n4_coefficients::<Dual>,
+        cond_i_general_plane_n4_residuals,
+    )
 }
 /// The elimination in the pivot order fixed at gen time: the reducible monomials in the
 /// basis into `tr`, and the smallest pivot ratio (`Err` when a pivot is too small).
@@ -14488,8 +14826,9 @@ fn cond_i_general_plane_n3_pivoted(
     let raw = cond_i_general_plane_n3_coefficients(&p);
     Ok(solve_template(&COND_I_GENERAL_PLANE_N3_TABLES, &p, &raw, true))
 }
-fn cond_i_general_plane_n3_coefficients(p: &[f64; 22]) -> [f64; 51] {
-    let mut o = [0.0_f64; 51];
+#[inline(always)]
+fn cond_i_general_plane_n3_coefficients<V: Lane>(p: &[V; 22]) -> [V; 51] {
+    let mut o = [V::splat(0.0); 51];
     o[12] = -(p[16]);
     o[0] = p[2] * o[12];
     o[1] = -(p[12]);
@@ -14503,9 +14842,9 @@ fn cond_i_general_plane_n3_coefficients(p: &[f64; 22]) -> [f64; 51] {
     o[18] = p[16] * p[16];
     o[18] = p[0] * o[18];
     o[19] = -(p[19]);
-    o[21] = p[14] * (-2.0);
-    o[24] = p[9] * (-2.0);
-    o[26] = p[4] * p[16] * (-2.0);
+    o[21] = p[14] * V::splat(-2.0);
+    o[24] = p[9] * V::splat(-2.0);
+    o[26] = p[4] * p[16] * V::splat(-2.0);
     o[49] = p[4] * p[15];
     o[28] = o[0] + o[49];
     o[28] = p[16] * o[28];
@@ -14551,6 +14890,20 @@ fn cond_i_general_plane_n3_coefficients(p: &[f64; 22]) -> [f64; 51] {
     o[46] = o[34];
     o[47] = p[7];
     o
+}
+fn cond_i_general_plane_n3_equation_jacobian(
+    inputs: &[f64],
+    solved: &[f64],
+    lambda: f64,
+) -> Result<EquationJacobian, JacobianError> {
+    template_jacobian(
+        inputs,
+        solved,
+        lambda,
+        6,
+        cond_i_general_plane_n3_coefficients::<Dual>,
+        cond_i_general_plane_n3_residuals,
+    )
 }
 /// The elimination in the pivot order fixed at gen time: the reducible monomials in the
 /// basis into `tr`, and the smallest pivot ratio (`Err` when a pivot is too small).
@@ -24240,9 +24593,10 @@ fn cond_i_stiffness_m2_m4_n4_pivoted(
     let raw = cond_i_stiffness_m2_m4_n4_coefficients(&p);
     Ok(solve_template(&COND_I_STIFFNESS_M2_M4_N4_TABLES, &p, &raw, true))
 }
-fn cond_i_stiffness_m2_m4_n4_coefficients(p: &[f64; 33]) -> [f64; 28] {
-    let mut o = [0.0_f64; 28];
-    let mut t = [0.0_f64; 31];
+#[inline(always)]
+fn cond_i_stiffness_m2_m4_n4_coefficients<V: Lane>(p: &[V; 33]) -> [V; 28] {
+    let mut o = [V::splat(0.0); 28];
+    let mut t = [V::splat(0.0); 31];
     o[0] = p[2] * p[19];
     t[1] = p[11] * p[25];
     o[25] = p[0] * p[20];
@@ -24285,17 +24639,17 @@ fn cond_i_stiffness_m2_m4_n4_coefficients(p: &[f64; 33]) -> [f64; 28] {
     o[9] = o[27] + o[9];
     o[26] = p[20] * p[20];
     o[26] = p[0] * o[26];
-    o[12] = (-2.0) * o[20];
+    o[12] = V::splat(-2.0) * o[20];
     o[11] = o[11] + o[12];
     o[12] = p[19] * o[11];
     o[11] = p[25] * p[25];
     o[11] = p[10] * o[11];
-    o[13] = (-2.0) * t[1];
+    o[13] = V::splat(-2.0) * t[1];
     o[10] = o[10] + o[13];
     o[13] = p[26] * o[10];
     o[10] = o[26] + o[12] + o[11] + o[13];
     o[11] = -(p[30]);
-    o[26] = p[29] * (-2.0);
+    o[26] = p[29] * V::splat(-2.0);
     o[12] = p[17] * o[26];
     o[13] = o[18] + o[12];
     o[12] = p[28] * o[13];
@@ -24307,7 +24661,7 @@ fn cond_i_stiffness_m2_m4_n4_coefficients(p: &[f64; 33]) -> [f64; 28] {
     o[14] = p[28] * o[26];
     o[26] = p[12] * o[13];
     o[13] = o[14] + o[26];
-    o[26] = p[23] * (-2.0);
+    o[26] = p[23] * V::splat(-2.0);
     o[14] = p[8] * o[26];
     o[14] = o[24] + o[14];
     o[14] = p[22] * o[14];
@@ -24370,6 +24724,20 @@ fn cond_i_stiffness_m2_m4_n4_coefficients(p: &[f64; 33]) -> [f64; 28] {
     o[17] = p[31];
     o[23] = p[32];
     o
+}
+fn cond_i_stiffness_m2_m4_n4_equation_jacobian(
+    inputs: &[f64],
+    solved: &[f64],
+    lambda: f64,
+) -> Result<EquationJacobian, JacobianError> {
+    template_jacobian(
+        inputs,
+        solved,
+        lambda,
+        5,
+        cond_i_stiffness_m2_m4_n4_coefficients::<Dual>,
+        cond_i_stiffness_m2_m4_n4_residuals,
+    )
 }
 /// The elimination in the pivot order fixed at gen time: the reducible monomials in the
 /// basis into `tr`, and the smallest pivot ratio (`Err` when a pivot is too small).
@@ -24811,9 +25179,12 @@ fn cond_i_general_plane_stiffness_m2_m4_n4_pivoted(
     let raw = cond_i_general_plane_stiffness_m2_m4_n4_coefficients(&p);
     Ok(solve_template(&COND_I_GENERAL_PLANE_STIFFNESS_M2_M4_N4_TABLES, &p, &raw, true))
 }
-fn cond_i_general_plane_stiffness_m2_m4_n4_coefficients(p: &[f64; 56]) -> [f64; 39] {
-    let mut o = [0.0_f64; 39];
-    let mut t = [0.0_f64; 52];
+#[inline(always)]
+fn cond_i_general_plane_stiffness_m2_m4_n4_coefficients<V: Lane>(
+    p: &[V; 56],
+) -> [V; 39] {
+    let mut o = [V::splat(0.0); 39];
+    let mut t = [V::splat(0.0); 52];
     t[0] = p[3] * p[42];
     o[34] = p[23] * p[48];
     o[18] = p[25] * p[51];
@@ -24892,22 +25263,22 @@ fn cond_i_general_plane_stiffness_m2_m4_n4_coefficients(p: &[f64; 56]) -> [f64; 
     o[17] = o[28] + o[17];
     o[27] = p[43] * p[43];
     o[27] = p[0] * o[27];
-    o[24] = (-2.0) * o[24];
+    o[24] = V::splat(-2.0) * o[24];
     o[19] = o[19] + o[24];
     o[24] = p[42] * o[19];
     o[19] = p[49] * p[49];
     o[19] = p[20] * o[19];
-    o[25] = (-2.0) * o[25];
+    o[25] = V::splat(-2.0) * o[25];
     t[31] = t[31] + o[25];
     o[25] = p[48] * t[31];
-    t[31] = (-2.0) * o[21];
+    t[31] = V::splat(-2.0) * o[21];
     o[21] = o[18] + t[31];
     o[18] = p[51] * o[21];
     t[31] = p[52] * p[52];
     o[21] = p[25] * p[26] * t[31];
     o[18] = o[27] + o[24] + o[19] + o[25] + o[18] + o[21];
     o[19] = -(p[53]);
-    o[24] = p[52] * (-2.0);
+    o[24] = p[52] * V::splat(-2.0);
     o[25] = p[40] * o[24];
     o[21] = o[20] + o[25];
     o[27] = p[51] * o[21];
@@ -24918,7 +25289,7 @@ fn cond_i_general_plane_stiffness_m2_m4_n4_coefficients(p: &[f64; 56]) -> [f64; 
     o[27] = p[51] * o[25];
     o[24] = p[31] * t[31];
     o[21] = o[27] + o[24];
-    t[38] = p[46] * (-2.0);
+    t[38] = p[46] * V::splat(-2.0);
     o[25] = p[19] * t[38];
     t[31] = o[22] + o[25];
     o[24] = p[45] * t[31];
@@ -25054,6 +25425,20 @@ fn cond_i_general_plane_stiffness_m2_m4_n4_coefficients(p: &[f64; 56]) -> [f64; 
     o[26] = p[54];
     o[33] = p[55];
     o
+}
+fn cond_i_general_plane_stiffness_m2_m4_n4_equation_jacobian(
+    inputs: &[f64],
+    solved: &[f64],
+    lambda: f64,
+) -> Result<EquationJacobian, JacobianError> {
+    template_jacobian(
+        inputs,
+        solved,
+        lambda,
+        6,
+        cond_i_general_plane_stiffness_m2_m4_n4_coefficients::<Dual>,
+        cond_i_general_plane_stiffness_m2_m4_n4_residuals,
+    )
 }
 /// The elimination in the pivot order fixed at gen time: the reducible monomials in the
 /// basis into `tr`, and the smallest pivot ratio (`Err` when a pivot is too small).
@@ -25656,9 +26041,10 @@ fn cond_i_mixed_stiffness_location_n4_pivoted(
     let raw = cond_i_mixed_stiffness_location_n4_coefficients(&p);
     Ok(solve_template(&COND_I_MIXED_STIFFNESS_LOCATION_N4_TABLES, &p, &raw, true))
 }
-fn cond_i_mixed_stiffness_location_n4_coefficients(p: &[f64; 28]) -> [f64; 29] {
-    let mut o = [0.0_f64; 29];
-    let mut t = [0.0_f64; 25];
+#[inline(always)]
+fn cond_i_mixed_stiffness_location_n4_coefficients<V: Lane>(p: &[V; 28]) -> [V; 29] {
+    let mut o = [V::splat(0.0); 29];
+    let mut t = [V::splat(0.0); 25];
     o[0] = p[2] * p[16];
     o[1] = p[8] * p[20];
     o[23] = p[0] * p[17];
@@ -25690,17 +26076,17 @@ fn cond_i_mixed_stiffness_location_n4_coefficients(p: &[f64; 28]) -> [f64; 29] {
     o[8] = -(p[5]);
     o[15] = p[17] * p[17];
     o[15] = p[0] * o[15];
-    o[12] = (-2.0) * t[9];
+    o[12] = V::splat(-2.0) * t[9];
     o[11] = o[11] + o[12];
     o[12] = p[16] * o[11];
     o[11] = p[21] * p[21];
     o[11] = p[6] * o[11];
-    o[13] = (-2.0) * t[10];
+    o[13] = V::splat(-2.0) * t[10];
     o[10] = o[10] + o[13];
     o[13] = p[20] * o[10];
     o[10] = o[15] + o[12] + o[11] + o[13];
     o[11] = -(p[25]);
-    o[15] = p[24] * (-2.0);
+    o[15] = p[24] * V::splat(-2.0);
     o[12] = p[14] * o[15];
     o[13] = o[19] + o[12];
     o[12] = p[23] * o[13];
@@ -25712,7 +26098,7 @@ fn cond_i_mixed_stiffness_location_n4_coefficients(p: &[f64; 28]) -> [f64; 29] {
     o[22] = p[23] * o[15];
     o[15] = p[9] * o[13];
     o[13] = o[22] + o[15];
-    o[15] = p[5] * (-2.0);
+    o[15] = p[5] * V::splat(-2.0);
     o[22] = p[15] * t[9];
     t[9] = p[19] * t[10];
     t[10] = p[15] * p[16];
@@ -25757,6 +26143,20 @@ fn cond_i_mixed_stiffness_location_n4_coefficients(p: &[f64; 28]) -> [f64; 29] {
     o[24] = p[27];
     o[28] = o[21];
     o
+}
+fn cond_i_mixed_stiffness_location_n4_equation_jacobian(
+    inputs: &[f64],
+    solved: &[f64],
+    lambda: f64,
+) -> Result<EquationJacobian, JacobianError> {
+    template_jacobian(
+        inputs,
+        solved,
+        lambda,
+        5,
+        cond_i_mixed_stiffness_location_n4_coefficients::<Dual>,
+        cond_i_mixed_stiffness_location_n4_residuals,
+    )
 }
 /// The elimination in the pivot order fixed at gen time: the reducible monomials in the
 /// basis into `tr`, and the smallest pivot ratio (`Err` when a pivot is too small).
@@ -27099,9 +27499,10 @@ fn cond_i_same_mount_x_and_y_n4_pivoted(
     let raw = cond_i_same_mount_x_and_y_n4_coefficients(&p);
     Ok(solve_template(&COND_I_SAME_MOUNT_X_AND_Y_N4_TABLES, &p, &raw, true))
 }
-fn cond_i_same_mount_x_and_y_n4_coefficients(p: &[f64; 23]) -> [f64; 27] {
-    let mut o = [0.0_f64; 27];
-    let mut t = [0.0_f64; 20];
+#[inline(always)]
+fn cond_i_same_mount_x_and_y_n4_coefficients<V: Lane>(p: &[V; 23]) -> [V; 27] {
+    let mut o = [V::splat(0.0); 27];
+    let mut t = [V::splat(0.0); 20];
     o[0] = p[2] * p[13];
     o[24] = p[8] * p[17];
     o[21] = p[0] * p[14];
@@ -27122,20 +27523,20 @@ fn cond_i_same_mount_x_and_y_n4_coefficients(p: &[f64; 23]) -> [f64; 27] {
     o[6] = -(p[11]);
     o[11] = p[14] * p[14];
     o[11] = p[0] * o[11];
-    o[13] = (-2.0) * t[8];
+    o[13] = V::splat(-2.0) * t[8];
     o[9] = o[9] + o[13];
     o[13] = p[13] * o[9];
     o[9] = p[15] * p[15];
     o[9] = p[3] * o[9];
     o[17] = p[17] * p[17];
     o[17] = p[7] * o[17];
-    o[25] = (-2.0) * o[24];
+    o[25] = V::splat(-2.0) * o[24];
     o[8] = o[8] + o[25];
     o[25] = p[18] * o[8];
     o[8] = o[11] + o[13] + o[9] + o[17] + o[25];
     o[9] = -(p[20]);
-    o[11] = p[11] * (-2.0);
-    o[13] = (-2.0) * o[19];
+    o[11] = p[11] * V::splat(-2.0);
+    o[13] = V::splat(-2.0) * o[19];
     o[17] = p[12] * t[8];
     o[25] = p[16] * p[18];
     t[8] = p[8] * o[25];
@@ -27170,6 +27571,20 @@ fn cond_i_same_mount_x_and_y_n4_coefficients(p: &[f64; 23]) -> [f64; 27] {
     o[23] = o[18];
     o[26] = p[5];
     o
+}
+fn cond_i_same_mount_x_and_y_n4_equation_jacobian(
+    inputs: &[f64],
+    solved: &[f64],
+    lambda: f64,
+) -> Result<EquationJacobian, JacobianError> {
+    template_jacobian(
+        inputs,
+        solved,
+        lambda,
+        5,
+        cond_i_same_mount_x_and_y_n4_coefficients::<Dual>,
+        cond_i_same_mount_x_and_y_n4_residuals,
+    )
 }
 /// The elimination in the pivot order fixed at gen time: the reducible monomials in the
 /// basis into `tr`, and the smallest pivot ratio (`Err` when a pivot is too small).
@@ -28751,9 +29166,10 @@ fn cond_i_general_plane_n5_pivoted(
     let raw = cond_i_general_plane_n5_coefficients(&p);
     Ok(solve_template(&COND_I_GENERAL_PLANE_N5_TABLES, &p, &raw, true))
 }
-fn cond_i_general_plane_n5_coefficients(p: &[f64; 38]) -> [f64; 51] {
-    let mut o = [0.0_f64; 51];
-    let mut t = [0.0_f64; 35];
+#[inline(always)]
+fn cond_i_general_plane_n5_coefficients<V: Lane>(p: &[V; 38]) -> [V; 51] {
+    let mut o = [V::splat(0.0); 51];
+    let mut t = [V::splat(0.0); 35];
     o[49] = p[13] * p[29];
     o[28] = p[23] * p[33];
     t[2] = p[2] * p[26];
@@ -28788,19 +29204,19 @@ fn cond_i_general_plane_n5_coefficients(p: &[f64; 38]) -> [f64; 51] {
     o[19] = p[0] * o[19];
     o[21] = p[30] * p[30];
     o[21] = p[10] * o[21];
-    o[18] = (-2.0) * o[18];
+    o[18] = V::splat(-2.0) * o[18];
     o[41] = o[41] + o[18];
     o[18] = p[29] * o[41];
     o[41] = p[33] * p[33];
     o[24] = p[21] * o[41];
-    o[26] = (-2.0) * o[44];
+    o[26] = V::splat(-2.0) * o[44];
     o[26] = o[45] + o[26];
     o[26] = p[34] * o[26];
     o[18] = o[19] + o[21] + o[18] + o[24] + o[26];
     o[19] = -(p[35]);
-    o[21] = p[19] * (-2.0);
-    o[24] = p[9] * (-2.0);
-    o[26] = (-2.0) * t[17];
+    o[21] = p[19] * V::splat(-2.0);
+    o[24] = p[9] * V::splat(-2.0);
+    o[26] = V::splat(-2.0) * t[17];
     t[17] = -(t[2]);
     t[27] = p[4] * p[25];
     t[17] = t[17] + t[27];
@@ -28873,6 +29289,20 @@ fn cond_i_general_plane_n5_coefficients(p: &[f64; 38]) -> [f64; 51] {
     o[46] = o[34];
     o[47] = p[7];
     o
+}
+fn cond_i_general_plane_n5_equation_jacobian(
+    inputs: &[f64],
+    solved: &[f64],
+    lambda: f64,
+) -> Result<EquationJacobian, JacobianError> {
+    template_jacobian(
+        inputs,
+        solved,
+        lambda,
+        6,
+        cond_i_general_plane_n5_coefficients::<Dual>,
+        cond_i_general_plane_n5_residuals,
+    )
 }
 /// The elimination in the pivot order fixed at gen time: the reducible monomials in the
 /// basis into `tr`, and the smallest pivot ratio (`Err` when a pivot is too small).
@@ -39080,43 +39510,50 @@ fn check_inputs<const N: usize>(inputs: &[f64]) -> Result<[f64; N], KernelError>
 
 /// Solves A X = B in place (X overwrites B) for a fixed-size system: row and column
 /// equilibration, then Gaussian elimination with partial pivoting. Returns false when A is
-/// singular to working precision.
-fn solve_in_place<const N: usize, const M: usize>(
-    a: &mut [[f64; N]; N],
-    b: &mut [[f64; M]; N],
+/// singular to working precision. Generic so that the least-squares kernels' sensitivities run
+/// the same solve in forward mode ([`Dual`]); for `f64` the operations are those of a plain loop.
+fn solve_in_place<V: Lane<Mask = bool>, const N: usize, const M: usize>(
+    a: &mut [[V; N]; N],
+    b: &mut [[V; M]; N],
 ) -> bool {
+    let zero = V::splat(0.0);
+    // max(m, |v|), ignoring a NaN v as f64::max does.
+    let larger = |m: V, v: V| {
+        let v = v.abs();
+        if v.gt(m) { v } else { m }
+    };
     for i in 0..N {
-        let s = a[i].iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-        if !(s > 0.0) {
+        let s = a[i].iter().fold(zero, |m, v| larger(m, *v));
+        if !s.gt(zero) {
             return false;
         }
-        let inv = 1.0 / s;
+        let inv = V::splat(1.0) / s;
         for v in a[i].iter_mut() {
-            *v *= inv;
+            *v = *v * inv;
         }
         for v in b[i].iter_mut() {
-            *v *= inv;
+            *v = *v * inv;
         }
     }
-    let mut col_inv = [0.0_f64; N];
+    let mut col_inv = [zero; N];
     for j in 0..N {
-        let s = a.iter().fold(0.0_f64, |m, row| m.max(row[j].abs()));
-        if !(s > 0.0) {
+        let s = a.iter().fold(zero, |m, row| larger(m, row[j]));
+        if !s.gt(zero) {
             return false;
         }
-        col_inv[j] = 1.0 / s;
+        col_inv[j] = V::splat(1.0) / s;
         for row in a.iter_mut() {
-            row[j] *= col_inv[j];
+            row[j] = row[j] * col_inv[j];
         }
     }
     for k in 0..N {
         let mut p = k;
         for i in k + 1..N {
-            if a[i][k].abs() > a[p][k].abs() {
+            if a[i][k].abs().gt(a[p][k].abs()) {
                 p = i;
             }
         }
-        if !(a[p][k].abs() > PIVOT_TOLERANCE) {
+        if !a[p][k].abs().gt(V::splat(PIVOT_TOLERANCE)) {
             return false;
         }
         a.swap(k, p);
@@ -39124,10 +39561,10 @@ fn solve_in_place<const N: usize, const M: usize>(
         for i in k + 1..N {
             let f = a[i][k] / a[k][k];
             for j in k + 1..N {
-                a[i][j] -= f * a[k][j];
+                a[i][j] = a[i][j] - f * a[k][j];
             }
             for m in 0..M {
-                b[i][m] -= f * b[k][m];
+                b[i][m] = b[i][m] - f * b[k][m];
             }
         }
     }
@@ -39135,27 +39572,27 @@ fn solve_in_place<const N: usize, const M: usize>(
         for m in 0..M {
             let mut s = b[k][m];
             for j in k + 1..N {
-                s -= a[k][j] * b[j][m];
+                s = s - a[k][j] * b[j][m];
             }
             b[k][m] = s / a[k][k];
         }
     }
     for j in 0..N {
         for m in 0..M {
-            b[j][m] *= col_inv[j];
+            b[j][m] = b[j][m] * col_inv[j];
         }
     }
     true
 }
 
 /// D D^T for a fixed-size R×C matrix.
-fn gram<const R: usize, const C: usize>(d: &[[f64; C]; R]) -> [[f64; R]; R] {
-    let mut g = [[0.0; R]; R];
+fn gram<V: Lane, const R: usize, const C: usize>(d: &[[V; C]; R]) -> [[V; R]; R] {
+    let mut g = [[V::splat(0.0); R]; R];
     for i in 0..R {
         for j in 0..R {
             let mut s = d[i][0] * d[j][0];
             for k in 1..C {
-                s += d[i][k] * d[j][k];
+                s = s + d[i][k] * d[j][k];
             }
             g[i][j] = s;
         }
@@ -40543,4 +40980,368 @@ fn solve_template(t: &TemplateTables, p: &[f64], raw: &[f64], pivoted: bool) -> 
     }
     out.n_roots = n_found;
     out
+}
+
+/// A number with its derivative in one direction: forward-mode differentiation of the kernels'
+/// straight-line entry code. Run on it, the code that evaluates a kernel's entries from its
+/// inputs gives the entries and their exact derivatives (to rounding) with respect to the
+/// seeded input, in the same operations; comparisons and selects act on the value.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Dual {
+    v: f64,
+    d: f64,
+}
+
+impl Dual {
+    #[inline(always)]
+    const fn constant(v: f64) -> Self {
+        Self { v, d: 0.0 }
+    }
+
+    #[inline(always)]
+    const fn seed(v: f64) -> Self {
+        Self { v, d: 1.0 }
+    }
+}
+
+impl core::ops::Add for Dual {
+    type Output = Self;
+    #[inline(always)]
+    fn add(self, o: Self) -> Self {
+        Self {
+            v: self.v + o.v,
+            d: self.d + o.d,
+        }
+    }
+}
+
+impl core::ops::Sub for Dual {
+    type Output = Self;
+    #[inline(always)]
+    fn sub(self, o: Self) -> Self {
+        Self {
+            v: self.v - o.v,
+            d: self.d - o.d,
+        }
+    }
+}
+
+impl core::ops::Mul for Dual {
+    type Output = Self;
+    #[inline(always)]
+    fn mul(self, o: Self) -> Self {
+        Self {
+            v: self.v * o.v,
+            d: self.d * o.v + self.v * o.d,
+        }
+    }
+}
+
+impl core::ops::Div for Dual {
+    type Output = Self;
+    #[inline(always)]
+    fn div(self, o: Self) -> Self {
+        let v = self.v / o.v;
+        Self {
+            v,
+            d: (self.d - v * o.d) / o.v,
+        }
+    }
+}
+
+impl core::ops::Neg for Dual {
+    type Output = Self;
+    #[inline(always)]
+    fn neg(self) -> Self {
+        Self {
+            v: -self.v,
+            d: -self.d,
+        }
+    }
+}
+
+impl Lane for Dual {
+    type Mask = bool;
+    #[inline(always)]
+    fn splat(v: f64) -> Self {
+        Self::constant(v)
+    }
+    #[inline(always)]
+    fn mask(v: bool) -> bool {
+        v
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        let v = self.v.sqrt();
+        Self {
+            v,
+            d: self.d / (2.0 * v),
+        }
+    }
+    #[inline(always)]
+    fn abs(self) -> Self {
+        if self.v < 0.0 { -self } else { self }
+    }
+    #[inline(always)]
+    fn copysign(self, sign: Self) -> Self {
+        if self.v.is_sign_negative() == sign.v.is_sign_negative() {
+            self
+        } else {
+            -self
+        }
+    }
+    #[inline(always)]
+    fn gt(self, other: Self) -> bool {
+        self.v > other.v
+    }
+    #[inline(always)]
+    fn lt(self, other: Self) -> bool {
+        self.v < other.v
+    }
+    #[inline(always)]
+    fn ne(self, other: Self) -> bool {
+        self.v != other.v
+    }
+    #[inline(always)]
+    fn is_finite(self) -> bool {
+        self.v.is_finite() && self.d.is_finite()
+    }
+    #[inline(always)]
+    fn select(m: bool, a: Self, b: Self) -> Self {
+        if m { a } else { b }
+    }
+}
+
+/// The linearisation of a kernel's own equations F(u, λ; p) = 0 at a point (u, λ): the
+/// derivatives the sensitivities of a root need, ∂(u, λ)/∂p = −[∂F/∂u ∂F/∂λ]⁻¹ ∂F/∂p.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EquationJacobian {
+    /// Equations (rows of F).
+    pub rows: usize,
+    /// Solved values u (λ comes after them).
+    pub n_solved: usize,
+    pub n_inputs: usize,
+    /// F at (u, λ): zero to rounding at a root.
+    pub residual: Vec<f64>,
+    /// ∂F_i/∂u_j at `[i * (n_solved + 1) + j]`, ∂F_i/∂λ at `j = n_solved`.
+    pub d_unknowns: Vec<f64>,
+    /// ∂F_i/∂p_k at `[i * n_inputs + k]`, p in the order of the kernel's inputs.
+    pub d_inputs: Vec<f64>,
+}
+
+impl EquationJacobian {
+    fn zeros(rows: usize, n_solved: usize, n_inputs: usize) -> Self {
+        Self {
+            rows,
+            n_solved,
+            n_inputs,
+            residual: vec![0.0; rows],
+            d_unknowns: vec![0.0; rows * (n_solved + 1)],
+            d_inputs: vec![0.0; rows * n_inputs],
+        }
+    }
+
+    /// ∂F_i/∂u_j (j = `n_solved`: ∂F_i/∂λ).
+    pub fn d_unknown(&self, i: usize, j: usize) -> f64 {
+        self.d_unknowns[i * (self.n_solved + 1) + j]
+    }
+
+    /// ∂F_i/∂p_k.
+    pub fn d_input(&self, i: usize, k: usize) -> f64 {
+        self.d_inputs[i * self.n_inputs + k]
+    }
+}
+
+/// Why a kernel's equations could not be linearised at a point.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum JacobianError {
+    Input(KernelError),
+    /// The point does not have one value per name in the kernel's `solved`.
+    SolvedLength { expected: usize, got: usize },
+    /// A solved value or λ is NaN or infinite.
+    NonFinitePoint,
+    /// The kernel's own linear system is singular at these inputs (least squares: its
+    /// normal equations), so its equations have no derivative there.
+    Singular,
+}
+
+impl core::fmt::Display for JacobianError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            JacobianError::Input(e) => e.fmt(f),
+            JacobianError::SolvedLength { expected, got } => {
+                write!(f, "expected {expected} solved values, got {got}")
+            }
+            JacobianError::NonFinitePoint => write!(f, "a solved value or λ is not finite"),
+            JacobianError::Singular => write!(f, "the kernel's linear system is singular"),
+        }
+    }
+}
+
+impl std::error::Error for JacobianError {}
+
+/// Linearisation entry point: (inputs in the order of the kernel's `inputs`, solved values in
+/// the order of its `solved` — metres, N/m —, λ) → the Jacobians of its equations there.
+pub type JacobianFn = fn(&[f64], &[f64], f64) -> Result<EquationJacobian, JacobianError>;
+
+/// The equations of one generated kernel (closed-form, least-squares or template), linearised.
+#[derive(Debug, Clone, Copy)]
+pub struct JacobianInfo {
+    /// The kernel's name in [`KERNELS`] or [`TEMPLATE_KERNELS`].
+    pub kernel: &'static str,
+    /// What F is, for reports.
+    pub equations: &'static str,
+    pub jacobian: JacobianFn,
+}
+
+/// The linearisation of the kernel called `name`.
+pub fn find_jacobian(name: &str) -> Option<&'static JacobianInfo> {
+    EQUATION_JACOBIANS.iter().find(|k| k.kernel == name)
+}
+
+/// The checked point (u, λ) of a linearisation.
+fn check_point<const N: usize>(solved: &[f64], lambda: f64) -> Result<[f64; N], JacobianError> {
+    if solved.len() != N {
+        return Err(JacobianError::SolvedLength {
+            expected: N,
+            got: solved.len(),
+        });
+    }
+    if !lambda.is_finite() || solved.iter().any(|v| !v.is_finite()) {
+        return Err(JacobianError::NonFinitePoint);
+    }
+    Ok(core::array::from_fn(|j| solved[j]))
+}
+
+/// The inputs as constants, input `k` seeded (none for `k = P`).
+fn seeded<const P: usize>(p: &[f64; P], k: usize) -> [Dual; P] {
+    core::array::from_fn(|i| if i == k { Dual::seed(p[i]) } else { Dual::constant(p[i]) })
+}
+
+/// The point as constants, unknown `j` seeded (λ for `j = N`, none for `j > N`).
+fn seeded_point<const N: usize>(x: &[f64; N], lambda: f64, j: usize) -> ([Dual; N], Dual) {
+    let u = core::array::from_fn(|i| if i == j { Dual::seed(x[i]) } else { Dual::constant(x[i]) });
+    let l = if j == N { Dual::seed(lambda) } else { Dual::constant(lambda) };
+    (u, l)
+}
+
+/// The closed-form kernels' equations F = (A x − b0 − λ b1, final row), linearised: the
+/// entries (`entries`, the kernel's own straight-line code) and the equations at the point
+/// (`residuals`, the Newton step's) in forward mode, once per unknown and once per input.
+fn affine_jacobian<const P: usize, const N: usize, const O: usize>(
+    inputs: &[f64],
+    solved: &[f64],
+    lambda: f64,
+    entries: fn(&[Dual; P]) -> [Dual; O],
+    residuals: fn(&[Dual; O], &[Dual; N], Dual) -> Residuals<Dual, N>,
+) -> Result<EquationJacobian, JacobianError> {
+    let p = check_inputs::<P>(inputs).map_err(JacobianError::Input)?;
+    let x = check_point::<N>(solved, lambda)?;
+    let mut out = EquationJacobian::zeros(N + 1, N, P);
+    // Row i of F: the linear rows, then the final row.
+    let row = |r: &Residuals<Dual, N>, i: usize| if i < N { r.linear[i] } else { r.f };
+    let o = entries(&seeded(&p, P));
+    for j in 0..=N {
+        let (u, l) = seeded_point(&x, lambda, j);
+        let r = residuals(&o, &u, l);
+        for i in 0..=N {
+            out.residual[i] = row(&r, i).v;
+            out.d_unknowns[i * (N + 1) + j] = row(&r, i).d;
+        }
+    }
+    let (u, l) = seeded_point(&x, lambda, N + 1);
+    for k in 0..P {
+        let r = residuals(&entries(&seeded(&p, k)), &u, l);
+        for i in 0..=N {
+            out.d_inputs[i * P + k] = row(&r, i).d;
+        }
+    }
+    Ok(out)
+}
+
+/// The least-squares kernels' equations: x − (x0 + λ x1) = 0, where x0 + λ x1 is the
+/// minimum-norm solution of the normal equations at λ as the kernel computes it (`affine`: the
+/// entries, the reduced normal equations and the minimum-norm solve, straight-line code and
+/// pivoted solves run in forward mode), and the final row (17d) at (x, λ) (`final_row`).
+fn least_squares_jacobian<const P: usize, const N: usize, const O: usize>(
+    inputs: &[f64],
+    solved: &[f64],
+    lambda: f64,
+    affine: fn(&[Dual; P]) -> Option<([Dual; O], [Dual; N], [Dual; N])>,
+    final_row: fn(&[Dual; O], &[Dual; N], Dual) -> Dual,
+) -> Result<EquationJacobian, JacobianError> {
+    let p = check_inputs::<P>(inputs).map_err(JacobianError::Input)?;
+    let x = check_point::<N>(solved, lambda)?;
+    let mut out = EquationJacobian::zeros(N + 1, N, P);
+    let (o, x0, x1) = affine(&seeded(&p, P)).ok_or(JacobianError::Singular)?;
+    for i in 0..N {
+        out.residual[i] = x[i] - x0[i].v - lambda * x1[i].v;
+        out.d_unknowns[i * (N + 1) + i] = 1.0;
+        out.d_unknowns[i * (N + 1) + N] = -x1[i].v;
+    }
+    for j in 0..=N {
+        let (u, l) = seeded_point(&x, lambda, j);
+        let f = final_row(&o, &u, l);
+        out.residual[N] = f.v;
+        out.d_unknowns[N * (N + 1) + j] = f.d;
+    }
+    let (u, l) = seeded_point(&x, lambda, N + 1);
+    for k in 0..P {
+        let (o, x0, x1) = affine(&seeded(&p, k)).ok_or(JacobianError::Singular)?;
+        for i in 0..N {
+            out.d_inputs[i * P + k] = -(x0[i].d + lambda * x1[i].d);
+        }
+        out.d_inputs[N * P + k] = final_row(&o, &u, l).d;
+    }
+    Ok(out)
+}
+
+/// The template kernels' equations (the selection's polynomial system, linear in its
+/// coefficients c(p)): ∂F/∂(u, λ) from the kernel's own Jacobian code, ∂F/∂p_k as F with the
+/// coefficients replaced by ∂c/∂p_k (the coefficient code in forward mode).
+fn template_jacobian<const P: usize, const C: usize>(
+    inputs: &[f64],
+    solved: &[f64],
+    lambda: f64,
+    n_equations: usize,
+    coefficients: fn(&[Dual; P]) -> [Dual; C],
+    residuals: TemplateResiduals,
+) -> Result<EquationJacobian, JacobianError> {
+    let p = check_inputs::<P>(inputs).map_err(JacobianError::Input)?;
+    let n = solved.len();
+    if n + 1 > MAX_TEMPLATE_UNKNOWNS {
+        return Err(JacobianError::SolvedLength {
+            expected: MAX_TEMPLATE_UNKNOWNS - 1,
+            got: n,
+        });
+    }
+    if !lambda.is_finite() || solved.iter().any(|v| !v.is_finite()) {
+        return Err(JacobianError::NonFinitePoint);
+    }
+    let mut u = [0.0; MAX_TEMPLATE_UNKNOWNS];
+    u[..n].copy_from_slice(solved);
+    u[n] = lambda;
+    let mut c = [0.0; MAX_TEMPLATE_COEFFICIENTS];
+    for (slot, v) in c.iter_mut().zip(coefficients(&seeded(&p, P))) {
+        *slot = v.v;
+    }
+    let mut out = EquationJacobian::zeros(n_equations, n, P);
+    let (f, j) = residuals(&c, &u);
+    for i in 0..n_equations {
+        out.residual[i] = f[i];
+        for k in 0..=n {
+            out.d_unknowns[i * (n + 1) + k] = j[i][k];
+        }
+    }
+    for k in 0..P {
+        let mut dc = [0.0; MAX_TEMPLATE_COEFFICIENTS];
+        for (slot, v) in dc.iter_mut().zip(coefficients(&seeded(&p, k))) {
+            *slot = v.d;
+        }
+        let (df, _) = residuals(&dc, &u);
+        for i in 0..n_equations {
+            out.d_inputs[i * P + k] = df[i];
+        }
+    }
+    Ok(out)
 }

@@ -195,15 +195,9 @@ pub fn least_squares_kernel(spec: &KernelSpec) -> Result<LeastSquaresKernel, Str
         .map(|s| crate::symbols::scale_name(s))
         .collect();
     let inputs = selection.inputs(&used, &scales);
-    let (core_body, ops, breakdown) = crate::codegen::least_squares::core(&derivation, &inputs)?;
+    let (core, ops, breakdown) =
+        crate::codegen::least_squares::core(&spec.name, &derivation, &inputs)?;
     let (null_body, _) = crate::codegen::least_squares::null_space(&derivation, &inputs)?;
-    let n_inputs = crate::codegen::evaluator::index(inputs.len());
-    let core_ident = crate::codegen::meta::ident(&format!("{}_core", spec.name));
-    let core = quote::quote! {
-        fn #core_ident(p: &[f64; #n_inputs]) -> Solution {
-            #core_body
-        }
-    };
     let nullity = spec.solved.len() - derivation.rank;
     let doc = vec![
         format!(

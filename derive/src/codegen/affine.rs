@@ -84,6 +84,8 @@ pub fn core(
     let n_lit = index(n);
     let np = index(inputs.len());
     let no = index(emitted.outputs);
+    let entries = ident(&format!("{name}_entries"));
+    let jacobian = ident(&super::sensitivity::jacobian_name(name));
     let lanes = ident(&format!("{name}_lanes"));
     let residuals = ident(&format!("{name}_residuals"));
     let scalar = ident(&format!("{name}_core"));
@@ -91,10 +93,17 @@ pub fn core(
     let solve = lu::solve_ident(n);
 
     let tokens = quote! {
+        /// The entries of A, b0, b1 and of the final row from the inputs.
+        #[inline(always)]
+        fn #entries<V: Lane>(p: &[V; #np]) -> [V; #no] {
+            #statements
+            o
+        }
+
         /// The kernel for one design (`V = f64`) or a block of designs (`V = F64x2` …).
         #[inline(always)]
         fn #lanes<V: Lane>(p: &[V; #np]) -> AffineRoots<V, #n_lit> {
-            #statements
+            let o = #entries(p);
             let lu = #factor([#(#a_rows),*]);
             let x0 = #solve(&lu, &[#(#b0_values),*]);
             let x1 = #solve(&lu, &[#(#b1_values),*]);
@@ -124,6 +133,14 @@ pub fn core(
 
         fn #scalar(p: &[f64; #np]) -> Solution {
             #lanes::<f64>(p).to_solution()
+        }
+
+        fn #jacobian(
+            inputs: &[f64],
+            solved: &[f64],
+            lambda: f64,
+        ) -> Result<EquationJacobian, JacobianError> {
+            affine_jacobian(inputs, solved, lambda, #entries::<Dual>, #residuals::<Dual>)
         }
     };
     let factor = lu::factor_ops(n);

@@ -6,12 +6,11 @@ use proc_macro2::TokenStream;
 use quote::quote;
 use symbolica::prelude::*;
 
-use super::evaluator::Numbers;
-use super::evaluator::{emit, index};
+use super::evaluator::{Numbers, emit, emit_in, index};
 use super::final_row::push_final_row;
-use super::meta::Input;
+use super::meta::{Input, ident};
 use super::ops::Ops;
-use super::terms::{Outputs, check_symbols, value};
+use super::terms::{Outputs, check_symbols, value, value_in};
 use crate::least_squares::LeastSquares;
 use crate::symbols::{scale_name, var};
 
@@ -19,14 +18,24 @@ fn lit_rows(slots: &[Vec<Option<usize>>]) -> Vec<TokenStream> {
     slots
         .iter()
         .map(|row| {
-            let v: Vec<TokenStream> = row.iter().map(|s| value(*s)).collect();
+            let v: Vec<TokenStream> = row.iter().map(|s| value_in(*s, LANES)).collect();
             quote!([#(#v),*])
         })
         .collect()
 }
 
-/// The body of `<name>_core`, its operation count and breakdown.
-pub fn core(ls: &LeastSquares, inputs: &[Input]) -> Result<(TokenStream, Ops, String), String> {
+/// The entries and the minimum-norm solve are generic over the support code's `Lane` type, so
+/// that the kernel (`f64`) and its linearisation (forward mode) run the same code.
+const LANES: Numbers = Numbers::Lanes;
+
+/// `<name>_affine<V>(p)` (the entries and x0, x1 of the minimum-norm locations x0 + λ x1),
+/// `<name>_core(p) -> Solution`, `<name>_final_row` ((17d) at a point) and the linearisation
+/// entry point, with the operation count of the kernel and its breakdown.
+pub fn core(
+    name: &str,
+    ls: &LeastSquares,
+    inputs: &[Input],
+) -> Result<(TokenStream, Ops, String), String> {
     let n = ls.solved.len();
     let m = ls.l[0].len();
     let mut out = Outputs::default();
@@ -80,14 +89,14 @@ pub fn core(ls: &LeastSquares, inputs: &[Input]) -> Result<(TokenStream, Ops, St
     let fin = push_final_row(&mut out, &ls.final_row);
 
     let params = check_symbols(out.exprs(), inputs)?;
-    let emitted = emit(out.exprs(), &params)?;
+    let emitted = emit_in(out.exprs(), &params, LANES)?;
     let statements = &emitted.statements;
     let g_rows = lit_rows(&g);
     let h_rows: Vec<TokenStream> = h0
         .iter()
         .zip(&h1)
         .map(|(a, b)| {
-            let (a, b) = (value(*a), value(*b));
+            let (a, b) = (value_in(*a, LANES), value_in(*b, LANES));
             quote!([#a, #b])
         })
         .collect();
@@ -95,7 +104,7 @@ pub fn core(ls: &LeastSquares, inputs: &[Input]) -> Result<(TokenStream, Ops, St
     let w_rows: Vec<TokenStream> = (0..m)
         .map(|i| {
             let il = index(i);
-            let pf = value(p_fixed[i]);
+            let pf = value_in(p_fixed[i], LANES);
             quote!([h[#il][0] - #pf, h[#il][1]])
         })
         .collect();
@@ -118,24 +127,55 @@ pub fn core(ls: &LeastSquares, inputs: &[Input]) -> Result<(TokenStream, Ops, St
         x1.push(quote!(#s * (#(dg[#rows][#jl] * w[#rows][1])+*)));
     }
     let n_lit = index(n);
+    let np = index(inputs.len());
+    let no = index(emitted.outputs);
     let (quadratic, q_ops) = fin.quadratic_coefficients(Numbers::F64);
+    let (f, _, _, _) = fin.value_and_gradient(n);
+    let affine = ident(&format!("{name}_affine"));
+    let scalar = ident(&format!("{name}_core"));
+    let final_row = ident(&format!("{name}_final_row"));
+    let jacobian = ident(&super::sensitivity::jacobian_name(name));
     let tokens = quote! {
-        #statements
-        let mut g = [#(#g_rows),*];
-        let mut h = [#(#h_rows),*];
-        if !solve_in_place(&mut g, &mut h) {
-            return Solution::singular(#n_lit);
+        /// The entries and the minimum-norm locations x0 + λ x1 of the normal equations at λ
+        /// (`None`: a solve is singular).
+        #[inline(always)]
+        fn #affine<V: Lane<Mask = bool>>(p: &[V; #np]) -> Option<([V; #no], [V; #n_lit], [V; #n_lit])> {
+            #statements
+            let mut g = [#(#g_rows),*];
+            let mut h = [#(#h_rows),*];
+            if !solve_in_place(&mut g, &mut h) {
+                return None;
+            }
+            let dg = [#(#dg_rows),*];
+            let mut m = gram(&dg);
+            let mut w = [#(#w_rows),*];
+            if !solve_in_place(&mut m, &mut w) {
+                return None;
+            }
+            Some((o, [#(#x0),*], [#(#x1),*]))
         }
-        let dg = [#(#dg_rows),*];
-        let mut m = gram(&dg);
-        let mut w = [#(#w_rows),*];
-        if !solve_in_place(&mut m, &mut w) {
-            return Solution::singular(#n_lit);
+
+        fn #scalar(p: &[f64; #np]) -> Solution {
+            let Some((o, x0, x1)) = #affine::<f64>(p) else {
+                return Solution::singular(#n_lit);
+            };
+            #quadratic
+            Solution::from_affine(qa, qb, qc, &x0, &x1)
         }
-        let x0 = [#(#x0),*];
-        let x1 = [#(#x1),*];
-        #quadratic
-        Solution::from_affine(qa, qb, qc, &x0, &x1)
+
+        /// (17d) at (x, λ), from the entries `o`.
+        #[inline(always)]
+        fn #final_row<V: Lane>(o: &[V; #no], x: &[V; #n_lit], l: V) -> V {
+            #f
+        }
+
+        fn #jacobian(
+            inputs: &[f64],
+            solved: &[f64],
+            lambda: f64,
+        ) -> Result<EquationJacobian, JacobianError> {
+            least_squares_jacobian(inputs, solved, lambda, #affine::<Dual>, #final_row::<Dual>)
+        }
     };
     let reduced = Ops::solve(m, 2);
     let min_norm = Ops::gram(m, n)

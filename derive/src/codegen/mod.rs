@@ -9,6 +9,7 @@ pub mod least_squares;
 pub mod lu;
 pub mod meta;
 pub mod ops;
+pub mod sensitivity;
 pub mod template;
 pub mod template_elim;
 pub mod template_residuals;
@@ -20,13 +21,16 @@ use quote::quote;
 /// The support code shared by all kernels, copied verbatim (with its comments) after the
 /// formatted kernels: solution and registry types, the fixed-size solve (`support`), lane
 /// arithmetic for one design or a block of designs (`lanes`), the lane-generic LU, roots and
-/// Newton step of the exact-condition kernels (`affine`), and the batched driver (`batch`).
-const SUPPORT: [&str; 5] = [
+/// Newton step of the exact-condition kernels (`affine`), and the batched driver (`batch`),
+/// the template kernels' support (`template`) and the linearisations of every kernel's
+/// equations in forward mode (`sensitivity`).
+const SUPPORT: [&str; 6] = [
     include_str!("support.rs.in"),
     include_str!("lanes.rs.in"),
     include_str!("affine.rs.in"),
     include_str!("batch.rs.in"),
     include_str!("template.rs.in"),
+    include_str!("sensitivity.rs.in"),
 ];
 
 /// The complete `generated/kernels.rs`: module docs, support code, registry and kernels.
@@ -43,6 +47,30 @@ pub fn kernels_file(
     let alignment_entries: Vec<&TokenStream> =
         alignment.iter().map(|k| &k.registry_entry).collect();
     let alignment_bodies: Vec<&TokenStream> = alignment.iter().map(|k| &k.tokens).collect();
+    let jacobian_entries: Vec<TokenStream> = kernels
+        .iter()
+        .map(|(m, _)| {
+            let equations = if m.problem == "LeastSquares" {
+                "x − (x0 + λ x1) (the minimum-norm solution of the normal equations at λ), (17d)"
+            } else {
+                m.equations.as_str()
+            };
+            sensitivity::registry_entry(&m.name, equations)
+        })
+        .chain(templates.iter().map(|t| {
+            let labels: Vec<&str> = t
+                .plan
+                .system
+                .equations
+                .iter()
+                .map(|e| e.label.as_str())
+                .collect();
+            sensitivity::registry_entry(
+                &t.spec.name,
+                &format!("{} in the solved values and λ", labels.join(", ")),
+            )
+        }))
+        .collect();
     let mut lu_sizes: Vec<usize> = kernels
         .iter()
         .filter(|(m, _)| m.batched)
@@ -91,6 +119,10 @@ pub fn kernels_file(
         //! - Least squares: A_γ is rank deficient (see `rank`, `nullity`); the kernel solves the
         //!   reduced 4×4 normal equations in (P2, P3, P5, P6), returns the minimum-norm locations
         //!   in γ (r = s γ) and λ from (17d); `null_space` gives a basis in the locations.
+        //! - `EQUATION_JACOBIANS`: per closed-form, least-squares and template kernel, its own
+        //!   equations F(u, λ; p) linearised at a point (∂F/∂(u, λ), ∂F/∂p for every input),
+        //!   by the kernel's entry code run in forward mode (dual numbers): the sensitivities of
+        //!   a root are ∂(u, λ)/∂p = −[∂F/∂u ∂F/∂λ]⁻¹ ∂F/∂p.
         //! - `ALIGNMENT_KERNELS`: the TRA alignment conditions (30a–c) for three unknowns among
         //!   τ and the frame inertia in inertial coordinates; τ < 0 means antiparallel axes.
         //! - `TEMPLATE_KERNELS`: selections with finitely many solutions but no closed form,
@@ -117,6 +149,11 @@ pub fn kernels_file(
         /// Every generated elimination-template kernel (selections with finitely many solutions
         /// and no closed form), for dispatch by name.
         pub static TEMPLATE_KERNELS: &[TemplateInfo] = &[#(#template_entries),*];
+
+        /// The linearisation of every closed-form, least-squares and template kernel's own
+        /// equations F(u, λ; p) = 0 (∂F/∂(u, λ) and ∂F/∂p at a point), for the sensitivities
+        /// of its roots.
+        pub static EQUATION_JACOBIANS: &[JacobianInfo] = &[#(#jacobian_entries),*];
 
         /// Every generated TRA alignment kernel (Eqs. 30a–c), for dispatch by name.
         pub static ALIGNMENT_KERNELS: &[AlignmentInfo] = &[#(#alignment_entries),*];

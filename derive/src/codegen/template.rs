@@ -10,7 +10,7 @@ use std::collections::{BTreeMap, BTreeSet};
 use proc_macro2::TokenStream;
 use quote::quote;
 
-use super::evaluator::{emit, index};
+use super::evaluator::{Numbers, emit_in, index};
 use super::meta::{Input, ident};
 use super::template_elim::elimination_body;
 use super::template_residuals::{relative_residual_body, residuals_body};
@@ -118,7 +118,9 @@ pub fn kernel(plan: &TemplatePlan, meta: &TemplateMeta) -> Result<TemplateKernel
         .iter()
         .map(|i| crate::symbols::var(&i.name))
         .collect();
-    let emitted = emit(&coefficients, &params)?;
+    // Generic over the support code's `Lane`: `f64` in the kernel, forward mode in its
+    // linearisation.
+    let emitted = emit_in(&coefficients, &params, Numbers::Lanes)?;
     let columns = t.columns();
     let mut fill = Vec::new();
     let mut fill_positions = Vec::new();
@@ -187,6 +189,7 @@ pub fn kernel(plan: &TemplatePlan, meta: &TemplateMeta) -> Result<TemplateKernel
     let alternative_ident = ident(&format!("{}_eliminate_alternative", meta.name));
     let residuals_ident = ident(&format!("{}_residuals", meta.name));
     let relative_ident = ident(&format!("{}_relative_residual", meta.name));
+    let jacobian_ident = ident(&super::sensitivity::jacobian_name(meta.name));
     let statements = emitted.statements;
     let (n_eq, n_rows, n_cols, n_elim, n_red) = (
         index(system.equations.len()),
@@ -217,9 +220,18 @@ pub fn kernel(plan: &TemplatePlan, meta: &TemplateMeta) -> Result<TemplateKernel
             Ok(solve_template(&#tables_ident, &p, &raw, true))
         }
 
-        fn #coeff_ident(p: &[f64; #np]) -> [f64; #nc] {
+        #[inline(always)]
+        fn #coeff_ident<V: Lane>(p: &[V; #np]) -> [V; #nc] {
             #statements
             o
+        }
+
+        fn #jacobian_ident(
+            inputs: &[f64],
+            solved: &[f64],
+            lambda: f64,
+        ) -> Result<EquationJacobian, JacobianError> {
+            template_jacobian(inputs, solved, lambda, #n_eq, #coeff_ident::<Dual>, #residuals_ident)
         }
 
         /// The elimination in the pivot order fixed at gen time: the reducible monomials in the
