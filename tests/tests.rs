@@ -29,6 +29,7 @@ mod engine_orders;
 mod frame_condition_readings;
 mod frf;
 mod fuzz;
+mod kernel_sensitivity;
 mod kernels_vs_model;
 mod levenberg_marquardt;
 mod modal;

@@ -172,7 +172,7 @@ fn kernel_unknown(name: &str) -> Option<Unknown> {
         .or_else(|| principal_stiffness(name).map(Unknown::Stiffness))
 }
 
-fn selection_for(problem: Problem, solved: &[&str]) -> Selection {
+pub fn selection_for(problem: Problem, solved: &[&str]) -> Selection {
     Selection {
         condition: condition_of(problem),
         solved: solved.iter().filter_map(|n| kernel_unknown(n)).collect(),

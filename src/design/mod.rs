@@ -7,6 +7,7 @@ pub mod coupled_roll;
 pub mod homotopy;
 pub mod kernel;
 pub mod kernel_input;
+pub mod kernel_sensitivity;
 pub mod layout;
 pub mod levenberg_marquardt;
 pub mod null_space;

@@ -11,8 +11,9 @@
 //! 9, 20), so a
 //! central difference gives ∂F/∂u and ∂F/∂p exactly (up to rounding) at any step; angles and
 //! inertia entries enter through sines, cosines and Γ_TRA (Eq. 3) and get a Richardson-extrapolated
-//! central difference (error O(h⁴)). Generated sensitivity kernels can later supply the same
-//! quantities; this path needs only the assembled model.
+//! central difference (error O(h⁴)). This path needs only the assembled model; roots found by
+//! a generated kernel have a second, independent one on the kernel's own equations
+//! (`kernel_sensitivity`), through the same [`LinearisedRoot`].
 
 use nalgebra::{DMatrix, DVector};
 
@@ -86,8 +87,9 @@ pub struct RootSensitivity {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SensitivityError {
     #[error(
-        "sensitivities are computed for the exact conditions (powertrain, frame): a least-squares \
-         root is the minimum-norm member of a family, not a root of its equations"
+        "the model path differentiates the exact conditions (powertrain, frame) only: a \
+         least-squares root is the minimum-norm member of a family, not a root of (16a); solve \
+         with its kernel for sensitivities on the kernel's normal equations"
     )]
     LeastSquares,
     #[error(
@@ -102,6 +104,11 @@ pub enum SensitivityError {
     },
     #[error("parameter `{0}` does not exist in this design")]
     UnknownParameter(SweepParameter),
+    #[error("the equations of kernel `{kernel}` cannot be linearised at this root: {reason}")]
+    Kernel {
+        kernel: &'static str,
+        reason: String,
+    },
 }
 
 pub fn as_parameter(u: Unknown) -> SweepParameter {
@@ -146,7 +153,8 @@ pub fn difference(f: &dyn Fn(f64) -> DVector<f64>, x: f64, h: f64, method: Metho
     }
 }
 
-fn method_for(p: SweepParameter) -> Method {
+/// How the derivative of a residual (or of the kernel inputs) in `p` is taken.
+pub fn method_for(p: SweepParameter) -> Method {
     if perturb::residual_is_quadratic(p) {
         Method::ExactDifference
     } else {
@@ -180,11 +188,13 @@ fn d_residual(
 
 /// The linearised root: [∂F/∂u ∂F/∂λ] with its columns scaled to their typical size (so that
 /// the rank and the condition number do not depend on units: γ ≈ 1, N/m, rad²/s²), factorised
-/// once for every parameter. Whoever supplies the columns — the assembled model here, generated
-/// sensitivity kernels later — gets the same solve.
+/// once for every parameter. Whoever supplies the columns — the assembled model here, a
+/// generated kernel's linearised equations in `kernel_sensitivity` — gets the same solve.
 pub struct LinearisedRoot {
     svd: nalgebra::SVD<f64, nalgebra::Dyn, nalgebra::Dyn>,
     scale: DVector<f64>,
+    /// The weight of each row of F (1 unless equilibrated).
+    rows: DVector<f64>,
     pub condition_number: f64,
 }
 
@@ -194,6 +204,43 @@ impl LinearisedRoot {
         condition: Condition,
         jacobian: DMatrix<f64>,
         scale: DVector<f64>,
+    ) -> Result<Self, SensitivityError> {
+        let rows = DVector::from_element(jacobian.nrows(), 1.0);
+        Self::weighted(condition, jacobian, scale, rows)
+    }
+
+    /// As [`LinearisedRoot::new`], each row of F first divided by its largest scaled entry:
+    /// for equations whose rows have different units (a kernel's linear rows in N or m, its
+    /// final row in N·m²), which would otherwise make the condition number a ratio of units.
+    /// A row without any entry keeps weight 1. The solution of the consistent system is the
+    /// same; only its conditioning is measured without the units.
+    pub fn equilibrated(
+        condition: Condition,
+        jacobian: DMatrix<f64>,
+        scale: DVector<f64>,
+    ) -> Result<Self, SensitivityError> {
+        let rows = DVector::from_iterator(
+            jacobian.nrows(),
+            jacobian.row_iter().map(|r| {
+                let m = r.amax();
+                if m > 0.0 && m.is_finite() {
+                    1.0 / m
+                } else {
+                    1.0
+                }
+            }),
+        );
+        let weighted = DMatrix::from_fn(jacobian.nrows(), jacobian.ncols(), |i, j| {
+            jacobian[(i, j)] * rows[i]
+        });
+        Self::weighted(condition, weighted, scale, rows)
+    }
+
+    fn weighted(
+        condition: Condition,
+        jacobian: DMatrix<f64>,
+        scale: DVector<f64>,
+        rows: DVector<f64>,
     ) -> Result<Self, SensitivityError> {
         let unknowns = jacobian.ncols();
         let svd = jacobian.svd(true, true);
@@ -214,13 +261,17 @@ impl LinearisedRoot {
         Ok(Self {
             svd,
             scale,
+            rows,
             condition_number: largest / smallest,
         })
     }
 
     /// ∂(u, λ)/∂p from ∂F/∂p: the least-squares solution of the consistent system.
     pub fn derivative(&self, d_residual: &DVector<f64>) -> DVector<f64> {
-        match self.svd.solve(&(-d_residual), 0.0) {
+        match self
+            .svd
+            .solve(&(-d_residual.component_mul(&self.rows)), 0.0)
+        {
             Ok(y) => y.component_mul(&self.scale),
             Err(_) => unreachable!("the SVD was computed with both U and Vᵀ"),
         }
@@ -266,6 +317,15 @@ pub fn at_root(
             d_solved: x.as_slice()[..n].to_vec(),
         });
     }
+    Ok(RootSensitivity {
+        lambda,
+        condition_number: root.condition_number,
+        parameters: sorted(lambda, out),
+    })
+}
+
+/// `out` sorted by the magnitude of the elasticity of Ω_TRA, then of ∂Ω_TRA/∂p.
+pub fn sorted(lambda: f64, mut out: Vec<ParameterSensitivity>) -> Vec<ParameterSensitivity> {
     out.sort_by(|a, b| {
         let key =
             |s: &ParameterSensitivity| (s.elasticity(lambda).abs(), s.d_omega_hz(lambda).abs());
@@ -273,9 +333,5 @@ pub fn at_root(
             .partial_cmp(&key(a))
             .unwrap_or(std::cmp::Ordering::Equal)
     });
-    Ok(RootSensitivity {
-        lambda,
-        condition_number: root.condition_number,
-        parameters: out,
-    })
+    out
 }

@@ -1,11 +1,15 @@
 //! `solve --sensitivity`: per root, ∂Ω_TRA/∂p, the elasticity p/Ω ∂Ω/∂p and ∂(solved)/∂p for
-//! every fixed parameter (`design::sensitivity`), sorted by the magnitude of the elasticity.
+//! every fixed parameter, sorted by the magnitude of the elasticity: on the kernel's own
+//! linearised equations when a generated kernel found the roots (`design::kernel_sensitivity`),
+//! on the assembled model otherwise (`design::sensitivity`).
 
 use serde::Serialize;
 
+use crate::design::kernel_sensitivity::{self, KernelEquations};
 use crate::design::numeric::{Selection, Solution};
 use crate::design::parameters::GammaDesign;
 use crate::design::sensitivity::{self, METHOD, RootSensitivity};
+use crate::design::solver::Backend;
 
 use super::error::ReportError;
 use super::ordered::OrderedMap;
@@ -16,8 +20,34 @@ const TABLE_ROWS: usize = 12;
 
 #[derive(Debug, Serialize)]
 pub struct SensitivityReport {
-    pub method: &'static str,
+    /// `kernel` (the generated linearisation of the kernel that found the roots) or `model`
+    /// (implicit differentiation on the assembled model).
+    pub source: &'static str,
+    /// The kernel, on the kernel path.
+    pub kernel: Option<&'static str>,
+    pub method: String,
     pub roots: Vec<RootReport>,
+}
+
+/// The kernel path's description, for kernel `k`.
+fn kernel_method(k: &KernelEquations) -> String {
+    format!(
+        "implicit differentiation of the equations of kernel `{}` ({}): ∂(u, λ)/∂p = \
+         −[∂F/∂u ∂F/∂λ]⁻¹ ∂F/∂p with ∂F/∂(u, λ) and ∂F/∂(kernel inputs) from its generated \
+         linearisation (its entry code in forward mode), chained to the design's parameters \
+         through the map design → kernel inputs: exact central differences for locations, \
+         stiffnesses and r_g1,g2, Richardson-extrapolated for angles and inertia entries",
+        k.name, k.jacobian.equations
+    )
+}
+
+/// The kernel whose equations give the sensitivities of roots found by `backend`.
+fn kernel_of(backend: &Backend) -> Option<KernelEquations> {
+    match backend {
+        Backend::Kernel(k) => KernelEquations::new(k.name, k.problem, k.inputs, k.solved),
+        Backend::Template(k) => KernelEquations::new(k.name, k.problem, k.inputs, k.solved),
+        Backend::Numeric => None,
+    }
 }
 
 #[derive(Debug, Serialize)]
@@ -35,7 +65,8 @@ pub struct RootReport {
 pub struct ParameterReport {
     pub name: String,
     pub value: f64,
-    /// `exact` (central difference of a residual quadratic in p) or `richardson`.
+    /// `exact` (central difference of a residual — on the kernel path: of the kernel inputs —
+    /// polynomial of degree ≤ 2 in p) or `richardson`.
     pub derivative: &'static str,
     /// ∂Ω_TRA/∂p in Hz per unit of p.
     pub d_omega_hz: f64,
@@ -85,20 +116,31 @@ fn root_report(selection: &Selection, k: usize, s: &RootSensitivity) -> RootRepo
 }
 
 /// The sensitivities of every solution of `selection` on `design` (the design before solving:
-/// its fixed parameters are the ones differentiated).
+/// its fixed parameters are the ones differentiated), found by `backend`.
 pub fn report(
     design: &GammaDesign,
     selection: &Selection,
     solutions: &[Solution],
+    backend: &Backend,
 ) -> Result<SensitivityReport, ReportError> {
     let parameters = sensitivity::fixed_parameters(design, selection);
+    let kernel = kernel_of(backend);
     let roots = solutions
         .iter()
         .enumerate()
         .map(|(k, s)| {
-            sensitivity::at_root(&s.design, selection, s.lambda, &parameters)
-                .map(|r| root_report(selection, k, &r))
-                .map_err(|e| flag(format!("root {k}: {e}")))
+            match &kernel {
+                Some(equations) => kernel_sensitivity::at_root(
+                    &s.design,
+                    selection,
+                    s.lambda,
+                    &parameters,
+                    equations,
+                ),
+                None => sensitivity::at_root(&s.design, selection, s.lambda, &parameters),
+            }
+            .map(|r| root_report(selection, k, &r))
+            .map_err(|e| flag(format!("root {k}: {e}")))
         })
         .collect::<Result<Vec<_>, _>>()?;
     let finite = roots.iter().all(|r| {
@@ -114,13 +156,17 @@ pub fn report(
         ));
     }
     Ok(SensitivityReport {
-        method: METHOD,
+        source: if kernel.is_some() { "kernel" } else { "model" },
+        kernel: kernel.map(|k| k.name),
+        method: kernel
+            .as_ref()
+            .map_or_else(|| METHOD.to_string(), kernel_method),
         roots,
     })
 }
 
 pub fn render(r: &SensitivityReport) -> String {
-    let mut out = format!("Sensitivities ({})\n", r.method);
+    let mut out = format!("Sensitivities, {} path ({})\n", r.source, r.method);
     for root in &r.roots {
         out.push_str(&format!(
             "root {}: Ω_TRA = {:.4} Hz, condition number {:.2e}; the {} largest elasticities of {}\n",

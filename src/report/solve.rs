@@ -320,7 +320,7 @@ pub fn run(loaded: &Loaded, args: &SolveRequest) -> Result<SolveReport, ReportEr
     let names: Vec<String> = selection.solved.iter().map(|p| p.to_string()).collect();
     let sensitivity = args
         .sensitivity
-        .then(|| sensitivity::report(&design, &selection, &solved.solutions))
+        .then(|| sensitivity::report(&design, &selection, &solved.solutions, &solved.backend))
         .transpose()?;
     let solutions = solved
         .solutions
