@@ -8,13 +8,26 @@ use std::path::Path;
 
 use crate::common::cli::{json, ok, refused};
 
+/// On Example II by both paths (the kernel's equations, the assembled model) and on Example
+/// III's least squares by its kernel (whose minimisers scale the same way: ψ scales with the
+/// stiffnesses, so its minimisers do not move and P4 = λ I_x1 scales λ).
 #[test]
-fn example_ii_sensitivities_obey_the_scaling_identities_and_are_sorted() {
-    let r = json(
-        Path::new("."),
-        &["solve", "--preset", "2", "--sensitivity", "--json"],
-    );
+fn sensitivities_obey_the_scaling_identities_and_are_sorted() {
+    for (args, source) in [
+        (&["--preset", "2"][..], "kernel"),
+        (&["--preset", "2", "--numeric"][..], "model"),
+        (&["--preset", "3"][..], "kernel"),
+    ] {
+        let mut command = vec!["solve", "--sensitivity", "--json"];
+        command.extend(args);
+        scaling_identities(&json(Path::new("."), &command), source);
+    }
+}
+
+fn scaling_identities(r: &serde_json::Value, source: &str) {
     let s = &r["sensitivity"];
+    assert_eq!(s["source"], source);
+    assert_eq!(s["kernel"].is_string(), source == "kernel");
     assert!(
         s["method"]
             .as_str()
@@ -32,7 +45,7 @@ fn example_ii_sensitivities_obey_the_scaling_identities_and_are_sorted() {
             assert!(elasticity(&w[0]).abs() >= elasticity(&w[1]).abs());
         }
         let (mut stiffness_sum, mut inertia_sum) = (0.0, 0.0);
-        let mut gamma_drift = [0.0f64; 4];
+        let mut gamma_drift = vec![0.0f64; params[0]["d_solved"].as_object().unwrap().len()];
         for p in params {
             let name = p["name"].as_str().unwrap();
             if name.ends_with("_n_per_m") {
@@ -48,12 +61,15 @@ fn example_ii_sensitivities_obey_the_scaling_identities_and_are_sorted() {
         }
         assert!(
             (stiffness_sum - 0.5).abs() <= 1e-9,
-            "root {k}: {stiffness_sum}"
+            "{source}, root {k}: {stiffness_sum}"
         );
-        assert!((inertia_sum + 0.5).abs() <= 1e-7, "root {k}: {inertia_sum}");
+        assert!(
+            (inertia_sum + 0.5).abs() <= 1e-7,
+            "{source}, root {k}: {inertia_sum}"
+        );
         assert!(
             gamma_drift.iter().all(|d| d.abs() <= 1e-9),
-            "{gamma_drift:?}"
+            "{source}: {gamma_drift:?}"
         );
     }
 }
@@ -136,11 +152,13 @@ fn offset_tolerances_move_the_coupled_roll_mode_but_not_the_powertrain_omega() {
     assert!((mc / fo - 1.0).abs() <= 0.06, "std ratio {}", mc / fo);
 }
 
+/// The model path differentiates the exact conditions only: a least-squares root solved
+/// numerically is refused (its kernel gives the sensitivities, above).
 #[test]
-fn least_squares_sensitivities_are_refused_naming_the_flag() {
+fn least_squares_sensitivities_on_the_model_path_are_refused_naming_the_flag() {
     refused(
         Path::new("."),
-        &["solve", "--preset", "3", "--sensitivity"],
+        &["solve", "--preset", "3", "--numeric", "--sensitivity"],
         &["--sensitivity", "least-squares"],
     );
 }

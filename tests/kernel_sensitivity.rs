@@ -14,6 +14,7 @@ use nalgebra::{DMatrix, DVector};
 use rollaxis::design::kernel::{self, condition_of};
 use rollaxis::design::kernel_input::{InertiaEntry, KernelInput};
 use rollaxis::design::kernel_sensitivity::{self, KernelEquations};
+use rollaxis::design::numeric::{Selection, Solution};
 use rollaxis::design::parameters::GammaDesign;
 use rollaxis::design::perturb;
 use rollaxis::design::presets;
@@ -318,19 +319,31 @@ fn every_kernel_has_exactly_one_linearisation() {
 /// The kernel path and the model path on the same root: ∂λ/∂q and ∂γ/∂q for every fixed
 /// parameter, relative to the root's largest derivative in scaled units.
 fn compare_paths(design: &GammaDesign, info: &'static kernels::KernelInfo) -> usize {
-    let selection = kernel::selection_of(info);
     let equations = KernelEquations::new(info.name, info.problem, info.inputs, info.solved)
         .expect("a linearisation");
+    let roots = kernel::solve(design, info).expect("roots");
+    compare_roots(design, &kernel::selection_of(info), &equations, roots)
+}
+
+/// [`compare_paths`] on the roots `roots` of `selection` found by the kernel of `equations`.
+fn compare_roots(
+    design: &GammaDesign,
+    selection: &Selection,
+    equations: &KernelEquations,
+    roots: Vec<Solution>,
+) -> usize {
+    let selection = selection.clone();
+    let info = equations;
     let parameters = sensitivity::fixed_parameters(design, &selection);
     let mut compared = 0;
-    for s in kernel::solve(design, info).expect("roots") {
+    for s in roots {
         let by_model =
             sensitivity::at_root(&s.design, &selection, s.lambda, &parameters).expect("model path");
         if by_model.condition_number > WELL_CONDITIONED {
             continue;
         }
         let by_kernel =
-            kernel_sensitivity::at_root(&s.design, &selection, s.lambda, &parameters, &equations)
+            kernel_sensitivity::at_root(&s.design, &selection, s.lambda, &parameters, equations)
                 .expect("kernel path");
         compared += 1;
         // Scaled: per typical change of q, λ relative.
@@ -409,4 +422,30 @@ fn kernel_and_model_paths_agree_on_example_iv() {
     let info = kernels::find("frame_example_iv_n4").unwrap();
     assert_eq!(kernel::selection_of(info), iv.selection);
     assert!(compare_paths(&iv.design, info) >= 1);
+}
+
+/// A template kernel's roots (principal stiffnesses of mounts 2 and 4 on Example II's lowest
+/// root, which has them positive): the template's polynomial system linearised against the
+/// assembled model.
+#[test]
+fn kernel_and_model_paths_agree_on_a_template_kernel() {
+    let ii = presets::example_ii();
+    let decoupled = rollaxis::design::solver::solve(&ii.design, &ii.selection, false)
+        .unwrap()
+        .solutions[0]
+        .design
+        .clone();
+    let info = kernels::find_template("cond_i_stiffness_m2_m4_n4").unwrap();
+    let equations =
+        KernelEquations::new(info.name, info.problem, info.inputs, info.solved).unwrap();
+    let roots = kernel::template_roots(&decoupled, info)
+        .expect("roots")
+        .solutions;
+    let compared = compare_roots(
+        &decoupled,
+        &kernel::template_selection_of(info),
+        &equations,
+        roots,
+    );
+    assert!(compared >= 1, "{compared} roots compared");
 }
