@@ -4120,12 +4120,11 @@ pub fn least_squares_example_iii_n4_flat(
 ) -> Result<Solution, KernelError> {
     Ok(least_squares_example_iii_n4_core(&check_inputs::<30>(inputs)?))
 }
-/// The entries and the minimum-norm locations x0 + λ x1 of the normal equations at λ
-/// (`None`: a solve is singular).
+/// The entries and the minimum-norm locations x0 + λ x1 of the normal equations at λ.
 #[inline(always)]
 fn least_squares_example_iii_n4_affine<V: Lane<Mask = bool>>(
     p: &[V; 30],
-) -> Option<([V; 59], [V; 7], [V; 7])> {
+) -> MinimumNorm<V, 59, 7> {
     let mut o = [V::splat(0.0); 59];
     o[4] = p[20] * p[20];
     o[0] = p[22] * p[22];
@@ -4495,12 +4494,11 @@ pub fn least_squares_example_iii_n3_flat(
 ) -> Result<Solution, KernelError> {
     Ok(least_squares_example_iii_n3_core(&check_inputs::<24>(inputs)?))
 }
-/// The entries and the minimum-norm locations x0 + λ x1 of the normal equations at λ
-/// (`None`: a solve is singular).
+/// The entries and the minimum-norm locations x0 + λ x1 of the normal equations at λ.
 #[inline(always)]
 fn least_squares_example_iii_n3_affine<V: Lane<Mask = bool>>(
     p: &[V; 24],
-) -> Option<([V; 48], [V; 5], [V; 5])> {
+) -> MinimumNorm<V, 48, 5> {
     let mut o = [V::splat(0.0); 48];
     o[4] = p[16] * p[16];
     o[0] = p[18] * p[18];
@@ -5022,7 +5020,6 @@ fn cond_i_general_plane_n4_pivoted(
     let raw = cond_i_general_plane_n4_coefficients(&p);
     Ok(solve_template(&COND_I_GENERAL_PLANE_N4_TABLES, &p, &raw, true))
 }
-#[inline(always)]
 fn cond_i_general_plane_n4_coefficients<V: Lane>(p: &[V; 30]) -> [V; 51] {
     let mut o = [V::splat(0.0); 51];
     let mut t = [V::splat(0.0); 31];
@@ -14826,7 +14823,6 @@ fn cond_i_general_plane_n3_pivoted(
     let raw = cond_i_general_plane_n3_coefficients(&p);
     Ok(solve_template(&COND_I_GENERAL_PLANE_N3_TABLES, &p, &raw, true))
 }
-#[inline(always)]
 fn cond_i_general_plane_n3_coefficients<V: Lane>(p: &[V; 22]) -> [V; 51] {
     let mut o = [V::splat(0.0); 51];
     o[12] = -(p[16]);
@@ -24593,7 +24589,6 @@ fn cond_i_stiffness_m2_m4_n4_pivoted(
     let raw = cond_i_stiffness_m2_m4_n4_coefficients(&p);
     Ok(solve_template(&COND_I_STIFFNESS_M2_M4_N4_TABLES, &p, &raw, true))
 }
-#[inline(always)]
 fn cond_i_stiffness_m2_m4_n4_coefficients<V: Lane>(p: &[V; 33]) -> [V; 28] {
     let mut o = [V::splat(0.0); 28];
     let mut t = [V::splat(0.0); 31];
@@ -25179,7 +25174,6 @@ fn cond_i_general_plane_stiffness_m2_m4_n4_pivoted(
     let raw = cond_i_general_plane_stiffness_m2_m4_n4_coefficients(&p);
     Ok(solve_template(&COND_I_GENERAL_PLANE_STIFFNESS_M2_M4_N4_TABLES, &p, &raw, true))
 }
-#[inline(always)]
 fn cond_i_general_plane_stiffness_m2_m4_n4_coefficients<V: Lane>(
     p: &[V; 56],
 ) -> [V; 39] {
@@ -26041,7 +26035,6 @@ fn cond_i_mixed_stiffness_location_n4_pivoted(
     let raw = cond_i_mixed_stiffness_location_n4_coefficients(&p);
     Ok(solve_template(&COND_I_MIXED_STIFFNESS_LOCATION_N4_TABLES, &p, &raw, true))
 }
-#[inline(always)]
 fn cond_i_mixed_stiffness_location_n4_coefficients<V: Lane>(p: &[V; 28]) -> [V; 29] {
     let mut o = [V::splat(0.0); 29];
     let mut t = [V::splat(0.0); 25];
@@ -27499,7 +27492,6 @@ fn cond_i_same_mount_x_and_y_n4_pivoted(
     let raw = cond_i_same_mount_x_and_y_n4_coefficients(&p);
     Ok(solve_template(&COND_I_SAME_MOUNT_X_AND_Y_N4_TABLES, &p, &raw, true))
 }
-#[inline(always)]
 fn cond_i_same_mount_x_and_y_n4_coefficients<V: Lane>(p: &[V; 23]) -> [V; 27] {
     let mut o = [V::splat(0.0); 27];
     let mut t = [V::splat(0.0); 20];
@@ -29166,7 +29158,6 @@ fn cond_i_general_plane_n5_pivoted(
     let raw = cond_i_general_plane_n5_coefficients(&p);
     Ok(solve_template(&COND_I_GENERAL_PLANE_N5_TABLES, &p, &raw, true))
 }
-#[inline(always)]
 fn cond_i_general_plane_n5_coefficients<V: Lane>(p: &[V; 38]) -> [V; 51] {
     let mut o = [V::splat(0.0); 51];
     let mut t = [V::splat(0.0); 35];
@@ -41259,6 +41250,10 @@ fn affine_jacobian<const P: usize, const N: usize, const O: usize>(
     Ok(out)
 }
 
+/// A least-squares kernel's entries `o` and the minimum-norm locations x0 + λ x1 of its normal
+/// equations at λ; `None` when a solve is singular.
+type MinimumNorm<V, const O: usize, const N: usize> = Option<([V; O], [V; N], [V; N])>;
+
 /// The least-squares kernels' equations: x − (x0 + λ x1) = 0, where x0 + λ x1 is the
 /// minimum-norm solution of the normal equations at λ as the kernel computes it (`affine`: the
 /// entries, the reduced normal equations and the minimum-norm solve, straight-line code and
@@ -41267,7 +41262,7 @@ fn least_squares_jacobian<const P: usize, const N: usize, const O: usize>(
     inputs: &[f64],
     solved: &[f64],
     lambda: f64,
-    affine: fn(&[Dual; P]) -> Option<([Dual; O], [Dual; N], [Dual; N])>,
+    affine: fn(&[Dual; P]) -> MinimumNorm<Dual, O, N>,
     final_row: fn(&[Dual; O], &[Dual; N], Dual) -> Dual,
 ) -> Result<EquationJacobian, JacobianError> {
     let p = check_inputs::<P>(inputs).map_err(JacobianError::Input)?;

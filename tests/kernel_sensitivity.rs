@@ -73,12 +73,15 @@ fn random_input(input: KernelInput, u: f64) -> f64 {
 
 type Roots = Vec<(f64, Vec<f64>)>;
 
+/// A kernel's real roots for a flat input vector.
+type Eval = Box<dyn Fn(&[f64]) -> Roots>;
+
 /// A kernel under test: its names and an evaluation returning its real roots.
 struct Kernel {
     name: &'static str,
     problem: Problem,
     inputs: &'static [&'static str],
-    eval: Box<dyn Fn(&[f64]) -> Roots>,
+    eval: Eval,
 }
 
 fn closed_form(info: &'static kernels::KernelInfo) -> Kernel {

@@ -479,8 +479,83 @@ pub fn render(
     section_frame(&mut out);
     section_kernels(&mut out, affine, ls);
     section_templates(&mut out, templates);
+    section_sensitivity(&mut out, affine, ls, templates);
     section_alignment(&mut out, alignment);
     out
+}
+
+fn section_sensitivity(
+    out: &mut String,
+    affine: &[AffineKernel],
+    ls: &[LeastSquaresKernel],
+    templates: &[TemplateSelection],
+) {
+    out.push_str(
+        "## 7b. Sensitivity kernels: every kernel's equations linearised
+
+",
+    );
+    out.push_str(
+        "A kernel root solves F(u, λ; p) = 0 for the solved values u and λ from the fixed inputs \
+         p, so ∂(u, λ)/∂p = −[∂F/∂u ∂F/∂λ]⁻¹ ∂F/∂p. `EQUATION_JACOBIANS` has, per kernel, \
+         `<name>_equation_jacobian(p, u, λ)`: F, ∂F/∂(u, λ) and ∂F/∂p_k for every input k at the \
+         point. F is the kernel's own equations, the ones its last Newton step (or polish) \
+         solves: for a closed-form kernel the linear rows A x − b0 − λ b1 and the final row, for \
+         a template kernel its polynomial system (linear in its coefficients c(p)), for a \
+         least-squares kernel x − (x0 + λ x1), where x0 + λ x1 is the minimum-norm solution of \
+         its normal equations (Section 5) at λ, and (17d) — the stationarity conditions with the \
+         minimum-norm choice in the family of minimisers. The derivatives are forward-mode \
+         differentiation (dual numbers, the support code's `Dual` lane) of the same generated \
+         straight-line code the kernel runs: the entry code once per input seeded (and once \
+         unseeded), the residual code once per unknown seeded; for a template kernel ∂F/∂p_k is \
+         F with c replaced by ∂c/∂p_k, and ∂F/∂(u, λ) its own Jacobian code; for least squares \
+         the reduced and the minimum-norm solves run in forward mode too. Exact to rounding, \
+         and no new expressions: the generated text grows by one call per kernel. The solve is \
+         the runtime's (`LinearisedRoot`: an SVD of the column-scaled, row-equilibrated \
+         [∂F/∂u ∂F/∂λ], which also reports the condition number), not the kernel's LU, because \
+         the runtime chains ∂F/∂p to the design's parameters first (`design::kernel_sensitivity`) \
+         and the same solve serves the model path. The TRA alignment kernels (30a–c) are not \
+         linearised: no sensitivity report uses them.\n\n",
+    );
+    out.push_str(
+        "| kernel | F | rows | unknowns (u, λ) | inputs p | entry-code runs in forward mode |\n|---|---|---|---|---|---|\n",
+    );
+    let metas = affine
+        .iter()
+        .map(|k| (&k.meta, "closed form"))
+        .chain(ls.iter().map(|k| (&k.meta, "least squares")));
+    for (m, kind) in metas {
+        let n = m.solved.len();
+        let _ = writeln!(
+            out,
+            "| `{}` | {kind} | {} | {} | {} | {} |",
+            m.name,
+            n + 1,
+            n + 1,
+            m.inputs.len(),
+            m.inputs.len() + 1
+        );
+    }
+    for t in templates {
+        let coefficients = t
+            .plan
+            .system
+            .equations
+            .iter()
+            .flat_map(|e| e.terms.iter())
+            .count();
+        let _ = writeln!(
+            out,
+            "| `{}` | template ({} coefficients) | {} | {} | {} | {} |",
+            t.spec.name,
+            coefficients,
+            t.plan.system.equations.len(),
+            t.plan.system.n_unknowns(),
+            t.kernel.n_inputs,
+            t.kernel.n_inputs + 1
+        );
+    }
+    out.push('\n');
 }
 
 fn section_templates(out: &mut String, templates: &[TemplateSelection]) {

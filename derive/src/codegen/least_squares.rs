@@ -136,10 +136,9 @@ pub fn core(
     let final_row = ident(&format!("{name}_final_row"));
     let jacobian = ident(&super::sensitivity::jacobian_name(name));
     let tokens = quote! {
-        /// The entries and the minimum-norm locations x0 + λ x1 of the normal equations at λ
-        /// (`None`: a solve is singular).
+        /// The entries and the minimum-norm locations x0 + λ x1 of the normal equations at λ.
         #[inline(always)]
-        fn #affine<V: Lane<Mask = bool>>(p: &[V; #np]) -> Option<([V; #no], [V; #n_lit], [V; #n_lit])> {
+        fn #affine<V: Lane<Mask = bool>>(p: &[V; #np]) -> MinimumNorm<V, #no, #n_lit> {
             #statements
             let mut g = [#(#g_rows),*];
             let mut h = [#(#h_rows),*];

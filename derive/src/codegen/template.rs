@@ -39,6 +39,8 @@ const MAX_REDUCED: usize = 256;
 pub struct TemplateKernel {
     pub tokens: TokenStream,
     pub registry_entry: TokenStream,
+    /// Inputs of the flat entry point.
+    pub n_inputs: usize,
 }
 
 fn reduced(m: &Monomial, plan: &TemplatePlan) -> Result<TokenStream, String> {
@@ -220,7 +222,6 @@ pub fn kernel(plan: &TemplatePlan, meta: &TemplateMeta) -> Result<TemplateKernel
             Ok(solve_template(&#tables_ident, &p, &raw, true))
         }
 
-        #[inline(always)]
         fn #coeff_ident<V: Lane>(p: &[V; #np]) -> [V; #nc] {
             #statements
             o
@@ -315,6 +316,7 @@ pub fn kernel(plan: &TemplatePlan, meta: &TemplateMeta) -> Result<TemplateKernel
     Ok(TemplateKernel {
         tokens,
         registry_entry,
+        n_inputs: meta.inputs.len(),
     })
 }
 
