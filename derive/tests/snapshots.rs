@@ -81,8 +81,10 @@ fn snapshot_generated_example_ii_kernel() {
         .find(|f| f.path == "generated/kernels.rs")
         .expect("kernels.rs");
     let source: String = [
+        "cond_i_example_ii_n4_entries",
         "cond_i_example_ii_n4_lanes",
         "cond_i_example_ii_n4_residuals",
+        "cond_i_example_ii_n4_equation_jacobian",
     ]
     .iter()
     .map(|f| function_source(&kernels.contents, f))
