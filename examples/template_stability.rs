@@ -12,7 +12,7 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 
-use rollaxis::design::template_check::{Degeneracy, Lcg, compare, random_design};
+use rollaxis::design::template_check::{Degeneracy, Lcg, PHYSICAL_GAMMA, compare, random_design};
 use rollaxis::kernels::{TEMPLATE_KERNELS, TemplateInfo};
 
 /// Targets of issue 9: median and 99th percentile of log10 relative error, failure rate.
@@ -27,6 +27,7 @@ struct Tally {
     refused: usize,
     ill_conditioned: usize,
     reference_missed: usize,
+    beyond_physical: usize,
 }
 
 /// The designs are drawn in sequence (the same for a seed whatever the thread count), then
@@ -44,6 +45,7 @@ fn run(info: &'static TemplateInfo, designs: usize, degeneracy: Degeneracy, seed
         refused: 0,
         ill_conditioned: 0,
         reference_missed: 0,
+        beyond_physical: 0,
     };
     for c in comparisons {
         t.errors.extend(c.log10_errors);
@@ -51,6 +53,7 @@ fn run(info: &'static TemplateInfo, designs: usize, degeneracy: Degeneracy, seed
         t.refused += usize::from(c.refused.is_some());
         t.ill_conditioned += c.ill_conditioned;
         t.reference_missed += c.reference_missed;
+        t.beyond_physical += c.beyond_physical;
     }
     t.errors.sort_by(f64::total_cmp);
     t
@@ -139,15 +142,22 @@ fn main() -> std::process::ExitCode {
          root is not recovered to 1e-8 (or, for a root so ill-conditioned that the two roots' \
          residuals on the assembled model allow more, to the first-order bound 2 ‖J⁻¹‖ (ρ_ref + \
          ρ_template): counted under \"ill-conditioned\") or the template returns a root that is \
-         not one of the model; a template root the reference lacks that the assembled model \
-         confirms (residual ≤ 1e-10 of the terms, which locates it to 1e-6 to first order: a real root of the model lies there; mostly roots at γ ~ 1e4–1e5, λ ~ 1e13, that the reference drops as \"at infinity\") is counted under \
-         \"reference misses\", not as a failure. A design the template refuses (rank loss) goes to the numeric solver at run time \
+         not one of the model; a template root the reference lacks is counted under \"reference \
+         misses\", not as a failure, when the assembled model confirms it: the numeric solver's own polish \
+         (Levenberg–Marquardt on the assembled model in the solved values and λ, λ started from \
+         the projection of K e4 onto M e4 at the root's γ) converges to it, to 1e-8 in every \
+         solved value and λ, with a residual ≤ 1e-13 of the terms (mostly real roots far out, \
+         γ ~ 1e4–1e6, λ ~ 1e13–1e16, that the reference's homotopy drops as \"at infinity\"). \
+         Template roots with a solved |γ| > {PHYSICAL_GAMMA} (confirmed or not) are counted under \
+         \"beyond |γ| {PHYSICAL_GAMMA}\"; γ of Eq. (25) is in units of the first mount's \
+         coordinates, so how far out that is depends on the layout (a count, not a test: most of \
+         the frame kernel's roots are counted there). A design the template refuses (rank loss) goes to the numeric solver at run time \
          and is counted apart. Targets: median ≤ {MEDIAN_TARGET}, p99 ≤ {P99_TARGET}, failure \
          rate ≤ {FAILURE_TARGET:e}. Each row is from the last run of its kernel (`cargo xtask \
          stability [designs] --kernel NAME` re-runs one and keeps the other rows).\n"
     );
     out.push_str(
-        "| kernel | solutions | template | action matrix | designs | roots | median | p99 | failure rate | refused | ill-conditioned | reference misses | near-degenerate: failures / refused | targets |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+        "| kernel | solutions | template | action matrix | designs | roots | median | p99 | failure rate | refused | ill-conditioned | reference misses | beyond \\|γ\\| 10 | near-degenerate: failures / refused | targets |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
     );
     for info in TEMPLATE_KERNELS {
         let previous_row = kept.iter().find(|(name, _)| *name == info.name);
@@ -170,7 +180,7 @@ fn main() -> std::process::ExitCode {
             && rate <= FAILURE_TARGET;
         let _ = writeln!(
             out,
-            "| `{}` | {} | {}×{} | {}×{} | {} | {} | {} | {} | {:.1e} | {} | {} | {} | coincident {} / {}, soft {} / {} | {} |",
+            "| `{}` | {} | {}×{} | {}×{} | {} | {} | {} | {} | {:.1e} | {} | {} | {} | {} | coincident {} / {}, soft {} / {} | {} |",
             info.name,
             info.solutions,
             info.template_size.0,
@@ -185,6 +195,7 @@ fn main() -> std::process::ExitCode {
             generic.refused,
             generic.ill_conditioned,
             generic.reference_missed,
+            generic.beyond_physical,
             coincident.failures,
             coincident.refused,
             soft.failures,

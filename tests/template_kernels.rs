@@ -9,7 +9,7 @@ use rollaxis::design::kernel::{self, KernelApplyError};
 use rollaxis::design::numeric;
 use rollaxis::design::parameters::GammaDesign;
 use rollaxis::design::solver;
-use rollaxis::design::template_check::{Degeneracy, Lcg, compare, random_design};
+use rollaxis::design::template_check::{self, Degeneracy, Lcg, compare, random_design};
 use rollaxis::kernels;
 use rollaxis::model::MountOrientation;
 
@@ -198,4 +198,65 @@ fn the_fixed_order_and_the_pivoted_elimination_give_the_numeric_solvers_roots() 
         fixed >= 3 && pivoted >= 1,
         "both paths taken: {fixed} fixed, {pivoted} pivoted"
     );
+}
+
+/// A template root the numeric reference lacks is a root of the model only when the model says
+/// so. The tilted frame kernel's random designs (the stability report's seed) have real roots
+/// far out (|γ| > 1e5) that the reference's homotopy drops as "at infinity": the numeric
+/// solver's polish from such a root stays on it, so it is confirmed. The same root moved by
+/// 1e-6 (relative) in its largest solved value, and the design's root nearest the c.g. moved
+/// so, are points the model does not confirm (the polish returns to the root, 1e-6 away).
+#[test]
+fn the_model_confirms_a_far_template_root_and_not_a_perturbed_one() {
+    let info = kernels::find_template("frame_general_plane_n4").expect("generated");
+    let mut rng = Lcg(0x5EED);
+    let far_out = |s: &numeric::Solution| s.solved.iter().any(|v| v.abs() > 1e5);
+    let (design, far) = (0..5000)
+        .find_map(|_| {
+            let design = random_design(info, &mut rng, Degeneracy::Generic);
+            let roots = kernel::template_roots(&design, info).ok()?.solutions;
+            let far = roots.into_iter().find(|s| far_out(s))?;
+            Some((design, far))
+        })
+        .expect("a design with a far real root");
+    assert!(far.max_residual <= 1e-9, "{far:?}");
+    let reference =
+        numeric::solve(&design, &kernel::template_selection_of(info)).unwrap_or_default();
+    assert!(
+        !reference
+            .iter()
+            .any(|r| (r.lambda - far.lambda).abs() <= 1e-6 * far.lambda),
+        "the reference reaches this root: {:?}",
+        reference.iter().map(|r| r.lambda).collect::<Vec<_>>()
+    );
+    assert!(
+        template_check::confirmed_by_model(&design, info, &far),
+        "{far:?}"
+    );
+    let moved = |s: &numeric::Solution| {
+        let mut m = s.clone();
+        let i = (0..m.solved.len())
+            .max_by(|a, b| m.solved[*a].abs().total_cmp(&m.solved[*b].abs()))
+            .expect("solved values");
+        m.solved[i] *= 1.0 + 1e-6;
+        m
+    };
+    assert!(!template_check::confirmed_by_model(
+        &design,
+        info,
+        &moved(&far)
+    ));
+    let size = |s: &numeric::Solution| s.solved.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let near = kernel::template_roots(&design, info)
+        .expect("roots")
+        .solutions
+        .into_iter()
+        .min_by(|a, b| size(a).total_cmp(&size(b)))
+        .expect("a root near the design");
+    assert!(template_check::confirmed_by_model(&design, info, &near));
+    assert!(!template_check::confirmed_by_model(
+        &design,
+        info,
+        &moved(&near)
+    ));
 }

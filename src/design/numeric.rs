@@ -136,6 +136,19 @@ pub fn condition_residual(condition: Condition, a: &Assembled, lambda: f64) -> (
     exact::residual(condition, a, lambda)
 }
 
+/// Polishes a candidate root `values` (in the order of `selection.solved`) of an exact condition
+/// on the assembled model, as the solver polishes its own path ends: Levenberg–Marquardt in the
+/// solved unknowns and λ, λ starting at the projection K e4 · M e4 / |M e4|² at `values`. The
+/// polished root when it converged with the residual within 1e-9 of the terms, `None` otherwise
+/// and for least squares (whose roots do not zero a residual). Rank fields are left empty.
+pub fn polish(design: &GammaDesign, selection: &Selection, values: &[f64]) -> Option<Solution> {
+    if selection.condition == Condition::LeastSquares || values.len() != selection.solved.len() {
+        return None;
+    }
+    let typical = exact::scales(&selection.solved, values);
+    exact::polish(design, selection, values, &typical)
+}
+
 /// The roll columns (K e4, M e4) of the condition's stiffness and inertia: λ_TRA of a design
 /// that is not decoupled is the projection K e4 · M e4 / |M e4|² (for M e4 ∥ e4 the Rayleigh
 /// quotient of the TRA roll).

@@ -173,24 +173,29 @@ pub struct Comparison {
     /// Reference roots so ill-conditioned that their residuals alone allow a difference above
     /// 1e-8 (compared at that attainable accuracy instead).
     pub ill_conditioned: usize,
-    /// Template roots the reference does not have but the assembled model confirms: residual
-    /// ≤ [`CONFIRMED_RESIDUAL`] of the terms, located to [`CONFIRMED_LOCATION`] by it (an
-    /// isolated root the path tracker lost, or dropped as "at infinity" far out).
+    /// Template roots the reference does not have but the assembled model confirms (an
+    /// isolated root the path tracker lost, or dropped as "at infinity" far out): see
+    /// [`confirmed_by_model`].
     pub reference_missed: usize,
+    /// Template roots with a solved location beyond [`PHYSICAL_GAMMA`] (confirmed or not): far
+    /// outside any vehicle, however exact.
+    pub beyond_physical: usize,
 }
 
-/// A template root the reference lacks counts as confirmed when its residual pins it down to
-/// this (relative, first order): a real root of the model lies there, not the shadow of a
-/// complex pair, however far out it is (the frame's roots at γ ~ 1e5 that the reference drops
-/// as "at infinity" are determined to about 1e-7).
-pub const CONFIRMED_LOCATION: f64 = 1e-6;
+/// A solved γ beyond this (in magnitude) is reported apart: mounts ten times the powertrain's
+/// extent away from its c.g.
+pub const PHYSICAL_GAMMA: f64 = 10.0;
+
+/// The numeric solver's polish from a template root confirms it when it ends within this of it
+/// (relative, as [`RECOVERED`]) with the model's residual at most [`POLISHED_RESIDUAL`].
+const POLISH_AGREEMENT: f64 = 1e-8;
+
+/// Rounding level of the residual relative to its terms: a few hundred units of rounding of the
+/// sums of products that form K e4 − λ M e4.
+pub const POLISHED_RESIDUAL: f64 = 1e-13;
 
 /// The recovery tolerance of issue 9: relative difference in λ and the solved values.
 const RECOVERED: f64 = 1e-8;
-
-/// A template root the reference lacks counts as confirmed with a model residual at most this
-/// (relative to the terms of the condition).
-pub const CONFIRMED_RESIDUAL: f64 = 1e-10;
 
 fn relative_difference(a: &Solution, b: &Solution) -> f64 {
     let scale = b.solved.iter().fold(1.0f64, |m, v| m.max(v.abs()));
@@ -330,15 +335,13 @@ pub fn compare(design: &GammaDesign, info: &'static TemplateInfo) -> Comparison 
         if matched {
             continue;
         }
-        let confirmed = t.max_residual <= CONFIRMED_RESIDUAL
-            && 2.0 * relative_condition(design, info, t) * floor(t.max_residual)
-                <= CONFIRMED_LOCATION;
-        if confirmed {
+        if confirmed_by_model(design, info, t) {
             reference_missed += 1;
         } else {
             spurious = true;
         }
     }
+    let beyond_physical = template.iter().filter(|t| beyond_physical(info, t)).count();
     Comparison {
         log10_errors,
         failed: refused.is_none() && (missed || spurious),
@@ -346,5 +349,29 @@ pub fn compare(design: &GammaDesign, info: &'static TemplateInfo) -> Comparison 
         max_residual: template.iter().map(|s| s.max_residual).fold(0.0, f64::max),
         ill_conditioned,
         reference_missed,
+        beyond_physical,
     }
+}
+
+/// Whether a template root `t` that the reference lacks is a root of the model, by a check that
+/// shares nothing with the template but the model: the numeric solver's own polish
+/// (Levenberg–Marquardt on the assembled model in the solved values and λ, λ started from the
+/// projection of K e4 onto M e4 at t's γ, not from t's λ) converges to t, to
+/// [`POLISH_AGREEMENT`] in every solved value and λ, with the residual at rounding level. A point
+/// off a root by more than that is moved by the polish (or left with a residual above rounding),
+/// the shadow of a complex pair has no root nearby to converge to, and a far root (γ ~ 1e5,
+/// λ ~ 1e14 and beyond) is confirmed however ill-conditioned, which a first-order bound
+/// ‖J⁻¹‖ ρ on its location from its residual ρ cannot do.
+pub fn confirmed_by_model(design: &GammaDesign, info: &TemplateInfo, t: &Solution) -> bool {
+    numeric::polish(design, &kernel::template_selection_of(info), &t.solved).is_some_and(|p| {
+        p.max_residual <= POLISHED_RESIDUAL && relative_difference(&p, t) <= POLISH_AGREEMENT
+    })
+}
+
+fn beyond_physical(info: &TemplateInfo, t: &Solution) -> bool {
+    kernel::template_selection_of(info)
+        .solved
+        .iter()
+        .zip(&t.solved)
+        .any(|(p, v)| p.location().is_some() && v.abs() > PHYSICAL_GAMMA)
 }

@@ -69,7 +69,7 @@ fn model_degree(solved: &[Unknown]) -> usize {
 
 /// The sampling step (and the unit of the scaled offsets z): one γ for a location, the design's
 /// own value for a stiffness, so that both kinds of unknown are of order one (N/m next to γ ≈ 1).
-fn scales(solved: &[Unknown], center: &[f64]) -> Vec<f64> {
+pub(super) fn scales(solved: &[Unknown], center: &[f64]) -> Vec<f64> {
     solved
         .iter()
         .zip(center)
@@ -279,24 +279,36 @@ fn confirm(
     equations: &PolynomialMap,
     z: &[f64],
 ) -> Option<Solution> {
+    let n = selection.solved.len();
+    let unit = equations.x_of(&vec![1.0; n]);
+    let origin = equations.x_of(&vec![0.0; n]);
+    let typical: Vec<f64> = unit
+        .iter()
+        .zip(&origin)
+        .map(|(u, o)| (u - o).abs())
+        .collect();
+    polish(design, selection, &equations.x_of(z), &typical)
+}
+
+/// Levenberg–Marquardt on the assembled model's residual r(u, λ) from the solved values `gamma`
+/// (λ starts at the projection of K e4 onto M e4 there, whatever produced `gamma`), with
+/// `typical` the unit of each unknown. The polished root when it converged with the model's
+/// residual within [`CONFIRM_TOLERANCE`] of its terms. Rank fields are filled in by the caller.
+pub(super) fn polish(
+    design: &GammaDesign,
+    selection: &Selection,
+    gamma: &[f64],
+    typical: &[f64],
+) -> Option<Solution> {
     let condition = selection.condition;
     let solved = &selection.solved;
     let n = solved.len();
-    let gamma = &equations.x_of(z);
-    let unit = equations.x_of(&vec![1.0; n]);
-    let origin = equations.x_of(&vec![0.0; n]);
     let lambda0 = lambda_at(condition, &assemble_with(design, solved, gamma));
     let f = |x: &DVector<f64>| -> DVector<f64> {
         let a = assemble_with(design, solved, &x.as_slice()[..n]);
         DVector::from_column_slice(residual(condition, &a, x[n]).0.as_slice())
     };
-    let typical = DVector::from_fn(n + 1, |i, _| {
-        if i < n {
-            (unit[i] - origin[i]).abs()
-        } else {
-            lambda0.abs()
-        }
-    });
+    let typical = DVector::from_fn(n + 1, |i, _| if i < n { typical[i] } else { lambda0.abs() });
     let scale = residual(condition, &assemble_with(design, solved, gamma), lambda0).1;
     let problem = Problem {
         residual: &f,
