@@ -1069,6 +1069,11 @@ pub static EQUATION_JACOBIANS: &[JacobianInfo] = &[
         equations: "(17a), (17b), (17c), (17d), (17e), (17f) in the solved values and λ",
         jacobian: cond_i_general_plane_n5_equation_jacobian,
     },
+    JacobianInfo {
+        kernel: "frame_general_plane_n4",
+        equations: "(31) row 1, (31a), (31b), (31c), (31d), (31e) in the solved values and λ",
+        jacobian: frame_general_plane_n4_equation_jacobian,
+    },
 ];
 /// Every generated TRA alignment kernel (Eqs. 30a–c), for dispatch by name.
 pub static ALIGNMENT_KERNELS: &[AlignmentInfo] = &[
@@ -39034,9 +39039,9 @@ fn frame_general_plane_n4_pivoted(
     let raw = frame_general_plane_n4_coefficients(&p);
     Ok(solve_template(&FRAME_GENERAL_PLANE_N4_TABLES, &p, &raw, true))
 }
-fn frame_general_plane_n4_coefficients(p: &[f64; 35]) -> [f64; 51] {
-    let mut o = [0.0_f64; 51];
-    let mut t = [0.0_f64; 31];
+fn frame_general_plane_n4_coefficients<V: Lane>(p: &[V; 35]) -> [V; 51] {
+    let mut o = [V::splat(0.0); 51];
+    let mut t = [V::splat(0.0); 31];
     o[45] = p[13] * p[24];
     t[1] = p[2] * p[21];
     o[48] = p[12] * p[25];
@@ -39065,14 +39070,14 @@ fn frame_general_plane_n4_coefficients(p: &[f64; 35]) -> [f64; 51] {
     o[21] = p[0] * o[21];
     o[24] = p[25] * p[25];
     o[24] = p[10] * o[24];
-    o[19] = (-2.0) * o[19];
+    o[19] = V::splat(-2.0) * o[19];
     o[18] = o[18] + o[19];
     o[19] = p[24] * o[18];
     o[18] = p[32] + o[21] + o[24] + o[19];
     o[19] = -(p[27]);
-    o[21] = p[19] * (-2.0);
-    o[24] = p[9] * (-2.0);
-    o[26] = (-2.0) * o[26];
+    o[21] = p[19] * V::splat(-2.0);
+    o[24] = p[9] * V::splat(-2.0);
+    o[26] = V::splat(-2.0) * o[26];
     o[28] = -(t[1]);
     t[20] = p[4] * p[20];
     o[28] = o[28] + t[20];
@@ -39134,6 +39139,20 @@ fn frame_general_plane_n4_coefficients(p: &[f64; 35]) -> [f64; 51] {
     o[46] = o[34];
     o[47] = p[7];
     o
+}
+fn frame_general_plane_n4_equation_jacobian(
+    inputs: &[f64],
+    solved: &[f64],
+    lambda: f64,
+) -> Result<EquationJacobian, JacobianError> {
+    template_jacobian(
+        inputs,
+        solved,
+        lambda,
+        6,
+        frame_general_plane_n4_coefficients::<Dual>,
+        frame_general_plane_n4_residuals,
+    )
 }
 /// The elimination in the pivot order fixed at gen time: the reducible monomials in the
 /// basis into `tr`, and the smallest pivot ratio (`Err` when a pivot is too small).
