@@ -44,6 +44,8 @@
 //!   a root are ∂(u, λ)/∂p = −[∂F/∂u ∂F/∂λ]⁻¹ ∂F/∂p.
 //! - `ALIGNMENT_KERNELS`: the TRA alignment conditions (30a–c) for three unknowns among
 //!   τ and the frame inertia in inertial coordinates; τ < 0 means antiparallel axes.
+//!   `AlignmentInfo::jacobian` linearises (30a–c) at a solution in the same way (their
+//!   code in forward mode; no λ), for ∂u/∂p = −(∂F/∂u)⁻¹ ∂F/∂p.
 //! - `TEMPLATE_KERNELS`: selections with finitely many solutions but no closed form,
 //!   solved by an elimination template (coefficients, template fill and elimination in
 //!   fixed pivot orders as straight-line code, LU with partial pivoting when their
@@ -1042,6 +1044,7 @@ pub static ALIGNMENT_KERNELS: &[AlignmentInfo] = &[
             square_roots: 0,
         },
         eval: align_tau_ixy_ixz_flat,
+        jacobian: align_tau_ixy_ixz_equation_jacobian,
     },
     AlignmentInfo {
         name: "align_iyz_tau_ixz",
@@ -1063,6 +1066,7 @@ pub static ALIGNMENT_KERNELS: &[AlignmentInfo] = &[
             square_roots: 0,
         },
         eval: align_iyz_tau_ixz_flat,
+        jacobian: align_iyz_tau_ixz_equation_jacobian,
     },
     AlignmentInfo {
         name: "align_tau_iyz_ixz",
@@ -1084,6 +1088,7 @@ pub static ALIGNMENT_KERNELS: &[AlignmentInfo] = &[
             square_roots: 0,
         },
         eval: align_tau_iyz_ixz_flat,
+        jacobian: align_tau_iyz_ixz_equation_jacobian,
     },
     AlignmentInfo {
         name: "align_tau_iy_iz",
@@ -1105,6 +1110,7 @@ pub static ALIGNMENT_KERNELS: &[AlignmentInfo] = &[
             square_roots: 0,
         },
         eval: align_tau_iy_iz_flat,
+        jacobian: align_tau_iy_iz_equation_jacobian,
     },
 ];
 /// Inputs of [`cond_i_example_ii_n4`], SI units.
@@ -39003,6 +39009,42 @@ fn align_tau_ixy_ixz_core(p: &[f64; 8]) -> AlignmentSolution {
     s.push([o[0] / o[1], o[2] / o[3], o[4] / o[5]]);
     s
 }
+/// (30a–c), ρ'_n1,g1 det M'_g1 − τ ρ'_n1,g2 det M'_g2, at (inputs, unknowns).
+#[inline(always)]
+fn align_tau_ixy_ixz_equations<V: Lane>(p: &[V; 11]) -> [V; 3] {
+    let mut o = [V::splat(0.0); 3];
+    let mut t = [V::splat(0.0); 8];
+    o[0] = p[0] * p[1];
+    o[1] = -(p[5] * p[6]);
+    t[2] = p[7] * p[7];
+    o[1] = o[1] + t[2];
+    t[2] = p[8] * o[1];
+    o[1] = p[4] * p[4];
+    o[1] = -(o[1]);
+    o[0] = o[0] + t[2] + o[1];
+    o[1] = p[1] * p[2];
+    t[2] = p[3] * p[4];
+    t[3] = p[6] * p[9];
+    o[2] = p[7] * p[10];
+    t[3] = t[3] + o[2];
+    o[2] = -(p[8]);
+    t[3] = t[3] * o[2];
+    o[1] = o[1] + t[2] + t[3];
+    t[2] = p[2] * p[4];
+    t[3] = p[0] * p[3];
+    t[5] = p[7] * p[9];
+    t[6] = p[5] * p[10];
+    t[5] = t[5] + t[6];
+    t[6] = o[2] * t[5];
+    o[2] = t[2] + t[3] + t[6];
+    o
+}
+fn align_tau_ixy_ixz_equation_jacobian(
+    inputs: &[f64],
+    solved: &[f64],
+) -> Result<EquationJacobian, JacobianError> {
+    alignment_jacobian::<8, 3, 11>(inputs, solved, align_tau_ixy_ixz_equations)
+}
 /// TRA alignment (30a–c) = (B7–B9) solved for iyz_g2_inertial, tau, ixz_g2_inertial — the set {I_y'z'_g2, τ, I_x'z'_g2} of Appendix B. Inputs in order (inertial coordinates, kg·m²): iy_g1_inertial, iz_g1_inertial, ixy_g1_inertial, ixz_g1_inertial, iyz_g1_inertial, iy_g2_inertial, iz_g2_inertial, ixy_g2_inertial. 1 solution branch(es), exact; a branch is reported when it is finite. Operation count: 108 (additions 33, multiplications 72, divisions 3).
 pub fn align_iyz_tau_ixz(inputs: &[f64; 8]) -> AlignmentSolution {
     align_iyz_tau_ixz_core(inputs)
@@ -39112,6 +39154,42 @@ fn align_iyz_tau_ixz_core(p: &[f64; 8]) -> AlignmentSolution {
     let mut s = AlignmentSolution::empty();
     s.push([o[0] / o[1], o[2] / o[3], o[4] / o[5]]);
     s
+}
+/// (30a–c), ρ'_n1,g1 det M'_g1 − τ ρ'_n1,g2 det M'_g2, at (inputs, unknowns).
+#[inline(always)]
+fn align_iyz_tau_ixz_equations<V: Lane>(p: &[V; 11]) -> [V; 3] {
+    let mut o = [V::splat(0.0); 3];
+    let mut t = [V::splat(0.0); 8];
+    o[0] = p[0] * p[1];
+    o[1] = -(p[5] * p[6]);
+    t[2] = p[8] * p[8];
+    o[1] = o[1] + t[2];
+    t[2] = p[9] * o[1];
+    o[1] = p[4] * p[4];
+    o[1] = -(o[1]);
+    o[0] = o[0] + t[2] + o[1];
+    o[1] = p[1] * p[2];
+    t[2] = p[3] * p[4];
+    t[3] = p[6] * p[7];
+    o[2] = p[8] * p[10];
+    t[3] = t[3] + o[2];
+    o[2] = -(p[9]);
+    t[3] = t[3] * o[2];
+    o[1] = o[1] + t[2] + t[3];
+    t[2] = p[2] * p[4];
+    t[3] = p[0] * p[3];
+    t[5] = p[7] * p[8];
+    t[6] = p[5] * p[10];
+    t[5] = t[5] + t[6];
+    t[6] = o[2] * t[5];
+    o[2] = t[2] + t[3] + t[6];
+    o
+}
+fn align_iyz_tau_ixz_equation_jacobian(
+    inputs: &[f64],
+    solved: &[f64],
+) -> Result<EquationJacobian, JacobianError> {
+    alignment_jacobian::<8, 3, 11>(inputs, solved, align_iyz_tau_ixz_equations)
 }
 /// TRA alignment (30a–c) = (B7–B9) solved for tau, iyz_g2_inertial, ixz_g2_inertial — the alternate set {τ, I_y'z'_g2, I_x'z'_g2} of Appendix B. Inputs in order (inertial coordinates, kg·m²): iy_g1_inertial, iz_g1_inertial, ixy_g1_inertial, ixz_g1_inertial, iyz_g1_inertial, iy_g2_inertial, iz_g2_inertial, ixy_g2_inertial. 1 solution branch(es), exact; a branch is reported when it is finite. Operation count: 108 (additions 33, multiplications 72, divisions 3).
 pub fn align_tau_iyz_ixz(inputs: &[f64; 8]) -> AlignmentSolution {
@@ -39223,6 +39301,42 @@ fn align_tau_iyz_ixz_core(p: &[f64; 8]) -> AlignmentSolution {
     s.push([o[0] / o[1], o[2] / o[3], o[4] / o[5]]);
     s
 }
+/// (30a–c), ρ'_n1,g1 det M'_g1 − τ ρ'_n1,g2 det M'_g2, at (inputs, unknowns).
+#[inline(always)]
+fn align_tau_iyz_ixz_equations<V: Lane>(p: &[V; 11]) -> [V; 3] {
+    let mut o = [V::splat(0.0); 3];
+    let mut t = [V::splat(0.0); 8];
+    o[0] = p[0] * p[1];
+    o[1] = -(p[5] * p[6]);
+    t[2] = p[9] * p[9];
+    o[1] = o[1] + t[2];
+    t[2] = p[8] * o[1];
+    o[1] = p[4] * p[4];
+    o[1] = -(o[1]);
+    o[0] = o[0] + t[2] + o[1];
+    o[1] = p[1] * p[2];
+    t[2] = p[3] * p[4];
+    t[3] = p[6] * p[7];
+    o[2] = p[9] * p[10];
+    t[3] = t[3] + o[2];
+    o[2] = -(p[8]);
+    t[3] = t[3] * o[2];
+    o[1] = o[1] + t[2] + t[3];
+    t[2] = p[2] * p[4];
+    t[3] = p[0] * p[3];
+    t[5] = p[7] * p[9];
+    t[6] = p[5] * p[10];
+    t[5] = t[5] + t[6];
+    t[6] = o[2] * t[5];
+    o[2] = t[2] + t[3] + t[6];
+    o
+}
+fn align_tau_iyz_ixz_equation_jacobian(
+    inputs: &[f64],
+    solved: &[f64],
+) -> Result<EquationJacobian, JacobianError> {
+    alignment_jacobian::<8, 3, 11>(inputs, solved, align_tau_iyz_ixz_equations)
+}
 /// TRA alignment (30a–c) = (B7–B9) solved for tau, iy_g2_inertial, iz_g2_inertial — moments of inertia as unknowns instead of products. Inputs in order (inertial coordinates, kg·m²): iy_g1_inertial, iz_g1_inertial, ixy_g1_inertial, ixz_g1_inertial, iyz_g1_inertial, ixy_g2_inertial, ixz_g2_inertial, iyz_g2_inertial. 1 solution branch(es), exact; a branch is reported when it is finite. Operation count: 40 (additions 12, multiplications 25, divisions 3).
 pub fn align_tau_iy_iz(inputs: &[f64; 8]) -> AlignmentSolution {
     align_tau_iy_iz_core(inputs)
@@ -39274,6 +39388,42 @@ fn align_tau_iy_iz_core(p: &[f64; 8]) -> AlignmentSolution {
     let mut s = AlignmentSolution::empty();
     s.push([o[0] / o[1], o[2] / o[3], o[4] / o[5]]);
     s
+}
+/// (30a–c), ρ'_n1,g1 det M'_g1 − τ ρ'_n1,g2 det M'_g2, at (inputs, unknowns).
+#[inline(always)]
+fn align_tau_iy_iz_equations<V: Lane>(p: &[V; 11]) -> [V; 3] {
+    let mut o = [V::splat(0.0); 3];
+    let mut t = [V::splat(0.0); 8];
+    o[0] = p[0] * p[1];
+    o[1] = -(p[9] * p[10]);
+    t[2] = p[7] * p[7];
+    o[1] = o[1] + t[2];
+    t[2] = p[8] * o[1];
+    o[1] = p[4] * p[4];
+    o[1] = -(o[1]);
+    o[0] = o[0] + t[2] + o[1];
+    o[1] = p[1] * p[2];
+    t[2] = p[3] * p[4];
+    t[3] = p[5] * p[10];
+    o[2] = p[6] * p[7];
+    t[3] = t[3] + o[2];
+    o[2] = -(p[8]);
+    t[3] = t[3] * o[2];
+    o[1] = o[1] + t[2] + t[3];
+    t[2] = p[2] * p[4];
+    t[3] = p[0] * p[3];
+    t[5] = p[5] * p[7];
+    t[6] = p[6] * p[9];
+    t[5] = t[5] + t[6];
+    t[6] = o[2] * t[5];
+    o[2] = t[2] + t[3] + t[6];
+    o
+}
+fn align_tau_iy_iz_equation_jacobian(
+    inputs: &[f64],
+    solved: &[f64],
+) -> Result<EquationJacobian, JacobianError> {
+    alignment_jacobian::<8, 3, 11>(inputs, solved, align_tau_iy_iz_equations)
 }
 
 /// Capacity of [`Solution::positions_m`]: no kernel solves more locations than this.
@@ -39639,6 +39789,9 @@ pub struct AlignmentInfo {
     pub inputs: &'static [&'static str],
     pub operation_count: OperationCount,
     pub eval: fn(&[f64]) -> Result<AlignmentSolution, KernelError>,
+    /// (30a–c) linearised at a solution: (inputs, the unknowns in `unknowns` order) → F,
+    /// ∂F/∂u and ∂F/∂p (no λ column), for the sensitivities of the solution.
+    pub jacobian: AlignmentJacobianFn,
 }
 
 /// The arithmetic of the exact-condition kernels, written once for one design (`f64`) and for
@@ -41329,12 +41482,14 @@ impl Lane for Dual {
 pub struct EquationJacobian {
     /// Equations (rows of F).
     pub rows: usize,
-    /// Solved values u (λ comes after them).
+    /// Solved values u (λ comes after them, where the equations have one).
     pub n_solved: usize,
+    /// Columns of `d_unknowns`: `n_solved + 1` with λ, `n_solved` without (alignment).
+    pub columns: usize,
     pub n_inputs: usize,
     /// F at (u, λ): zero to rounding at a root.
     pub residual: Vec<f64>,
-    /// ∂F_i/∂u_j at `[i * (n_solved + 1) + j]`, ∂F_i/∂λ at `j = n_solved`.
+    /// ∂F_i/∂u_j at `[i * columns + j]`, ∂F_i/∂λ at `j = n_solved` where there is a λ.
     pub d_unknowns: Vec<f64>,
     /// ∂F_i/∂p_k at `[i * n_inputs + k]`, p in the order of the kernel's inputs.
     pub d_inputs: Vec<f64>,
@@ -41342,19 +41497,24 @@ pub struct EquationJacobian {
 
 impl EquationJacobian {
     fn zeros(rows: usize, n_solved: usize, n_inputs: usize) -> Self {
+        Self::with_columns(rows, n_solved, n_solved + 1, n_inputs)
+    }
+
+    fn with_columns(rows: usize, n_solved: usize, columns: usize, n_inputs: usize) -> Self {
         Self {
             rows,
             n_solved,
+            columns,
             n_inputs,
             residual: vec![0.0; rows],
-            d_unknowns: vec![0.0; rows * (n_solved + 1)],
+            d_unknowns: vec![0.0; rows * columns],
             d_inputs: vec![0.0; rows * n_inputs],
         }
     }
 
     /// ∂F_i/∂u_j (j = `n_solved`: ∂F_i/∂λ).
     pub fn d_unknown(&self, i: usize, j: usize) -> f64 {
-        self.d_unknowns[i * (self.n_solved + 1) + j]
+        self.d_unknowns[i * self.columns + j]
     }
 
     /// ∂F_i/∂p_k.
@@ -41556,6 +41716,37 @@ fn template_jacobian<const P: usize, const C: usize>(
         let (df, _) = residuals(&dc, &u);
         for i in 0..n_equations {
             out.d_inputs[i * P + k] = df[i];
+        }
+    }
+    Ok(out)
+}
+
+/// Linearisation entry point of an alignment kernel: (inputs in the order of its `inputs`,
+/// the unknowns in the order of its `unknowns`: τ, kg·m²) → the Jacobians of (30a–c) there.
+/// The equations have no λ: `columns == n_solved`.
+pub type AlignmentJacobianFn = fn(&[f64], &[f64]) -> Result<EquationJacobian, JacobianError>;
+
+/// The alignment kernels' equations (30a–c) F(u; p) = ρ'_n1,g1 det M'_g1 − τ ρ'_n1,g2 det M'_g2,
+/// linearised: their straight-line code over (p, u) in forward mode, once per input and once per
+/// unknown seeded. `Q` is `P + N`.
+fn alignment_jacobian<const P: usize, const N: usize, const Q: usize>(
+    inputs: &[f64],
+    solved: &[f64],
+    equations: fn(&[Dual; Q]) -> [Dual; N],
+) -> Result<EquationJacobian, JacobianError> {
+    let p = check_inputs::<P>(inputs).map_err(JacobianError::Input)?;
+    let x = check_point::<N>(solved, 0.0)?;
+    let point: [f64; Q] = core::array::from_fn(|i| if i < P { p[i] } else { x[i - P] });
+    let mut out = EquationJacobian::with_columns(N, N, N, P);
+    for k in 0..Q {
+        let f = equations(&seeded(&point, k));
+        for i in 0..N {
+            out.residual[i] = f[i].v;
+            if k < P {
+                out.d_inputs[i * P + k] = f[i].d;
+            } else {
+                out.d_unknowns[i * N + k - P] = f[i].d;
+            }
         }
     }
     Ok(out)

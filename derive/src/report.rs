@@ -479,7 +479,7 @@ pub fn render(
     section_frame(&mut out);
     section_kernels(&mut out, affine, ls);
     section_templates(&mut out, templates);
-    section_sensitivity(&mut out, affine, ls, templates);
+    section_sensitivity(&mut out, affine, ls, templates, alignment);
     section_alignment(&mut out, alignment);
     out
 }
@@ -489,6 +489,7 @@ fn section_sensitivity(
     affine: &[AffineKernel],
     ls: &[LeastSquaresKernel],
     templates: &[TemplateSelection],
+    alignment: &[AlignmentKernel],
 ) {
     out.push_str(
         "## 7b. Sensitivity kernels: every kernel's equations linearised
@@ -514,8 +515,14 @@ fn section_sensitivity(
          the runtime's (`LinearisedRoot`: an SVD of the column-scaled, row-equilibrated \
          [∂F/∂u ∂F/∂λ], which also reports the condition number), not the kernel's LU, because \
          the runtime chains ∂F/∂p to the design's parameters first (`design::kernel_sensitivity`) \
-         and the same solve serves the model path. The TRA alignment kernels (30a–c) are not \
-         linearised: no sensitivity report uses them.\n\n",
+         and the same solve serves the model path. The TRA alignment kernels (Section 8) have \
+         their equations (30a–c), F(u; p) = ρ'_n1,g1 det M'_g1 − τ ρ'_n1,g2 det M'_g2 for their \
+         three unknowns u (no λ), emitted once more as straight-line code over (p, u) and run \
+         the same way (`AlignmentInfo::jacobian`: once per input and once per unknown seeded); \
+         the runtime solves ∂u/∂p = −(∂F/∂u)⁻¹ ∂F/∂p with the same `LinearisedRoot` \
+         (`design::alignment_sensitivity`, `rollaxis align --sensitivity`). Their p are the \
+         inertia entries in the bodies' inertial axes, the design's own parameters, so no chain \
+         is needed.\n\n",
     );
     out.push_str(
         "| kernel | F | rows | unknowns (u, λ) | inputs p | entry-code runs in forward mode |\n|---|---|---|---|---|---|\n",
@@ -553,6 +560,17 @@ fn section_sensitivity(
             t.plan.system.n_unknowns(),
             t.kernel.n_inputs,
             t.kernel.n_inputs + 1
+        );
+    }
+    for k in alignment {
+        let _ = writeln!(
+            out,
+            "| `{}` | alignment (30a–c), {} operations | 3 | {} (no λ) | {} | {} |",
+            k.name,
+            k.equation_ops.total(),
+            k.solution.unknowns.len(),
+            k.inputs.len(),
+            k.inputs.len() + k.solution.unknowns.len()
         );
     }
     out.push('\n');

@@ -5,11 +5,11 @@ use proc_macro2::TokenStream;
 use quote::quote;
 use symbolica::prelude::*;
 
-use super::evaluator::{emit, index};
+use super::evaluator::{Numbers, emit, emit_in, index};
 use super::meta::{Input, ident};
 use super::ops::Ops;
 use super::terms::{Outputs, check_symbols, value};
-use crate::alignment::AlignmentSolution;
+use crate::alignment::{AlignmentSolution, alignment_conditions};
 
 /// The kernel functions and registry entry of one alignment selection.
 pub struct AlignmentKernel {
@@ -17,6 +17,8 @@ pub struct AlignmentKernel {
     pub solution: AlignmentSolution,
     pub inputs: Vec<Input>,
     pub ops: Ops,
+    /// Operations of the equations (30a–c) the linearisation runs in forward mode.
+    pub equation_ops: Ops,
     pub tokens: TokenStream,
     pub registry_entry: TokenStream,
 }
@@ -97,6 +99,25 @@ pub fn kernel(
     );
     let flat_doc =
         format!(" [`{name}`] over a flat slice in the order of its `AlignmentInfo::inputs`.");
+    // (30a–c) themselves, over the inputs then the unknowns, generic over the lane type so
+    // that the linearisation runs them in forward mode.
+    let point: Vec<Input> = inputs
+        .iter()
+        .cloned()
+        .chain(unknowns.iter().map(|u| Input {
+            name: u.clone(),
+            unit: if u == crate::alignment::TAU { "" } else { "kg_m2" },
+        }))
+        .collect();
+    let conditions = alignment_conditions();
+    let equation_params = check_symbols(&conditions, &point)?;
+    let equation_code = emit_in(&conditions, &equation_params, Numbers::Lanes)?;
+    let equation_statements = &equation_code.statements;
+    let nq = index(point.len());
+    let n_rows = index(equation_code.outputs);
+    let n_unknowns = index(unknowns.len());
+    let equations_fn = ident(&format!("{name}_equations"));
+    let jacobian_fn = ident(&super::sensitivity::jacobian_name(name));
     let tokens = quote! {
         #[doc = #doc]
         pub fn #fn_ident(inputs: &[f64; #n]) -> AlignmentSolution {
@@ -114,6 +135,17 @@ pub fn kernel(
             #pushes
             s
         }
+
+        /// (30a–c), ρ'_n1,g1 det M'_g1 − τ ρ'_n1,g2 det M'_g2, at (inputs, unknowns).
+        #[inline(always)]
+        fn #equations_fn<V: Lane>(p: &[V; #nq]) -> [V; #n_rows] {
+            #equation_statements
+            o
+        }
+
+        fn #jacobian_fn(inputs: &[f64], solved: &[f64]) -> Result<EquationJacobian, JacobianError> {
+            alignment_jacobian::<#n, #n_unknowns, #nq>(inputs, solved, #equations_fn)
+        }
     };
     let (a, m, d) = (
         index(ops.additions),
@@ -127,6 +159,7 @@ pub fn kernel(
             inputs: &[#(#input_names),*],
             operation_count: OperationCount { additions: #a, multiplications: #m, divisions: #d, square_roots: 0 },
             eval: #flat,
+            jacobian: #jacobian_fn,
         }
     };
     Ok(AlignmentKernel {
@@ -134,6 +167,7 @@ pub fn kernel(
         solution,
         inputs,
         ops,
+        equation_ops: equation_code.ops,
         tokens,
         registry_entry,
     })

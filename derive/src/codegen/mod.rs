@@ -125,6 +125,8 @@ pub fn kernels_file(
         //!   a root are ∂(u, λ)/∂p = −[∂F/∂u ∂F/∂λ]⁻¹ ∂F/∂p.
         //! - `ALIGNMENT_KERNELS`: the TRA alignment conditions (30a–c) for three unknowns among
         //!   τ and the frame inertia in inertial coordinates; τ < 0 means antiparallel axes.
+        //!   `AlignmentInfo::jacobian` linearises (30a–c) at a solution in the same way (their
+        //!   code in forward mode; no λ), for ∂u/∂p = −(∂F/∂u)⁻¹ ∂F/∂p.
         //! - `TEMPLATE_KERNELS`: selections with finitely many solutions but no closed form,
         //!   solved by an elimination template (coefficients, template fill and elimination in
         //!   fixed pivot orders as straight-line code, LU with partial pivoting when their
