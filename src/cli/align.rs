@@ -21,6 +21,10 @@ pub struct AlignArgs {
     /// design's, tau has no default.
     #[arg(long = "fix", value_name = "NAME=VALUE", value_parser = values::assignment::<AlignmentUnknown>)]
     pub fix: Vec<(AlignmentUnknown, f64)>,
+    /// Also report, per solution, ∂(solved)/∂p for every fixed inertia entry of both bodies,
+    /// from the generated alignment kernel's linearised (30a–c), sorted by relative size.
+    #[arg(long)]
+    pub sensitivity: bool,
 }
 
 pub fn run(loaded: &Loaded, args: &AlignArgs) -> Result<AlignmentReport, CliError> {
@@ -85,9 +89,22 @@ pub fn run(loaded: &Loaded, args: &AlignArgs) -> Result<AlignmentReport, CliErro
             AlignmentUnknown::Iyz2 => alignment.frame.iyz = *v,
         }
     }
+    if args.sensitivity {
+        // Refused before solving: whether there are sensitivities depends on the unknowns only.
+        rollaxis::design::alignment_sensitivity::linearised_kernel(&alignment.unknowns).map_err(
+            |e| CliError::Flag {
+                flag: "--sensitivity",
+                reason: e.to_string(),
+            },
+        )?;
+    }
     let solutions = alignment.solve().map_err(|source| CliError::Align {
         what: loaded.origin.clone(),
         source,
     })?;
-    report(&loaded.origin, &alignment, &solutions)
+    if args.sensitivity {
+        report_with_sensitivity(&loaded.origin, &alignment, &solutions)
+    } else {
+        report(&loaded.origin, &alignment, &solutions)
+    }
 }

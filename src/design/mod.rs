@@ -2,6 +2,7 @@
 //! (Sections 5–6), by closed-form kernels or numerically.
 
 pub mod alignment;
+pub mod alignment_sensitivity;
 pub mod conditions;
 pub mod coupled_roll;
 pub mod homotopy;

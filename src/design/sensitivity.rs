@@ -206,7 +206,12 @@ impl LinearisedRoot {
         scale: DVector<f64>,
     ) -> Result<Self, SensitivityError> {
         let rows = DVector::from_element(jacobian.nrows(), 1.0);
-        Self::weighted(condition, jacobian, scale, rows)
+        let unknowns = jacobian.ncols();
+        Self::weighted(jacobian, scale, rows).map_err(|rank| SensitivityError::NotIsolated {
+            condition: condition.name(),
+            rank,
+            unknowns,
+        })
     }
 
     /// As [`LinearisedRoot::new`], each row of F first divided by its largest scaled entry:
@@ -219,6 +224,20 @@ impl LinearisedRoot {
         jacobian: DMatrix<f64>,
         scale: DVector<f64>,
     ) -> Result<Self, SensitivityError> {
+        let unknowns = jacobian.ncols();
+        Self::equilibrated_or_rank(jacobian, scale).map_err(|rank| SensitivityError::NotIsolated {
+            condition: condition.name(),
+            rank,
+            unknowns,
+        })
+    }
+
+    /// As [`LinearisedRoot::equilibrated`] for equations that are not a [`Condition`] (the
+    /// alignment conditions); `Err(rank)` when the Jacobian is rank deficient.
+    pub fn equilibrated_or_rank(
+        jacobian: DMatrix<f64>,
+        scale: DVector<f64>,
+    ) -> Result<Self, usize> {
         let rows = DVector::from_iterator(
             jacobian.nrows(),
             jacobian.row_iter().map(|r| {
@@ -233,15 +252,15 @@ impl LinearisedRoot {
         let weighted = DMatrix::from_fn(jacobian.nrows(), jacobian.ncols(), |i, j| {
             jacobian[(i, j)] * rows[i]
         });
-        Self::weighted(condition, weighted, scale, rows)
+        Self::weighted(weighted, scale, rows)
     }
 
+    /// `Err(rank)` when the (weighted) Jacobian has rank below its number of columns.
     fn weighted(
-        condition: Condition,
         jacobian: DMatrix<f64>,
         scale: DVector<f64>,
         rows: DVector<f64>,
-    ) -> Result<Self, SensitivityError> {
+    ) -> Result<Self, usize> {
         let unknowns = jacobian.ncols();
         let svd = jacobian.svd(true, true);
         let largest = svd.singular_values.max();
@@ -252,11 +271,7 @@ impl LinearisedRoot {
             .filter(|s| **s > 1e-10 * largest)
             .count();
         if rank < unknowns {
-            return Err(SensitivityError::NotIsolated {
-                condition: condition.name(),
-                rank,
-                unknowns,
-            });
+            return Err(rank);
         }
         Ok(Self {
             svd,

@@ -7,6 +7,7 @@ use serde::Serialize;
 use crate::design::alignment::{AlignedFrame, Alignment, AlignmentUnknown, Inertia};
 
 use super::ReportError;
+use super::align_sensitivity::{self, AlignmentSensitivityReport};
 use super::finite;
 use super::ordered::OrderedMap;
 use super::solution::{SolutionReport, SolvedBy};
@@ -18,6 +19,9 @@ pub struct AlignmentReport {
     pub design: String,
     pub solved: Vec<&'static str>,
     pub solutions: Vec<AlignmentSolutionReport>,
+    /// With --sensitivity: the method and, per solution, the derivatives; absent otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sensitivity: Option<AlignmentSensitivityReport>,
 }
 
 #[derive(Debug, Clone, Serialize)]
@@ -83,6 +87,7 @@ pub fn report(
         design: origin.to_string(),
         solved: alignment.unknowns.iter().map(|u| u.name()).collect(),
         solutions,
+        sensitivity: None,
     })
 }
 
@@ -118,5 +123,19 @@ pub fn render(r: &AlignmentReport) -> String {
         );
     }
     out.push_str(&t.to_string());
+    if let Some(s) = &r.sensitivity {
+        out.push_str(&align_sensitivity::render(s));
+    }
     out
+}
+
+/// `report` with, per solution, the sensitivities of the solved values (`--sensitivity`).
+pub fn report_with_sensitivity(
+    origin: &str,
+    alignment: &Alignment,
+    solutions: &[AlignedFrame],
+) -> Result<AlignmentReport, ReportError> {
+    let mut r = report(origin, alignment, solutions)?;
+    r.sensitivity = Some(align_sensitivity::report(alignment, solutions)?);
+    Ok(r)
 }

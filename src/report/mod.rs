@@ -5,6 +5,7 @@
 //! structs, failures a typed [`ReportError`] whose message names the input.
 
 pub mod align;
+pub mod align_sensitivity;
 pub mod check;
 pub mod coupling;
 pub mod coupling_engine;
