@@ -8,6 +8,7 @@ mod common;
 
 mod alignment;
 mod alignment_kernels;
+mod alignment_sensitivity;
 mod assembly;
 mod batched_kernels;
 mod cli_bad_input;

@@ -197,7 +197,10 @@ pub fn at_solution(
         .iter()
         .map(|u| unknowns.iter().position(|k| k == u).expect("same set"))
         .collect();
-    let u: Vec<f64> = unknowns.iter().map(|k| solved_value(*k, solution)).collect();
+    let u: Vec<f64> = unknowns
+        .iter()
+        .map(|k| solved_value(*k, solution))
+        .collect();
     let f = (kernel.jacobian)(&p, &u).map_err(linearise_error)?;
     let inertia_scale = alignment.frame.matrix().diagonal().abs().mean();
     let powertrain_scale = alignment.powertrain_inertia_kg_m2.diagonal().abs().mean();
@@ -219,16 +222,18 @@ pub fn at_solution(
             (*e, p[k], root.derivative(&column))
         })
         // I_x' of either body does not enter (30a–c): exactly zero.
-        .chain(
-            [Body::Powertrain, Body::Frame].into_iter().map(|body| {
-                    let e = InertiaEntry {
-                        body,
-                        row: Axis::X,
-                        col: Axis::X,
-                    };
-                    (e, value_of(e, &powertrain, &solution.frame), DVector::zeros(3))
-                }),
-        )
+        .chain([Body::Powertrain, Body::Frame].into_iter().map(|body| {
+            let e = InertiaEntry {
+                body,
+                row: Axis::X,
+                col: Axis::X,
+            };
+            (
+                e,
+                value_of(e, &powertrain, &solution.frame),
+                DVector::zeros(3),
+            )
+        }))
         .map(|(e, value, x)| {
             let body_scale = match e.body {
                 Body::Powertrain => powertrain_scale,

@@ -53,7 +53,11 @@ fn method(kernel: &str) -> String {
     )
 }
 
-fn solution_report(alignment: &Alignment, k: usize, s: &AlignmentSensitivity) -> SolutionSensitivityReport {
+fn solution_report(
+    alignment: &Alignment,
+    k: usize,
+    s: &AlignmentSensitivity,
+) -> SolutionSensitivityReport {
     SolutionSensitivityReport {
         solution: k,
         condition_number: s.condition_number,

@@ -106,7 +106,11 @@ pub fn kernel(
         .cloned()
         .chain(unknowns.iter().map(|u| Input {
             name: u.clone(),
-            unit: if u == crate::alignment::TAU { "" } else { "kg_m2" },
+            unit: if u == crate::alignment::TAU {
+                ""
+            } else {
+                "kg_m2"
+            },
         }))
         .collect();
     let conditions = alignment_conditions();
