@@ -1,6 +1,6 @@
 //! `rollaxis optimize`: fixed parameters chosen within `--vary` ranges for the best feasible
-//! solved design (`sweep::optimize`): a short Latin-hypercube sweep, then bounded Nelder–Mead
-//! from its best designs.
+//! solved design (`sweep::optimize`): a short Latin-hypercube sweep, then L-BFGS on the exact
+//! gradient (the score) or bounded Nelder–Mead (peaks) from its best designs.
 
 use std::path::PathBuf;
 
@@ -8,7 +8,9 @@ use clap::Args;
 use serde::Serialize;
 
 use rollaxis::sweep::feasibility::Feasibility;
-use rollaxis::sweep::optimize::{self, Candidate, Objective, Problem, Settings};
+use rollaxis::sweep::optimize::{
+    self, Candidate, Method, Objective, OptimizeError, Problem, Settings,
+};
 use rollaxis::sweep::parameter::SweepParameter;
 use rollaxis::sweep::space::SweepAxis;
 
@@ -53,6 +55,10 @@ pub struct OptimizeArgs {
     /// Iterations per Nelder–Mead run.
     #[arg(long, value_name = "N", default_value_t = 150)]
     pub max_iterations: u64,
+    /// The local runs: gradient (L-BFGS on the exact gradient; the score only), nelder-mead, or
+    /// auto (the gradient where the objective has one).
+    #[arg(long, value_name = "nelder-mead|gradient|auto", default_value = "auto")]
+    pub method: Method,
     /// Seed of the first sweep.
     #[arg(long, value_name = "S", default_value_t = 0)]
     pub seed: u64,
@@ -73,10 +79,14 @@ pub struct CandidateReport {
 
 #[derive(Debug, Serialize)]
 pub struct RunReport {
+    pub method: &'static str,
     pub start_objective: f64,
     pub best_objective: f64,
     pub iterations: u64,
     pub evaluations: u64,
+    pub gradient_evaluations: u64,
+    /// Why a gradient run ended before converging, or fell back to Nelder–Mead.
+    pub note: Option<String>,
 }
 
 #[derive(Debug, Serialize)]
@@ -91,19 +101,35 @@ pub struct OptimizeReport {
     pub bounds: Option<(f64, f64)>,
     /// The ranges by name (`--bounds NAME=LO:HI`; N/m for a stiffness), in flag order.
     pub named_bounds: OrderedMap<(f64, f64)>,
-    pub method: &'static str,
+    pub method: String,
     pub sweep_designs: u64,
     pub sweep_feasible: u64,
     pub best_of_sweep: CandidateReport,
     pub runs: Vec<RunReport>,
     /// Designs solved and judged: the sweep's and every run's.
     pub evaluations: u64,
+    /// Gradients computed (each at a design counted in `evaluations`).
+    pub gradient_evaluations: u64,
     pub best: CandidateReport,
     pub saved_design: Option<PathBuf>,
 }
 
-const METHOD: &str = "Latin-hypercube sweep, then bounded Nelder–Mead (argmin) from its best \
-                      designs; a candidate's value is its best feasible root's";
+fn method_text(method: Method) -> String {
+    let local = match method {
+        Method::NelderMead => "bounded Nelder–Mead (argmin)",
+        Method::Gradient => {
+            "L-BFGS (argmin) on the exact gradient in x = lo + (hi − lo)(1 + sin z)/2"
+        }
+        Method::Auto => {
+            "L-BFGS (argmin) on the exact gradient where the objective has one, bounded \
+             Nelder–Mead otherwise"
+        }
+    };
+    format!(
+        "Latin-hypercube sweep, then {local} from its best designs; a candidate's value is its \
+         best feasible root's"
+    )
+}
 
 fn flag(flag: &'static str, reason: String) -> CliError {
     CliError::Flag { flag, reason }
@@ -206,16 +232,20 @@ pub fn run(args: &OptimizeArgs, design: Option<&Loaded>) -> Result<OptimizeRepor
         &axes,
         args.objective,
         band_hz,
-    );
+    )
+    .with_selection(plan.selection.clone());
     let settings = Settings {
         sweep_designs: args.sweep_designs,
         seed: args.seed,
         starts: args.starts,
         max_iterations: args.max_iterations,
+        method: args.method,
         ..Settings::default()
     };
-    let outcome =
-        optimize::optimize(&problem, &settings).map_err(|e| flag("--vary", e.to_string()))?;
+    let outcome = optimize::optimize(&problem, &settings).map_err(|e| match e {
+        OptimizeError::NoGradient(_) => flag("--method", e.to_string()),
+        _ => flag("--vary", e.to_string()),
+    })?;
     let names: Vec<String> = swept.iter().map(|p| p.to_string()).collect();
     let solved: Vec<String> = evaluator.solved().iter().map(|p| p.to_string()).collect();
     let saved_design = args
@@ -248,7 +278,7 @@ pub fn run(args: &OptimizeArgs, design: Option<&Loaded>) -> Result<OptimizeRepor
                 .map(|(name, range)| (name.to_string(), *range))
                 .collect(),
         ),
-        method: METHOD,
+        method: method_text(args.method),
         sweep_designs: outcome.sweep_designs,
         sweep_feasible: outcome.sweep_feasible,
         best_of_sweep: candidate(&names, &solved, &outcome.best_of_sweep),
@@ -256,13 +286,17 @@ pub fn run(args: &OptimizeArgs, design: Option<&Loaded>) -> Result<OptimizeRepor
             .runs
             .iter()
             .map(|r| RunReport {
+                method: r.method.name(),
                 start_objective: r.start.objective,
                 best_objective: r.best.objective,
                 iterations: r.iterations,
                 evaluations: r.evaluations,
+                gradient_evaluations: r.gradient_evaluations,
+                note: r.note.clone(),
             })
             .collect(),
         evaluations: outcome.evaluations,
+        gradient_evaluations: outcome.gradient_evaluations,
         best: candidate(&names, &solved, &outcome.best),
         saved_design,
     })
@@ -299,13 +333,22 @@ pub fn render(r: &OptimizeReport) -> String {
     ));
     for (k, run) in r.runs.iter().enumerate() {
         out.push_str(&format!(
-            "run {k}: {:.6} → {:.6} in {} iterations, {} evaluations\n",
-            run.start_objective, run.best_objective, run.iterations, run.evaluations
+            "run {k} ({}): {:.6} → {:.6} in {} iterations, {} evaluations, {} gradients{}\n",
+            run.method,
+            run.start_objective,
+            run.best_objective,
+            run.iterations,
+            run.evaluations,
+            run.gradient_evaluations,
+            run.note
+                .as_deref()
+                .map(|n| format!(" ({n})"))
+                .unwrap_or_default()
         ));
     }
     out.push_str(&format!(
-        "best {} = {:.6} after {} evaluations:\n",
-        r.objective, r.best.objective, r.evaluations
+        "best {} = {:.6} after {} evaluations and {} gradients:\n",
+        r.objective, r.best.objective, r.evaluations, r.gradient_evaluations
     ));
     out.push_str(&render_candidate(&r.best));
     if let Some(p) = &r.saved_design {

@@ -9,6 +9,7 @@ pub mod file;
 pub mod fingerprint;
 pub mod kernel_evaluator;
 pub mod numeric_evaluator;
+pub mod objective_gradient;
 pub mod optimize;
 pub mod parameter;
 pub mod part;

@@ -1,0 +1,241 @@
+//! The exact gradient of `optimize`'s smooth objectives at one solved root, with respect to the
+//! swept (fixed) parameters q, inside a region where the chosen root, its feasibility and the
+//! coupled roll mode do not switch.
+//!
+//! The solved values move with q: ∂(u, λ)/∂q by implicit differentiation of the decoupling
+//! condition at the root (`design::sensitivity`). Ω_TRA = √λ / 2π follows from ∂λ/∂q. The score
+//! (the θx energy fraction of the coupled mode with the largest such share, `sweep::score`)
+//! goes through the 12-DOF generalized symmetric eigenproblem K φ = λ M φ (Eq. 15), with
+//!
+//!   dK/dq = ∂K/∂q + Σ_j ∂K/∂u_j ∂u_j/∂q   (and dM likewise),
+//!
+//! ∂K/∂q and ∂K/∂u_j by central differences of the assembly: exact up to rounding for a location,
+//! a stiffness and r_g1,g2 (K is quadratic in one mount's location, Eq. 9, and linear in its
+//! stiffnesses, Eq. 5), Richardson-extrapolated for angles and inertia entries. The eigenvector
+//! derivative is Fox–Kapoor's modal expansion over all 12 mass-normalised modes (complete, so
+//! exact):
+//!
+//!   dλ_i = φ_iᵀ (dK − λ_i dM) φ_i,
+//!   dφ_i = −½ (φ_iᵀ dM φ_i) φ_i + Σ_{j≠i} φ_jᵀ (dK − λ_i dM) φ_i / (λ_i − λ_j) φ_j,
+//!
+//! and the share e = φ_3 (M φ)_3 / φᵀ M φ is differentiated by the quotient rule. Where the roll
+//! mode is not isolated (another mode's θx share or eigenvalue is within rounding of its own) the
+//! score has no derivative and none is returned. Response peaks (`peak:DOF`) are left
+//! gradient-free: the peak frequency is a grid point of the spectrum and the peaking mode switches.
+
+use nalgebra::{DMatrix, DVector};
+
+use crate::analysis::modal;
+use crate::assembly::assemble;
+use crate::design::numeric::Selection;
+use crate::design::parameters::{GammaDesign, Unknown};
+use crate::design::perturb;
+use crate::design::sensitivity::{self, Method, SensitivityError, as_parameter, difference};
+use crate::sweep::parameter::SweepParameter;
+
+/// θx of the powertrain in the 12-DOF order of Eq. (15).
+const THETA_X: usize = 3;
+
+/// Below this gap in θx share (a fraction) or relative eigenvalue gap the roll mode is taken as
+/// switching: the derivative's denominators λ_i − λ_j and the choice of the mode both fail.
+const MODE_GAP: f64 = 1e-9;
+
+/// The objectives' values and derivatives at one root, in the order of the swept parameters.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ObjectiveGradient {
+    /// θx energy fraction of the coupled roll mode, in [0, 1].
+    pub score: f64,
+    pub d_score: Vec<f64>,
+    pub omega_hz: f64,
+    pub d_omega_hz: Vec<f64>,
+    /// The coupled mode the score follows (ascending in frequency), and its lead in θx share
+    /// over the next mode: how far the choice is from switching.
+    pub mode: usize,
+    pub mode_lead: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum NoGradient {
+    #[error(
+        "the peak objective is gradient-free: its peak sits on a frequency grid point and the \
+         peaking mode switches"
+    )]
+    Peak,
+    #[error(
+        "a swept powertrain inertia entry turns Γ_TRA, and each design is rebuilt from the \
+         source with its γ relative to the new frame: no derivative at fixed γ applies"
+    )]
+    Rebuilt,
+    #[error("the design of the candidate cannot be built")]
+    NoDesign,
+    #[error(transparent)]
+    Sensitivity(#[from] SensitivityError),
+    #[error("the solved value `{0}` is not one of the condition's unknowns")]
+    NotSolved(Unknown),
+    #[error(
+        "the coupled roll mode is not isolated here (θx share lead {lead:.1e}, eigenvalue gap \
+         {gap:.1e}): the score switches modes"
+    )]
+    ModeSwitch { lead: f64, gap: f64 },
+}
+
+/// K and M of the 12-DOF model as one vector (K's 144 entries, then M's).
+fn stacked(design: &GammaDesign) -> DVector<f64> {
+    let a = assemble(&design.system());
+    DVector::from_iterator(288, a.k.iter().chain(a.m.iter()).copied())
+}
+
+/// d(K, M)/dp at fixed everything else, by the method the parameter's entry into K allows.
+fn d_stacked(design: &GammaDesign, p: SweepParameter) -> Result<DVector<f64>, NoGradient> {
+    let value = perturb::get(design, p).ok_or(SensitivityError::UnknownParameter(p))?;
+    let method = if perturb::residual_is_quadratic(p) {
+        Method::ExactDifference
+    } else {
+        Method::Richardson
+    };
+    let at = |v: f64| {
+        let mut d = design.clone();
+        perturb::set(&mut d, p, v);
+        stacked(&d)
+    };
+    Ok(difference(
+        &at,
+        value,
+        perturb::step(design, p, value),
+        method,
+    ))
+}
+
+fn unstack(v: &DVector<f64>) -> (DMatrix<f64>, DMatrix<f64>) {
+    (
+        DMatrix::from_column_slice(12, 12, &v.as_slice()[..144]),
+        DMatrix::from_column_slice(12, 12, &v.as_slice()[144..]),
+    )
+}
+
+/// The coupled mode with the largest θx share, its share and its lead over the next.
+pub fn roll_mode(analysis: &modal::ModalAnalysis) -> Option<(usize, f64, f64)> {
+    let shares: Vec<f64> = analysis
+        .modes
+        .iter()
+        .map(|m| m.energy_percent[THETA_X] / 100.0)
+        .collect();
+    let (i, best) = shares
+        .iter()
+        .copied()
+        .enumerate()
+        .max_by(|a, b| a.1.total_cmp(&b.1))?;
+    let next = shares
+        .iter()
+        .enumerate()
+        .filter(|(j, _)| *j != i)
+        .map(|(_, s)| *s)
+        .fold(f64::NEG_INFINITY, f64::max);
+    Some((i, best, best - next))
+}
+
+/// The gradient at the root (`design` with its solved values in place, `lambda`) of
+/// `selection`, whose solved values the evaluator reports in the order `solved`, with respect
+/// to `swept`.
+pub fn at_root(
+    design: &GammaDesign,
+    selection: &Selection,
+    solved: &[Unknown],
+    lambda: f64,
+    swept: &[SweepParameter],
+) -> Result<ObjectiveGradient, NoGradient> {
+    let roots = sensitivity::at_root(design, selection, lambda, swept)?;
+    // ∂u_j/∂q_i for the evaluator's solved values, rows by swept parameter.
+    let position: Vec<usize> = solved
+        .iter()
+        .map(|u| {
+            selection
+                .solved
+                .iter()
+                .position(|s| s == u)
+                .ok_or(NoGradient::NotSolved(*u))
+        })
+        .collect::<Result<_, _>>()?;
+    let d_lambda: Vec<f64>;
+    let d_solved: Vec<Vec<f64>>;
+    {
+        let of = |p: &SweepParameter| {
+            roots
+                .parameters
+                .iter()
+                .find(|s| s.parameter == *p)
+                .ok_or(SensitivityError::UnknownParameter(*p))
+        };
+        let found: Vec<_> = swept.iter().map(of).collect::<Result<_, _>>()?;
+        d_lambda = found.iter().map(|s| s.d_lambda).collect();
+        d_solved = found
+            .iter()
+            .map(|s| position.iter().map(|&j| s.d_solved[j]).collect())
+            .collect();
+    }
+    let omega_hz = lambda.sqrt() / std::f64::consts::TAU;
+    let d_omega_hz = d_lambda
+        .iter()
+        .map(|d| d / (4.0 * std::f64::consts::PI * lambda.sqrt()))
+        .collect();
+
+    let analysis = modal::coupled(&assemble(&design.system()));
+    let (i, _, lead) = roll_mode(&analysis).ok_or(NoGradient::NoDesign)?;
+    let lambda_i = analysis.modes[i].eigenvalue_rad2_per_s2;
+    let largest = analysis
+        .modes
+        .iter()
+        .map(|m| m.eigenvalue_rad2_per_s2)
+        .fold(0.0, f64::max);
+    let gap = analysis
+        .modes
+        .iter()
+        .enumerate()
+        .filter(|(j, _)| *j != i)
+        .map(|(_, m)| (lambda_i - m.eigenvalue_rad2_per_s2).abs() / largest)
+        .fold(f64::INFINITY, f64::min);
+    if lead < MODE_GAP || gap < MODE_GAP {
+        return Err(NoGradient::ModeSwitch { lead, gap });
+    }
+    let a = assemble(&design.system());
+    let m = DMatrix::from_column_slice(12, 12, a.m.as_slice());
+    let phi: Vec<&DVector<f64>> = analysis.modes.iter().map(|m| &m.shape).collect();
+    let phi_i = phi[i];
+    let m_phi = &m * phi_i;
+    let total = phi_i.dot(&m_phi);
+    let score = phi_i[THETA_X] * m_phi[THETA_X] / total;
+
+    let d_by_solved: Vec<DVector<f64>> = solved
+        .iter()
+        .map(|u| d_stacked(design, as_parameter(*u)))
+        .collect::<Result<_, _>>()?;
+    let mut d_score = Vec::with_capacity(swept.len());
+    for (q, du) in swept.iter().zip(&d_solved) {
+        let mut total_d = d_stacked(design, *q)?;
+        for (d_u, by_u) in du.iter().zip(&d_by_solved) {
+            total_d += by_u * *d_u;
+        }
+        let (dk, dm) = unstack(&total_d);
+        let shifted = &dk - &dm * lambda_i;
+        let f = &shifted * phi_i;
+        let mut d_phi = phi_i * (-0.5 * phi_i.dot(&(&dm * phi_i)));
+        for (j, phi_j) in phi.iter().enumerate() {
+            if j != i {
+                let eigenvalue_j = analysis.modes[j].eigenvalue_rad2_per_s2;
+                d_phi += *phi_j * (phi_j.dot(&f) / (lambda_i - eigenvalue_j));
+            }
+        }
+        let d_m_phi = &dm * phi_i + &m * &d_phi;
+        let d_numerator = d_phi[THETA_X] * m_phi[THETA_X] + phi_i[THETA_X] * d_m_phi[THETA_X];
+        let d_total = 2.0 * d_phi.dot(&m_phi) + phi_i.dot(&(&dm * phi_i));
+        d_score.push(d_numerator / total - score * d_total / total);
+    }
+    Ok(ObjectiveGradient {
+        score,
+        d_score,
+        omega_hz,
+        d_omega_hz,
+        mode: i,
+        mode_lead: lead,
+    })
+}
