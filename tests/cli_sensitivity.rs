@@ -440,6 +440,112 @@ fn bad_optimize_input_is_refused_naming_the_flag() {
     );
 }
 
+/// The gradient runs (L-BFGS on the exact gradient) on Example II over two locations and a
+/// stiffness: every run uses the gradient, each run's result is in the box and not worse than
+/// its start, the best not worse than the sweep's best, and the evaluations add up (designs
+/// judged: the sweep's and the runs'; gradients counted apart). The saved design's roll mode
+/// has the reported share.
+#[test]
+fn optimize_with_gradients_is_feasible_and_not_worse_than_its_sweep() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let r = json(
+        d,
+        &[
+            "optimize",
+            "--preset",
+            "2",
+            "--vary",
+            "gy_m3=0.5:1.0",
+            "--vary",
+            "gz_m3=0.6:1.2",
+            "--vary",
+            "kz_m2_n_per_m=6e5:1.1e6",
+            "--method",
+            "gradient",
+            "--sweep-designs",
+            "40",
+            "--starts",
+            "3",
+            "--max-iterations",
+            "30",
+            "--save-design",
+            "best.toml",
+            "--json",
+        ],
+    );
+    let objective = r["best"]["objective"].as_f64().unwrap();
+    assert!(objective >= r["best_of_sweep"]["objective"].as_f64().unwrap());
+    let runs = r["runs"].as_array().unwrap();
+    assert_eq!(runs.len(), 3);
+    let mut improved = false;
+    for run in runs {
+        assert_eq!(run["method"], "gradient", "{run}");
+        assert!(run["gradient_evaluations"].as_u64().unwrap() >= 1);
+        let (start, best) = (
+            run["start_objective"].as_f64().unwrap(),
+            run["best_objective"].as_f64().unwrap(),
+        );
+        assert!(best >= start, "{run}");
+        improved |= best > start;
+    }
+    assert!(improved, "no gradient run improved on its start: {r}");
+    let ranges = [
+        ("gy_m3", 0.5, 1.0),
+        ("gz_m3", 0.6, 1.2),
+        ("kz_m2_n_per_m", 6e5, 1.1e6),
+    ];
+    for (name, lo, hi) in ranges {
+        let v = r["best"]["values"][name].as_f64().unwrap();
+        assert!((lo..=hi).contains(&v), "{name} = {v}");
+    }
+    let sum = |key: &str| -> u64 { runs.iter().map(|run| run[key].as_u64().unwrap()).sum() };
+    assert_eq!(r["evaluations"].as_u64().unwrap(), 40 + sum("evaluations"));
+    assert_eq!(
+        r["gradient_evaluations"].as_u64().unwrap(),
+        sum("gradient_evaluations")
+    );
+    let modes = json(d, &["modes", "--design", "best.toml", "--json"]);
+    let share = modes["modes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|m| m["energy_distribution"]["g1.theta_x"].as_f64().unwrap())
+        .fold(0.0, f64::max);
+    assert!(
+        (share / 100.0 - objective).abs() <= 1e-6,
+        "{share} vs {objective}"
+    );
+}
+
+/// `--method` takes three names, and the gradient only for an objective that has one.
+#[test]
+fn bad_optimize_methods_are_refused_naming_the_flag() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let base = ["optimize", "--preset", "2", "--vary", "gy_m3=0.5:1.0"];
+    let with = |extra: &[&'static str]| -> Vec<&'static str> {
+        base.iter().chain(extra).copied().collect()
+    };
+    refused(
+        d,
+        &with(&["--method", "newton"]),
+        &["--method", "newton", "nelder-mead, gradient, auto"],
+    );
+    refused(
+        d,
+        &with(&[
+            "--method",
+            "gradient",
+            "--objective",
+            "peak:eps_y",
+            "--sweep-designs",
+            "4",
+        ]),
+        &["--method", "gradient-free"],
+    );
+}
+
 /// `optimize --bounds` reads as `sweep --bounds`: a named range takes precedence over the range
 /// of every solved γ (here it lies outside it), the best design respects both, and the report
 /// gives both.

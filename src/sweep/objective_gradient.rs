@@ -239,3 +239,178 @@ pub fn at_root(
         mode_lead: lead,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::analysis::modal;
+    use crate::assembly::assemble;
+    use crate::sweep::feasibility::{Bounds, Feasibility};
+    use crate::sweep::optimize::{Candidate, Objective, Problem};
+    use crate::sweep::parameter::SweepParameter;
+    use crate::sweep::space::{DesignSpace, Sampling, SweepAxis};
+
+    use super::{NoGradient, roll_mode};
+
+    /// The root index and the coupled roll mode of a candidate: what must not switch between
+    /// the points of a difference.
+    fn branch(problem: &Problem<'_>, c: &Candidate) -> (usize, usize) {
+        let design = problem.design(&c.values, &c.solved).expect("design");
+        let analysis = modal::coupled(&assemble(&design.system()));
+        (c.root, roll_mode(&analysis).expect("modes").0)
+    }
+
+    /// The exact gradient of the score and of Ω_TRA against Richardson-extrapolated central
+    /// differences of the objective itself (each point solved by the kernel and judged as the
+    /// optimiser judges it) at random designs of Example II over two locations and a stiffness.
+    /// A point whose differences see another root or another roll mode is a switch: skipped and
+    /// counted, and most points must be compared.
+    #[test]
+    fn the_gradient_matches_differences_of_the_objective_on_example_ii() {
+        let plan = crate::sweep::setup::preset(2).expect("Example II");
+        let axes: Vec<SweepAxis> = ["gy_m3=0.5:1.0", "gz_m3=0.6:1.2", "kz_m2_n_per_m=6e5:1.1e6"]
+            .iter()
+            .map(|s| s.parse().expect("axis"))
+            .collect();
+        let swept: Vec<SweepParameter> = axes.iter().map(|a| a.parameter).collect();
+        let variation = plan.variation(swept.clone()).expect("variation");
+        let evaluator = plan.evaluator(false, &variation).expect("kernel");
+        let feasibility =
+            Feasibility::new(&plan.design, &swept, evaluator.solved(), Bounds::default())
+                .expect("feasibility");
+        let problem = Problem::new(
+            evaluator.as_ref(),
+            &variation,
+            &feasibility,
+            &axes,
+            Objective::Score,
+            None,
+        )
+        .with_selection(plan.selection.clone());
+        let points = 24;
+        let space = DesignSpace::new(
+            axes.clone(),
+            Sampling::LatinHypercube {
+                count: points,
+                seed: 11,
+            },
+        )
+        .expect("space");
+        let (mut compared, mut switches, mut infeasible) = (0, 0, 0);
+        let mut worst = (0.0f64, 0.0f64);
+        for k in 0..points {
+            let mut x = vec![0.0; axes.len()];
+            space.values(k, &mut x);
+            let Some(c) = problem.judge(&x) else {
+                infeasible += 1;
+                continue;
+            };
+            let g = match problem.gradient(&c) {
+                Ok(g) => g,
+                Err(NoGradient::ModeSwitch { .. }) => {
+                    switches += 1;
+                    continue;
+                }
+                Err(e) => panic!("no gradient at {x:?}: {e}"),
+            };
+            assert!((g.score - c.objective).abs() <= 1e-12, "{g:?} vs {c:?}");
+            assert!((g.omega_hz - c.omega_hz()).abs() <= 1e-9 * c.omega_hz());
+            let at = |i: usize, h: f64| {
+                let mut y = x.clone();
+                y[i] += h;
+                problem.judge(&y)
+            };
+            let mut fd_score = Vec::new();
+            let mut fd_omega = Vec::new();
+            let mut switched = false;
+            for (i, a) in axes.iter().enumerate() {
+                let h = 1e-4 * (a.hi - a.lo);
+                let ends: Vec<Candidate> = [h, -h, 0.5 * h, -0.5 * h]
+                    .iter()
+                    .filter_map(|s| at(i, *s))
+                    .collect();
+                if ends.len() < 4
+                    || ends
+                        .iter()
+                        .any(|e| branch(&problem, e) != branch(&problem, &c))
+                {
+                    switched = true;
+                    break;
+                }
+                let richardson = |f: &dyn Fn(&Candidate) -> f64| {
+                    let wide = (f(&ends[0]) - f(&ends[1])) / (2.0 * h);
+                    let narrow = (f(&ends[2]) - f(&ends[3])) / h;
+                    (4.0 * narrow - wide) / 3.0
+                };
+                fd_score.push(richardson(&|e| e.objective));
+                fd_omega.push(richardson(&|e| e.omega_hz()));
+            }
+            if switched {
+                switches += 1;
+                continue;
+            }
+            compared += 1;
+            // Per unit width of each axis, so that a γ and a stiffness weigh alike.
+            let relative = |exact: &[f64], fd: &[f64]| {
+                let w = |i: usize| axes[i].hi - axes[i].lo;
+                let scale = fd
+                    .iter()
+                    .enumerate()
+                    .map(|(i, d)| (d * w(i)).abs())
+                    .fold(0.0, f64::max);
+                exact
+                    .iter()
+                    .zip(fd)
+                    .enumerate()
+                    .map(|(i, (e, d))| ((e - d) * w(i)).abs() / scale)
+                    .fold(0.0, f64::max)
+            };
+            let (rs, ro) = (
+                relative(&g.d_score, &fd_score),
+                relative(&g.d_omega_hz, &fd_omega),
+            );
+            worst = (worst.0.max(rs), worst.1.max(ro));
+            assert!(
+                rs <= 1e-5,
+                "score at {x:?}: {:?} vs {fd_score:?} ({rs:.1e})",
+                g.d_score
+            );
+            assert!(
+                ro <= 1e-5,
+                "Ω at {x:?}: {:?} vs {fd_omega:?} ({ro:.1e})",
+                g.d_omega_hz
+            );
+        }
+        eprintln!(
+            "{compared} compared, {switches} near a switch, {infeasible} infeasible; worst \
+             relative error score {:.1e}, Ω {:.1e}",
+            worst.0, worst.1
+        );
+        assert!(
+            compared * 4 >= 3 * points as usize,
+            "{compared} of {points}"
+        );
+    }
+
+    /// The peak objectives have no gradient, and say so.
+    #[test]
+    fn a_peak_objective_is_gradient_free() {
+        let plan = crate::sweep::setup::preset(2).expect("Example II");
+        let axes: Vec<SweepAxis> = vec!["gy_m3=0.5:1.0".parse().expect("axis")];
+        let swept: Vec<SweepParameter> = axes.iter().map(|a| a.parameter).collect();
+        let variation = plan.variation(swept.clone()).expect("variation");
+        let evaluator = plan.evaluator(false, &variation).expect("kernel");
+        let feasibility =
+            Feasibility::new(&plan.design, &swept, evaluator.solved(), Bounds::default())
+                .expect("feasibility");
+        let problem = Problem::new(
+            evaluator.as_ref(),
+            &variation,
+            &feasibility,
+            &axes,
+            Objective::Peak(1),
+            None,
+        )
+        .with_selection(plan.selection.clone());
+        assert_eq!(problem.gradient_unavailable(), Some(NoGradient::Peak));
+    }
+}

@@ -604,6 +604,14 @@ fn simplex(axes: &[SweepAxis], x: &[f64], fraction: f64) -> Vec<Vec<f64>> {
 }
 
 pub fn optimize(problem: &Problem<'_>, settings: &Settings) -> Result<Outcome, OptimizeError> {
+    let gradient = match settings.method {
+        Method::NelderMead => false,
+        Method::Gradient => match problem.gradient_unavailable() {
+            Some(why) => return Err(OptimizeError::NoGradient(why)),
+            None => true,
+        },
+        Method::Auto => problem.gradient_unavailable().is_none(),
+    };
     let axes: Vec<SweepAxis> = problem
         .axes
         .iter()
@@ -651,14 +659,6 @@ pub fn optimize(problem: &Problem<'_>, settings: &Settings) -> Result<Outcome, O
         settings.starts,
         settings.start_separation,
     );
-    let gradient = match settings.method {
-        Method::NelderMead => false,
-        Method::Gradient => match problem.gradient_unavailable() {
-            Some(why) => return Err(OptimizeError::NoGradient(why)),
-            None => true,
-        },
-        Method::Auto => problem.gradient_unavailable().is_none(),
-    };
     let runs: Vec<Run> = starts
         .par_iter()
         .map(|start| {
