@@ -518,7 +518,8 @@ fn optimize_with_gradients_is_feasible_and_not_worse_than_its_sweep() {
     );
 }
 
-/// `--method` takes three names, and the gradient only for an objective that has one.
+/// `--method` takes three names, and the gradient only for an objective and a condition that
+/// have one (not a peak, not a least-squares family).
 #[test]
 fn bad_optimize_methods_are_refused_naming_the_flag() {
     let dir = tempfile::tempdir().unwrap();
@@ -543,6 +544,19 @@ fn bad_optimize_methods_are_refused_naming_the_flag() {
             "4",
         ]),
         &["--method", "gradient-free"],
+    );
+    refused(
+        d,
+        &[
+            "optimize",
+            "--preset",
+            "3",
+            "--vary",
+            "kz_m1_n_per_m=3e5:6e5",
+            "--method",
+            "gradient",
+        ],
+        &["--method", "least-squares", "nelder-mead"],
     );
 }
 

@@ -66,6 +66,13 @@ pub enum NoGradient {
          source with its γ relative to the new frame: no derivative at fixed γ applies"
     )]
     Rebuilt,
+    #[error(
+        "a least-squares root is the minimum-norm member of a family of solutions, not an \
+         isolated root that moves smoothly with the fixed parameters; use --method nelder-mead"
+    )]
+    LeastSquares,
+    #[error("the condition the evaluator solves is not known (`Problem::with_selection`)")]
+    NoCondition,
     #[error("the design of the candidate cannot be built")]
     NoDesign,
     #[error(transparent)]

@@ -29,7 +29,7 @@ use rayon::prelude::*;
 
 use crate::analysis::frf::{self, DOF_NAMES, FrfSettings};
 use crate::assembly::assemble;
-use crate::design::numeric::Selection;
+use crate::design::numeric::{Condition, Selection};
 use crate::design::parameters::GammaDesign;
 use crate::sweep::evaluator::{DesignEvaluator, Root};
 use crate::sweep::feasibility::Feasibility;
@@ -212,7 +212,13 @@ impl<'a> Problem<'a> {
         } else if self.variation.rebuilds() {
             Some(NoGradient::Rebuilt)
         } else if self.selection.is_none() {
-            Some(NoGradient::NoDesign)
+            Some(NoGradient::NoCondition)
+        } else if self
+            .selection
+            .as_ref()
+            .is_some_and(|s| s.condition == Condition::LeastSquares)
+        {
+            Some(NoGradient::LeastSquares)
         } else {
             None
         }
@@ -225,7 +231,7 @@ impl<'a> Problem<'a> {
             return Err(why);
         }
         let Some(selection) = &self.selection else {
-            return Err(NoGradient::NoDesign);
+            return Err(NoGradient::NoCondition);
         };
         self.gradients.fetch_add(1, Ordering::Relaxed);
         let design = self
