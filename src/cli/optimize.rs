@@ -49,10 +49,10 @@ pub struct OptimizeArgs {
     /// Latin-hypercube designs of the first sweep.
     #[arg(long, value_name = "N", default_value_t = 1000)]
     pub sweep_designs: u64,
-    /// Nelder–Mead runs, from the best distinct designs of the sweep.
+    /// Local runs (gradient or Nelder–Mead), from the best distinct designs of the sweep.
     #[arg(long, value_name = "K", default_value_t = 8)]
     pub starts: usize,
-    /// Iterations per Nelder–Mead run.
+    /// Iterations per local run.
     #[arg(long, value_name = "N", default_value_t = 150)]
     pub max_iterations: u64,
     /// The local runs: gradient (L-BFGS on the exact gradient; the score only), nelder-mead, or

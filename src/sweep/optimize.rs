@@ -14,8 +14,10 @@
 //! function has a kink, not a gradient: the line search then stalls, and a run ends when its step
 //! falls below [`STALLED_STEP`] or when the gradient is undefined; the best candidate it judged
 //! stays. The peak objectives, piecewise by construction (a grid point of the spectrum, the
-//! peaking mode switches), and starts without a gradient run bounded Nelder–Mead (argmin), a
-//! penalty outside the box and on designs without a feasible root.
+//! peaking mode switches), least-squares conditions (a minimum-norm member of a family, not an
+//! isolated root), a swept powertrain inertia entry (its designs are rebuilt in the turned
+//! Γ_TRA) and starts without a gradient run bounded Nelder–Mead (argmin), with a penalty outside
+//! the box and on designs without a feasible root.
 
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -486,7 +488,7 @@ pub struct Settings {
     /// Latin-hypercube designs of the first sweep.
     pub sweep_designs: u64,
     pub seed: u64,
-    /// Nelder–Mead runs, from the best distinct designs of the sweep.
+    /// Local runs (gradient or Nelder–Mead), from the best distinct designs of the sweep.
     pub starts: usize,
     /// Iterations per run.
     pub max_iterations: u64,
