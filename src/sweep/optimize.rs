@@ -792,3 +792,30 @@ fn gradient_run(problem: &Problem<'_>, settings: &Settings, start: &Candidate) -
         note,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::{from_box, in_box};
+    use crate::sweep::space::SweepAxis;
+
+    /// The change of variables of the gradient runs maps every z into the box (so no candidate
+    /// is solved outside it, whatever step the line search tries) and inverts on its branch.
+    #[test]
+    fn the_change_of_variables_stays_in_the_box_and_inverts() {
+        let axes: Vec<SweepAxis> = ["gy_m3=0.5:1.0", "kz_m2_n_per_m=6e5:1.1e6"]
+            .iter()
+            .map(|s| s.parse().expect("axis"))
+            .collect();
+        for k in -40..=40 {
+            let z = [0.37 * f64::from(k), -1.3 * f64::from(k)];
+            let x = in_box(&axes, &z);
+            for (a, v) in axes.iter().zip(&x) {
+                assert!((a.lo..=a.hi).contains(v), "{v} outside {}:{}", a.lo, a.hi);
+            }
+            let back = in_box(&axes, &from_box(&axes, &x));
+            for ((a, v), w) in axes.iter().zip(&x).zip(&back) {
+                assert!((v - w).abs() <= 1e-12 * (a.hi - a.lo), "{v} vs {w}");
+            }
+        }
+    }
+}
