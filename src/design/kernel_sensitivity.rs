@@ -27,7 +27,7 @@ use crate::design::sensitivity::{
     LinearisedRoot, ParameterSensitivity, RootSensitivity, SensitivityError, as_parameter,
     difference, method_for, sorted,
 };
-use crate::kernels::{JacobianInfo, Problem, find_jacobian};
+use crate::kernels::{JacobianInfo, KERNELS, Problem, TEMPLATE_KERNELS, find_jacobian};
 use crate::sweep::parameter::SweepParameter;
 
 /// A generated kernel's equations: what the kernel path needs of a kernel.
@@ -56,6 +56,16 @@ impl KernelEquations {
             solved,
             jacobian,
         })
+    }
+
+    /// The linearisation of the shipped closed-form, least-squares or template kernel `name`
+    /// (e.g. a sweep evaluator's kernel); `None` for any other name ("numeric").
+    pub fn named(name: &str) -> Option<Self> {
+        if let Some(k) = KERNELS.iter().find(|k| k.name == name) {
+            return Self::new(k.name, k.problem, k.inputs, k.solved);
+        }
+        let k = TEMPLATE_KERNELS.iter().find(|k| k.name == name)?;
+        Self::new(k.name, k.problem, k.inputs, k.solved)
     }
 }
 

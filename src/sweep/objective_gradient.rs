@@ -2,8 +2,9 @@
 //! swept (fixed) parameters q, inside a region where the chosen root, its feasibility and the
 //! coupled roll mode do not switch.
 //!
-//! The solved values move with q: ∂(u, λ)/∂q by implicit differentiation of the decoupling
-//! condition at the root (`design::sensitivity`). Ω_TRA = √λ / 2π follows from ∂λ/∂q. The score
+//! The solved values move with q: ∂(u, λ)/∂q by implicit differentiation at the root, on the
+//! kernel's own generated linearisation when a kernel found the root (`design::kernel_sensitivity`),
+//! on the assembled model's decoupling condition otherwise (`design::sensitivity`). Ω_TRA = √λ / 2π follows from ∂λ/∂q. The score
 //! (the θx energy fraction of the coupled mode with the largest such share, `sweep::score`)
 //! goes through the 12-DOF generalized symmetric eigenproblem K φ = λ M φ (Eq. 15), with
 //!
@@ -27,6 +28,7 @@ use nalgebra::{DMatrix, DVector};
 
 use crate::analysis::modal;
 use crate::assembly::assemble;
+use crate::design::kernel_sensitivity::{self, KernelEquations};
 use crate::design::numeric::Selection;
 use crate::design::parameters::{GammaDesign, Unknown};
 use crate::design::perturb;
@@ -143,15 +145,19 @@ pub fn roll_mode(analysis: &modal::ModalAnalysis) -> Option<(usize, f64, f64)> {
 
 /// The gradient at the root (`design` with its solved values in place, `lambda`) of
 /// `selection`, whose solved values the evaluator reports in the order `solved`, with respect
-/// to `swept`.
+/// to `swept`; ∂(u, λ)/∂q from `kernel`'s equations when a kernel found the root.
 pub fn at_root(
     design: &GammaDesign,
     selection: &Selection,
     solved: &[Unknown],
     lambda: f64,
     swept: &[SweepParameter],
+    kernel: Option<&KernelEquations>,
 ) -> Result<ObjectiveGradient, NoGradient> {
-    let roots = sensitivity::at_root(design, selection, lambda, swept)?;
+    let roots = match kernel {
+        Some(k) => kernel_sensitivity::at_root(design, selection, lambda, swept, k)?,
+        None => sensitivity::at_root(design, selection, lambda, swept)?,
+    };
     // ∂u_j/∂q_i for the evaluator's solved values, rows by swept parameter.
     let position: Vec<usize> = solved
         .iter()
@@ -256,7 +262,7 @@ mod tests {
     use crate::sweep::parameter::SweepParameter;
     use crate::sweep::space::{DesignSpace, Sampling, SweepAxis};
 
-    use super::{NoGradient, roll_mode};
+    use super::{KernelEquations, NoGradient, roll_mode};
 
     /// The root index and the coupled roll mode of a candidate: what must not switch between
     /// the points of a difference.
@@ -267,12 +273,12 @@ mod tests {
     }
 
     /// The exact gradient of the score and of Ω_TRA against Richardson-extrapolated central
-    /// differences of the objective itself (each point solved by the kernel and judged as the
-    /// optimiser judges it) at random designs of Example II over two locations and a stiffness.
-    /// A point whose differences see another root or another roll mode is a switch: skipped and
-    /// counted, and most points must be compared.
-    #[test]
-    fn the_gradient_matches_differences_of_the_objective_on_example_ii() {
+    /// differences of the objective itself (each point solved by the kernel, or the numeric
+    /// solver, and judged as the optimiser judges it) at random designs of Example II over two
+    /// locations and a stiffness: the solved values' derivatives from the kernel's linearisation
+    /// or from the assembled model. A point whose differences see another root or another roll
+    /// mode is a switch: skipped and counted, and most points must be compared.
+    fn gradient_matches_differences_of_the_objective_on_example_ii(numeric: bool, points: usize) {
         let plan = crate::sweep::setup::preset(2).expect("Example II");
         let axes: Vec<SweepAxis> = ["gy_m3=0.5:1.0", "gz_m3=0.6:1.2", "kz_m2_n_per_m=6e5:1.1e6"]
             .iter()
@@ -280,7 +286,13 @@ mod tests {
             .collect();
         let swept: Vec<SweepParameter> = axes.iter().map(|a| a.parameter).collect();
         let variation = plan.variation(swept.clone()).expect("variation");
-        let evaluator = plan.evaluator(false, &variation).expect("kernel");
+        let evaluator = plan.evaluator(numeric, &variation).expect("evaluator");
+        assert_eq!(
+            KernelEquations::named(evaluator.name()).is_some(),
+            !numeric,
+            "{}",
+            evaluator.name()
+        );
         let feasibility =
             Feasibility::new(&plan.design, &swept, evaluator.solved(), Bounds::default())
                 .expect("feasibility");
@@ -293,11 +305,10 @@ mod tests {
             None,
         )
         .with_selection(plan.selection.clone());
-        let points = 24;
         let space = DesignSpace::new(
             axes.clone(),
             Sampling::LatinHypercube {
-                count: points,
+                count: points as u64,
                 seed: 11,
             },
         )
@@ -306,7 +317,7 @@ mod tests {
         let mut worst = (0.0f64, 0.0f64);
         for k in 0..points {
             let mut x = vec![0.0; axes.len()];
-            space.values(k, &mut x);
+            space.values(k as u64, &mut x);
             let Some(c) = problem.judge(&x) else {
                 infeasible += 1;
                 continue;
@@ -392,10 +403,18 @@ mod tests {
              relative error score {:.1e}, Ω {:.1e}",
             worst.0, worst.1
         );
-        assert!(
-            compared * 4 >= 3 * points as usize,
-            "{compared} of {points}"
-        );
+        assert!(compared * 4 >= 3 * points, "{compared} of {points}");
+    }
+
+    #[test]
+    fn the_gradient_on_the_kernel_path_matches_differences_of_the_objective() {
+        gradient_matches_differences_of_the_objective_on_example_ii(false, 24);
+    }
+
+    /// Fewer points: each is a dozen numeric solves.
+    #[test]
+    fn the_gradient_on_the_model_path_matches_differences_of_the_objective() {
+        gradient_matches_differences_of_the_objective_on_example_ii(true, 8);
     }
 
     /// The peak objectives have no gradient, and say so.

@@ -31,6 +31,7 @@ use rayon::prelude::*;
 
 use crate::analysis::frf::{self, DOF_NAMES, FrfSettings};
 use crate::assembly::assemble;
+use crate::design::kernel_sensitivity::KernelEquations;
 use crate::design::numeric::{Condition, Selection};
 use crate::design::parameters::GammaDesign;
 use crate::sweep::evaluator::{DesignEvaluator, Root};
@@ -161,6 +162,8 @@ pub struct Problem<'a> {
     pub band_hz: Option<(f64, f64)>,
     /// The condition the evaluator solves, for gradients; none without it.
     selection: Option<Selection>,
+    /// The evaluator's kernel, whose linearisation gives the solved values' derivatives.
+    kernel: Option<KernelEquations>,
     evaluations: AtomicU64,
     gradients: AtomicU64,
 }
@@ -186,6 +189,7 @@ impl<'a> Problem<'a> {
             objective,
             band_hz,
             selection: None,
+            kernel: KernelEquations::named(evaluator.name()),
             evaluations: AtomicU64::new(0),
             gradients: AtomicU64::new(0),
         }
@@ -245,6 +249,7 @@ impl<'a> Problem<'a> {
             self.evaluator.solved(),
             c.lambda,
             self.variation.swept(),
+            self.kernel.as_ref(),
         )
     }
 
