@@ -8,6 +8,31 @@ use std::path::Path;
 
 use crate::common::cli::{json, ok, refused};
 
+/// The coupled roll mode's θx share of the saved `best.toml`, read back by `modes`, is the
+/// score the optimiser reported.
+fn assert_saved_share(d: &Path, objective: f64) {
+    let modes = json(d, &["modes", "--design", "best.toml", "--json"]);
+    let share = modes["modes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|m| m["energy_distribution"]["g1.theta_x"].as_f64().unwrap())
+        .fold(0.0, f64::max);
+    assert!(
+        (share / 100.0 - objective).abs() <= 1e-6,
+        "{share} vs {objective}"
+    );
+}
+
+/// `optimize` of Example II over `gy_m3`, then `extra`.
+fn optimize_gy_m3(extra: &[&'static str]) -> Vec<&'static str> {
+    ["optimize", "--preset", "2", "--vary", "gy_m3=0.5:1.0"]
+        .iter()
+        .chain(extra)
+        .copied()
+        .collect()
+}
+
 /// On Example II by both paths (the kernel's equations, the assembled model) and on Example
 /// III's least squares by its kernel (whose minimisers scale the same way: ψ scales with the
 /// stiffnesses, so its minimisers do not move and P4 = λ I_x1 scales λ).
@@ -385,57 +410,51 @@ fn optimize_returns_a_feasible_design_not_worse_than_its_best_start() {
     let check = json(d, &["check", "--design", "best.toml", "--json"]);
     let tra = check["tra_frequency_hz"].as_f64().unwrap();
     assert!((tra - omega).abs() <= 1e-6 * omega, "{tra} vs {omega}");
-    let modes = json(d, &["modes", "--design", "best.toml", "--json"]);
-    let share = modes["modes"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|m| m["energy_distribution"]["g1.theta_x"].as_f64().unwrap())
-        .fold(0.0, f64::max);
-    assert!(
-        (share / 100.0 - objective).abs() <= 1e-6,
-        "{share} vs {objective}"
-    );
+    assert_saved_share(d, objective);
 }
 
 #[test]
 fn bad_optimize_input_is_refused_naming_the_flag() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    let base = ["optimize", "--preset", "2", "--vary", "gy_m3=0.5:1.0"];
-    let with = |extra: &[&'static str]| -> Vec<&'static str> {
-        base.iter().chain(extra).copied().collect()
-    };
     refused(
         d,
-        &with(&["--objective", "purity"]),
+        &optimize_gy_m3(&["--objective", "purity"]),
         &["--objective", "purity", "available"],
     );
     refused(
         d,
-        &with(&["--objective", "peak:eps_w"]),
+        &optimize_gy_m3(&["--objective", "peak:eps_w"]),
         &["--objective", "peak:eps_y"],
     );
     refused(
         d,
-        &with(&["--omega-band-hz", "40:30"]),
+        &optimize_gy_m3(&["--omega-band-hz", "40:30"]),
         &["--omega-band-hz", "empty band"],
     );
     refused(
         d,
-        &with(&["--omega-band-hz", "30"]),
+        &optimize_gy_m3(&["--omega-band-hz", "30"]),
         &["--omega-band-hz", "lo:hi"],
     );
-    refused(d, &with(&["--vary", "gz_m3=1.2:0.6"]), &["--vary", "gz_m3"]);
     refused(
         d,
-        &with(&["--vary", "gz_m3=0.6:1.2:5"]),
+        &optimize_gy_m3(&["--vary", "gz_m3=1.2:0.6"]),
+        &["--vary", "gz_m3"],
+    );
+    refused(
+        d,
+        &optimize_gy_m3(&["--vary", "gz_m3=0.6:1.2:5"]),
         &["--vary", "grid"],
     );
-    refused(d, &with(&["--sweep-designs", "0"]), &["--sweep-designs"]);
     refused(
         d,
-        &with(&["--omega-band-hz", "1000:2000"]),
+        &optimize_gy_m3(&["--sweep-designs", "0"]),
+        &["--sweep-designs"],
+    );
+    refused(
+        d,
+        &optimize_gy_m3(&["--omega-band-hz", "1000:2000"]),
         &["--vary", "Ω_TRA band"],
     );
 }
@@ -505,17 +524,7 @@ fn optimize_with_gradients_is_feasible_and_not_worse_than_its_sweep() {
         r["gradient_evaluations"].as_u64().unwrap(),
         sum("gradient_evaluations")
     );
-    let modes = json(d, &["modes", "--design", "best.toml", "--json"]);
-    let share = modes["modes"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|m| m["energy_distribution"]["g1.theta_x"].as_f64().unwrap())
-        .fold(0.0, f64::max);
-    assert!(
-        (share / 100.0 - objective).abs() <= 1e-6,
-        "{share} vs {objective}"
-    );
+    assert_saved_share(d, objective);
 }
 
 /// `--method` takes three names, and the gradient only for an objective and a condition that
@@ -524,18 +533,14 @@ fn optimize_with_gradients_is_feasible_and_not_worse_than_its_sweep() {
 fn bad_optimize_methods_are_refused_naming_the_flag() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    let base = ["optimize", "--preset", "2", "--vary", "gy_m3=0.5:1.0"];
-    let with = |extra: &[&'static str]| -> Vec<&'static str> {
-        base.iter().chain(extra).copied().collect()
-    };
     refused(
         d,
-        &with(&["--method", "newton"]),
+        &optimize_gy_m3(&["--method", "newton"]),
         &["--method", "newton", "nelder-mead, gradient, auto"],
     );
     refused(
         d,
-        &with(&[
+        &optimize_gy_m3(&[
             "--method",
             "gradient",
             "--objective",
