@@ -1,5 +1,6 @@
-//! `rollaxis bench`: speed of the Example II kernel, the numeric solver and a sweep, measured in
-//! one run (the harness in `bench/harness.rs`). Build with `--release` for numbers worth quoting.
+//! `rollaxis bench`: speed of the Example II kernel, the numeric solver and a sweep, and of the
+//! Example III least-squares kernel and its sweep, measured in one run (the harness in
+//! `bench/harness.rs`). Build with `--release` for numbers worth quoting.
 
 mod harness;
 
@@ -87,6 +88,17 @@ pub fn render(r: &BenchReport) -> String {
             format!("{:.3e}{efficiency}", case.designs_per_s),
         ]);
     }
+    t.row([
+        "least-squares kernel, Example III (scalar) [ns/design]".to_string(),
+        ns(r.least_squares_ns_per_design),
+    ]);
+    t.row([
+        format!(
+            "sweep Example III, lhs_top, {} threads [designs/s]",
+            r.threads
+        ),
+        format!("{:.3e}", r.example_iii_sweep_designs_per_s),
+    ]);
     format!(
         "Benchmark on {} threads: {} designs × {} repetitions (numeric: {} designs)\n{t}",
         r.threads, r.designs, r.repetitions, r.numeric_designs

@@ -10,7 +10,9 @@
 //!   and the inertia inputs; a powertrain mount moves the known column K_g2,m q_TRA of Eq. 11), the
 //!   design is built from the values (`Variation::design`) and every input looked up again.
 //!
-//! Either way, a kernel with a batched variant solves a block of designs per call (`batched`).
+//! Either way the designs are solved in blocks (`batched`): a kernel with a batched variant solves
+//! a block per call, one without runs the scalar kernel on each design of the block, and what
+//! follows the kernel runs over the block's columns.
 
 use std::ops::Range;
 
@@ -21,7 +23,6 @@ use crate::kernels::KernelInfo;
 use crate::model::MountElement;
 use crate::sweep::evaluator::{
     DesignEvaluator, MAX_SOLVED, Record, RecordBlock, Root, Status, SweptSolved, check_swept,
-    evaluate_one_by_one,
 };
 use crate::sweep::parameter::SweepParameter;
 use crate::sweep::space::DesignSpace;
@@ -362,16 +363,13 @@ impl DesignEvaluator for KernelEvaluator {
     }
 
     fn evaluate_designs(&self, space: &DesignSpace, designs: Range<u64>, record: &mut Record<'_>) {
-        match self.kernel.eval_batch {
-            Some(eval_batch) => self.evaluate_batched_designs(
-                self.direct.as_ref(),
-                eval_batch,
-                space,
-                designs,
-                record,
-            ),
-            None => evaluate_one_by_one(self, space, designs, record),
-        }
+        self.evaluate_designs_in_blocks(
+            self.direct.as_ref(),
+            self.kernel.eval_batch,
+            space,
+            designs,
+            record,
+        );
     }
 
     fn evaluate_blocks(
@@ -380,10 +378,13 @@ impl DesignEvaluator for KernelEvaluator {
         designs: Range<u64>,
         record: &mut RecordBlock<'_>,
     ) -> bool {
-        let Some(eval_batch) = self.kernel.eval_batch else {
-            return false;
-        };
-        self.evaluate_batched(self.direct.as_ref(), eval_batch, space, designs, record);
+        self.evaluate_blocks_of(
+            self.direct.as_ref(),
+            self.kernel.eval_batch,
+            space,
+            designs,
+            record,
+        );
         true
     }
 }

@@ -1,5 +1,6 @@
 //! `rollaxis bench`: the Example II kernel against the numeric solver on the same designs, in the
-//! same run, and the sweep throughput on all cores. Medians over repetitions, so a preempted
+//! same run, and the sweep throughput on all cores; the Example III least-squares kernel and its
+//! sweep likewise. Medians over repetitions, so a preempted
 //! repetition on a shared machine does not move the result. A harness on the library's public
 //! API, not part of it: the binary's `bench` command and the criterion benches
 //! (`benches/sweep.rs`, which include this file) time the same prepared designs.
@@ -36,6 +37,20 @@ pub const AXES: [&str; 4] = [
     "gz_m3=0.72:1.08",
 ];
 
+/// The Example III benchmark designs: its five fixed locations (γx_m1..4 and γz_m1, Section 5.3)
+/// varied by up to ±20 % around the paper's values, as for Example II.
+pub const EXAMPLE_III_AXES: [&str; 5] = [
+    "gx_m1=1.0:1.5",
+    "gx_m2=0.72:1.08",
+    "gx_m3=0.8:1.2",
+    "gx_m4=0.72:1.08",
+    "gz_m1=1.12:1.68",
+];
+
+/// Designs of the Example III sweep: a fixed count, so that its rate compares across runs
+/// whatever `--sweep-designs` is.
+const EXAMPLE_III_SWEEP_DESIGNS: u64 = 1 << 19;
+
 #[derive(Debug, Clone, Serialize)]
 pub struct BenchReport {
     pub kernel: String,
@@ -70,6 +85,12 @@ pub struct BenchReport {
     /// into a Parquet file) and `lhs_top_one_thread` (one thread against one kernel thread, the
     /// ratio that other load on the machine moves least).
     pub sweep_cases: Vec<SweepCase>,
+    /// The Example III least-squares kernel (`least_squares_example_iii_n4`), scalar flat entry
+    /// point, on its own prepared designs ([`EXAMPLE_III_AXES`]).
+    pub least_squares_ns_per_design: f64,
+    /// A Latin-hypercube sweep of those axes with `--top 100` on all threads, through the
+    /// sweep's code path (median over consecutive parts, as `sweep_cases`).
+    pub example_iii_sweep_designs_per_s: f64,
     pub threads: usize,
     pub designs: usize,
     pub numeric_designs: usize,
@@ -97,8 +118,8 @@ pub struct SweepCase {
 pub enum BenchError {
     #[error("{0}")]
     Plan(#[from] PlanError),
-    #[error("Example II has no generated kernel in this build")]
-    NoKernel,
+    #[error("Example {0} has no generated kernel in this build")]
+    NoKernel(u8),
     #[error("benchmark setup: {0}")]
     Setup(String),
 }
@@ -153,13 +174,13 @@ fn setup_error(e: impl std::fmt::Display) -> BenchError {
     BenchError::Setup(e.to_string())
 }
 
-fn space(count: u64) -> Result<DesignSpace, BenchError> {
-    sampled_space(Sampling::LatinHypercube { count, seed: 1 })
+fn space(axes: &[&str], count: u64) -> Result<DesignSpace, BenchError> {
+    sampled_space(axes, Sampling::LatinHypercube { count, seed: 1 })
 }
 
-/// The benchmark's axes sampled as `sampling` (a grid gets about `count` points).
-fn sampled_space(sampling: Sampling) -> Result<DesignSpace, BenchError> {
-    let mut axes: Vec<SweepAxis> = AXES
+/// `axes` sampled as `sampling` (a grid gets about `count` points).
+fn sampled_space(axes: &[&str], sampling: Sampling) -> Result<DesignSpace, BenchError> {
+    let mut axes: Vec<SweepAxis> = axes
         .iter()
         .map(|s| s.parse())
         .collect::<Result<_, _>>()
@@ -179,6 +200,8 @@ const GRID_POINTS_PER_AXIS: u64 = 38;
 /// scalar kernel's flat inputs and the same inputs as batched columns. `rollaxis bench` and the
 /// criterion benches (`benches/sweep.rs`) both time these.
 pub struct BenchCase {
+    /// The swept axes of its designs.
+    axes: &'static [&'static str],
     pub kernel: &'static KernelInfo,
     pub evaluator: KernelEvaluator,
     pub numeric: NumericEvaluator,
@@ -197,10 +220,21 @@ pub struct BatchBuffers {
 }
 
 impl BenchCase {
+    /// Example II on [`AXES`].
     pub fn new(designs: usize) -> Result<Self, BenchError> {
-        let plan = setup::preset(2)?;
-        let kernel = plan.kernel.ok_or(BenchError::NoKernel)?;
-        let space = space(designs as u64)?;
+        Self::of_preset(2, &AXES, designs)
+    }
+
+    /// `designs` Latin-hypercube designs of `axes` on the paper's Example `preset`, solved by
+    /// its kernel.
+    pub fn of_preset(
+        preset: u8,
+        axes: &'static [&'static str],
+        designs: usize,
+    ) -> Result<Self, BenchError> {
+        let plan = setup::preset(preset)?;
+        let kernel = plan.kernel.ok_or(BenchError::NoKernel(preset))?;
+        let space = space(axes, designs as u64)?;
         let swept: Vec<SweepParameter> = space.axes().iter().map(|a| a.parameter).collect();
         let variation = plan.variation(swept)?;
         let evaluator = KernelEvaluator::new(kernel, &variation).map_err(setup_error)?;
@@ -228,6 +262,7 @@ impl BenchCase {
             .map(|i| inputs.iter().map(|(x, _)| x[i]).collect())
             .collect();
         Ok(Self {
+            axes,
             kernel,
             evaluator,
             numeric,
@@ -288,7 +323,7 @@ impl BenchCase {
         reason = "timed by the criterion benches (benches/sweep.rs)"
     )]
     pub fn sweep(&self, count: u64) -> Result<Outcome, BenchError> {
-        let space = space(count)?;
+        let space = space(self.axes, count)?;
         self.sweep_space(&space, 0..space.len(), None)
     }
 
@@ -379,10 +414,10 @@ impl BenchCase {
         batched_ns: Option<f64>,
     ) -> Result<Vec<SweepCase>, BenchError> {
         let count = settings.sweep_designs;
-        let lhs = space(count)?;
-        let random = sampled_space(Sampling::Random { count, seed: 1 })?;
-        let grid = sampled_space(Sampling::Grid)?;
-        let parquet = space(count.div_ceil(4))?;
+        let lhs = space(self.axes, count)?;
+        let random = sampled_space(self.axes, Sampling::Random { count, seed: 1 })?;
+        let grid = sampled_space(self.axes, Sampling::Grid)?;
+        let parquet = space(self.axes, count.div_ceil(4))?;
         let repetitions = settings.sweep_repetitions;
         let threads = rayon::current_num_threads();
         let one_thread = rayon::ThreadPoolBuilder::new()
@@ -504,6 +539,16 @@ pub fn run(settings: &BenchSettings) -> Result<BenchReport, BenchError> {
     let sweep_designs_per_s = lhs_top.designs_per_s;
     let threads = rayon::current_num_threads();
     let template = template_timing(settings)?;
+    let example_iii = BenchCase::of_preset(3, &EXAMPLE_III_AXES, settings.designs)?;
+    let least_squares_ns = per_item_ns(settings.repetitions, example_iii.designs(), || {
+        example_iii.run_scalar()
+    });
+    let example_iii_sweep = example_iii.sweep_case(
+        "example_iii_lhs_top",
+        &space(&EXAMPLE_III_AXES, EXAMPLE_III_SWEEP_DESIGNS)?,
+        false,
+        settings.sweep_repetitions,
+    )?;
     Ok(BenchReport {
         kernel: case.kernel.name.to_string(),
         kernel_ns_per_design: kernel_ns,
@@ -520,6 +565,8 @@ pub fn run(settings: &BenchSettings) -> Result<BenchReport, BenchError> {
         sweep_designs_per_s,
         sweep_efficiency: lhs_top.efficiency,
         sweep_cases,
+        least_squares_ns_per_design: least_squares_ns,
+        example_iii_sweep_designs_per_s: example_iii_sweep.designs_per_s,
         threads,
         designs: n,
         numeric_designs: numeric_count,

@@ -1,16 +1,18 @@
-//! Designs through a batched kernel: laid out as input columns (structure of arrays) in blocks,
-//! each block solved by one call that runs several designs per SIMD register. The generated
+//! Designs in blocks: laid out as input columns (structure of arrays), each block solved by one
+//! call of a batched kernel that runs several designs per SIMD register, or, for a kernel without
+//! a batched variant, by the scalar kernel lane by lane on the same columns. The generated
 //! batched kernels return the scalar kernel's results bit for bit, so a sweep reports the same
-//! rows either way. On the direct path the swept values are written into the columns in place; on
-//! the full path each design's inputs (and r/γ of its solved locations) are looked up as the
-//! scalar path looks them up (`KernelEvaluator::inputs`) and written into its lane.
+//! rows either way, and what follows the kernel (feasibility, rows, `--top`) runs over the
+//! block's columns for both. On the direct path the swept values are written into the columns in
+//! place; on the full path each design's inputs (and r/γ of its solved locations) are looked up
+//! as the scalar path looks them up (`KernelEvaluator::inputs`) and written into its lane.
 
 use std::ops::Range;
 
 use super::{Direct, KernelEvaluator, MAX_INPUTS};
 use crate::kernels::{BatchFn, BatchOutput, DesignStatus};
 use crate::sweep::evaluator::{
-    DesignEvaluator, MAX_SOLVED, ROOT_SLOTS, Record, RecordBlock, Root, SolvedBlock, Status,
+    MAX_SOLVED, ROOT_SLOTS, Record, RecordBlock, Root, SolvedBlock, Status,
 };
 use crate::sweep::space::{BlockScratch, DesignSpace};
 
@@ -35,12 +37,13 @@ struct Block {
 }
 
 impl KernelEvaluator {
-    /// Every design of `designs` through the batched kernel, one [`SolvedBlock`] per call;
-    /// `direct` is the direct path, `None` the full one.
-    pub(super) fn evaluate_batched(
+    /// Every design of `designs` in blocks, one [`SolvedBlock`] per block, each solved by one
+    /// call of `eval_batch` or, without one, by the scalar kernel on each lane; `direct` is the
+    /// direct path, `None` the full one.
+    pub(super) fn evaluate_blocks_of(
         &self,
         direct: Option<&Direct>,
-        eval_batch: BatchFn,
+        eval_batch: Option<BatchFn>,
         space: &DesignSpace,
         designs: Range<u64>,
         record: &mut RecordBlock<'_>,
@@ -88,23 +91,12 @@ impl KernelEvaluator {
                 Some(direct) => block.write_direct(self, direct, len, &mut values),
                 None => block.write_full(self, len, &mut values),
             }
-            let columns: [&[f64]; MAX_INPUTS] = std::array::from_fn(|i| {
-                block
-                    .columns
-                    .get(i * BLOCK_DESIGNS..i * BLOCK_DESIGNS + len)
-                    .unwrap_or_default()
-            });
-            let mut out = BatchOutput {
-                lambda_rad2_per_s2: &mut block.lambda[..ROOT_SLOTS * len],
-                positions_m: &mut block.positions[..ROOT_SLOTS * n_solved * len],
-                status: &mut block.kernel_status[..len],
-            };
             // The columns have the kernel's count and the block's length, the only two ways a
             // batched call fails; should it fail anyway, the scalar kernel fills the block.
-            if eval_batch(&columns[..n_inputs], &mut out).is_ok() {
-                block.read_roots(len, n_solved);
-            } else {
-                block.solve_one_by_one(self, len, n_solved, &mut values);
+            if !eval_batch
+                .is_some_and(|eval_batch| block.solve_batched(eval_batch, n_inputs, len, n_solved))
+            {
+                block.solve_lanes(self, n_inputs, len, n_solved);
             }
             record(&SolvedBlock {
                 first: start,
@@ -120,18 +112,18 @@ impl KernelEvaluator {
         }
     }
 
-    /// [`DesignEvaluator::evaluate_designs`] through the batched kernel.
-    pub(super) fn evaluate_batched_designs(
+    /// [`crate::sweep::evaluator::DesignEvaluator::evaluate_designs`] through [`KernelEvaluator::evaluate_blocks_of`].
+    pub(super) fn evaluate_designs_in_blocks(
         &self,
         direct: Option<&Direct>,
-        eval_batch: BatchFn,
+        eval_batch: Option<BatchFn>,
         space: &DesignSpace,
         designs: Range<u64>,
         record: &mut Record<'_>,
     ) {
         let mut values = vec![0.0; self.variation.swept().len()];
         let mut roots = Vec::new();
-        self.evaluate_batched(direct, eval_batch, space, designs, &mut |block| {
+        self.evaluate_blocks_of(direct, eval_batch, space, designs, &mut |block| {
             for d in 0..block.len {
                 let status = block.design(d, &mut values, &mut roots);
                 record(block.first + d as u64, &values, status, &roots);
@@ -141,6 +133,32 @@ impl KernelEvaluator {
 }
 
 impl Block {
+    /// The block through one call of the batched kernel; `false` (nothing solved) when the call
+    /// fails.
+    fn solve_batched(
+        &mut self,
+        eval_batch: BatchFn,
+        n_inputs: usize,
+        len: usize,
+        n_solved: usize,
+    ) -> bool {
+        let columns: [&[f64]; MAX_INPUTS] = std::array::from_fn(|i| {
+            self.columns
+                .get(i * BLOCK_DESIGNS..i * BLOCK_DESIGNS + len)
+                .unwrap_or_default()
+        });
+        let mut out = BatchOutput {
+            lambda_rad2_per_s2: &mut self.lambda[..ROOT_SLOTS * len],
+            positions_m: &mut self.positions[..ROOT_SLOTS * n_solved * len],
+            status: &mut self.kernel_status[..len],
+        };
+        if eval_batch(&columns[..n_inputs], &mut out).is_err() {
+            return false;
+        }
+        self.read_roots(len, n_solved);
+        true
+    }
+
     /// Direct path: a location's input is one scaled swept column; a swept mount's K_mi
     /// entries are written design by design (and the mounting plane checked).
     fn write_direct(
@@ -252,21 +270,40 @@ impl Block {
         }
     }
 
-    /// The block from the scalar kernel, design by design.
-    fn solve_one_by_one(
+    /// The block from the scalar kernel, lane by lane: each design's inputs and r/γ read from
+    /// its lane of the columns, solved as [`crate::sweep::evaluator::DesignEvaluator::evaluate`] solves them, its roots
+    /// written into the slots that [`Block::read_roots`] fills from a batched call.
+    fn solve_lanes(
         &mut self,
         evaluator: &KernelEvaluator,
+        n_inputs: usize,
         len: usize,
         n_solved: usize,
-        values: &mut [f64],
     ) {
-        let mut roots: Vec<Root> = Vec::new();
+        let mut inputs = [0.0; MAX_INPUTS];
+        let mut scale_m = [0.0; MAX_SOLVED];
+        let mut roots: Vec<Root> = Vec::with_capacity(ROOT_SLOTS);
         for d in 0..len {
-            for (v, column) in values.iter_mut().zip(self.swept.chunks_exact(len)) {
-                *v = column[d];
+            if let Some(preset) = self.preset[d] {
+                self.status[d] = preset;
+                self.roots[d] = 0;
+                continue;
             }
-            self.status[d] = evaluator.evaluate(values, &mut roots);
-            // The scalar and the batched kernel are one kernel: as many roots as slots.
+            for (x, column) in inputs
+                .iter_mut()
+                .zip(self.columns.chunks_exact(BLOCK_DESIGNS))
+            {
+                *x = column[d];
+            }
+            for (s, column) in scale_m
+                .iter_mut()
+                .zip(self.scale_m.chunks_exact(BLOCK_DESIGNS))
+            {
+                *s = column[d];
+            }
+            roots.clear();
+            self.status[d] = evaluator.solve(&inputs[..n_inputs], &scale_m[..n_solved], &mut roots);
+            // The closed-form kernels' quadratic in λ: as many roots as slots.
             let kept = roots.len().min(ROOT_SLOTS);
             for (r, root) in roots[..kept].iter().enumerate() {
                 self.lambda[r * len + d] = root.lambda_rad2_per_s2;
