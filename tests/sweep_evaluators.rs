@@ -562,3 +562,110 @@ fn full_path_blocks_equal_scalar_evaluations() {
         }
     }
 }
+
+/// A kernel without a batched variant (Example III's least squares) solves its blocks with the
+/// scalar kernel on each lane of the block's columns: every design's status and roots, bit for
+/// bit, are those of the scalar kernel on that design alone, on the direct path (fixed γ and a
+/// stiffness, wide enough to reach designs with complex roots) and on the full path
+/// (swept inertias, reaching unphysical ones). The direct path's rows and `--top` list recorded
+/// a block at a time equal those recorded design by design.
+#[test]
+fn scalar_kernel_blocks_equal_scalar_evaluations() {
+    use rollaxis::sweep::design_rows::RowMaker;
+    use rollaxis::sweep::feasibility::{Bounds, Feasibility};
+    use rollaxis::sweep::run::Sweep;
+    use rollaxis::sweep::top::RankBy;
+
+    let plan = setup::preset(3).expect("Example III");
+    let kernel = plan.kernel.expect("kernel");
+    assert!(
+        kernel.eval_batch.is_none(),
+        "{} has a batched variant: this test is for the scalar one",
+        kernel.name
+    );
+    let cases: [(&[&str], bool, Status); 2] = [
+        (
+            &[
+                "gx_m1=-3:3:23",
+                "gz_m1=-2:3:11",
+                "kz_m3_n_per_m=4e5:1.5e6:3",
+            ],
+            true,
+            Status::ComplexRoots,
+        ),
+        (
+            &[
+                "ixy1_kg_m2=-0.6:0.6:13",
+                "ix1_kg_m2=1.0:7.0:9",
+                "gz_m1=0.6:1.2:3",
+            ],
+            false,
+            Status::UnphysicalInertia,
+        ),
+    ];
+    for (axes, direct, reached) in cases {
+        let axes: Vec<SweepAxis> = axes.iter().map(|s| s.parse().expect("axis")).collect();
+        let swept: Vec<SweepParameter> = axes.iter().map(|a| a.parameter).collect();
+        let space = DesignSpace::new(axes, Sampling::Grid).expect("space");
+        let variation = plan.variation(swept.clone()).expect("variation");
+        let k = KernelEvaluator::new(kernel, &variation).expect("kernel evaluator");
+        assert_eq!(k.is_direct(), direct);
+        let mut statuses = Vec::new();
+        let (mut values, mut from_block, mut scalar) = (Vec::new(), Vec::new(), Vec::new());
+        let blocks = k.evaluate_blocks(&space, 0..space.len(), &mut |block| {
+            values.resize(k.swept().len(), 0.0);
+            for d in 0..block.len {
+                let index = block.first + d as u64;
+                let status = block.design(d, &mut values, &mut from_block);
+                let expected = k.evaluate(&values, &mut scalar);
+                assert_eq!(status, expected, "design {index}: {values:?}");
+                assert_eq!(from_block.len(), scalar.len(), "design {index}");
+                for (a, b) in from_block.iter().zip(&scalar) {
+                    assert_eq!(
+                        a.lambda_rad2_per_s2.to_bits(),
+                        b.lambda_rad2_per_s2.to_bits(),
+                        "design {index}: λ"
+                    );
+                    for (x, y) in a.solved.iter().zip(&b.solved) {
+                        assert_eq!(x.to_bits(), y.to_bits(), "design {index}: γ");
+                    }
+                }
+                statuses.push(status);
+            }
+        });
+        assert!(blocks, "the scalar kernel runs in blocks");
+        assert_eq!(statuses.len() as u64, space.len());
+        for status in [Status::Roots, reached] {
+            assert!(
+                statuses.contains(&status),
+                "{swept:?}: the ranges should reach {status:?} designs"
+            );
+        }
+        if !direct {
+            continue;
+        }
+        let feasibility = Feasibility::new(
+            &plan.design,
+            &swept,
+            k.solved(),
+            Bounds::gamma(Some((-1.0, 1.0))),
+        )
+        .expect("feasibility");
+        let rows = RowMaker::new(feasibility, k.solved(), &variation, false);
+        assert!(rows.takes_blocks());
+        let one_by_one = DesignByDesign(&k);
+        let sweep = |evaluator: &dyn DesignEvaluator, top| {
+            Sweep {
+                evaluator,
+                rows: &rows,
+                space: &space,
+                range: 0..space.len(),
+            }
+            .table(top, Vec::new())
+            .expect("table")
+        };
+        assert_eq!(sweep(&k, None), sweep(&one_by_one, None), "every row");
+        let top = Some((25, RankBy::Omega));
+        assert_eq!(sweep(&k, top), sweep(&one_by_one, top), "the --top rows");
+    }
+}
