@@ -38,7 +38,7 @@ pub fn residuals_at(
             (oriented, frame_condition_scale(a, lambda))
         }
         FrameCondition::Printed => {
-            printed_frame::applicable(a)?;
+            printed_frame::applicable(&a.frame_mounts, &a.suspension)?;
             printed_frame::condition(a, lambda)
         }
     };
@@ -60,7 +60,7 @@ pub fn residuals(
     let s = match frame {
         FrameCondition::Derived => a.k_g2().column(3).into_owned(),
         FrameCondition::Printed => {
-            printed_frame::applicable(a)?;
+            printed_frame::applicable(&a.frame_mounts, &a.suspension)?;
             printed_frame::column(a)
         }
     };

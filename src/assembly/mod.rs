@@ -48,6 +48,25 @@ pub struct ResolvedSuspension {
     pub r_g2_m: Vector3<f64>,
 }
 
+/// The model located in Γ_TRA: the frame (Eq. 3), each mount's and wheel's K and position (Eqs.
+/// 5, 24), the body inertias and K_g2,m (Eq. 11); everything a kernel takes as input, without the
+/// 12-DOF matrices of Eq. (15), which cost most of an assembly.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Located {
+    pub tra: TraFrame,
+    /// r_g1,g2 in Γ_TRA.
+    pub r_g1_g2_m: Vector3<f64>,
+    pub mounts: Vec<ResolvedMount>,
+    pub frame_mounts: Vec<ResolvedFrameMount>,
+    pub suspension: Vec<ResolvedSuspension>,
+    /// M_g1 = Π' M'_g1 Π'ᵀ.
+    pub m_g1: Matrix6<f64>,
+    /// M_g2 = Π' M'_g2 Π'ᵀ (Γ'_g2 is parallel to Γ'_g1).
+    pub m_g2: Matrix6<f64>,
+    /// K_g2,m, Eq. (11).
+    pub k_g2_m: Matrix6<f64>,
+}
+
 /// The system matrices of Eq. (15) and the blocks they are built from, all in Γ_TRA.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Assembled {
@@ -113,47 +132,33 @@ pub fn assemble(system: &System) -> Assembled {
     }
 }
 
+/// [`try_locate`] for a validated `System`.
+///
+/// # Panics
+/// If a powertrain mount has no location; a validated `System` always has one.
+pub fn locate(system: &System) -> Located {
+    match try_locate(system) {
+        Ok(located) => located,
+        Err(e) => panic!("locate needs a validated System: {e}"),
+    }
+}
+
 /// Assembles Eqs. (6)–(15), reporting a mount that cannot be located.
 pub fn try_assemble(system: &System) -> Result<Assembled, AssemblyError> {
-    let tra = TraFrame::from_inertia(&system.powertrain.inertia_kg_m2, system.y_axis);
-    let r_g1_g2_m = tra.position_in_tra(&system.r_g1_g2);
-    let mounts = system
-        .powertrain_mounts
-        .iter()
-        .enumerate()
-        .map(|(index, mount)| {
-            resolve_mount(mount, &tra, &r_g1_g2_m).ok_or(AssemblyError::UnlocatedMount { index })
-        })
-        .collect::<Result<Vec<_>, _>>()?;
-    let frame_mounts: Vec<ResolvedFrameMount> = system
-        .frame_mounts
-        .iter()
-        .map(|mount| ResolvedFrameMount {
-            k_tra_n_per_m: mount_stiffness_tra(&mount.element, &tra),
-            r_g2_m: tra.position_in_tra(&mount.from_frame),
-        })
-        .collect();
-    let suspension: Vec<ResolvedSuspension> = system
-        .suspension
-        .iter()
-        .map(|wheel| ResolvedSuspension {
-            k_tra_n_per_m: mount::along_inertial_axes_tra(&wheel.stiffness_n_per_m, &tra),
-            c_tra_n_s_per_m: mount::along_inertial_axes_tra(&wheel.damping_n_s_per_m, &tra),
-            r_g2_m: tra.position_in_tra(&wheel.from_frame),
-        })
-        .collect();
-
-    let m_g1 = body_inertia_tra(&system.powertrain, &tra);
-    let m_g2 = body_inertia_tra(&system.frame, &tra);
+    let Located {
+        tra,
+        r_g1_g2_m,
+        mounts,
+        frame_mounts,
+        suspension,
+        m_g1,
+        m_g2,
+        k_g2_m,
+    } = try_locate(system)?;
     let k_g1 = sum_blocks(
         mounts
             .iter()
             .map(|m| mount_block(&m.k_tra_n_per_m, &m.r_g1_m, &m.r_g1_m)),
-    );
-    let k_g2_m = sum_blocks(
-        mounts
-            .iter()
-            .map(|m| mount_block(&m.k_tra_n_per_m, &m.r_g2_m, &m.r_g2_m)),
     );
     let k_g2_b = sum_blocks(
         frame_mounts
@@ -206,6 +211,56 @@ pub fn try_assemble(system: &System) -> Result<Assembled, AssemblyError> {
         k,
         c,
         loss_factor: system.damping.loss_factor,
+    })
+}
+
+/// Locates the model in Γ_TRA (the first stage of [`try_assemble`]), reporting a mount that
+/// cannot be located.
+pub fn try_locate(system: &System) -> Result<Located, AssemblyError> {
+    let tra = TraFrame::from_inertia(&system.powertrain.inertia_kg_m2, system.y_axis);
+    let r_g1_g2_m = tra.position_in_tra(&system.r_g1_g2);
+    let mounts = system
+        .powertrain_mounts
+        .iter()
+        .enumerate()
+        .map(|(index, mount)| {
+            resolve_mount(mount, &tra, &r_g1_g2_m).ok_or(AssemblyError::UnlocatedMount { index })
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let frame_mounts: Vec<ResolvedFrameMount> = system
+        .frame_mounts
+        .iter()
+        .map(|mount| ResolvedFrameMount {
+            k_tra_n_per_m: mount_stiffness_tra(&mount.element, &tra),
+            r_g2_m: tra.position_in_tra(&mount.from_frame),
+        })
+        .collect();
+    let suspension: Vec<ResolvedSuspension> = system
+        .suspension
+        .iter()
+        .map(|wheel| ResolvedSuspension {
+            k_tra_n_per_m: mount::along_inertial_axes_tra(&wheel.stiffness_n_per_m, &tra),
+            c_tra_n_s_per_m: mount::along_inertial_axes_tra(&wheel.damping_n_s_per_m, &tra),
+            r_g2_m: tra.position_in_tra(&wheel.from_frame),
+        })
+        .collect();
+
+    let m_g1 = body_inertia_tra(&system.powertrain, &tra);
+    let m_g2 = body_inertia_tra(&system.frame, &tra);
+    let k_g2_m = sum_blocks(
+        mounts
+            .iter()
+            .map(|m| mount_block(&m.k_tra_n_per_m, &m.r_g2_m, &m.r_g2_m)),
+    );
+    Ok(Located {
+        tra,
+        r_g1_g2_m,
+        mounts,
+        frame_mounts,
+        suspension,
+        m_g1,
+        m_g2,
+        k_g2_m,
     })
 }
 

@@ -5,7 +5,7 @@
 //! exactly the numbers the numeric path sees; every root is then put back into the design and
 //! judged by the residuals of the assembled model, not by the kernel.
 
-use crate::assembly::{Assembled, assemble};
+use crate::assembly::{Assembled, Located, assemble, locate};
 use crate::design::conditions::{
     condition_i, condition_i_scale, frame_condition, frame_condition_scale, least_squares_residuals,
 };
@@ -257,7 +257,7 @@ fn accepts_stiffness(
 /// Checks that the design meets the kernel's structural assumptions.
 fn check_applicable(
     design: &GammaDesign,
-    a: &Assembled,
+    a: &Located,
     info: Shape,
     plan: &KernelPlan,
 ) -> Result<(), KernelApplyError> {
@@ -290,9 +290,11 @@ fn check_applicable(
         }
     }
     if info.problem == Problem::FramePrinted {
-        printed_frame::applicable(a).map_err(|reason| KernelApplyError::PrintedFrame {
-            kernel: info.name,
-            reason,
+        printed_frame::applicable(&a.frame_mounts, &a.suspension).map_err(|reason| {
+            KernelApplyError::PrintedFrame {
+                kernel: info.name,
+                reason,
+            }
         })?;
     }
     if matches!(info.problem, Problem::Frame | Problem::FramePrinted) {
@@ -317,7 +319,8 @@ pub fn inputs_for(
 
 fn shape_inputs(design: &GammaDesign, info: Shape) -> Result<Vec<f64>, KernelApplyError> {
     let plan = kernel_input::plan(info.inputs, designed_set(info.problem))?;
-    let a = assemble(&design.system());
+    // The inputs need the located model only, not the matrices of Eq. (15).
+    let a = locate(&design.system());
     check_applicable(design, &a, info, &plan)?;
     plan.values(design, &a)
         .map_err(|i| KernelApplyError::UnknownInput(info.inputs[i]))

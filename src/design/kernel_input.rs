@@ -8,7 +8,7 @@
 use std::borrow::Cow;
 use std::sync::OnceLock;
 
-use crate::assembly::{Assembled, mount_stiffness_tra};
+use crate::assembly::{Located, mount_stiffness_tra};
 use crate::design::kernel::{
     KernelApplyError, StiffnessEntry, location_parameter, principal_stiffness, stiffness_entry,
 };
@@ -135,9 +135,9 @@ impl KernelInput {
         location_parameter(name).map(Self::Position)
     }
 
-    /// The input's value for `design` (assembled as `a`); `None` when the design lacks the
+    /// The input's value for `design` (located as `a`); `None` when the design lacks the
     /// mount it names.
-    pub fn value(self, design: &GammaDesign, a: &Assembled) -> Option<f64> {
+    pub fn value(self, design: &GammaDesign, a: &Located) -> Option<f64> {
         let has_mount = |set: MountSet, mount: usize| mount < design.gammas(set).len();
         match self {
             Self::Inertia { body, entry } => {
@@ -234,7 +234,7 @@ impl KernelPlan {
     }
 
     /// The kernel's inputs for `design`, in order.
-    pub fn values(&self, design: &GammaDesign, a: &Assembled) -> Result<Vec<f64>, usize> {
+    pub fn values(&self, design: &GammaDesign, a: &Located) -> Result<Vec<f64>, usize> {
         self.inputs
             .iter()
             .enumerate()

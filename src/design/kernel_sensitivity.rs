@@ -17,7 +17,7 @@ use std::cell::Cell;
 
 use nalgebra::{DMatrix, DVector};
 
-use crate::assembly::assemble;
+use crate::assembly::locate;
 use crate::design::kernel::{condition_of, selection_for};
 use crate::design::kernel_input::{self, KernelPlan, designed_set};
 use crate::design::numeric::Selection;
@@ -83,7 +83,7 @@ fn kernel_point(
     solved: &[Unknown],
     design: &GammaDesign,
 ) -> Result<DVector<f64>, usize> {
-    let a = assemble(&design.system());
+    let a = locate(&design.system());
     let mut v = plan.values(design, &a)?;
     v.extend(solved.iter().map(|u| design.metres_per_gamma(*u)));
     Ok(DVector::from_vec(v))

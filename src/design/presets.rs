@@ -51,21 +51,27 @@ pub fn example_ii() -> Preset {
 /// γz_m1 = 1, γz_m3 = 0.9; solved γy_m2, γy_m4, γz_m2, γz_m4 and λ.
 pub fn example_ii_on(base: &GammaDesign) -> Preset {
     let mut design = base.clone();
-    set_all(&mut design, MountSet::Powertrain, Axis::X, [1.0; 4]);
-    for (name, v) in [
-        ("gy_m1", 1.0),
-        ("gy_m3", 0.7),
-        ("gz_m1", 1.0),
-        ("gz_m3", 0.9),
-    ] {
-        design.set(parameters(&[name])[0], v);
-    }
+    place_example_ii(&mut design);
     Preset {
         design,
         selection: Selection {
             condition: Condition::Powertrain,
             solved: parameters(&["gy_m2", "gy_m4", "gz_m2", "gz_m4"]),
         },
+    }
+}
+
+/// The fixed γ of [`example_ii_on`] set on `design`: a sweep places every rebuilt design so.
+pub fn place_example_ii(design: &mut GammaDesign) {
+    set_all(design, MountSet::Powertrain, Axis::X, [1.0; 4]);
+    for (mount, axis, v) in [
+        (0, Axis::Y, 1.0),
+        (2, Axis::Y, 0.7),
+        (0, Axis::Z, 1.0),
+        (2, Axis::Z, 0.9),
+    ] {
+        let set = MountSet::Powertrain;
+        design.set(GammaParameter { set, mount, axis }, v);
     }
 }
 
@@ -78,13 +84,7 @@ pub fn example_iii() -> Preset {
 /// γx = (1.25, 0.9, 1.0, 0.9), γz_m1 = 1.4; solved γy_m1..4, γz_m2..4 and λ.
 pub fn example_iii_on(base: &GammaDesign) -> Preset {
     let mut design = base.clone();
-    set_all(
-        &mut design,
-        MountSet::Powertrain,
-        Axis::X,
-        [1.25, 0.9, 1.0, 0.9],
-    );
-    design.set(parameters(&["gz_m1"])[0], 1.4);
+    place_example_iii(&mut design);
     Preset {
         design,
         selection: Selection {
@@ -94,6 +94,18 @@ pub fn example_iii_on(base: &GammaDesign) -> Preset {
             ]),
         },
     }
+}
+
+/// The fixed γ of [`example_iii_on`] set on `design`: a sweep places every rebuilt design so.
+pub fn place_example_iii(design: &mut GammaDesign) {
+    let set = MountSet::Powertrain;
+    set_all(design, set, Axis::X, [1.25, 0.9, 1.0, 0.9]);
+    let gz_m1 = GammaParameter {
+        set,
+        mount: 0,
+        axis: Axis::Z,
+    };
+    design.set(gz_m1, 1.4);
 }
 
 /// Example IV (Section 6.2): frame mounts from the decoupled frame model, on the powertrain mounts

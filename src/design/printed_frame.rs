@@ -8,7 +8,7 @@
 
 use nalgebra::Vector6;
 
-use crate::assembly::Assembled;
+use crate::assembly::{Assembled, ResolvedFrameMount, ResolvedSuspension};
 
 /// Frame mounts whose k_xy, k_xz exceed this fraction of their largest entry are outside the
 /// mounting plane the print assumes.
@@ -31,11 +31,14 @@ pub enum PrintedFrameError {
 }
 
 /// Refuses a design the printed equations do not describe.
-pub fn applicable(a: &Assembled) -> Result<(), PrintedFrameError> {
-    if !a.suspension.is_empty() {
-        return Err(PrintedFrameError::Suspension(a.suspension.len()));
+pub fn applicable(
+    frame_mounts: &[ResolvedFrameMount],
+    suspension: &[ResolvedSuspension],
+) -> Result<(), PrintedFrameError> {
+    if !suspension.is_empty() {
+        return Err(PrintedFrameError::Suspension(suspension.len()));
     }
-    for (i, m) in a.frame_mounts.iter().enumerate() {
+    for (i, m) in frame_mounts.iter().enumerate() {
         let k = &m.k_tra_n_per_m;
         let (k_xy, k_xz) = (k[(0, 1)], k[(0, 2)]);
         if k_xy.abs().max(k_xz.abs()) > MOUNTING_PLANE_TOLERANCE * k.abs().max() {

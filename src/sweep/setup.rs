@@ -80,20 +80,22 @@ fn located_in_vehicle(design: &GammaDesign) -> System {
     system
 }
 
-fn example_ii_place(d: &GammaDesign) -> GammaDesign {
-    presets::example_ii_on(d).design
+fn example_ii_place(mut d: GammaDesign) -> GammaDesign {
+    presets::place_example_ii(&mut d);
+    d
 }
 
-fn example_iii_place(d: &GammaDesign) -> GammaDesign {
-    presets::example_iii_on(d).design
+fn example_iii_place(mut d: GammaDesign) -> GammaDesign {
+    presets::place_example_iii(&mut d);
+    d
 }
 
-fn example_iv_place(d: &GammaDesign) -> GammaDesign {
-    presets::example_iv(d).design
+fn example_iv_place(d: GammaDesign) -> GammaDesign {
+    presets::example_iv(&d).design
 }
 
-fn as_described(d: &GammaDesign) -> GammaDesign {
-    d.clone()
+fn as_described(d: GammaDesign) -> GammaDesign {
+    d
 }
 
 /// The paper's Example N (2, 3, 4) with its inputs; the kernel that matches it, if any. Presets

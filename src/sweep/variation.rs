@@ -12,13 +12,13 @@ use crate::sweep::feasibility::prism_lengths_m;
 use crate::sweep::parameter::{Body, InertiaEntry, SweepParameter};
 
 /// Puts a preset's fixed γ (and frame-mount angles) in place on a design described in γ; the
-/// identity for a kernel on a design file.
-pub type Place = fn(&GammaDesign) -> GammaDesign;
+/// identity for a kernel on a design file. By value: a sweep places each rebuilt design.
+pub type Place = fn(GammaDesign) -> GammaDesign;
 
 /// The design of a source system: described in γ relative to its own first mounts, then placed.
 /// `None` when a first mount has a zero component in Γ_TRA (γ undefined, Eq. 25).
 pub fn rebuild(source: &System, place: Place) -> Option<GammaDesign> {
-    GammaDesign::from_system(source.clone()).map(|d| place(&d))
+    GammaDesign::from_system(source.clone()).map(place)
 }
 
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

@@ -95,7 +95,8 @@ pub(super) fn equations(
 ) -> Result<PolynomialMap, NumericError> {
     let condition = selection.condition;
     if condition == Condition::Frame(FrameCondition::Printed) {
-        printed_frame::applicable(&assemble(&design.system()))?;
+        let a = assemble(&design.system());
+        printed_frame::applicable(&a.frame_mounts, &a.suspension)?;
     }
     let name = condition.name();
     let solved = &selection.solved;
