@@ -167,6 +167,63 @@ enum Source {
     Solved(usize),
 }
 
+/// What a judgement takes from the design itself: its γ, the scales of Eq. (25) in Γ_TRA and in
+/// Γ', ℜ'ᵀ and the prism of Eq. (19).
+struct Geometry {
+    /// Flat like `Feasibility::sources`.
+    gammas: Vec<f64>,
+    scale_tra_m: Vec<f64>,
+    to_inertial: Matrix3<f64>,
+    inertial_scale_m: Vec<f64>,
+    half_lengths_m: Vector3<f64>,
+}
+
+impl Geometry {
+    /// `locations`: (index among the solved values, location) of each solved location.
+    fn of(
+        design: &GammaDesign,
+        set: MountSet,
+        locations: &[(usize, GammaParameter)],
+    ) -> Result<Self, FeasibilityError> {
+        let (body, body_name, reference) = match set {
+            MountSet::Powertrain => (
+                &design.base.powertrain,
+                "powertrain",
+                design.powertrain_reference_tra_m,
+            ),
+            MountSet::Frame => (&design.base.frame, "frame", design.frame_reference_tra_m),
+        };
+        let lengths = prism_lengths_m(body).ok_or(FeasibilityError::NoPrism { body: body_name })?;
+        let gammas = design.gammas(set);
+        let count = gammas.len();
+        let scale_tra_m = (0..count)
+            .flat_map(|i| {
+                let s = sign_pattern(i, count).component_mul(&reference);
+                [s.x, s.y, s.z]
+            })
+            .collect();
+        let tra = TraFrame::from_inertia(&design.base.powertrain.inertia_kg_m2, design.base.y_axis);
+        let to_inertial = tra.rotation.matrix().transpose();
+        let reference_inertial = to_inertial * reference;
+        let inertial_scale_m: Vec<f64> = locations
+            .iter()
+            .map(|(_, p)| {
+                sign_pattern(p.mount, count)[p.axis.index()] * reference_inertial[p.axis.index()]
+            })
+            .collect();
+        if inertial_scale_m.contains(&0.0) {
+            return Err(FeasibilityError::ZeroReference);
+        }
+        Ok(Self {
+            gammas: gammas.iter().flat_map(|g| g.iter().copied()).collect(),
+            scale_tra_m,
+            to_inertial,
+            inertial_scale_m,
+            half_lengths_m: lengths / 2.0,
+        })
+    }
+}
+
 #[derive(Debug, Clone)]
 pub struct Feasibility {
     set: MountSet,
@@ -210,43 +267,13 @@ impl Feasibility {
             .enumerate()
             .filter_map(|(j, p)| Some((j, p.location()?)))
             .collect();
-        let (body, body_name, reference) = match set {
-            MountSet::Powertrain => (
-                &design.base.powertrain,
-                "powertrain",
-                design.powertrain_reference_tra_m,
-            ),
-            MountSet::Frame => (&design.base.frame, "frame", design.frame_reference_tra_m),
-        };
-        let lengths = prism_lengths_m(body).ok_or(FeasibilityError::NoPrism { body: body_name })?;
-        let gammas = design.gammas(set);
-        let count = gammas.len();
-        let mut sources: Vec<Source> = gammas
-            .iter()
-            .flat_map(|g| g.iter().map(|v| Source::Base(*v)))
-            .collect();
+        let geometry = Geometry::of(design, set, &locations)?;
+        let count = design.gammas(set).len();
+        let mut sources: Vec<Source> = geometry.gammas.iter().map(|v| Source::Base(*v)).collect();
         for (i, p) in swept.iter().enumerate() {
             if let Some(g) = p.gamma().filter(|g| g.set == set) {
                 sources[slot(&g)] = Source::Swept(i);
             }
-        }
-        let scale_tra_m = (0..count)
-            .flat_map(|i| {
-                let s = sign_pattern(i, count).component_mul(&reference);
-                [s.x, s.y, s.z]
-            })
-            .collect();
-        let tra = TraFrame::from_inertia(&design.base.powertrain.inertia_kg_m2, design.base.y_axis);
-        let to_inertial = tra.rotation.matrix().transpose();
-        let reference_inertial = to_inertial * reference;
-        let inertial_scale_m: Vec<f64> = locations
-            .iter()
-            .map(|(_, p)| {
-                sign_pattern(p.mount, count)[p.axis.index()] * reference_inertial[p.axis.index()]
-            })
-            .collect();
-        if inertial_scale_m.contains(&0.0) {
-            return Err(FeasibilityError::ZeroReference);
         }
         let solved_slots: Vec<usize> = locations.iter().map(|(_, p)| slot(p)).collect();
         for ((j, _), s) in locations.iter().zip(&solved_slots) {
@@ -270,10 +297,10 @@ impl Feasibility {
             locations: locations.len(),
             solved_mounts,
             other_mounts,
-            scale_tra_m,
-            to_inertial,
-            inertial_scale_m,
-            half_lengths_m: lengths / 2.0,
+            scale_tra_m: geometry.scale_tra_m,
+            to_inertial: geometry.to_inertial,
+            inertial_scale_m: geometry.inertial_scale_m,
+            half_lengths_m: geometry.half_lengths_m,
             bounds,
         })
     }
@@ -282,7 +309,30 @@ impl Feasibility {
     /// inertia moves the prism of Eq. 19, Γ_TRA and the references): `facts` then ignores the
     /// swept values it is given.
     pub fn for_design(&self, design: &GammaDesign) -> Result<Self, FeasibilityError> {
-        Self::new(design, &[], &self.solved, self.bounds.clone())
+        // What the solved values and the bounds fix is this judgement's; only the geometry is
+        // the design's (the count of mounts, and so the mounts judged per root, is the same
+        // for every design of a sweep; a design with another count is judged afresh).
+        if design.gammas(self.set).len() * 3 != self.sources.len() {
+            return Self::new(design, &[], &self.solved, self.bounds.clone());
+        }
+        let locations: Vec<(usize, GammaParameter)> = self
+            .solved
+            .iter()
+            .enumerate()
+            .filter_map(|(j, p)| Some((j, p.location()?)))
+            .collect();
+        let geometry = Geometry::of(design, self.set, &locations)?;
+        let mut judged = self.clone();
+        for (source, v) in judged.sources.iter_mut().zip(&geometry.gammas) {
+            if !matches!(source, Source::Solved(_)) {
+                *source = Source::Base(*v);
+            }
+        }
+        judged.scale_tra_m = geometry.scale_tra_m;
+        judged.to_inertial = geometry.to_inertial;
+        judged.inertial_scale_m = geometry.inertial_scale_m;
+        judged.half_lengths_m = geometry.half_lengths_m;
+        Ok(judged)
     }
 
     /// The mount set whose layout is designed.
