@@ -223,20 +223,35 @@ pub fn find_template_for(selection: &Selection, n_mounts: usize) -> Option<&'sta
         .find(|k| k.n_mounts == n_mounts && same_selection(selection, k.problem, k.solved))
 }
 
-/// Whether mount `mount` of `set` with K_mi = `k` (Γ_TRA) meets the kernel's assumption: a
-/// mount of the designed set lies in the mounting plane (k_xy = k_xz = 0, Eq. 24) unless the
-/// kernel takes those entries as inputs. Mounts of the other set are not the kernel's concern.
-pub fn accepts_mount_stiffness(
-    info: &'static KernelInfo,
+/// The kernel's assumption on one mount's K_mi: a mount of the designed set lies in the
+/// mounting plane (k_xy = k_xz = 0, Eq. 24) unless the kernel takes those entries as inputs.
+/// Mounts of the other set are not the kernel's concern. Built once per mount, checked per
+/// design.
+#[derive(Debug, Clone, Copy)]
+pub struct MountPlaneCheck {
+    designed: MountSet,
+    takes_off_plane: bool,
     set: MountSet,
-    mount: usize,
-    k: &nalgebra::Matrix3<f64>,
-) -> bool {
-    // A kernel whose names do not parse takes no inputs at all (`inputs_for` refuses it), so
-    // it exempts no mount either.
-    let takes_off_plane = kernel_input::plan(info.inputs, designed_set(info.problem))
-        .is_ok_and(|plan| plan.takes_off_plane(mount));
-    accepts_stiffness(designed_set(info.problem), takes_off_plane, set, k)
+}
+
+impl MountPlaneCheck {
+    pub fn new(info: &'static KernelInfo, set: MountSet, mount: usize) -> Self {
+        let designed = designed_set(info.problem);
+        // A kernel whose names do not parse takes no inputs at all (`inputs_for` refuses it),
+        // so it exempts no mount either.
+        let takes_off_plane =
+            kernel_input::plan(info.inputs, designed).is_ok_and(|plan| plan.takes_off_plane(mount));
+        Self {
+            designed,
+            takes_off_plane,
+            set,
+        }
+    }
+
+    /// Whether the mount with K_mi = `k` (Γ_TRA) meets the assumption.
+    pub fn accepts(&self, k: &nalgebra::Matrix3<f64>) -> bool {
+        accepts_stiffness(self.designed, self.takes_off_plane, self.set, k)
+    }
 }
 
 /// `takes_off_plane`: the kernel takes this mount's k_xy or k_xz (directly, or as principal

@@ -17,7 +17,7 @@
 use std::ops::Range;
 
 use crate::assembly::mount_stiffness_tra;
-use crate::design::kernel::{self, KernelApplyError};
+use crate::design::kernel::{self, KernelApplyError, MountPlaneCheck};
 use crate::design::parameters::{GammaParameter, MountSet, Unknown};
 use crate::kernels::KernelInfo;
 use crate::model::MountElement;
@@ -60,6 +60,7 @@ struct MountInputs {
     changes: Vec<(usize, SweepParameter)>,
     /// (input, row, column of K_mi).
     entries: Vec<(usize, usize, usize)>,
+    plane: MountPlaneCheck,
 }
 
 /// The direct path.
@@ -144,6 +145,7 @@ impl Direct {
                 element,
                 changes: vec![(i, *p)],
                 entries,
+                plane: MountPlaneCheck::new(kernel, set, mount),
             });
         }
         Some(Self {
@@ -156,46 +158,31 @@ impl Direct {
     }
 
     /// `None` when a swept mount leaves the kernel's mounting plane.
-    fn inputs(
-        &self,
-        kernel: &'static KernelInfo,
-        values: &[f64],
-        inputs: &mut [f64; MAX_INPUTS],
-    ) -> Option<usize> {
+    fn inputs(&self, values: &[f64], inputs: &mut [f64; MAX_INPUTS]) -> Option<usize> {
         let n = self.template.len();
         inputs[..n].copy_from_slice(&self.template);
-        self.write_swept(kernel, values, |input, value| inputs[input] = value)
+        self.write_swept(values, |input, value| inputs[input] = value)
             .then_some(n)
     }
 
     /// Writes the inputs that the swept values change (the others are the template's); `false`
     /// when a swept mount leaves the kernel's mounting plane.
-    fn write_swept(
-        &self,
-        kernel: &'static KernelInfo,
-        values: &[f64],
-        mut write: impl FnMut(usize, f64),
-    ) -> bool {
+    fn write_swept(&self, values: &[f64], mut write: impl FnMut(usize, f64)) -> bool {
         for &(i, input, scale) in &self.locations {
             write(input, scale * values[i]);
         }
-        self.write_mounts(kernel, values, write)
+        self.write_mounts(values, write)
     }
 
     /// The stiffness part of [`Direct::write_swept`]: the entries of every swept mount's K_mi.
-    fn write_mounts(
-        &self,
-        kernel: &'static KernelInfo,
-        values: &[f64],
-        mut write: impl FnMut(usize, f64),
-    ) -> bool {
+    fn write_mounts(&self, values: &[f64], mut write: impl FnMut(usize, f64)) -> bool {
         for m in &self.mounts {
             let mut element = m.element;
             for &(i, p) in &m.changes {
                 set_element(&mut element, p, values[i]);
             }
             let k = mount_stiffness_tra(&element, &self.tra);
-            if !kernel::accepts_mount_stiffness(kernel, m.set, m.mount, &k) {
+            if !m.plane.accepts(&k) {
                 return false;
             }
             for &(input, row, col) in &m.entries {
@@ -280,7 +267,7 @@ impl KernelEvaluator {
         if let Some(direct) = &self.direct {
             solved_scale_m[..solved].copy_from_slice(&direct.solved_scale_m);
             return direct
-                .inputs(self.kernel, swept_values, inputs)
+                .inputs(swept_values, inputs)
                 .ok_or(Status::NotApplicable);
         }
         let design = self.variation.design(swept_values)?;

@@ -88,7 +88,7 @@ impl KernelEvaluator {
             let len = (end - start) as usize;
             space.values_block(start, &mut block.swept[..len * n_swept], &mut scratch);
             match direct {
-                Some(direct) => block.write_direct(self, direct, len, &mut values),
+                Some(direct) => block.write_direct(direct, len, &mut values),
                 None => block.write_full(self, len, &mut values),
             }
             // The columns have the kernel's count and the block's length, the only two ways a
@@ -161,13 +161,7 @@ impl Block {
 
     /// Direct path: a location's input is one scaled swept column; a swept mount's K_mi
     /// entries are written design by design (and the mounting plane checked).
-    fn write_direct(
-        &mut self,
-        evaluator: &KernelEvaluator,
-        direct: &Direct,
-        len: usize,
-        values: &mut [f64],
-    ) {
+    fn write_direct(&mut self, direct: &Direct, len: usize, values: &mut [f64]) {
         let swept = &self.swept[..len * values.len()];
         for &(i, input, scale) in &direct.locations {
             let column = &mut self.columns[input * BLOCK_DESIGNS..][..len];
@@ -181,7 +175,7 @@ impl Block {
                     *v = column[d];
                 }
                 let columns = &mut self.columns;
-                direct.write_mounts(evaluator.kernel, values, |input, value| {
+                direct.write_mounts(values, |input, value| {
                     columns[input * BLOCK_DESIGNS + d] = value;
                 })
             };
