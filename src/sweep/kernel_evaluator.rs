@@ -10,18 +10,19 @@
 //!   and the inertia inputs; a powertrain mount moves the known column K_g2,m q_TRA of Eq. 11), the
 //!   design is built from the values (`Variation::design`) and every input looked up again.
 //!
-//! Either way, a kernel with a batched variant solves a block of designs per call (`batched`).
+//! Either way the designs are solved in blocks (`batched`): a kernel with a batched variant solves
+//! a block per call, one without runs the scalar kernel on each design of the block, and what
+//! follows the kernel runs over the block's columns.
 
 use std::ops::Range;
 
 use crate::assembly::mount_stiffness_tra;
-use crate::design::kernel::{self, KernelApplyError};
+use crate::design::kernel::{self, KernelApplyError, MountPlaneCheck};
 use crate::design::parameters::{GammaParameter, MountSet, Unknown};
 use crate::kernels::KernelInfo;
 use crate::model::MountElement;
 use crate::sweep::evaluator::{
     DesignEvaluator, MAX_SOLVED, Record, RecordBlock, Root, Status, SweptSolved, check_swept,
-    evaluate_one_by_one,
 };
 use crate::sweep::parameter::SweepParameter;
 use crate::sweep::space::DesignSpace;
@@ -59,6 +60,7 @@ struct MountInputs {
     changes: Vec<(usize, SweepParameter)>,
     /// (input, row, column of K_mi).
     entries: Vec<(usize, usize, usize)>,
+    plane: MountPlaneCheck,
 }
 
 /// The direct path.
@@ -143,6 +145,7 @@ impl Direct {
                 element,
                 changes: vec![(i, *p)],
                 entries,
+                plane: MountPlaneCheck::new(kernel, set, mount),
             });
         }
         Some(Self {
@@ -155,46 +158,31 @@ impl Direct {
     }
 
     /// `None` when a swept mount leaves the kernel's mounting plane.
-    fn inputs(
-        &self,
-        kernel: &'static KernelInfo,
-        values: &[f64],
-        inputs: &mut [f64; MAX_INPUTS],
-    ) -> Option<usize> {
+    fn inputs(&self, values: &[f64], inputs: &mut [f64; MAX_INPUTS]) -> Option<usize> {
         let n = self.template.len();
         inputs[..n].copy_from_slice(&self.template);
-        self.write_swept(kernel, values, |input, value| inputs[input] = value)
+        self.write_swept(values, |input, value| inputs[input] = value)
             .then_some(n)
     }
 
     /// Writes the inputs that the swept values change (the others are the template's); `false`
     /// when a swept mount leaves the kernel's mounting plane.
-    fn write_swept(
-        &self,
-        kernel: &'static KernelInfo,
-        values: &[f64],
-        mut write: impl FnMut(usize, f64),
-    ) -> bool {
+    fn write_swept(&self, values: &[f64], mut write: impl FnMut(usize, f64)) -> bool {
         for &(i, input, scale) in &self.locations {
             write(input, scale * values[i]);
         }
-        self.write_mounts(kernel, values, write)
+        self.write_mounts(values, write)
     }
 
     /// The stiffness part of [`Direct::write_swept`]: the entries of every swept mount's K_mi.
-    fn write_mounts(
-        &self,
-        kernel: &'static KernelInfo,
-        values: &[f64],
-        mut write: impl FnMut(usize, f64),
-    ) -> bool {
+    fn write_mounts(&self, values: &[f64], mut write: impl FnMut(usize, f64)) -> bool {
         for m in &self.mounts {
             let mut element = m.element;
             for &(i, p) in &m.changes {
                 set_element(&mut element, p, values[i]);
             }
             let k = mount_stiffness_tra(&element, &self.tra);
-            if !kernel::accepts_mount_stiffness(kernel, m.set, m.mount, &k) {
+            if !m.plane.accepts(&k) {
                 return false;
             }
             for &(input, row, col) in &m.entries {
@@ -279,7 +267,7 @@ impl KernelEvaluator {
         if let Some(direct) = &self.direct {
             solved_scale_m[..solved].copy_from_slice(&direct.solved_scale_m);
             return direct
-                .inputs(self.kernel, swept_values, inputs)
+                .inputs(swept_values, inputs)
                 .ok_or(Status::NotApplicable);
         }
         let design = self.variation.design(swept_values)?;
@@ -362,16 +350,13 @@ impl DesignEvaluator for KernelEvaluator {
     }
 
     fn evaluate_designs(&self, space: &DesignSpace, designs: Range<u64>, record: &mut Record<'_>) {
-        match self.kernel.eval_batch {
-            Some(eval_batch) => self.evaluate_batched_designs(
-                self.direct.as_ref(),
-                eval_batch,
-                space,
-                designs,
-                record,
-            ),
-            None => evaluate_one_by_one(self, space, designs, record),
-        }
+        self.evaluate_designs_in_blocks(
+            self.direct.as_ref(),
+            self.kernel.eval_batch,
+            space,
+            designs,
+            record,
+        );
     }
 
     fn evaluate_blocks(
@@ -380,10 +365,13 @@ impl DesignEvaluator for KernelEvaluator {
         designs: Range<u64>,
         record: &mut RecordBlock<'_>,
     ) -> bool {
-        let Some(eval_batch) = self.kernel.eval_batch else {
-            return false;
-        };
-        self.evaluate_batched(self.direct.as_ref(), eval_batch, space, designs, record);
+        self.evaluate_blocks_of(
+            self.direct.as_ref(),
+            self.kernel.eval_batch,
+            space,
+            designs,
+            record,
+        );
         true
     }
 }
