@@ -149,17 +149,22 @@ fn the_tilted_design_of_issue_9_gets_the_numeric_solvers_roots_from_its_template
 }
 
 /// The eliminations of a template kernel: the two fixed pivot orders (most designs) and the
-/// partially pivoted one (a design with a pivot below `FIXED_PIVOT_RATIO` of its column in both).
-/// Random tilted four-mount designs until both occur: a design on the pivoted path gets exactly
-/// what the forced pivoted kernel gives, a design on the fixed path gets the pivoted kernel's
-/// roots to 1e-10, and both agree with the numeric solver (`compare`).
+/// partially pivoted one (a design with a pivot below `FIXED_PIVOT_RATIO` of its column in both;
+/// none of 2000 random tilted four-mount designs since the linear rows are solved before the
+/// 9×13 template). On random designs: one on the fixed path gets the pivoted kernel's roots to
+/// 1e-10, one on the pivoted path (if any) exactly what the forced pivoted kernel gives, and the
+/// kernel as well as the forced pivoted kernel agree with the numeric solver (`compare`).
 #[test]
 fn the_fixed_order_and_the_pivoted_elimination_give_the_numeric_solvers_roots() {
     let info = kernels::find_template("cond_i_general_plane_n4").expect("generated");
     let mut rng = Lcg(0x0F1E_D0DE);
     let (mut fixed, mut pivoted) = (0usize, 0usize);
+    let forced = kernels::TemplateInfo {
+        eval: info.eval_pivoted,
+        ..*info
+    };
     for _ in 0..2000 {
-        if fixed >= 3 && pivoted >= 1 {
+        if fixed >= 3 {
             break;
         }
         let design = random_design(info, &mut rng, Degeneracy::Generic);
@@ -191,13 +196,12 @@ fn the_fixed_order_and_the_pivoted_elimination_give_the_numeric_solvers_roots() 
                 "the fallback is the pivoted elimination"
             );
         }
-        let c = compare(&design, info);
-        assert!(!c.failed && c.refused.is_none(), "{c:?}");
+        for kernel in [info, &forced] {
+            let c = compare(&design, kernel);
+            assert!(!c.failed && c.refused.is_none(), "{c:?}");
+        }
     }
-    assert!(
-        fixed >= 3 && pivoted >= 1,
-        "both paths taken: {fixed} fixed, {pivoted} pivoted"
-    );
+    assert!(fixed >= 3, "{fixed} designs on the fixed path, {pivoted} pivoted");
 }
 
 /// A template root the numeric reference lacks is a root of the model only when the model says

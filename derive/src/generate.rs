@@ -43,7 +43,7 @@ pub fn template_kernel(spec: &KernelSpec, refusal: Refusal) -> Result<TemplateSe
             note_suffix(spec)
         ),
         format!(
-            "No closed form ({}). The {} equations {} have {} solutions over C generically (Gröbner basis over Z_p, grevlex, checked over several primes and instances); template {}×{} (shifted equations × monomials: {} excessive, {} reducible, {} basis), action: a fixed linear form of every unknown.",
+            "No closed form ({}). The {} equations {} have {} solutions over C generically (Gröbner basis over Z_p, grevlex, checked over several primes and instances);{} template {}×{} (shifted equations × monomials: {} excessive, {} reducible, {} basis), action: a fixed linear form of two unknowns.",
             refusal.reason,
             plan.system.equations.len(),
             plan.system
@@ -53,13 +53,24 @@ pub fn template_kernel(spec: &KernelSpec, refusal: Refusal) -> Result<TemplateSe
                 .collect::<Vec<_>>()
                 .join(", "),
             plan.solutions(),
+            match &plan.reduction {
+                Some(r) => format!(
+                    " {} solved first from the equations linear in every unknown (affine in the others, substituted into the rest);",
+                    r.eliminated
+                        .iter()
+                        .map(|&i| plan.system.unknowns[i].as_str())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+                None => String::new(),
+            },
             t.rows.len(),
             t.columns().len(),
             t.excessive.len(),
             t.reducible.len(),
             t.basis.len(),
         ),
-        "Non-dimensionalised (lengths by the largest fixed location, λ by k L²/I), filled and eliminated in a pivot order fixed at gen time (a second fixed order, then LU with partial pivoting, when a pivot is below 1e-6 of its column); the action matrix is a fixed linear form of the multiplication matrices of every unknown (one unknown may take the same value at every solution), its real eigenvalues give the real roots, its eigenvectors the unknowns; each real root gets one Newton step on the selection's own equations, a second where the first still moved it by more than 1e-9, and is kept only if its residual vanishes.".to_string(),
+        "Non-dimensionalised (lengths by the largest fixed location, λ by k L²/I), filled and eliminated in a pivot order fixed at gen time (a second fixed order, then LU with partial pivoting, when a pivot is below 1e-6 of its column); the action matrix is a fixed linear form of the multiplication matrices of two unknowns (one unknown may take the same value at every solution), its real eigenvalues give the real roots, its eigenvectors the unknowns; each real root gets one Newton step on the selection's own equations, a second where the first still moved it by more than 1e-9, and is kept only if its residual vanishes.".to_string(),
         format!("Fixed: {}.", selection.fixed.join(", ")),
         format!("Solved: {}, λ.", spec.solved.join(", ")),
         format!(

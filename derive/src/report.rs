@@ -587,11 +587,15 @@ fn section_templates(out: &mut String, templates: &[TemplateSelection]) {
          template when their equations have finitely many solutions. Gröbner bases (grevlex) of \
          random instances over Z_p (p = 32003, 1000003, 2147483629; two instances each, the same \
          zero pattern of K_mi as real designs) give the generic solution count and the standard \
-         monomials (quotient basis); all instances must agree. The template multiplies the \
-         equations by monomials until the reducible monomials (every unknown × basis, and every \
+         monomials (quotient basis); all instances must agree. Equations linear in every unknown \
+         are solved first for as many unknowns outside the basis (\"from the linear rows\": at \
+         run time an LU of those rows gives them as affine functions of the others, which are \
+         substituted into the remaining equations; the quotient ring is the same, so the basis \
+         is too), and the template is built on the reduced equations in the kept unknowns. The \
+         template multiplies the equations by monomials until the reducible monomials (every unknown × basis, and every \
          unknown not in the basis) are pivots after the excessive ones; rows are pruned greedily \
          and the result is checked on the other instances. The action matrix is a fixed linear form of \
-         the multiplication matrices of all unknowns: a single action unknown fails on designs \
+         the multiplication matrices of two unknowns: a single action unknown fails on designs \
          where it takes one value at every solution (the mirrored tilted mounts of issue 9 fix \
          ry_m1). Selections without a finite answer \
          are refused in Section 3 with the dimension and free unknowns, or with the count of \
@@ -599,27 +603,42 @@ fn section_templates(out: &mut String, templates: &[TemplateSelection]) {
          (`cargo xtask stability`).\n\n",
     );
     out.push_str(
-        "| kernel | solved | no closed form because | solutions | basis | template |\n|---|---|---|---|---|---|\n",
+        "| kernel | solved | no closed form because | solutions | from the linear rows | basis | template |\n|---|---|---|---|---|---|---|\n",
     );
     for t in templates {
-        let names = &t.plan.system.unknowns;
+        let names: Vec<String> = t
+            .plan
+            .template_unknowns()
+            .iter()
+            .map(|&i| t.plan.system.unknowns[i].clone())
+            .collect();
+        let eliminated = match &t.plan.reduction {
+            Some(r) => r
+                .eliminated
+                .iter()
+                .map(|&i| t.plan.system.unknowns[i].as_str())
+                .collect::<Vec<_>>()
+                .join(", "),
+            None => "—".to_string(),
+        };
         let basis: Vec<String> = t
             .plan
             .template
             .basis
             .iter()
-            .map(|m| match crate::closed_form::monomial_name(m, names) {
+            .map(|m| match crate::closed_form::monomial_name(m, &names) {
                 n if n.is_empty() => "1".to_string(),
                 n => n,
             })
             .collect();
         let _ = writeln!(
             out,
-            "| `{}` | {}, λ | {} | {} | {} | {}×{} ({} excessive, {} reducible, {} basis) |",
+            "| `{}` | {}, λ | {} | {} | {} | {} | {}×{} ({} excessive, {} reducible, {} basis) |",
             t.spec.name,
             t.spec.solved.join(", "),
             t.refusal.reason,
             t.plan.solutions(),
+            eliminated,
             basis.join(", "),
             t.plan.template.rows.len(),
             t.plan.template.columns().len(),

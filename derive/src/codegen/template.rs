@@ -124,15 +124,27 @@ pub fn kernel(plan: &TemplatePlan, meta: &TemplateMeta) -> Result<TemplateKernel
     // linearisation.
     let emitted = emit_in(&coefficients, &params, Numbers::Lanes)?;
     let columns = t.columns();
+    let template_terms = plan.template_terms();
+    let mut template_first = Vec::new();
+    let mut n_template_coefficients = 0;
+    for terms in &template_terms {
+        template_first.push(n_template_coefficients);
+        n_template_coefficients += terms.len();
+    }
+    if n_template_coefficients > MAX_COEFFICIENTS {
+        return Err(format!(
+            "{n_template_coefficients} template coefficients exceed the capacity {MAX_COEFFICIENTS}"
+        ));
+    }
     let mut fill = Vec::new();
     let mut fill_positions = Vec::new();
     for (r, (eq, shift)) in t.rows.iter().enumerate() {
-        for (k, (m, _)) in system.equations[*eq].terms.iter().enumerate() {
+        for (k, m) in template_terms[*eq].iter().enumerate() {
             // A monomial without a column is an excessive one that is not a pivot: exactly zero
             // after the elimination of the columns before it, so it is left out.
             if let Some(col) = columns.iter().position(|x| *x == times(m, shift)) {
-                fill_positions.push((r, col, first_term[*eq] + k));
-                let (r, col, k) = (index(r), index(col), index(first_term[*eq] + k));
+                fill_positions.push((r, col, template_first[*eq] + k));
+                let (r, col, k) = (index(r), index(col), index(template_first[*eq] + k));
                 fill.push(quote!((#r, #col, #k)));
             }
         }
@@ -147,18 +159,20 @@ pub fn kernel(plan: &TemplatePlan, meta: &TemplateMeta) -> Result<TemplateKernel
     let (elimination, alternative) = (&eliminations[0], &eliminations[1]);
     let residuals = residuals_body(system);
     let relative = relative_residual_body(system);
+    let template_unknowns = plan.template_unknowns();
+    let nt = template_unknowns.len();
     // Per action unknown i: x_i · basis j in the basis (the multiplication matrix of x_i).
     let multiplication = t
         .actions
         .iter()
         .flat_map(|&i| {
-            let unit: Monomial = (0..n).map(|j| u32::from(j == i)).collect();
+            let unit: Monomial = (0..nt).map(|j| u32::from(j == i)).collect();
             t.basis.iter().map(move |b| times(&unit, b))
         })
         .map(|m| reduced(&m, plan))
         .collect::<Result<Vec<_>, _>>()?;
-    let readout = (0..n)
-        .map(|k| reduced(&(0..n).map(|j| u32::from(j == k)).collect(), plan))
+    let readout = (0..nt)
+        .map(|k| reduced(&(0..nt).map(|j| u32::from(j == k)).collect(), plan))
         .collect::<Result<Vec<_>, _>>()?;
     let kinds = system.unknowns.iter().map(|u| {
         if u == crate::symbols::LAMBDA {
@@ -180,7 +194,12 @@ pub fn kernel(plan: &TemplatePlan, meta: &TemplateMeta) -> Result<TemplateKernel
     let lengths = pick(&|n| meta.fixed.iter().any(|f| f == n));
     let stiffness = pick(&|n| n.starts_with('k') && !n.ends_with("_g2m"));
     let inertia = pick(&|n| n.starts_with('i'));
-    let action_names = t.actions.iter().map(|&i| system.unknowns[i].as_str());
+    let action_names = t
+        .actions
+        .iter()
+        .map(|&i| system.unknowns[template_unknowns[i]].as_str());
+    let reduction = reduction_tokens(plan, meta.name);
+    let (reduction_fn, reduction_entry) = (reduction.function, reduction.entry);
     let np = index(meta.inputs.len());
     let nc = index(coefficients.len());
     let fn_ident = ident(meta.name);
@@ -268,6 +287,8 @@ pub fn kernel(plan: &TemplatePlan, meta: &TemplateMeta) -> Result<TemplateKernel
             #relative
         }
 
+        #reduction_fn
+
         static #tables_ident: TemplateTables = TemplateTables {
             unknowns: &[#(#kinds),*],
             term_equation: &[#(#term_equation),*],
@@ -284,6 +305,7 @@ pub fn kernel(plan: &TemplatePlan, meta: &TemplateMeta) -> Result<TemplateKernel
             relative_residual: #relative_ident,
             multiplication: &[#(#multiplication),*],
             readout: &[#(#readout),*],
+            reduction: #reduction_entry,
             length_inputs: &[#(#lengths),*],
             stiffness_inputs: &[#(#stiffness),*],
             inertia_inputs: &[#(#inertia),*],
@@ -318,6 +340,71 @@ pub fn kernel(plan: &TemplatePlan, meta: &TemplateMeta) -> Result<TemplateKernel
         registry_entry,
         n_inputs: meta.inputs.len(),
     })
+}
+
+/// The linear elimination's code: the reduced coefficients as straight-line code and the
+/// `TemplateReduction` entry of the tables (`None` for a template on the selection's own
+/// equations).
+struct ReductionTokens {
+    function: TokenStream,
+    entry: TokenStream,
+}
+
+fn reduction_tokens(plan: &TemplatePlan, name: &str) -> ReductionTokens {
+    let Some(r) = &plan.reduction else {
+        return ReductionTokens {
+            function: TokenStream::new(),
+            entry: quote!(None),
+        };
+    };
+    let mut lines = Vec::new();
+    let mut term_equation = Vec::new();
+    let mut j = 0usize;
+    for (e, terms) in r.equations.iter().enumerate() {
+        for (_, products) in terms {
+            let sum = products.iter().map(|p| {
+                let k = index(p.coefficient);
+                let factors = p.factors.iter().map(|&(i, pos)| {
+                    let (i, pos) = (index(i), index(pos));
+                    quote!(a[#i][#pos])
+                });
+                quote!(c[#k] #(* #factors)*)
+            });
+            let ji = index(j);
+            lines.push(quote!(r[#ji] = #(#sum)+*;));
+            term_equation.push(index(e));
+            j += 1;
+        }
+    }
+    let reduce_ident = ident(&format!("{name}_reduce"));
+    let kept = r.kept.iter().map(|&i| index(i));
+    let eliminated = r.eliminated.iter().map(|&i| index(i));
+    let linear = r.linear.iter().map(|&i| index(i));
+    let n_equations = index(r.equations.len());
+    ReductionTokens {
+        function: quote! {
+            /// The template's coefficients: the other equations' terms with every eliminated
+            /// unknown replaced by its affine form in the kept ones (`a`).
+            fn #reduce_ident(
+                c: &[f64; MAX_TEMPLATE_COEFFICIENTS],
+                a: &AffineForms,
+            ) -> [f64; MAX_TEMPLATE_COEFFICIENTS] {
+                let mut r = [0.0_f64; MAX_TEMPLATE_COEFFICIENTS];
+                #(#lines)*
+                r
+            }
+        },
+        entry: quote! {
+            Some(TemplateReduction {
+                kept: &[#(#kept),*],
+                eliminated: &[#(#eliminated),*],
+                linear: &[#(#linear),*],
+                term_equation: &[#(#term_equation),*],
+                n_equations: #n_equations,
+                reduce: #reduce_ident,
+            })
+        },
+    }
 }
 
 /// The position of each (row, column) of the template in the compact storage.

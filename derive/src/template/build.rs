@@ -17,6 +17,29 @@ use super::field::{Field, PRIMES, Rng, pivot_columns};
 use super::ideal::{grevlex, monomials_of_degree};
 use super::system::{Instance, Monomial, PolySystem};
 
+/// The equations a template is built on: the selection's own, or the reduced ones of its linear
+/// elimination ([`super::linear`]), with their random instances over Z_p.
+pub trait TemplateEquations {
+    fn n_unknowns(&self) -> usize;
+    /// Per equation, its total degree.
+    fn degrees(&self) -> Vec<u32>;
+    fn instance(&self, f: Field, rng: &mut Rng) -> Instance;
+}
+
+impl TemplateEquations for PolySystem {
+    fn n_unknowns(&self) -> usize {
+        PolySystem::n_unknowns(self)
+    }
+
+    fn degrees(&self) -> Vec<u32> {
+        self.equations.iter().map(|e| e.degree()).collect()
+    }
+
+    fn instance(&self, f: Field, rng: &mut Rng) -> Instance {
+        PolySystem::instance(self, f, rng)
+    }
+}
+
 /// A template: rows are shifted equations, columns `excessive ++ reducible ++ basis`.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Template {
@@ -134,7 +157,7 @@ fn holds(f: Field, instance: &Instance, t: &Template) -> bool {
 
 /// The template from every shift up to the lowest total degree that works (up to +3), unpruned.
 fn unpruned(
-    system: &PolySystem,
+    system: &dyn TemplateEquations,
     basis: &[Monomial],
     actions: &[usize],
     instance: &Instance,
@@ -142,19 +165,19 @@ fn unpruned(
 ) -> Option<Template> {
     let n = system.n_unknowns();
     let reducible = reducible_for(n, basis, actions);
+    let degrees = system.degrees();
     let top = reducible
         .iter()
         .map(|m| m.iter().sum::<u32>())
-        .chain(system.equations.iter().map(|e| e.degree()))
+        .chain(degrees.iter().copied())
         .max()
         .unwrap_or(1);
     (top..=top + 3).find_map(|degree| {
-        let rows: Vec<(usize, Monomial)> = system
-            .equations
+        let rows: Vec<(usize, Monomial)> = degrees
             .iter()
             .enumerate()
-            .flat_map(|(i, e)| {
-                let room = degree.saturating_sub(e.degree());
+            .flat_map(|(i, &d)| {
+                let room = degree.saturating_sub(d);
                 (0..=room)
                     .flat_map(move |d| monomials_of_degree(n, d))
                     .map(move |s| (i, s))
@@ -195,7 +218,7 @@ const PRUNED_CANDIDATES: usize = 3;
 /// The template of a finite selection: of every pair of unknowns as the actions, the
 /// [`PRUNED_CANDIDATES`] with the smallest unpruned templates are pruned and the smallest result
 /// kept (ties: the first pair); checked on instances over every prime.
-pub fn build(system: &PolySystem, basis: &[Monomial], seed: u64) -> Result<Template, String> {
+pub fn build(system: &dyn TemplateEquations, basis: &[Monomial], seed: u64) -> Result<Template, String> {
     let f = Field { p: PRIMES[1] };
     let mut rng = Rng(seed);
     let instance = system.instance(f, &mut rng);

@@ -10,9 +10,9 @@
 
 use std::collections::BTreeSet;
 
-use super::build::{Template, times};
+use super::build::{Template, TemplateEquations, times};
 use super::field::{Field, PRIMES, Rng};
-use super::system::{Instance, PolySystem};
+use super::system::Instance;
 
 /// Instances per prime whose patterns are merged.
 const INSTANCES_PER_PRIME: usize = 2;
@@ -108,7 +108,7 @@ fn eliminate(
 /// pivot row than its order's in every column that has one) with the union of the fill
 /// patterns it gives at instances over every prime.
 pub fn fixed_order(
-    system: &PolySystem,
+    system: &dyn TemplateEquations,
     t: &Template,
     seed: u64,
     avoid: Option<&FixedOrder>,

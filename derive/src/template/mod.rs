@@ -1,17 +1,21 @@
 //! Elimination templates for selections that have finitely many solutions but no closed form
 //! (the linear+quadratic shape of [`crate::closed_form`]): the generic solution count and a
-//! quotient basis from Gröbner bases over Z_p ([`ideal`]), the template ([`build`]), and the
-//! refusals of selections without a finite answer.
+//! quotient basis from Gröbner bases over Z_p ([`ideal`]), the unknowns solved from the
+//! equations linear in every unknown before the template ([`linear`]), the template
+//! ([`build`]), and the refusals of selections without a finite answer.
 
 pub mod build;
 pub mod field;
 pub mod fixed_order;
 pub mod ideal;
+pub mod linear;
 pub mod system;
 
 use crate::closed_form::Equation;
+use build::TemplateEquations;
+use field::{Field, Rng};
 use ideal::Shape;
-use system::PolySystem;
+use system::{Instance, Monomial, PolySystem};
 
 /// Seed of every random instance, so that `cargo xtask gen` is deterministic.
 const SEED: u64 = 0x2014_1107;
@@ -20,6 +24,9 @@ const SEED: u64 = 0x2014_1107;
 #[derive(Debug, Clone)]
 pub struct TemplatePlan {
     pub system: PolySystem,
+    /// The unknowns solved from the linear equations first, when the selection has such
+    /// equations: the template is then built on the reduced equations in the kept unknowns.
+    pub reduction: Option<linear::Reduction>,
     pub template: build::Template,
     /// The template's elimination in a pivot order fixed at gen time.
     pub order: fixed_order::FixedOrder,
@@ -32,6 +39,70 @@ impl TemplatePlan {
     pub fn solutions(&self) -> usize {
         self.template.basis.len()
     }
+
+    /// The template's unknowns (indices into `system.unknowns`).
+    pub fn template_unknowns(&self) -> Vec<usize> {
+        match &self.reduction {
+            Some(r) => r.kept.clone(),
+            None => (0..self.system.n_unknowns()).collect(),
+        }
+    }
+
+    /// Per template equation, the monomials of its terms (in the template's unknowns), in the
+    /// order of its coefficients.
+    pub fn template_terms(&self) -> Vec<Vec<Monomial>> {
+        match &self.reduction {
+            Some(r) => r
+                .equations
+                .iter()
+                .map(|e| e.iter().map(|(m, _)| m.clone()).collect())
+                .collect(),
+            None => self
+                .system
+                .equations
+                .iter()
+                .map(|e| e.terms.iter().map(|(m, _)| m.clone()).collect())
+                .collect(),
+        }
+    }
+
+    /// A random instance of the template's equations over Z_p.
+    pub fn template_instance(&self, f: Field, rng: &mut Rng) -> Instance {
+        template_equations(&self.system, self.reduction.as_ref()).instance(f, rng)
+    }
+}
+
+/// The equations the template is built on.
+fn template_equations<'a>(
+    system: &'a PolySystem,
+    reduction: Option<&'a linear::Reduction>,
+) -> Box<dyn TemplateEquations + 'a> {
+    match reduction {
+        Some(reduction) => Box::new(linear::Reduced { system, reduction }),
+        None => Box::new(system.clone()),
+    }
+}
+
+/// The template on the reduced equations when the selection has a linear elimination whose
+/// template builds, else on its own equations.
+fn template_of(
+    system: &PolySystem,
+    basis: &[Monomial],
+) -> Result<(Option<linear::Reduction>, build::Template), String> {
+    if let Some(r) = linear::reduction(system, basis, SEED) {
+        let projected: Option<Vec<Monomial>> =
+            basis.iter().map(|m| linear::project(m, &r)).collect();
+        if let Some(b) = projected {
+            let reduced = linear::Reduced {
+                system,
+                reduction: &r,
+            };
+            if let Ok(t) = build::build(&reduced, &b, SEED) {
+                return Ok((Some(r), t));
+            }
+        }
+    }
+    Ok((None, build::build(system, basis, SEED)?))
 }
 
 /// Why a selection has no finite answer.
@@ -83,13 +154,17 @@ pub fn plan(equations: &[Equation], solved: &[String]) -> Result<TemplatePlan, N
     let system = PolySystem::new(equations, solved).map_err(NoTemplate::Failed)?;
     match ideal::generic_shape(&system, SEED).map_err(NoTemplate::Failed)? {
         Shape::Finite { basis } => {
-            let template = build::build(&system, &basis, SEED).map_err(NoTemplate::Failed)?;
-            let order = fixed_order::fixed_order(&system, &template, SEED, None)
+            let (reduction, template) = template_of(&system, &basis).map_err(NoTemplate::Failed)?;
+            let eqs = template_equations(&system, reduction.as_ref());
+            let order = fixed_order::fixed_order(eqs.as_ref(), &template, SEED, None)
                 .map_err(NoTemplate::Failed)?;
-            let alternative = fixed_order::fixed_order(&system, &template, SEED, Some(&order))
-                .map_err(NoTemplate::Failed)?;
+            let alternative =
+                fixed_order::fixed_order(eqs.as_ref(), &template, SEED, Some(&order))
+                    .map_err(NoTemplate::Failed)?;
+            drop(eqs);
             Ok(TemplatePlan {
                 system,
+                reduction,
                 template,
                 order,
                 alternative,
