@@ -5944,11 +5944,12 @@ fn cond_i_general_plane_n4_relative_residual(
     0.0_f64.max(r0).max(r1).max(r2).max(r3).max(r4).max(r5)
 }
 /// The template's coefficients: the other equations' terms with every eliminated
-/// unknown replaced by its affine form in the kept ones (`a`).
+/// unknown replaced by its affine form in the kept ones (`a`), each equation
+/// normalised by its largest; `None` if one vanishes.
 fn cond_i_general_plane_n4_reduce(
     c: &[f64; MAX_TEMPLATE_COEFFICIENTS],
     a: &AffineForms,
-) -> [f64; MAX_TEMPLATE_COEFFICIENTS] {
+) -> Option<[f64; MAX_TEMPLATE_COEFFICIENTS]> {
     let mut r = [0.0_f64; MAX_TEMPLATE_COEFFICIENTS];
     r[0] = c[18] + c[23] * a[2][0] * a[2][0] + c[24] * a[1][0] * a[2][0]
         + c[25] * a[1][0] * a[1][0] + c[26] * a[0][0] + c[27] * a[0][0] * a[0][0];
@@ -5982,6 +5983,30 @@ fn cond_i_general_plane_n4_reduce(
         + c[27] * a[0][2] * a[0][3] + c[27] * a[0][3] * a[0][2];
     r[9] = c[23] * a[2][3] * a[2][3] + c[24] * a[1][3] * a[2][3]
         + c[25] * a[1][3] * a[1][3] + c[27] * a[0][3] * a[0][3];
+    let norm = 0.0_f64
+        .max(r[0].abs())
+        .max(r[1].abs())
+        .max(r[2].abs())
+        .max(r[3].abs())
+        .max(r[4].abs())
+        .max(r[5].abs())
+        .max(r[6].abs())
+        .max(r[7].abs())
+        .max(r[8].abs())
+        .max(r[9].abs());
+    if norm == 0.0 || !norm.is_finite() {
+        return None;
+    }
+    r[0] /= norm;
+    r[1] /= norm;
+    r[2] /= norm;
+    r[3] /= norm;
+    r[4] /= norm;
+    r[5] /= norm;
+    r[6] /= norm;
+    r[7] /= norm;
+    r[8] /= norm;
+    r[9] /= norm;
     r[10] = c[28] + c[34] * a[2][0] + c[35] * a[2][0] * a[2][0] + c[36] * a[1][0]
         + c[37] * a[1][0] * a[2][0] + c[38] * a[0][0];
     r[11] = c[29] + c[34] * a[2][3] + c[35] * a[2][0] * a[2][3]
@@ -6002,6 +6027,30 @@ fn cond_i_general_plane_n4_reduce(
     r[18] = c[35] * a[2][2] * a[2][3] + c[35] * a[2][3] * a[2][2]
         + c[37] * a[1][2] * a[2][3] + c[37] * a[1][3] * a[2][2];
     r[19] = c[35] * a[2][3] * a[2][3] + c[37] * a[1][3] * a[2][3];
+    let norm = 0.0_f64
+        .max(r[10].abs())
+        .max(r[11].abs())
+        .max(r[12].abs())
+        .max(r[13].abs())
+        .max(r[14].abs())
+        .max(r[15].abs())
+        .max(r[16].abs())
+        .max(r[17].abs())
+        .max(r[18].abs())
+        .max(r[19].abs());
+    if norm == 0.0 || !norm.is_finite() {
+        return None;
+    }
+    r[10] /= norm;
+    r[11] /= norm;
+    r[12] /= norm;
+    r[13] /= norm;
+    r[14] /= norm;
+    r[15] /= norm;
+    r[16] /= norm;
+    r[17] /= norm;
+    r[18] /= norm;
+    r[19] /= norm;
     r[20] = c[39] + c[45] * a[2][0] + c[46] * a[1][0] + c[47] * a[1][0] * a[2][0]
         + c[48] * a[1][0] * a[1][0] + c[49] * a[0][0] + c[50] * a[0][0] * a[0][0];
     r[21] = c[40] + c[45] * a[2][3] + c[46] * a[1][3] + c[47] * a[1][0] * a[2][3]
@@ -6031,7 +6080,217 @@ fn cond_i_general_plane_n4_reduce(
         + c[50] * a[0][2] * a[0][3] + c[50] * a[0][3] * a[0][2];
     r[29] = c[47] * a[1][3] * a[2][3] + c[48] * a[1][3] * a[1][3]
         + c[50] * a[0][3] * a[0][3];
-    r
+    let norm = 0.0_f64
+        .max(r[20].abs())
+        .max(r[21].abs())
+        .max(r[22].abs())
+        .max(r[23].abs())
+        .max(r[24].abs())
+        .max(r[25].abs())
+        .max(r[26].abs())
+        .max(r[27].abs())
+        .max(r[28].abs())
+        .max(r[29].abs());
+    if norm == 0.0 || !norm.is_finite() {
+        return None;
+    }
+    r[20] /= norm;
+    r[21] /= norm;
+    r[22] /= norm;
+    r[23] /= norm;
+    r[24] /= norm;
+    r[25] /= norm;
+    r[26] /= norm;
+    r[27] /= norm;
+    r[28] /= norm;
+    r[29] /= norm;
+    Some(r)
+}
+/// The coefficients in the non-dimensional unknowns (`s`: the unknowns' scales), each
+/// equation normalised by its largest; `None` if an equation's terms all vanish.
+fn cond_i_general_plane_n4_scaled(
+    raw: &[f64],
+    s: &[f64; MAX_TEMPLATE_UNKNOWNS],
+) -> Option<[f64; MAX_TEMPLATE_COEFFICIENTS]> {
+    let mut c = [0.0_f64; MAX_TEMPLATE_COEFFICIENTS];
+    c[0] = raw[0];
+    c[1] = raw[1] * (s[4]);
+    c[2] = raw[2] * (s[3]);
+    c[3] = raw[3] * (s[2]);
+    c[4] = raw[4] * (s[1]);
+    c[5] = raw[5] * (s[0]);
+    let norm = 0.0_f64
+        .max(c[0].abs())
+        .max(c[1].abs())
+        .max(c[2].abs())
+        .max(c[3].abs())
+        .max(c[4].abs())
+        .max(c[5].abs());
+    if norm == 0.0 || !norm.is_finite() {
+        return None;
+    }
+    c[0] /= norm;
+    c[1] /= norm;
+    c[2] /= norm;
+    c[3] /= norm;
+    c[4] /= norm;
+    c[5] /= norm;
+    c[6] = raw[6];
+    c[7] = raw[7] * (s[4]);
+    c[8] = raw[8] * (s[3]);
+    c[9] = raw[9] * (s[2]);
+    c[10] = raw[10] * (s[1]);
+    c[11] = raw[11] * (s[0]);
+    let norm = 0.0_f64
+        .max(c[6].abs())
+        .max(c[7].abs())
+        .max(c[8].abs())
+        .max(c[9].abs())
+        .max(c[10].abs())
+        .max(c[11].abs());
+    if norm == 0.0 || !norm.is_finite() {
+        return None;
+    }
+    c[6] /= norm;
+    c[7] /= norm;
+    c[8] /= norm;
+    c[9] /= norm;
+    c[10] /= norm;
+    c[11] /= norm;
+    c[12] = raw[12];
+    c[13] = raw[13] * (s[4]);
+    c[14] = raw[14] * (s[3]);
+    c[15] = raw[15] * (s[2]);
+    c[16] = raw[16] * (s[1]);
+    c[17] = raw[17] * (s[0]);
+    let norm = 0.0_f64
+        .max(c[12].abs())
+        .max(c[13].abs())
+        .max(c[14].abs())
+        .max(c[15].abs())
+        .max(c[16].abs())
+        .max(c[17].abs());
+    if norm == 0.0 || !norm.is_finite() {
+        return None;
+    }
+    c[12] /= norm;
+    c[13] /= norm;
+    c[14] /= norm;
+    c[15] /= norm;
+    c[16] /= norm;
+    c[17] /= norm;
+    c[18] = raw[18];
+    c[19] = raw[19] * (s[5]);
+    c[20] = raw[20] * (s[4] * s[4]);
+    c[21] = raw[21] * (s[3] * s[4]);
+    c[22] = raw[22] * (s[3] * s[3]);
+    c[23] = raw[23] * (s[2] * s[2]);
+    c[24] = raw[24] * (s[1] * s[2]);
+    c[25] = raw[25] * (s[1] * s[1]);
+    c[26] = raw[26] * (s[0]);
+    c[27] = raw[27] * (s[0] * s[0]);
+    let norm = 0.0_f64
+        .max(c[18].abs())
+        .max(c[19].abs())
+        .max(c[20].abs())
+        .max(c[21].abs())
+        .max(c[22].abs())
+        .max(c[23].abs())
+        .max(c[24].abs())
+        .max(c[25].abs())
+        .max(c[26].abs())
+        .max(c[27].abs());
+    if norm == 0.0 || !norm.is_finite() {
+        return None;
+    }
+    c[18] /= norm;
+    c[19] /= norm;
+    c[20] /= norm;
+    c[21] /= norm;
+    c[22] /= norm;
+    c[23] /= norm;
+    c[24] /= norm;
+    c[25] /= norm;
+    c[26] /= norm;
+    c[27] /= norm;
+    c[28] = raw[28];
+    c[29] = raw[29] * (s[5]);
+    c[30] = raw[30] * (s[4]);
+    c[31] = raw[31] * (s[4] * s[4]);
+    c[32] = raw[32] * (s[3]);
+    c[33] = raw[33] * (s[3] * s[4]);
+    c[34] = raw[34] * (s[2]);
+    c[35] = raw[35] * (s[2] * s[2]);
+    c[36] = raw[36] * (s[1]);
+    c[37] = raw[37] * (s[1] * s[2]);
+    c[38] = raw[38] * (s[0]);
+    let norm = 0.0_f64
+        .max(c[28].abs())
+        .max(c[29].abs())
+        .max(c[30].abs())
+        .max(c[31].abs())
+        .max(c[32].abs())
+        .max(c[33].abs())
+        .max(c[34].abs())
+        .max(c[35].abs())
+        .max(c[36].abs())
+        .max(c[37].abs())
+        .max(c[38].abs());
+    if norm == 0.0 || !norm.is_finite() {
+        return None;
+    }
+    c[28] /= norm;
+    c[29] /= norm;
+    c[30] /= norm;
+    c[31] /= norm;
+    c[32] /= norm;
+    c[33] /= norm;
+    c[34] /= norm;
+    c[35] /= norm;
+    c[36] /= norm;
+    c[37] /= norm;
+    c[38] /= norm;
+    c[39] = raw[39];
+    c[40] = raw[40] * (s[5]);
+    c[41] = raw[41] * (s[4]);
+    c[42] = raw[42] * (s[3]);
+    c[43] = raw[43] * (s[3] * s[4]);
+    c[44] = raw[44] * (s[3] * s[3]);
+    c[45] = raw[45] * (s[2]);
+    c[46] = raw[46] * (s[1]);
+    c[47] = raw[47] * (s[1] * s[2]);
+    c[48] = raw[48] * (s[1] * s[1]);
+    c[49] = raw[49] * (s[0]);
+    c[50] = raw[50] * (s[0] * s[0]);
+    let norm = 0.0_f64
+        .max(c[39].abs())
+        .max(c[40].abs())
+        .max(c[41].abs())
+        .max(c[42].abs())
+        .max(c[43].abs())
+        .max(c[44].abs())
+        .max(c[45].abs())
+        .max(c[46].abs())
+        .max(c[47].abs())
+        .max(c[48].abs())
+        .max(c[49].abs())
+        .max(c[50].abs());
+    if norm == 0.0 || !norm.is_finite() {
+        return None;
+    }
+    c[39] /= norm;
+    c[40] /= norm;
+    c[41] /= norm;
+    c[42] /= norm;
+    c[43] /= norm;
+    c[44] /= norm;
+    c[45] /= norm;
+    c[46] /= norm;
+    c[47] /= norm;
+    c[48] /= norm;
+    c[49] /= norm;
+    c[50] /= norm;
+    Some(c)
 }
 static COND_I_GENERAL_PLANE_N4_TABLES: TemplateTables = TemplateTables {
     unknowns: &[
@@ -6041,63 +6300,6 @@ static COND_I_GENERAL_PLANE_N4_TABLES: TemplateTables = TemplateTables {
         UnknownKind::Length,
         UnknownKind::Length,
         UnknownKind::Lambda,
-    ],
-    term_equation: &[
-        0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 2, 2, 2, 2, 2, 2, 3, 3, 3, 3, 3, 3, 3, 3, 3,
-        3, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5,
-    ],
-    term_exponents: &[
-        [0, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 1, 0, 0, 0],
-        [0, 0, 0, 1, 0, 0, 0, 0],
-        [0, 0, 1, 0, 0, 0, 0, 0],
-        [0, 1, 0, 0, 0, 0, 0, 0],
-        [1, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 1, 0, 0, 0],
-        [0, 0, 0, 1, 0, 0, 0, 0],
-        [0, 0, 1, 0, 0, 0, 0, 0],
-        [0, 1, 0, 0, 0, 0, 0, 0],
-        [1, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 1, 0, 0, 0],
-        [0, 0, 0, 1, 0, 0, 0, 0],
-        [0, 0, 1, 0, 0, 0, 0, 0],
-        [0, 1, 0, 0, 0, 0, 0, 0],
-        [1, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 1, 0, 0],
-        [0, 0, 0, 0, 2, 0, 0, 0],
-        [0, 0, 0, 1, 1, 0, 0, 0],
-        [0, 0, 0, 2, 0, 0, 0, 0],
-        [0, 0, 2, 0, 0, 0, 0, 0],
-        [0, 1, 1, 0, 0, 0, 0, 0],
-        [0, 2, 0, 0, 0, 0, 0, 0],
-        [1, 0, 0, 0, 0, 0, 0, 0],
-        [2, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 1, 0, 0],
-        [0, 0, 0, 0, 1, 0, 0, 0],
-        [0, 0, 0, 0, 2, 0, 0, 0],
-        [0, 0, 0, 1, 0, 0, 0, 0],
-        [0, 0, 0, 1, 1, 0, 0, 0],
-        [0, 0, 1, 0, 0, 0, 0, 0],
-        [0, 0, 2, 0, 0, 0, 0, 0],
-        [0, 1, 0, 0, 0, 0, 0, 0],
-        [0, 1, 1, 0, 0, 0, 0, 0],
-        [1, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 1, 0, 0],
-        [0, 0, 0, 0, 1, 0, 0, 0],
-        [0, 0, 0, 1, 0, 0, 0, 0],
-        [0, 0, 0, 1, 1, 0, 0, 0],
-        [0, 0, 0, 2, 0, 0, 0, 0],
-        [0, 0, 1, 0, 0, 0, 0, 0],
-        [0, 1, 0, 0, 0, 0, 0, 0],
-        [0, 1, 1, 0, 0, 0, 0, 0],
-        [0, 2, 0, 0, 0, 0, 0, 0],
-        [1, 0, 0, 0, 0, 0, 0, 0],
-        [2, 0, 0, 0, 0, 0, 0, 0],
     ],
     n_equations: 6,
     n_rows: 9,
@@ -6183,6 +6385,7 @@ static COND_I_GENERAL_PLANE_N4_TABLES: TemplateTables = TemplateTables {
         cond_i_general_plane_n4_eliminate,
         cond_i_general_plane_n4_eliminate_alternative,
     ],
+    scaled: cond_i_general_plane_n4_scaled,
     residuals: cond_i_general_plane_n4_residuals,
     relative_residual: cond_i_general_plane_n4_relative_residual,
     multiplication: &[
@@ -6199,12 +6402,26 @@ static COND_I_GENERAL_PLANE_N4_TABLES: TemplateTables = TemplateTables {
     reduction: Some(TemplateReduction {
         kept: &[3, 4, 5],
         eliminated: &[0, 1, 2],
-        linear: &[0, 1, 2],
-        term_equation: &[
-            0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 2, 2, 2, 2, 2, 2,
-            2, 2, 2, 2,
+        linear_fill: &[
+            (0, 3, 0),
+            (0, 5, 1),
+            (0, 4, 2),
+            (0, 2, 3),
+            (0, 1, 4),
+            (0, 0, 5),
+            (1, 3, 6),
+            (1, 5, 7),
+            (1, 4, 8),
+            (1, 2, 9),
+            (1, 1, 10),
+            (1, 0, 11),
+            (2, 3, 12),
+            (2, 5, 13),
+            (2, 4, 14),
+            (2, 2, 15),
+            (2, 1, 16),
+            (2, 0, 17),
         ],
-        n_equations: 3,
         reduce: cond_i_general_plane_n4_reduce,
     }),
     length_inputs: &[20, 21, 22, 23, 24, 25, 26],
@@ -7062,11 +7279,12 @@ fn cond_i_general_plane_n3_relative_residual(
     0.0_f64.max(r0).max(r1).max(r2).max(r3).max(r4).max(r5)
 }
 /// The template's coefficients: the other equations' terms with every eliminated
-/// unknown replaced by its affine form in the kept ones (`a`).
+/// unknown replaced by its affine form in the kept ones (`a`), each equation
+/// normalised by its largest; `None` if one vanishes.
 fn cond_i_general_plane_n3_reduce(
     c: &[f64; MAX_TEMPLATE_COEFFICIENTS],
     a: &AffineForms,
-) -> [f64; MAX_TEMPLATE_COEFFICIENTS] {
+) -> Option<[f64; MAX_TEMPLATE_COEFFICIENTS]> {
     let mut r = [0.0_f64; MAX_TEMPLATE_COEFFICIENTS];
     r[0] = c[18] + c[23] * a[2][0] * a[2][0] + c[24] * a[1][0] * a[2][0]
         + c[25] * a[1][0] * a[1][0] + c[26] * a[0][0] + c[27] * a[0][0] * a[0][0];
@@ -7100,6 +7318,30 @@ fn cond_i_general_plane_n3_reduce(
         + c[27] * a[0][2] * a[0][3] + c[27] * a[0][3] * a[0][2];
     r[9] = c[23] * a[2][3] * a[2][3] + c[24] * a[1][3] * a[2][3]
         + c[25] * a[1][3] * a[1][3] + c[27] * a[0][3] * a[0][3];
+    let norm = 0.0_f64
+        .max(r[0].abs())
+        .max(r[1].abs())
+        .max(r[2].abs())
+        .max(r[3].abs())
+        .max(r[4].abs())
+        .max(r[5].abs())
+        .max(r[6].abs())
+        .max(r[7].abs())
+        .max(r[8].abs())
+        .max(r[9].abs());
+    if norm == 0.0 || !norm.is_finite() {
+        return None;
+    }
+    r[0] /= norm;
+    r[1] /= norm;
+    r[2] /= norm;
+    r[3] /= norm;
+    r[4] /= norm;
+    r[5] /= norm;
+    r[6] /= norm;
+    r[7] /= norm;
+    r[8] /= norm;
+    r[9] /= norm;
     r[10] = c[28] + c[34] * a[2][0] + c[35] * a[2][0] * a[2][0] + c[36] * a[1][0]
         + c[37] * a[1][0] * a[2][0] + c[38] * a[0][0];
     r[11] = c[29] + c[34] * a[2][3] + c[35] * a[2][0] * a[2][3]
@@ -7120,6 +7362,30 @@ fn cond_i_general_plane_n3_reduce(
     r[18] = c[35] * a[2][2] * a[2][3] + c[35] * a[2][3] * a[2][2]
         + c[37] * a[1][2] * a[2][3] + c[37] * a[1][3] * a[2][2];
     r[19] = c[35] * a[2][3] * a[2][3] + c[37] * a[1][3] * a[2][3];
+    let norm = 0.0_f64
+        .max(r[10].abs())
+        .max(r[11].abs())
+        .max(r[12].abs())
+        .max(r[13].abs())
+        .max(r[14].abs())
+        .max(r[15].abs())
+        .max(r[16].abs())
+        .max(r[17].abs())
+        .max(r[18].abs())
+        .max(r[19].abs());
+    if norm == 0.0 || !norm.is_finite() {
+        return None;
+    }
+    r[10] /= norm;
+    r[11] /= norm;
+    r[12] /= norm;
+    r[13] /= norm;
+    r[14] /= norm;
+    r[15] /= norm;
+    r[16] /= norm;
+    r[17] /= norm;
+    r[18] /= norm;
+    r[19] /= norm;
     r[20] = c[39] + c[45] * a[2][0] + c[46] * a[1][0] + c[47] * a[1][0] * a[2][0]
         + c[48] * a[1][0] * a[1][0] + c[49] * a[0][0] + c[50] * a[0][0] * a[0][0];
     r[21] = c[40] + c[45] * a[2][3] + c[46] * a[1][3] + c[47] * a[1][0] * a[2][3]
@@ -7149,7 +7415,217 @@ fn cond_i_general_plane_n3_reduce(
         + c[50] * a[0][2] * a[0][3] + c[50] * a[0][3] * a[0][2];
     r[29] = c[47] * a[1][3] * a[2][3] + c[48] * a[1][3] * a[1][3]
         + c[50] * a[0][3] * a[0][3];
-    r
+    let norm = 0.0_f64
+        .max(r[20].abs())
+        .max(r[21].abs())
+        .max(r[22].abs())
+        .max(r[23].abs())
+        .max(r[24].abs())
+        .max(r[25].abs())
+        .max(r[26].abs())
+        .max(r[27].abs())
+        .max(r[28].abs())
+        .max(r[29].abs());
+    if norm == 0.0 || !norm.is_finite() {
+        return None;
+    }
+    r[20] /= norm;
+    r[21] /= norm;
+    r[22] /= norm;
+    r[23] /= norm;
+    r[24] /= norm;
+    r[25] /= norm;
+    r[26] /= norm;
+    r[27] /= norm;
+    r[28] /= norm;
+    r[29] /= norm;
+    Some(r)
+}
+/// The coefficients in the non-dimensional unknowns (`s`: the unknowns' scales), each
+/// equation normalised by its largest; `None` if an equation's terms all vanish.
+fn cond_i_general_plane_n3_scaled(
+    raw: &[f64],
+    s: &[f64; MAX_TEMPLATE_UNKNOWNS],
+) -> Option<[f64; MAX_TEMPLATE_COEFFICIENTS]> {
+    let mut c = [0.0_f64; MAX_TEMPLATE_COEFFICIENTS];
+    c[0] = raw[0];
+    c[1] = raw[1] * (s[4]);
+    c[2] = raw[2] * (s[3]);
+    c[3] = raw[3] * (s[2]);
+    c[4] = raw[4] * (s[1]);
+    c[5] = raw[5] * (s[0]);
+    let norm = 0.0_f64
+        .max(c[0].abs())
+        .max(c[1].abs())
+        .max(c[2].abs())
+        .max(c[3].abs())
+        .max(c[4].abs())
+        .max(c[5].abs());
+    if norm == 0.0 || !norm.is_finite() {
+        return None;
+    }
+    c[0] /= norm;
+    c[1] /= norm;
+    c[2] /= norm;
+    c[3] /= norm;
+    c[4] /= norm;
+    c[5] /= norm;
+    c[6] = raw[6];
+    c[7] = raw[7] * (s[4]);
+    c[8] = raw[8] * (s[3]);
+    c[9] = raw[9] * (s[2]);
+    c[10] = raw[10] * (s[1]);
+    c[11] = raw[11] * (s[0]);
+    let norm = 0.0_f64
+        .max(c[6].abs())
+        .max(c[7].abs())
+        .max(c[8].abs())
+        .max(c[9].abs())
+        .max(c[10].abs())
+        .max(c[11].abs());
+    if norm == 0.0 || !norm.is_finite() {
+        return None;
+    }
+    c[6] /= norm;
+    c[7] /= norm;
+    c[8] /= norm;
+    c[9] /= norm;
+    c[10] /= norm;
+    c[11] /= norm;
+    c[12] = raw[12];
+    c[13] = raw[13] * (s[4]);
+    c[14] = raw[14] * (s[3]);
+    c[15] = raw[15] * (s[2]);
+    c[16] = raw[16] * (s[1]);
+    c[17] = raw[17] * (s[0]);
+    let norm = 0.0_f64
+        .max(c[12].abs())
+        .max(c[13].abs())
+        .max(c[14].abs())
+        .max(c[15].abs())
+        .max(c[16].abs())
+        .max(c[17].abs());
+    if norm == 0.0 || !norm.is_finite() {
+        return None;
+    }
+    c[12] /= norm;
+    c[13] /= norm;
+    c[14] /= norm;
+    c[15] /= norm;
+    c[16] /= norm;
+    c[17] /= norm;
+    c[18] = raw[18];
+    c[19] = raw[19] * (s[5]);
+    c[20] = raw[20] * (s[4] * s[4]);
+    c[21] = raw[21] * (s[3] * s[4]);
+    c[22] = raw[22] * (s[3] * s[3]);
+    c[23] = raw[23] * (s[2] * s[2]);
+    c[24] = raw[24] * (s[1] * s[2]);
+    c[25] = raw[25] * (s[1] * s[1]);
+    c[26] = raw[26] * (s[0]);
+    c[27] = raw[27] * (s[0] * s[0]);
+    let norm = 0.0_f64
+        .max(c[18].abs())
+        .max(c[19].abs())
+        .max(c[20].abs())
+        .max(c[21].abs())
+        .max(c[22].abs())
+        .max(c[23].abs())
+        .max(c[24].abs())
+        .max(c[25].abs())
+        .max(c[26].abs())
+        .max(c[27].abs());
+    if norm == 0.0 || !norm.is_finite() {
+        return None;
+    }
+    c[18] /= norm;
+    c[19] /= norm;
+    c[20] /= norm;
+    c[21] /= norm;
+    c[22] /= norm;
+    c[23] /= norm;
+    c[24] /= norm;
+    c[25] /= norm;
+    c[26] /= norm;
+    c[27] /= norm;
+    c[28] = raw[28];
+    c[29] = raw[29] * (s[5]);
+    c[30] = raw[30] * (s[4]);
+    c[31] = raw[31] * (s[4] * s[4]);
+    c[32] = raw[32] * (s[3]);
+    c[33] = raw[33] * (s[3] * s[4]);
+    c[34] = raw[34] * (s[2]);
+    c[35] = raw[35] * (s[2] * s[2]);
+    c[36] = raw[36] * (s[1]);
+    c[37] = raw[37] * (s[1] * s[2]);
+    c[38] = raw[38] * (s[0]);
+    let norm = 0.0_f64
+        .max(c[28].abs())
+        .max(c[29].abs())
+        .max(c[30].abs())
+        .max(c[31].abs())
+        .max(c[32].abs())
+        .max(c[33].abs())
+        .max(c[34].abs())
+        .max(c[35].abs())
+        .max(c[36].abs())
+        .max(c[37].abs())
+        .max(c[38].abs());
+    if norm == 0.0 || !norm.is_finite() {
+        return None;
+    }
+    c[28] /= norm;
+    c[29] /= norm;
+    c[30] /= norm;
+    c[31] /= norm;
+    c[32] /= norm;
+    c[33] /= norm;
+    c[34] /= norm;
+    c[35] /= norm;
+    c[36] /= norm;
+    c[37] /= norm;
+    c[38] /= norm;
+    c[39] = raw[39];
+    c[40] = raw[40] * (s[5]);
+    c[41] = raw[41] * (s[4]);
+    c[42] = raw[42] * (s[3]);
+    c[43] = raw[43] * (s[3] * s[4]);
+    c[44] = raw[44] * (s[3] * s[3]);
+    c[45] = raw[45] * (s[2]);
+    c[46] = raw[46] * (s[1]);
+    c[47] = raw[47] * (s[1] * s[2]);
+    c[48] = raw[48] * (s[1] * s[1]);
+    c[49] = raw[49] * (s[0]);
+    c[50] = raw[50] * (s[0] * s[0]);
+    let norm = 0.0_f64
+        .max(c[39].abs())
+        .max(c[40].abs())
+        .max(c[41].abs())
+        .max(c[42].abs())
+        .max(c[43].abs())
+        .max(c[44].abs())
+        .max(c[45].abs())
+        .max(c[46].abs())
+        .max(c[47].abs())
+        .max(c[48].abs())
+        .max(c[49].abs())
+        .max(c[50].abs());
+    if norm == 0.0 || !norm.is_finite() {
+        return None;
+    }
+    c[39] /= norm;
+    c[40] /= norm;
+    c[41] /= norm;
+    c[42] /= norm;
+    c[43] /= norm;
+    c[44] /= norm;
+    c[45] /= norm;
+    c[46] /= norm;
+    c[47] /= norm;
+    c[48] /= norm;
+    c[49] /= norm;
+    c[50] /= norm;
+    Some(c)
 }
 static COND_I_GENERAL_PLANE_N3_TABLES: TemplateTables = TemplateTables {
     unknowns: &[
@@ -7159,63 +7635,6 @@ static COND_I_GENERAL_PLANE_N3_TABLES: TemplateTables = TemplateTables {
         UnknownKind::Length,
         UnknownKind::Length,
         UnknownKind::Lambda,
-    ],
-    term_equation: &[
-        0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 2, 2, 2, 2, 2, 2, 3, 3, 3, 3, 3, 3, 3, 3, 3,
-        3, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5,
-    ],
-    term_exponents: &[
-        [0, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 1, 0, 0, 0],
-        [0, 0, 0, 1, 0, 0, 0, 0],
-        [0, 0, 1, 0, 0, 0, 0, 0],
-        [0, 1, 0, 0, 0, 0, 0, 0],
-        [1, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 1, 0, 0, 0],
-        [0, 0, 0, 1, 0, 0, 0, 0],
-        [0, 0, 1, 0, 0, 0, 0, 0],
-        [0, 1, 0, 0, 0, 0, 0, 0],
-        [1, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 1, 0, 0, 0],
-        [0, 0, 0, 1, 0, 0, 0, 0],
-        [0, 0, 1, 0, 0, 0, 0, 0],
-        [0, 1, 0, 0, 0, 0, 0, 0],
-        [1, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 1, 0, 0],
-        [0, 0, 0, 0, 2, 0, 0, 0],
-        [0, 0, 0, 1, 1, 0, 0, 0],
-        [0, 0, 0, 2, 0, 0, 0, 0],
-        [0, 0, 2, 0, 0, 0, 0, 0],
-        [0, 1, 1, 0, 0, 0, 0, 0],
-        [0, 2, 0, 0, 0, 0, 0, 0],
-        [1, 0, 0, 0, 0, 0, 0, 0],
-        [2, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 1, 0, 0],
-        [0, 0, 0, 0, 1, 0, 0, 0],
-        [0, 0, 0, 0, 2, 0, 0, 0],
-        [0, 0, 0, 1, 0, 0, 0, 0],
-        [0, 0, 0, 1, 1, 0, 0, 0],
-        [0, 0, 1, 0, 0, 0, 0, 0],
-        [0, 0, 2, 0, 0, 0, 0, 0],
-        [0, 1, 0, 0, 0, 0, 0, 0],
-        [0, 1, 1, 0, 0, 0, 0, 0],
-        [1, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 1, 0, 0],
-        [0, 0, 0, 0, 1, 0, 0, 0],
-        [0, 0, 0, 1, 0, 0, 0, 0],
-        [0, 0, 0, 1, 1, 0, 0, 0],
-        [0, 0, 0, 2, 0, 0, 0, 0],
-        [0, 0, 1, 0, 0, 0, 0, 0],
-        [0, 1, 0, 0, 0, 0, 0, 0],
-        [0, 1, 1, 0, 0, 0, 0, 0],
-        [0, 2, 0, 0, 0, 0, 0, 0],
-        [1, 0, 0, 0, 0, 0, 0, 0],
-        [2, 0, 0, 0, 0, 0, 0, 0],
     ],
     n_equations: 6,
     n_rows: 9,
@@ -7301,6 +7720,7 @@ static COND_I_GENERAL_PLANE_N3_TABLES: TemplateTables = TemplateTables {
         cond_i_general_plane_n3_eliminate,
         cond_i_general_plane_n3_eliminate_alternative,
     ],
+    scaled: cond_i_general_plane_n3_scaled,
     residuals: cond_i_general_plane_n3_residuals,
     relative_residual: cond_i_general_plane_n3_relative_residual,
     multiplication: &[
@@ -7317,12 +7737,26 @@ static COND_I_GENERAL_PLANE_N3_TABLES: TemplateTables = TemplateTables {
     reduction: Some(TemplateReduction {
         kept: &[3, 4, 5],
         eliminated: &[0, 1, 2],
-        linear: &[0, 1, 2],
-        term_equation: &[
-            0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 2, 2, 2, 2, 2, 2,
-            2, 2, 2, 2,
+        linear_fill: &[
+            (0, 3, 0),
+            (0, 5, 1),
+            (0, 4, 2),
+            (0, 2, 3),
+            (0, 1, 4),
+            (0, 0, 5),
+            (1, 3, 6),
+            (1, 5, 7),
+            (1, 4, 8),
+            (1, 2, 9),
+            (1, 1, 10),
+            (1, 0, 11),
+            (2, 3, 12),
+            (2, 5, 13),
+            (2, 4, 14),
+            (2, 2, 15),
+            (2, 1, 16),
+            (2, 0, 17),
         ],
-        n_equations: 3,
         reduce: cond_i_general_plane_n3_reduce,
     }),
     length_inputs: &[15, 16, 17, 18],
@@ -7815,6 +8249,119 @@ fn cond_i_stiffness_m2_m4_n4_relative_residual(
     );
     0.0_f64.max(r0).max(r1).max(r2).max(r3).max(r4)
 }
+/// The coefficients in the non-dimensional unknowns (`s`: the unknowns' scales), each
+/// equation normalised by its largest; `None` if an equation's terms all vanish.
+fn cond_i_stiffness_m2_m4_n4_scaled(
+    raw: &[f64],
+    s: &[f64; MAX_TEMPLATE_UNKNOWNS],
+) -> Option<[f64; MAX_TEMPLATE_COEFFICIENTS]> {
+    let mut c = [0.0_f64; MAX_TEMPLATE_COEFFICIENTS];
+    c[0] = raw[0];
+    c[1] = raw[1] * (s[3]);
+    c[2] = raw[2] * (s[2]);
+    c[3] = raw[3] * (s[1]);
+    c[4] = raw[4] * (s[0]);
+    let norm = 0.0_f64
+        .max(c[0].abs())
+        .max(c[1].abs())
+        .max(c[2].abs())
+        .max(c[3].abs())
+        .max(c[4].abs());
+    if norm == 0.0 || !norm.is_finite() {
+        return None;
+    }
+    c[0] /= norm;
+    c[1] /= norm;
+    c[2] /= norm;
+    c[3] /= norm;
+    c[4] /= norm;
+    c[5] = raw[5];
+    c[6] = raw[6] * (s[3]);
+    c[7] = raw[7] * (s[2]);
+    c[8] = raw[8] * (s[1]);
+    c[9] = raw[9] * (s[0]);
+    let norm = 0.0_f64
+        .max(c[5].abs())
+        .max(c[6].abs())
+        .max(c[7].abs())
+        .max(c[8].abs())
+        .max(c[9].abs());
+    if norm == 0.0 || !norm.is_finite() {
+        return None;
+    }
+    c[5] /= norm;
+    c[6] /= norm;
+    c[7] /= norm;
+    c[8] /= norm;
+    c[9] /= norm;
+    c[10] = raw[10];
+    c[11] = raw[11] * (s[4]);
+    c[12] = raw[12] * (s[3]);
+    c[13] = raw[13] * (s[2]);
+    c[14] = raw[14] * (s[1]);
+    c[15] = raw[15] * (s[0]);
+    let norm = 0.0_f64
+        .max(c[10].abs())
+        .max(c[11].abs())
+        .max(c[12].abs())
+        .max(c[13].abs())
+        .max(c[14].abs())
+        .max(c[15].abs());
+    if norm == 0.0 || !norm.is_finite() {
+        return None;
+    }
+    c[10] /= norm;
+    c[11] /= norm;
+    c[12] /= norm;
+    c[13] /= norm;
+    c[14] /= norm;
+    c[15] /= norm;
+    c[16] = raw[16];
+    c[17] = raw[17] * (s[4]);
+    c[18] = raw[18] * (s[3]);
+    c[19] = raw[19] * (s[2]);
+    c[20] = raw[20] * (s[1]);
+    c[21] = raw[21] * (s[0]);
+    let norm = 0.0_f64
+        .max(c[16].abs())
+        .max(c[17].abs())
+        .max(c[18].abs())
+        .max(c[19].abs())
+        .max(c[20].abs())
+        .max(c[21].abs());
+    if norm == 0.0 || !norm.is_finite() {
+        return None;
+    }
+    c[16] /= norm;
+    c[17] /= norm;
+    c[18] /= norm;
+    c[19] /= norm;
+    c[20] /= norm;
+    c[21] /= norm;
+    c[22] = raw[22];
+    c[23] = raw[23] * (s[4]);
+    c[24] = raw[24] * (s[3]);
+    c[25] = raw[25] * (s[2]);
+    c[26] = raw[26] * (s[1]);
+    c[27] = raw[27] * (s[0]);
+    let norm = 0.0_f64
+        .max(c[22].abs())
+        .max(c[23].abs())
+        .max(c[24].abs())
+        .max(c[25].abs())
+        .max(c[26].abs())
+        .max(c[27].abs());
+    if norm == 0.0 || !norm.is_finite() {
+        return None;
+    }
+    c[22] /= norm;
+    c[23] /= norm;
+    c[24] /= norm;
+    c[25] /= norm;
+    c[26] /= norm;
+    c[27] /= norm;
+    Some(c)
+}
 static COND_I_STIFFNESS_M2_M4_N4_TABLES: TemplateTables = TemplateTables {
     unknowns: &[
         UnknownKind::Stiffness,
@@ -7822,40 +8369,6 @@ static COND_I_STIFFNESS_M2_M4_N4_TABLES: TemplateTables = TemplateTables {
         UnknownKind::Stiffness,
         UnknownKind::Stiffness,
         UnknownKind::Lambda,
-    ],
-    term_equation: &[
-        0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 2, 2, 2, 2, 2, 2, 3, 3, 3, 3, 3, 3, 4, 4, 4, 4, 4,
-        4,
-    ],
-    term_exponents: &[
-        [0, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 1, 0, 0, 0, 0],
-        [0, 0, 1, 0, 0, 0, 0, 0],
-        [0, 1, 0, 0, 0, 0, 0, 0],
-        [1, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 1, 0, 0, 0, 0],
-        [0, 0, 1, 0, 0, 0, 0, 0],
-        [0, 1, 0, 0, 0, 0, 0, 0],
-        [1, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 1, 0, 0, 0],
-        [0, 0, 0, 1, 0, 0, 0, 0],
-        [0, 0, 1, 0, 0, 0, 0, 0],
-        [0, 1, 0, 0, 0, 0, 0, 0],
-        [1, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 1, 0, 0, 0],
-        [0, 0, 0, 1, 0, 0, 0, 0],
-        [0, 0, 1, 0, 0, 0, 0, 0],
-        [0, 1, 0, 0, 0, 0, 0, 0],
-        [1, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 1, 0, 0, 0],
-        [0, 0, 0, 1, 0, 0, 0, 0],
-        [0, 0, 1, 0, 0, 0, 0, 0],
-        [0, 1, 0, 0, 0, 0, 0, 0],
-        [1, 0, 0, 0, 0, 0, 0, 0],
     ],
     n_equations: 5,
     n_rows: 5,
@@ -7900,6 +8413,7 @@ static COND_I_STIFFNESS_M2_M4_N4_TABLES: TemplateTables = TemplateTables {
         cond_i_stiffness_m2_m4_n4_eliminate,
         cond_i_stiffness_m2_m4_n4_eliminate_alternative,
     ],
+    scaled: cond_i_stiffness_m2_m4_n4_scaled,
     residuals: cond_i_stiffness_m2_m4_n4_residuals,
     relative_residual: cond_i_stiffness_m2_m4_n4_relative_residual,
     multiplication: &[Reduced::Reducible(0), Reduced::Reducible(1)],
@@ -8653,6 +9167,156 @@ fn cond_i_general_plane_stiffness_m2_m4_n4_relative_residual(
     );
     0.0_f64.max(r0).max(r1).max(r2).max(r3).max(r4).max(r5)
 }
+/// The coefficients in the non-dimensional unknowns (`s`: the unknowns' scales), each
+/// equation normalised by its largest; `None` if an equation's terms all vanish.
+fn cond_i_general_plane_stiffness_m2_m4_n4_scaled(
+    raw: &[f64],
+    s: &[f64; MAX_TEMPLATE_UNKNOWNS],
+) -> Option<[f64; MAX_TEMPLATE_COEFFICIENTS]> {
+    let mut c = [0.0_f64; MAX_TEMPLATE_COEFFICIENTS];
+    c[0] = raw[0];
+    c[1] = raw[1] * (s[4]);
+    c[2] = raw[2] * (s[3]);
+    c[3] = raw[3] * (s[2]);
+    c[4] = raw[4] * (s[1]);
+    c[5] = raw[5] * (s[0]);
+    let norm = 0.0_f64
+        .max(c[0].abs())
+        .max(c[1].abs())
+        .max(c[2].abs())
+        .max(c[3].abs())
+        .max(c[4].abs())
+        .max(c[5].abs());
+    if norm == 0.0 || !norm.is_finite() {
+        return None;
+    }
+    c[0] /= norm;
+    c[1] /= norm;
+    c[2] /= norm;
+    c[3] /= norm;
+    c[4] /= norm;
+    c[5] /= norm;
+    c[6] = raw[6];
+    c[7] = raw[7] * (s[4]);
+    c[8] = raw[8] * (s[3]);
+    c[9] = raw[9] * (s[2]);
+    c[10] = raw[10] * (s[1]);
+    c[11] = raw[11] * (s[0]);
+    let norm = 0.0_f64
+        .max(c[6].abs())
+        .max(c[7].abs())
+        .max(c[8].abs())
+        .max(c[9].abs())
+        .max(c[10].abs())
+        .max(c[11].abs());
+    if norm == 0.0 || !norm.is_finite() {
+        return None;
+    }
+    c[6] /= norm;
+    c[7] /= norm;
+    c[8] /= norm;
+    c[9] /= norm;
+    c[10] /= norm;
+    c[11] /= norm;
+    c[12] = raw[12];
+    c[13] = raw[13] * (s[4]);
+    c[14] = raw[14] * (s[3]);
+    c[15] = raw[15] * (s[2]);
+    c[16] = raw[16] * (s[1]);
+    c[17] = raw[17] * (s[0]);
+    let norm = 0.0_f64
+        .max(c[12].abs())
+        .max(c[13].abs())
+        .max(c[14].abs())
+        .max(c[15].abs())
+        .max(c[16].abs())
+        .max(c[17].abs());
+    if norm == 0.0 || !norm.is_finite() {
+        return None;
+    }
+    c[12] /= norm;
+    c[13] /= norm;
+    c[14] /= norm;
+    c[15] /= norm;
+    c[16] /= norm;
+    c[17] /= norm;
+    c[18] = raw[18];
+    c[19] = raw[19] * (s[5]);
+    c[20] = raw[20] * (s[4]);
+    c[21] = raw[21] * (s[3]);
+    c[22] = raw[22] * (s[2]);
+    c[23] = raw[23] * (s[1]);
+    c[24] = raw[24] * (s[0]);
+    let norm = 0.0_f64
+        .max(c[18].abs())
+        .max(c[19].abs())
+        .max(c[20].abs())
+        .max(c[21].abs())
+        .max(c[22].abs())
+        .max(c[23].abs())
+        .max(c[24].abs());
+    if norm == 0.0 || !norm.is_finite() {
+        return None;
+    }
+    c[18] /= norm;
+    c[19] /= norm;
+    c[20] /= norm;
+    c[21] /= norm;
+    c[22] /= norm;
+    c[23] /= norm;
+    c[24] /= norm;
+    c[25] = raw[25];
+    c[26] = raw[26] * (s[5]);
+    c[27] = raw[27] * (s[4]);
+    c[28] = raw[28] * (s[3]);
+    c[29] = raw[29] * (s[2]);
+    c[30] = raw[30] * (s[1]);
+    c[31] = raw[31] * (s[0]);
+    let norm = 0.0_f64
+        .max(c[25].abs())
+        .max(c[26].abs())
+        .max(c[27].abs())
+        .max(c[28].abs())
+        .max(c[29].abs())
+        .max(c[30].abs())
+        .max(c[31].abs());
+    if norm == 0.0 || !norm.is_finite() {
+        return None;
+    }
+    c[25] /= norm;
+    c[26] /= norm;
+    c[27] /= norm;
+    c[28] /= norm;
+    c[29] /= norm;
+    c[30] /= norm;
+    c[31] /= norm;
+    c[32] = raw[32];
+    c[33] = raw[33] * (s[5]);
+    c[34] = raw[34] * (s[4]);
+    c[35] = raw[35] * (s[3]);
+    c[36] = raw[36] * (s[2]);
+    c[37] = raw[37] * (s[1]);
+    c[38] = raw[38] * (s[0]);
+    let norm = 0.0_f64
+        .max(c[32].abs())
+        .max(c[33].abs())
+        .max(c[34].abs())
+        .max(c[35].abs())
+        .max(c[36].abs())
+        .max(c[37].abs())
+        .max(c[38].abs());
+    if norm == 0.0 || !norm.is_finite() {
+        return None;
+    }
+    c[32] /= norm;
+    c[33] /= norm;
+    c[34] /= norm;
+    c[35] /= norm;
+    c[36] /= norm;
+    c[37] /= norm;
+    c[38] /= norm;
+    Some(c)
+}
 static COND_I_GENERAL_PLANE_STIFFNESS_M2_M4_N4_TABLES: TemplateTables = TemplateTables {
     unknowns: &[
         UnknownKind::Stiffness,
@@ -8661,51 +9325,6 @@ static COND_I_GENERAL_PLANE_STIFFNESS_M2_M4_N4_TABLES: TemplateTables = Template
         UnknownKind::Stiffness,
         UnknownKind::Stiffness,
         UnknownKind::Lambda,
-    ],
-    term_equation: &[
-        0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 2, 2, 2, 2, 2, 2, 3, 3, 3, 3, 3, 3, 3, 4, 4,
-        4, 4, 4, 4, 4, 5, 5, 5, 5, 5, 5, 5,
-    ],
-    term_exponents: &[
-        [0, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 1, 0, 0, 0],
-        [0, 0, 0, 1, 0, 0, 0, 0],
-        [0, 0, 1, 0, 0, 0, 0, 0],
-        [0, 1, 0, 0, 0, 0, 0, 0],
-        [1, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 1, 0, 0, 0],
-        [0, 0, 0, 1, 0, 0, 0, 0],
-        [0, 0, 1, 0, 0, 0, 0, 0],
-        [0, 1, 0, 0, 0, 0, 0, 0],
-        [1, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 1, 0, 0, 0],
-        [0, 0, 0, 1, 0, 0, 0, 0],
-        [0, 0, 1, 0, 0, 0, 0, 0],
-        [0, 1, 0, 0, 0, 0, 0, 0],
-        [1, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 1, 0, 0],
-        [0, 0, 0, 0, 1, 0, 0, 0],
-        [0, 0, 0, 1, 0, 0, 0, 0],
-        [0, 0, 1, 0, 0, 0, 0, 0],
-        [0, 1, 0, 0, 0, 0, 0, 0],
-        [1, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 1, 0, 0],
-        [0, 0, 0, 0, 1, 0, 0, 0],
-        [0, 0, 0, 1, 0, 0, 0, 0],
-        [0, 0, 1, 0, 0, 0, 0, 0],
-        [0, 1, 0, 0, 0, 0, 0, 0],
-        [1, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 1, 0, 0],
-        [0, 0, 0, 0, 1, 0, 0, 0],
-        [0, 0, 0, 1, 0, 0, 0, 0],
-        [0, 0, 1, 0, 0, 0, 0, 0],
-        [0, 1, 0, 0, 0, 0, 0, 0],
-        [1, 0, 0, 0, 0, 0, 0, 0],
     ],
     n_equations: 6,
     n_rows: 6,
@@ -8761,6 +9380,7 @@ static COND_I_GENERAL_PLANE_STIFFNESS_M2_M4_N4_TABLES: TemplateTables = Template
         cond_i_general_plane_stiffness_m2_m4_n4_eliminate,
         cond_i_general_plane_stiffness_m2_m4_n4_eliminate_alternative,
     ],
+    scaled: cond_i_general_plane_stiffness_m2_m4_n4_scaled,
     residuals: cond_i_general_plane_stiffness_m2_m4_n4_residuals,
     relative_residual: cond_i_general_plane_stiffness_m2_m4_n4_relative_residual,
     multiplication: &[Reduced::Reducible(0), Reduced::Reducible(1)],
@@ -10059,6 +10679,122 @@ fn cond_i_mixed_stiffness_location_n4_relative_residual(
     );
     0.0_f64.max(r0).max(r1).max(r2).max(r3).max(r4)
 }
+/// The coefficients in the non-dimensional unknowns (`s`: the unknowns' scales), each
+/// equation normalised by its largest; `None` if an equation's terms all vanish.
+fn cond_i_mixed_stiffness_location_n4_scaled(
+    raw: &[f64],
+    s: &[f64; MAX_TEMPLATE_UNKNOWNS],
+) -> Option<[f64; MAX_TEMPLATE_COEFFICIENTS]> {
+    let mut c = [0.0_f64; MAX_TEMPLATE_COEFFICIENTS];
+    c[0] = raw[0];
+    c[1] = raw[1] * (s[3]);
+    c[2] = raw[2] * (s[2]);
+    c[3] = raw[3] * (s[1]);
+    c[4] = raw[4] * (s[0]);
+    let norm = 0.0_f64
+        .max(c[0].abs())
+        .max(c[1].abs())
+        .max(c[2].abs())
+        .max(c[3].abs())
+        .max(c[4].abs());
+    if norm == 0.0 || !norm.is_finite() {
+        return None;
+    }
+    c[0] /= norm;
+    c[1] /= norm;
+    c[2] /= norm;
+    c[3] /= norm;
+    c[4] /= norm;
+    c[5] = raw[5];
+    c[6] = raw[6] * (s[3]);
+    c[7] = raw[7] * (s[2]);
+    c[8] = raw[8] * (s[1]);
+    c[9] = raw[9] * (s[0]);
+    let norm = 0.0_f64
+        .max(c[5].abs())
+        .max(c[6].abs())
+        .max(c[7].abs())
+        .max(c[8].abs())
+        .max(c[9].abs());
+    if norm == 0.0 || !norm.is_finite() {
+        return None;
+    }
+    c[5] /= norm;
+    c[6] /= norm;
+    c[7] /= norm;
+    c[8] /= norm;
+    c[9] /= norm;
+    c[10] = raw[10];
+    c[11] = raw[11] * (s[4]);
+    c[12] = raw[12] * (s[3]);
+    c[13] = raw[13] * (s[2]);
+    c[14] = raw[14] * (s[1] * s[1]);
+    c[15] = raw[15] * (s[0] * s[1]);
+    c[16] = raw[16] * (s[0] * s[0]);
+    let norm = 0.0_f64
+        .max(c[10].abs())
+        .max(c[11].abs())
+        .max(c[12].abs())
+        .max(c[13].abs())
+        .max(c[14].abs())
+        .max(c[15].abs())
+        .max(c[16].abs());
+    if norm == 0.0 || !norm.is_finite() {
+        return None;
+    }
+    c[10] /= norm;
+    c[11] /= norm;
+    c[12] /= norm;
+    c[13] /= norm;
+    c[14] /= norm;
+    c[15] /= norm;
+    c[16] /= norm;
+    c[17] = raw[17];
+    c[18] = raw[18] * (s[4]);
+    c[19] = raw[19] * (s[3]);
+    c[20] = raw[20] * (s[2]);
+    c[21] = raw[21] * (s[1]);
+    c[22] = raw[22] * (s[0]);
+    let norm = 0.0_f64
+        .max(c[17].abs())
+        .max(c[18].abs())
+        .max(c[19].abs())
+        .max(c[20].abs())
+        .max(c[21].abs())
+        .max(c[22].abs());
+    if norm == 0.0 || !norm.is_finite() {
+        return None;
+    }
+    c[17] /= norm;
+    c[18] /= norm;
+    c[19] /= norm;
+    c[20] /= norm;
+    c[21] /= norm;
+    c[22] /= norm;
+    c[23] = raw[23];
+    c[24] = raw[24] * (s[4]);
+    c[25] = raw[25] * (s[3]);
+    c[26] = raw[26] * (s[2]);
+    c[27] = raw[27] * (s[1]);
+    c[28] = raw[28] * (s[0]);
+    let norm = 0.0_f64
+        .max(c[23].abs())
+        .max(c[24].abs())
+        .max(c[25].abs())
+        .max(c[26].abs())
+        .max(c[27].abs())
+        .max(c[28].abs());
+    if norm == 0.0 || !norm.is_finite() {
+        return None;
+    }
+    c[23] /= norm;
+    c[24] /= norm;
+    c[25] /= norm;
+    c[26] /= norm;
+    c[27] /= norm;
+    c[28] /= norm;
+    Some(c)
+}
 static COND_I_MIXED_STIFFNESS_LOCATION_N4_TABLES: TemplateTables = TemplateTables {
     unknowns: &[
         UnknownKind::Length,
@@ -10066,41 +10802,6 @@ static COND_I_MIXED_STIFFNESS_LOCATION_N4_TABLES: TemplateTables = TemplateTable
         UnknownKind::Stiffness,
         UnknownKind::Stiffness,
         UnknownKind::Lambda,
-    ],
-    term_equation: &[
-        0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 2, 2, 2, 2, 2, 2, 2, 3, 3, 3, 3, 3, 3, 4, 4, 4, 4,
-        4, 4,
-    ],
-    term_exponents: &[
-        [0, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 1, 0, 0, 0, 0],
-        [0, 0, 1, 0, 0, 0, 0, 0],
-        [0, 1, 0, 0, 0, 0, 0, 0],
-        [1, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 1, 0, 0, 0, 0],
-        [0, 0, 1, 0, 0, 0, 0, 0],
-        [0, 1, 0, 0, 0, 0, 0, 0],
-        [1, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 1, 0, 0, 0],
-        [0, 0, 0, 1, 0, 0, 0, 0],
-        [0, 0, 1, 0, 0, 0, 0, 0],
-        [0, 2, 0, 0, 0, 0, 0, 0],
-        [1, 1, 0, 0, 0, 0, 0, 0],
-        [2, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 1, 0, 0, 0],
-        [0, 0, 0, 1, 0, 0, 0, 0],
-        [0, 0, 1, 0, 0, 0, 0, 0],
-        [0, 1, 0, 0, 0, 0, 0, 0],
-        [1, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 1, 0, 0, 0],
-        [0, 0, 0, 1, 0, 0, 0, 0],
-        [0, 0, 1, 0, 0, 0, 0, 0],
-        [0, 1, 0, 0, 0, 0, 0, 0],
-        [1, 0, 0, 0, 0, 0, 0, 0],
     ],
     n_equations: 5,
     n_rows: 18,
@@ -10215,6 +10916,7 @@ static COND_I_MIXED_STIFFNESS_LOCATION_N4_TABLES: TemplateTables = TemplateTable
         cond_i_mixed_stiffness_location_n4_eliminate,
         cond_i_mixed_stiffness_location_n4_eliminate_alternative,
     ],
+    scaled: cond_i_mixed_stiffness_location_n4_scaled,
     residuals: cond_i_mixed_stiffness_location_n4_residuals,
     relative_residual: cond_i_mixed_stiffness_location_n4_relative_residual,
     multiplication: &[
@@ -10679,11 +11381,12 @@ fn cond_i_same_mount_x_and_y_n4_relative_residual(
     0.0_f64.max(r0).max(r1).max(r2).max(r3).max(r4)
 }
 /// The template's coefficients: the other equations' terms with every eliminated
-/// unknown replaced by its affine form in the kept ones (`a`).
+/// unknown replaced by its affine form in the kept ones (`a`), each equation
+/// normalised by its largest; `None` if one vanishes.
 fn cond_i_same_mount_x_and_y_n4_reduce(
     c: &[f64; MAX_TEMPLATE_COEFFICIENTS],
     a: &AffineForms,
-) -> [f64; MAX_TEMPLATE_COEFFICIENTS] {
+) -> Option<[f64; MAX_TEMPLATE_COEFFICIENTS]> {
     let mut r = [0.0_f64; MAX_TEMPLATE_COEFFICIENTS];
     r[0] = c[8] + c[12] * a[1][0] * a[1][0] + c[13] * a[0][0]
         + c[14] * a[0][0] * a[0][0];
@@ -10703,6 +11406,30 @@ fn cond_i_same_mount_x_and_y_n4_reduce(
     r[8] = c[12] * a[1][1] * a[1][3] + c[12] * a[1][3] * a[1][1]
         + c[14] * a[0][1] * a[0][3] + c[14] * a[0][3] * a[0][1];
     r[9] = c[12] * a[1][3] * a[1][3] + c[14] * a[0][3] * a[0][3];
+    let norm = 0.0_f64
+        .max(r[0].abs())
+        .max(r[1].abs())
+        .max(r[2].abs())
+        .max(r[3].abs())
+        .max(r[4].abs())
+        .max(r[5].abs())
+        .max(r[6].abs())
+        .max(r[7].abs())
+        .max(r[8].abs())
+        .max(r[9].abs());
+    if norm == 0.0 || !norm.is_finite() {
+        return None;
+    }
+    r[0] /= norm;
+    r[1] /= norm;
+    r[2] /= norm;
+    r[3] /= norm;
+    r[4] /= norm;
+    r[5] /= norm;
+    r[6] /= norm;
+    r[7] /= norm;
+    r[8] /= norm;
+    r[9] /= norm;
     r[10] = c[15] + c[18] * a[1][0];
     r[11] = c[16] + c[18] * a[1][3];
     r[12] = c[17] + c[18] * a[1][2];
@@ -10710,6 +11437,24 @@ fn cond_i_same_mount_x_and_y_n4_reduce(
     r[14] = c[20] * a[0][1];
     r[15] = c[20] * a[0][2];
     r[16] = c[20] * a[0][3];
+    let norm = 0.0_f64
+        .max(r[10].abs())
+        .max(r[11].abs())
+        .max(r[12].abs())
+        .max(r[13].abs())
+        .max(r[14].abs())
+        .max(r[15].abs())
+        .max(r[16].abs());
+    if norm == 0.0 || !norm.is_finite() {
+        return None;
+    }
+    r[10] /= norm;
+    r[11] /= norm;
+    r[12] /= norm;
+    r[13] /= norm;
+    r[14] /= norm;
+    r[15] /= norm;
+    r[16] /= norm;
     r[17] = c[21] + c[24] * a[1][0];
     r[18] = c[22] + c[24] * a[1][3];
     r[19] = c[23] + c[24] * a[1][2];
@@ -10717,7 +11462,127 @@ fn cond_i_same_mount_x_and_y_n4_reduce(
     r[21] = c[26] * a[0][1];
     r[22] = c[26] * a[0][2];
     r[23] = c[26] * a[0][3];
-    r
+    let norm = 0.0_f64
+        .max(r[17].abs())
+        .max(r[18].abs())
+        .max(r[19].abs())
+        .max(r[20].abs())
+        .max(r[21].abs())
+        .max(r[22].abs())
+        .max(r[23].abs());
+    if norm == 0.0 || !norm.is_finite() {
+        return None;
+    }
+    r[17] /= norm;
+    r[18] /= norm;
+    r[19] /= norm;
+    r[20] /= norm;
+    r[21] /= norm;
+    r[22] /= norm;
+    r[23] /= norm;
+    Some(r)
+}
+/// The coefficients in the non-dimensional unknowns (`s`: the unknowns' scales), each
+/// equation normalised by its largest; `None` if an equation's terms all vanish.
+fn cond_i_same_mount_x_and_y_n4_scaled(
+    raw: &[f64],
+    s: &[f64; MAX_TEMPLATE_UNKNOWNS],
+) -> Option<[f64; MAX_TEMPLATE_COEFFICIENTS]> {
+    let mut c = [0.0_f64; MAX_TEMPLATE_COEFFICIENTS];
+    c[0] = raw[0];
+    c[1] = raw[1] * (s[3]);
+    c[2] = raw[2] * (s[2]);
+    c[3] = raw[3] * (s[1]);
+    let norm = 0.0_f64.max(c[0].abs()).max(c[1].abs()).max(c[2].abs()).max(c[3].abs());
+    if norm == 0.0 || !norm.is_finite() {
+        return None;
+    }
+    c[0] /= norm;
+    c[1] /= norm;
+    c[2] /= norm;
+    c[3] /= norm;
+    c[4] = raw[4];
+    c[5] = raw[5] * (s[3]);
+    c[6] = raw[6] * (s[2]);
+    c[7] = raw[7] * (s[1]);
+    let norm = 0.0_f64.max(c[4].abs()).max(c[5].abs()).max(c[6].abs()).max(c[7].abs());
+    if norm == 0.0 || !norm.is_finite() {
+        return None;
+    }
+    c[4] /= norm;
+    c[5] /= norm;
+    c[6] /= norm;
+    c[7] /= norm;
+    c[8] = raw[8];
+    c[9] = raw[9] * (s[4]);
+    c[10] = raw[10] * (s[3] * s[3]);
+    c[11] = raw[11] * (s[2] * s[3]);
+    c[12] = raw[12] * (s[2] * s[2]);
+    c[13] = raw[13] * (s[1]);
+    c[14] = raw[14] * (s[1] * s[1]);
+    let norm = 0.0_f64
+        .max(c[8].abs())
+        .max(c[9].abs())
+        .max(c[10].abs())
+        .max(c[11].abs())
+        .max(c[12].abs())
+        .max(c[13].abs())
+        .max(c[14].abs());
+    if norm == 0.0 || !norm.is_finite() {
+        return None;
+    }
+    c[8] /= norm;
+    c[9] /= norm;
+    c[10] /= norm;
+    c[11] /= norm;
+    c[12] /= norm;
+    c[13] /= norm;
+    c[14] /= norm;
+    c[15] = raw[15];
+    c[16] = raw[16] * (s[4]);
+    c[17] = raw[17] * (s[3]);
+    c[18] = raw[18] * (s[2]);
+    c[19] = raw[19] * (s[0]);
+    c[20] = raw[20] * (s[0] * s[1]);
+    let norm = 0.0_f64
+        .max(c[15].abs())
+        .max(c[16].abs())
+        .max(c[17].abs())
+        .max(c[18].abs())
+        .max(c[19].abs())
+        .max(c[20].abs());
+    if norm == 0.0 || !norm.is_finite() {
+        return None;
+    }
+    c[15] /= norm;
+    c[16] /= norm;
+    c[17] /= norm;
+    c[18] /= norm;
+    c[19] /= norm;
+    c[20] /= norm;
+    c[21] = raw[21];
+    c[22] = raw[22] * (s[4]);
+    c[23] = raw[23] * (s[3]);
+    c[24] = raw[24] * (s[2]);
+    c[25] = raw[25] * (s[0]);
+    c[26] = raw[26] * (s[0] * s[1]);
+    let norm = 0.0_f64
+        .max(c[21].abs())
+        .max(c[22].abs())
+        .max(c[23].abs())
+        .max(c[24].abs())
+        .max(c[25].abs())
+        .max(c[26].abs());
+    if norm == 0.0 || !norm.is_finite() {
+        return None;
+    }
+    c[21] /= norm;
+    c[22] /= norm;
+    c[23] /= norm;
+    c[24] /= norm;
+    c[25] /= norm;
+    c[26] /= norm;
+    Some(c)
 }
 static COND_I_SAME_MOUNT_X_AND_Y_N4_TABLES: TemplateTables = TemplateTables {
     unknowns: &[
@@ -10726,38 +11591,6 @@ static COND_I_SAME_MOUNT_X_AND_Y_N4_TABLES: TemplateTables = TemplateTables {
         UnknownKind::Length,
         UnknownKind::Length,
         UnknownKind::Lambda,
-    ],
-    term_equation: &[
-        0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 2, 2, 2, 3, 3, 3, 3, 3, 3, 4, 4, 4, 4, 4, 4,
-    ],
-    term_exponents: &[
-        [0, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 1, 0, 0, 0, 0],
-        [0, 0, 1, 0, 0, 0, 0, 0],
-        [0, 1, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 1, 0, 0, 0, 0],
-        [0, 0, 1, 0, 0, 0, 0, 0],
-        [0, 1, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 1, 0, 0, 0],
-        [0, 0, 0, 2, 0, 0, 0, 0],
-        [0, 0, 1, 1, 0, 0, 0, 0],
-        [0, 0, 2, 0, 0, 0, 0, 0],
-        [0, 1, 0, 0, 0, 0, 0, 0],
-        [0, 2, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 1, 0, 0, 0],
-        [0, 0, 0, 1, 0, 0, 0, 0],
-        [0, 0, 1, 0, 0, 0, 0, 0],
-        [1, 0, 0, 0, 0, 0, 0, 0],
-        [1, 1, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 1, 0, 0, 0],
-        [0, 0, 0, 1, 0, 0, 0, 0],
-        [0, 0, 1, 0, 0, 0, 0, 0],
-        [1, 0, 0, 0, 0, 0, 0, 0],
-        [1, 1, 0, 0, 0, 0, 0, 0],
     ],
     n_equations: 5,
     n_rows: 6,
@@ -10805,6 +11638,7 @@ static COND_I_SAME_MOUNT_X_AND_Y_N4_TABLES: TemplateTables = TemplateTables {
         cond_i_same_mount_x_and_y_n4_eliminate,
         cond_i_same_mount_x_and_y_n4_eliminate_alternative,
     ],
+    scaled: cond_i_same_mount_x_and_y_n4_scaled,
     residuals: cond_i_same_mount_x_and_y_n4_residuals,
     relative_residual: cond_i_same_mount_x_and_y_n4_relative_residual,
     multiplication: &[
@@ -10819,11 +11653,16 @@ static COND_I_SAME_MOUNT_X_AND_Y_N4_TABLES: TemplateTables = TemplateTables {
     reduction: Some(TemplateReduction {
         kept: &[0, 3, 4],
         eliminated: &[1, 2],
-        linear: &[0, 1],
-        term_equation: &[
-            0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 1, 2, 2, 2, 2, 2, 2, 2,
+        linear_fill: &[
+            (0, 2, 0),
+            (0, 4, 1),
+            (0, 1, 2),
+            (0, 0, 3),
+            (1, 2, 4),
+            (1, 4, 5),
+            (1, 1, 6),
+            (1, 0, 7),
         ],
-        n_equations: 3,
         reduce: cond_i_same_mount_x_and_y_n4_reduce,
     }),
     length_inputs: &[12, 13, 14, 15, 16, 17, 18, 19],
@@ -11738,11 +12577,12 @@ fn cond_i_general_plane_n5_relative_residual(
     0.0_f64.max(r0).max(r1).max(r2).max(r3).max(r4).max(r5)
 }
 /// The template's coefficients: the other equations' terms with every eliminated
-/// unknown replaced by its affine form in the kept ones (`a`).
+/// unknown replaced by its affine form in the kept ones (`a`), each equation
+/// normalised by its largest; `None` if one vanishes.
 fn cond_i_general_plane_n5_reduce(
     c: &[f64; MAX_TEMPLATE_COEFFICIENTS],
     a: &AffineForms,
-) -> [f64; MAX_TEMPLATE_COEFFICIENTS] {
+) -> Option<[f64; MAX_TEMPLATE_COEFFICIENTS]> {
     let mut r = [0.0_f64; MAX_TEMPLATE_COEFFICIENTS];
     r[0] = c[18] + c[23] * a[2][0] * a[2][0] + c[24] * a[1][0] * a[2][0]
         + c[25] * a[1][0] * a[1][0] + c[26] * a[0][0] + c[27] * a[0][0] * a[0][0];
@@ -11776,6 +12616,30 @@ fn cond_i_general_plane_n5_reduce(
         + c[27] * a[0][2] * a[0][3] + c[27] * a[0][3] * a[0][2];
     r[9] = c[23] * a[2][3] * a[2][3] + c[24] * a[1][3] * a[2][3]
         + c[25] * a[1][3] * a[1][3] + c[27] * a[0][3] * a[0][3];
+    let norm = 0.0_f64
+        .max(r[0].abs())
+        .max(r[1].abs())
+        .max(r[2].abs())
+        .max(r[3].abs())
+        .max(r[4].abs())
+        .max(r[5].abs())
+        .max(r[6].abs())
+        .max(r[7].abs())
+        .max(r[8].abs())
+        .max(r[9].abs());
+    if norm == 0.0 || !norm.is_finite() {
+        return None;
+    }
+    r[0] /= norm;
+    r[1] /= norm;
+    r[2] /= norm;
+    r[3] /= norm;
+    r[4] /= norm;
+    r[5] /= norm;
+    r[6] /= norm;
+    r[7] /= norm;
+    r[8] /= norm;
+    r[9] /= norm;
     r[10] = c[28] + c[34] * a[2][0] + c[35] * a[2][0] * a[2][0] + c[36] * a[1][0]
         + c[37] * a[1][0] * a[2][0] + c[38] * a[0][0];
     r[11] = c[29] + c[34] * a[2][3] + c[35] * a[2][0] * a[2][3]
@@ -11796,6 +12660,30 @@ fn cond_i_general_plane_n5_reduce(
     r[18] = c[35] * a[2][2] * a[2][3] + c[35] * a[2][3] * a[2][2]
         + c[37] * a[1][2] * a[2][3] + c[37] * a[1][3] * a[2][2];
     r[19] = c[35] * a[2][3] * a[2][3] + c[37] * a[1][3] * a[2][3];
+    let norm = 0.0_f64
+        .max(r[10].abs())
+        .max(r[11].abs())
+        .max(r[12].abs())
+        .max(r[13].abs())
+        .max(r[14].abs())
+        .max(r[15].abs())
+        .max(r[16].abs())
+        .max(r[17].abs())
+        .max(r[18].abs())
+        .max(r[19].abs());
+    if norm == 0.0 || !norm.is_finite() {
+        return None;
+    }
+    r[10] /= norm;
+    r[11] /= norm;
+    r[12] /= norm;
+    r[13] /= norm;
+    r[14] /= norm;
+    r[15] /= norm;
+    r[16] /= norm;
+    r[17] /= norm;
+    r[18] /= norm;
+    r[19] /= norm;
     r[20] = c[39] + c[45] * a[2][0] + c[46] * a[1][0] + c[47] * a[1][0] * a[2][0]
         + c[48] * a[1][0] * a[1][0] + c[49] * a[0][0] + c[50] * a[0][0] * a[0][0];
     r[21] = c[40] + c[45] * a[2][3] + c[46] * a[1][3] + c[47] * a[1][0] * a[2][3]
@@ -11825,7 +12713,217 @@ fn cond_i_general_plane_n5_reduce(
         + c[50] * a[0][2] * a[0][3] + c[50] * a[0][3] * a[0][2];
     r[29] = c[47] * a[1][3] * a[2][3] + c[48] * a[1][3] * a[1][3]
         + c[50] * a[0][3] * a[0][3];
-    r
+    let norm = 0.0_f64
+        .max(r[20].abs())
+        .max(r[21].abs())
+        .max(r[22].abs())
+        .max(r[23].abs())
+        .max(r[24].abs())
+        .max(r[25].abs())
+        .max(r[26].abs())
+        .max(r[27].abs())
+        .max(r[28].abs())
+        .max(r[29].abs());
+    if norm == 0.0 || !norm.is_finite() {
+        return None;
+    }
+    r[20] /= norm;
+    r[21] /= norm;
+    r[22] /= norm;
+    r[23] /= norm;
+    r[24] /= norm;
+    r[25] /= norm;
+    r[26] /= norm;
+    r[27] /= norm;
+    r[28] /= norm;
+    r[29] /= norm;
+    Some(r)
+}
+/// The coefficients in the non-dimensional unknowns (`s`: the unknowns' scales), each
+/// equation normalised by its largest; `None` if an equation's terms all vanish.
+fn cond_i_general_plane_n5_scaled(
+    raw: &[f64],
+    s: &[f64; MAX_TEMPLATE_UNKNOWNS],
+) -> Option<[f64; MAX_TEMPLATE_COEFFICIENTS]> {
+    let mut c = [0.0_f64; MAX_TEMPLATE_COEFFICIENTS];
+    c[0] = raw[0];
+    c[1] = raw[1] * (s[4]);
+    c[2] = raw[2] * (s[3]);
+    c[3] = raw[3] * (s[2]);
+    c[4] = raw[4] * (s[1]);
+    c[5] = raw[5] * (s[0]);
+    let norm = 0.0_f64
+        .max(c[0].abs())
+        .max(c[1].abs())
+        .max(c[2].abs())
+        .max(c[3].abs())
+        .max(c[4].abs())
+        .max(c[5].abs());
+    if norm == 0.0 || !norm.is_finite() {
+        return None;
+    }
+    c[0] /= norm;
+    c[1] /= norm;
+    c[2] /= norm;
+    c[3] /= norm;
+    c[4] /= norm;
+    c[5] /= norm;
+    c[6] = raw[6];
+    c[7] = raw[7] * (s[4]);
+    c[8] = raw[8] * (s[3]);
+    c[9] = raw[9] * (s[2]);
+    c[10] = raw[10] * (s[1]);
+    c[11] = raw[11] * (s[0]);
+    let norm = 0.0_f64
+        .max(c[6].abs())
+        .max(c[7].abs())
+        .max(c[8].abs())
+        .max(c[9].abs())
+        .max(c[10].abs())
+        .max(c[11].abs());
+    if norm == 0.0 || !norm.is_finite() {
+        return None;
+    }
+    c[6] /= norm;
+    c[7] /= norm;
+    c[8] /= norm;
+    c[9] /= norm;
+    c[10] /= norm;
+    c[11] /= norm;
+    c[12] = raw[12];
+    c[13] = raw[13] * (s[4]);
+    c[14] = raw[14] * (s[3]);
+    c[15] = raw[15] * (s[2]);
+    c[16] = raw[16] * (s[1]);
+    c[17] = raw[17] * (s[0]);
+    let norm = 0.0_f64
+        .max(c[12].abs())
+        .max(c[13].abs())
+        .max(c[14].abs())
+        .max(c[15].abs())
+        .max(c[16].abs())
+        .max(c[17].abs());
+    if norm == 0.0 || !norm.is_finite() {
+        return None;
+    }
+    c[12] /= norm;
+    c[13] /= norm;
+    c[14] /= norm;
+    c[15] /= norm;
+    c[16] /= norm;
+    c[17] /= norm;
+    c[18] = raw[18];
+    c[19] = raw[19] * (s[5]);
+    c[20] = raw[20] * (s[4] * s[4]);
+    c[21] = raw[21] * (s[3] * s[4]);
+    c[22] = raw[22] * (s[3] * s[3]);
+    c[23] = raw[23] * (s[2] * s[2]);
+    c[24] = raw[24] * (s[1] * s[2]);
+    c[25] = raw[25] * (s[1] * s[1]);
+    c[26] = raw[26] * (s[0]);
+    c[27] = raw[27] * (s[0] * s[0]);
+    let norm = 0.0_f64
+        .max(c[18].abs())
+        .max(c[19].abs())
+        .max(c[20].abs())
+        .max(c[21].abs())
+        .max(c[22].abs())
+        .max(c[23].abs())
+        .max(c[24].abs())
+        .max(c[25].abs())
+        .max(c[26].abs())
+        .max(c[27].abs());
+    if norm == 0.0 || !norm.is_finite() {
+        return None;
+    }
+    c[18] /= norm;
+    c[19] /= norm;
+    c[20] /= norm;
+    c[21] /= norm;
+    c[22] /= norm;
+    c[23] /= norm;
+    c[24] /= norm;
+    c[25] /= norm;
+    c[26] /= norm;
+    c[27] /= norm;
+    c[28] = raw[28];
+    c[29] = raw[29] * (s[5]);
+    c[30] = raw[30] * (s[4]);
+    c[31] = raw[31] * (s[4] * s[4]);
+    c[32] = raw[32] * (s[3]);
+    c[33] = raw[33] * (s[3] * s[4]);
+    c[34] = raw[34] * (s[2]);
+    c[35] = raw[35] * (s[2] * s[2]);
+    c[36] = raw[36] * (s[1]);
+    c[37] = raw[37] * (s[1] * s[2]);
+    c[38] = raw[38] * (s[0]);
+    let norm = 0.0_f64
+        .max(c[28].abs())
+        .max(c[29].abs())
+        .max(c[30].abs())
+        .max(c[31].abs())
+        .max(c[32].abs())
+        .max(c[33].abs())
+        .max(c[34].abs())
+        .max(c[35].abs())
+        .max(c[36].abs())
+        .max(c[37].abs())
+        .max(c[38].abs());
+    if norm == 0.0 || !norm.is_finite() {
+        return None;
+    }
+    c[28] /= norm;
+    c[29] /= norm;
+    c[30] /= norm;
+    c[31] /= norm;
+    c[32] /= norm;
+    c[33] /= norm;
+    c[34] /= norm;
+    c[35] /= norm;
+    c[36] /= norm;
+    c[37] /= norm;
+    c[38] /= norm;
+    c[39] = raw[39];
+    c[40] = raw[40] * (s[5]);
+    c[41] = raw[41] * (s[4]);
+    c[42] = raw[42] * (s[3]);
+    c[43] = raw[43] * (s[3] * s[4]);
+    c[44] = raw[44] * (s[3] * s[3]);
+    c[45] = raw[45] * (s[2]);
+    c[46] = raw[46] * (s[1]);
+    c[47] = raw[47] * (s[1] * s[2]);
+    c[48] = raw[48] * (s[1] * s[1]);
+    c[49] = raw[49] * (s[0]);
+    c[50] = raw[50] * (s[0] * s[0]);
+    let norm = 0.0_f64
+        .max(c[39].abs())
+        .max(c[40].abs())
+        .max(c[41].abs())
+        .max(c[42].abs())
+        .max(c[43].abs())
+        .max(c[44].abs())
+        .max(c[45].abs())
+        .max(c[46].abs())
+        .max(c[47].abs())
+        .max(c[48].abs())
+        .max(c[49].abs())
+        .max(c[50].abs());
+    if norm == 0.0 || !norm.is_finite() {
+        return None;
+    }
+    c[39] /= norm;
+    c[40] /= norm;
+    c[41] /= norm;
+    c[42] /= norm;
+    c[43] /= norm;
+    c[44] /= norm;
+    c[45] /= norm;
+    c[46] /= norm;
+    c[47] /= norm;
+    c[48] /= norm;
+    c[49] /= norm;
+    c[50] /= norm;
+    Some(c)
 }
 static COND_I_GENERAL_PLANE_N5_TABLES: TemplateTables = TemplateTables {
     unknowns: &[
@@ -11835,63 +12933,6 @@ static COND_I_GENERAL_PLANE_N5_TABLES: TemplateTables = TemplateTables {
         UnknownKind::Length,
         UnknownKind::Length,
         UnknownKind::Lambda,
-    ],
-    term_equation: &[
-        0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 2, 2, 2, 2, 2, 2, 3, 3, 3, 3, 3, 3, 3, 3, 3,
-        3, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5,
-    ],
-    term_exponents: &[
-        [0, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 1, 0, 0, 0],
-        [0, 0, 0, 1, 0, 0, 0, 0],
-        [0, 0, 1, 0, 0, 0, 0, 0],
-        [0, 1, 0, 0, 0, 0, 0, 0],
-        [1, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 1, 0, 0, 0],
-        [0, 0, 0, 1, 0, 0, 0, 0],
-        [0, 0, 1, 0, 0, 0, 0, 0],
-        [0, 1, 0, 0, 0, 0, 0, 0],
-        [1, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 1, 0, 0, 0],
-        [0, 0, 0, 1, 0, 0, 0, 0],
-        [0, 0, 1, 0, 0, 0, 0, 0],
-        [0, 1, 0, 0, 0, 0, 0, 0],
-        [1, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 1, 0, 0],
-        [0, 0, 0, 0, 2, 0, 0, 0],
-        [0, 0, 0, 1, 1, 0, 0, 0],
-        [0, 0, 0, 2, 0, 0, 0, 0],
-        [0, 0, 2, 0, 0, 0, 0, 0],
-        [0, 1, 1, 0, 0, 0, 0, 0],
-        [0, 2, 0, 0, 0, 0, 0, 0],
-        [1, 0, 0, 0, 0, 0, 0, 0],
-        [2, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 1, 0, 0],
-        [0, 0, 0, 0, 1, 0, 0, 0],
-        [0, 0, 0, 0, 2, 0, 0, 0],
-        [0, 0, 0, 1, 0, 0, 0, 0],
-        [0, 0, 0, 1, 1, 0, 0, 0],
-        [0, 0, 1, 0, 0, 0, 0, 0],
-        [0, 0, 2, 0, 0, 0, 0, 0],
-        [0, 1, 0, 0, 0, 0, 0, 0],
-        [0, 1, 1, 0, 0, 0, 0, 0],
-        [1, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 1, 0, 0],
-        [0, 0, 0, 0, 1, 0, 0, 0],
-        [0, 0, 0, 1, 0, 0, 0, 0],
-        [0, 0, 0, 1, 1, 0, 0, 0],
-        [0, 0, 0, 2, 0, 0, 0, 0],
-        [0, 0, 1, 0, 0, 0, 0, 0],
-        [0, 1, 0, 0, 0, 0, 0, 0],
-        [0, 1, 1, 0, 0, 0, 0, 0],
-        [0, 2, 0, 0, 0, 0, 0, 0],
-        [1, 0, 0, 0, 0, 0, 0, 0],
-        [2, 0, 0, 0, 0, 0, 0, 0],
     ],
     n_equations: 6,
     n_rows: 9,
@@ -11977,6 +13018,7 @@ static COND_I_GENERAL_PLANE_N5_TABLES: TemplateTables = TemplateTables {
         cond_i_general_plane_n5_eliminate,
         cond_i_general_plane_n5_eliminate_alternative,
     ],
+    scaled: cond_i_general_plane_n5_scaled,
     residuals: cond_i_general_plane_n5_residuals,
     relative_residual: cond_i_general_plane_n5_relative_residual,
     multiplication: &[
@@ -11993,12 +13035,26 @@ static COND_I_GENERAL_PLANE_N5_TABLES: TemplateTables = TemplateTables {
     reduction: Some(TemplateReduction {
         kept: &[3, 4, 5],
         eliminated: &[0, 1, 2],
-        linear: &[0, 1, 2],
-        term_equation: &[
-            0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 2, 2, 2, 2, 2, 2,
-            2, 2, 2, 2,
+        linear_fill: &[
+            (0, 3, 0),
+            (0, 5, 1),
+            (0, 4, 2),
+            (0, 2, 3),
+            (0, 1, 4),
+            (0, 0, 5),
+            (1, 3, 6),
+            (1, 5, 7),
+            (1, 4, 8),
+            (1, 2, 9),
+            (1, 1, 10),
+            (1, 0, 11),
+            (2, 3, 12),
+            (2, 5, 13),
+            (2, 4, 14),
+            (2, 2, 15),
+            (2, 1, 16),
+            (2, 0, 17),
         ],
-        n_equations: 3,
         reduce: cond_i_general_plane_n5_reduce,
     }),
     length_inputs: &[25, 26, 27, 28, 29, 30, 31, 32, 33, 34],
@@ -12894,11 +13950,12 @@ fn frame_general_plane_n4_relative_residual(
     0.0_f64.max(r0).max(r1).max(r2).max(r3).max(r4).max(r5)
 }
 /// The template's coefficients: the other equations' terms with every eliminated
-/// unknown replaced by its affine form in the kept ones (`a`).
+/// unknown replaced by its affine form in the kept ones (`a`), each equation
+/// normalised by its largest; `None` if one vanishes.
 fn frame_general_plane_n4_reduce(
     c: &[f64; MAX_TEMPLATE_COEFFICIENTS],
     a: &AffineForms,
-) -> [f64; MAX_TEMPLATE_COEFFICIENTS] {
+) -> Option<[f64; MAX_TEMPLATE_COEFFICIENTS]> {
     let mut r = [0.0_f64; MAX_TEMPLATE_COEFFICIENTS];
     r[0] = c[18] + c[23] * a[2][0] * a[2][0] + c[24] * a[1][0] * a[2][0]
         + c[25] * a[1][0] * a[1][0] + c[26] * a[0][0] + c[27] * a[0][0] * a[0][0];
@@ -12932,6 +13989,30 @@ fn frame_general_plane_n4_reduce(
         + c[27] * a[0][2] * a[0][3] + c[27] * a[0][3] * a[0][2];
     r[9] = c[23] * a[2][3] * a[2][3] + c[24] * a[1][3] * a[2][3]
         + c[25] * a[1][3] * a[1][3] + c[27] * a[0][3] * a[0][3];
+    let norm = 0.0_f64
+        .max(r[0].abs())
+        .max(r[1].abs())
+        .max(r[2].abs())
+        .max(r[3].abs())
+        .max(r[4].abs())
+        .max(r[5].abs())
+        .max(r[6].abs())
+        .max(r[7].abs())
+        .max(r[8].abs())
+        .max(r[9].abs());
+    if norm == 0.0 || !norm.is_finite() {
+        return None;
+    }
+    r[0] /= norm;
+    r[1] /= norm;
+    r[2] /= norm;
+    r[3] /= norm;
+    r[4] /= norm;
+    r[5] /= norm;
+    r[6] /= norm;
+    r[7] /= norm;
+    r[8] /= norm;
+    r[9] /= norm;
     r[10] = c[28] + c[34] * a[2][0] + c[35] * a[2][0] * a[2][0] + c[36] * a[1][0]
         + c[37] * a[1][0] * a[2][0] + c[38] * a[0][0];
     r[11] = c[29] + c[34] * a[2][3] + c[35] * a[2][0] * a[2][3]
@@ -12952,6 +14033,30 @@ fn frame_general_plane_n4_reduce(
     r[18] = c[35] * a[2][2] * a[2][3] + c[35] * a[2][3] * a[2][2]
         + c[37] * a[1][2] * a[2][3] + c[37] * a[1][3] * a[2][2];
     r[19] = c[35] * a[2][3] * a[2][3] + c[37] * a[1][3] * a[2][3];
+    let norm = 0.0_f64
+        .max(r[10].abs())
+        .max(r[11].abs())
+        .max(r[12].abs())
+        .max(r[13].abs())
+        .max(r[14].abs())
+        .max(r[15].abs())
+        .max(r[16].abs())
+        .max(r[17].abs())
+        .max(r[18].abs())
+        .max(r[19].abs());
+    if norm == 0.0 || !norm.is_finite() {
+        return None;
+    }
+    r[10] /= norm;
+    r[11] /= norm;
+    r[12] /= norm;
+    r[13] /= norm;
+    r[14] /= norm;
+    r[15] /= norm;
+    r[16] /= norm;
+    r[17] /= norm;
+    r[18] /= norm;
+    r[19] /= norm;
     r[20] = c[39] + c[45] * a[2][0] + c[46] * a[1][0] + c[47] * a[1][0] * a[2][0]
         + c[48] * a[1][0] * a[1][0] + c[49] * a[0][0] + c[50] * a[0][0] * a[0][0];
     r[21] = c[40] + c[45] * a[2][3] + c[46] * a[1][3] + c[47] * a[1][0] * a[2][3]
@@ -12981,7 +14086,217 @@ fn frame_general_plane_n4_reduce(
         + c[50] * a[0][2] * a[0][3] + c[50] * a[0][3] * a[0][2];
     r[29] = c[47] * a[1][3] * a[2][3] + c[48] * a[1][3] * a[1][3]
         + c[50] * a[0][3] * a[0][3];
-    r
+    let norm = 0.0_f64
+        .max(r[20].abs())
+        .max(r[21].abs())
+        .max(r[22].abs())
+        .max(r[23].abs())
+        .max(r[24].abs())
+        .max(r[25].abs())
+        .max(r[26].abs())
+        .max(r[27].abs())
+        .max(r[28].abs())
+        .max(r[29].abs());
+    if norm == 0.0 || !norm.is_finite() {
+        return None;
+    }
+    r[20] /= norm;
+    r[21] /= norm;
+    r[22] /= norm;
+    r[23] /= norm;
+    r[24] /= norm;
+    r[25] /= norm;
+    r[26] /= norm;
+    r[27] /= norm;
+    r[28] /= norm;
+    r[29] /= norm;
+    Some(r)
+}
+/// The coefficients in the non-dimensional unknowns (`s`: the unknowns' scales), each
+/// equation normalised by its largest; `None` if an equation's terms all vanish.
+fn frame_general_plane_n4_scaled(
+    raw: &[f64],
+    s: &[f64; MAX_TEMPLATE_UNKNOWNS],
+) -> Option<[f64; MAX_TEMPLATE_COEFFICIENTS]> {
+    let mut c = [0.0_f64; MAX_TEMPLATE_COEFFICIENTS];
+    c[0] = raw[0];
+    c[1] = raw[1] * (s[4]);
+    c[2] = raw[2] * (s[3]);
+    c[3] = raw[3] * (s[2]);
+    c[4] = raw[4] * (s[1]);
+    c[5] = raw[5] * (s[0]);
+    let norm = 0.0_f64
+        .max(c[0].abs())
+        .max(c[1].abs())
+        .max(c[2].abs())
+        .max(c[3].abs())
+        .max(c[4].abs())
+        .max(c[5].abs());
+    if norm == 0.0 || !norm.is_finite() {
+        return None;
+    }
+    c[0] /= norm;
+    c[1] /= norm;
+    c[2] /= norm;
+    c[3] /= norm;
+    c[4] /= norm;
+    c[5] /= norm;
+    c[6] = raw[6];
+    c[7] = raw[7] * (s[4]);
+    c[8] = raw[8] * (s[3]);
+    c[9] = raw[9] * (s[2]);
+    c[10] = raw[10] * (s[1]);
+    c[11] = raw[11] * (s[0]);
+    let norm = 0.0_f64
+        .max(c[6].abs())
+        .max(c[7].abs())
+        .max(c[8].abs())
+        .max(c[9].abs())
+        .max(c[10].abs())
+        .max(c[11].abs());
+    if norm == 0.0 || !norm.is_finite() {
+        return None;
+    }
+    c[6] /= norm;
+    c[7] /= norm;
+    c[8] /= norm;
+    c[9] /= norm;
+    c[10] /= norm;
+    c[11] /= norm;
+    c[12] = raw[12];
+    c[13] = raw[13] * (s[4]);
+    c[14] = raw[14] * (s[3]);
+    c[15] = raw[15] * (s[2]);
+    c[16] = raw[16] * (s[1]);
+    c[17] = raw[17] * (s[0]);
+    let norm = 0.0_f64
+        .max(c[12].abs())
+        .max(c[13].abs())
+        .max(c[14].abs())
+        .max(c[15].abs())
+        .max(c[16].abs())
+        .max(c[17].abs());
+    if norm == 0.0 || !norm.is_finite() {
+        return None;
+    }
+    c[12] /= norm;
+    c[13] /= norm;
+    c[14] /= norm;
+    c[15] /= norm;
+    c[16] /= norm;
+    c[17] /= norm;
+    c[18] = raw[18];
+    c[19] = raw[19] * (s[5]);
+    c[20] = raw[20] * (s[4] * s[4]);
+    c[21] = raw[21] * (s[3] * s[4]);
+    c[22] = raw[22] * (s[3] * s[3]);
+    c[23] = raw[23] * (s[2] * s[2]);
+    c[24] = raw[24] * (s[1] * s[2]);
+    c[25] = raw[25] * (s[1] * s[1]);
+    c[26] = raw[26] * (s[0]);
+    c[27] = raw[27] * (s[0] * s[0]);
+    let norm = 0.0_f64
+        .max(c[18].abs())
+        .max(c[19].abs())
+        .max(c[20].abs())
+        .max(c[21].abs())
+        .max(c[22].abs())
+        .max(c[23].abs())
+        .max(c[24].abs())
+        .max(c[25].abs())
+        .max(c[26].abs())
+        .max(c[27].abs());
+    if norm == 0.0 || !norm.is_finite() {
+        return None;
+    }
+    c[18] /= norm;
+    c[19] /= norm;
+    c[20] /= norm;
+    c[21] /= norm;
+    c[22] /= norm;
+    c[23] /= norm;
+    c[24] /= norm;
+    c[25] /= norm;
+    c[26] /= norm;
+    c[27] /= norm;
+    c[28] = raw[28];
+    c[29] = raw[29] * (s[5]);
+    c[30] = raw[30] * (s[4]);
+    c[31] = raw[31] * (s[4] * s[4]);
+    c[32] = raw[32] * (s[3]);
+    c[33] = raw[33] * (s[3] * s[4]);
+    c[34] = raw[34] * (s[2]);
+    c[35] = raw[35] * (s[2] * s[2]);
+    c[36] = raw[36] * (s[1]);
+    c[37] = raw[37] * (s[1] * s[2]);
+    c[38] = raw[38] * (s[0]);
+    let norm = 0.0_f64
+        .max(c[28].abs())
+        .max(c[29].abs())
+        .max(c[30].abs())
+        .max(c[31].abs())
+        .max(c[32].abs())
+        .max(c[33].abs())
+        .max(c[34].abs())
+        .max(c[35].abs())
+        .max(c[36].abs())
+        .max(c[37].abs())
+        .max(c[38].abs());
+    if norm == 0.0 || !norm.is_finite() {
+        return None;
+    }
+    c[28] /= norm;
+    c[29] /= norm;
+    c[30] /= norm;
+    c[31] /= norm;
+    c[32] /= norm;
+    c[33] /= norm;
+    c[34] /= norm;
+    c[35] /= norm;
+    c[36] /= norm;
+    c[37] /= norm;
+    c[38] /= norm;
+    c[39] = raw[39];
+    c[40] = raw[40] * (s[5]);
+    c[41] = raw[41] * (s[4]);
+    c[42] = raw[42] * (s[3]);
+    c[43] = raw[43] * (s[3] * s[4]);
+    c[44] = raw[44] * (s[3] * s[3]);
+    c[45] = raw[45] * (s[2]);
+    c[46] = raw[46] * (s[1]);
+    c[47] = raw[47] * (s[1] * s[2]);
+    c[48] = raw[48] * (s[1] * s[1]);
+    c[49] = raw[49] * (s[0]);
+    c[50] = raw[50] * (s[0] * s[0]);
+    let norm = 0.0_f64
+        .max(c[39].abs())
+        .max(c[40].abs())
+        .max(c[41].abs())
+        .max(c[42].abs())
+        .max(c[43].abs())
+        .max(c[44].abs())
+        .max(c[45].abs())
+        .max(c[46].abs())
+        .max(c[47].abs())
+        .max(c[48].abs())
+        .max(c[49].abs())
+        .max(c[50].abs());
+    if norm == 0.0 || !norm.is_finite() {
+        return None;
+    }
+    c[39] /= norm;
+    c[40] /= norm;
+    c[41] /= norm;
+    c[42] /= norm;
+    c[43] /= norm;
+    c[44] /= norm;
+    c[45] /= norm;
+    c[46] /= norm;
+    c[47] /= norm;
+    c[48] /= norm;
+    c[49] /= norm;
+    c[50] /= norm;
+    Some(c)
 }
 static FRAME_GENERAL_PLANE_N4_TABLES: TemplateTables = TemplateTables {
     unknowns: &[
@@ -12991,63 +14306,6 @@ static FRAME_GENERAL_PLANE_N4_TABLES: TemplateTables = TemplateTables {
         UnknownKind::Length,
         UnknownKind::Length,
         UnknownKind::Lambda,
-    ],
-    term_equation: &[
-        0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 2, 2, 2, 2, 2, 2, 3, 3, 3, 3, 3, 3, 3, 3, 3,
-        3, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5,
-    ],
-    term_exponents: &[
-        [0, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 1, 0, 0, 0],
-        [0, 0, 0, 1, 0, 0, 0, 0],
-        [0, 0, 1, 0, 0, 0, 0, 0],
-        [0, 1, 0, 0, 0, 0, 0, 0],
-        [1, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 1, 0, 0, 0],
-        [0, 0, 0, 1, 0, 0, 0, 0],
-        [0, 0, 1, 0, 0, 0, 0, 0],
-        [0, 1, 0, 0, 0, 0, 0, 0],
-        [1, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 1, 0, 0, 0],
-        [0, 0, 0, 1, 0, 0, 0, 0],
-        [0, 0, 1, 0, 0, 0, 0, 0],
-        [0, 1, 0, 0, 0, 0, 0, 0],
-        [1, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 1, 0, 0],
-        [0, 0, 0, 0, 2, 0, 0, 0],
-        [0, 0, 0, 1, 1, 0, 0, 0],
-        [0, 0, 0, 2, 0, 0, 0, 0],
-        [0, 0, 2, 0, 0, 0, 0, 0],
-        [0, 1, 1, 0, 0, 0, 0, 0],
-        [0, 2, 0, 0, 0, 0, 0, 0],
-        [1, 0, 0, 0, 0, 0, 0, 0],
-        [2, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 1, 0, 0],
-        [0, 0, 0, 0, 1, 0, 0, 0],
-        [0, 0, 0, 0, 2, 0, 0, 0],
-        [0, 0, 0, 1, 0, 0, 0, 0],
-        [0, 0, 0, 1, 1, 0, 0, 0],
-        [0, 0, 1, 0, 0, 0, 0, 0],
-        [0, 0, 2, 0, 0, 0, 0, 0],
-        [0, 1, 0, 0, 0, 0, 0, 0],
-        [0, 1, 1, 0, 0, 0, 0, 0],
-        [1, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 0, 0, 0],
-        [0, 0, 0, 0, 0, 1, 0, 0],
-        [0, 0, 0, 0, 1, 0, 0, 0],
-        [0, 0, 0, 1, 0, 0, 0, 0],
-        [0, 0, 0, 1, 1, 0, 0, 0],
-        [0, 0, 0, 2, 0, 0, 0, 0],
-        [0, 0, 1, 0, 0, 0, 0, 0],
-        [0, 1, 0, 0, 0, 0, 0, 0],
-        [0, 1, 1, 0, 0, 0, 0, 0],
-        [0, 2, 0, 0, 0, 0, 0, 0],
-        [1, 0, 0, 0, 0, 0, 0, 0],
-        [2, 0, 0, 0, 0, 0, 0, 0],
     ],
     n_equations: 6,
     n_rows: 9,
@@ -13133,6 +14391,7 @@ static FRAME_GENERAL_PLANE_N4_TABLES: TemplateTables = TemplateTables {
         frame_general_plane_n4_eliminate,
         frame_general_plane_n4_eliminate_alternative,
     ],
+    scaled: frame_general_plane_n4_scaled,
     residuals: frame_general_plane_n4_residuals,
     relative_residual: frame_general_plane_n4_relative_residual,
     multiplication: &[
@@ -13149,12 +14408,26 @@ static FRAME_GENERAL_PLANE_N4_TABLES: TemplateTables = TemplateTables {
     reduction: Some(TemplateReduction {
         kept: &[3, 4, 5],
         eliminated: &[0, 1, 2],
-        linear: &[0, 1, 2],
-        term_equation: &[
-            0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 2, 2, 2, 2, 2, 2,
-            2, 2, 2, 2,
+        linear_fill: &[
+            (0, 3, 0),
+            (0, 5, 1),
+            (0, 4, 2),
+            (0, 2, 3),
+            (0, 1, 4),
+            (0, 0, 5),
+            (1, 3, 6),
+            (1, 5, 7),
+            (1, 4, 8),
+            (1, 2, 9),
+            (1, 1, 10),
+            (1, 0, 11),
+            (2, 3, 12),
+            (2, 5, 13),
+            (2, 4, 14),
+            (2, 2, 15),
+            (2, 1, 16),
+            (2, 0, 17),
         ],
-        n_equations: 3,
         reduce: frame_general_plane_n4_reduce,
     }),
     length_inputs: &[20, 21, 22, 23, 24, 25, 26],
@@ -14753,9 +16026,6 @@ pub enum Reduced {
 #[derive(Debug)]
 pub struct TemplateTables {
     pub unknowns: &'static [UnknownKind],
-    /// Per coefficient of the equations: its equation and its exponents in the unknowns.
-    pub term_equation: &'static [u8],
-    pub term_exponents: &'static [[u8; MAX_TEMPLATE_UNKNOWNS]],
     pub n_equations: usize,
     pub n_rows: usize,
     pub n_cols: usize,
@@ -14771,6 +16041,9 @@ pub struct TemplateTables {
     /// the smallest pivot ratio, or `Err` with it when a pivot is below [`FIXED_PIVOT_RATIO`] of
     /// its column or below the rank tolerance (then the next order, or the pivoted path, decides).
     pub eliminate: [TemplateElimination; 2],
+    /// The coefficients in the non-dimensional unknowns (raw coefficients, the unknowns'
+    /// scales), each equation normalised by its largest; `None` if an equation's terms vanish.
+    pub scaled: fn(&[f64], &[f64; MAX_TEMPLATE_UNKNOWNS]) -> Option<[f64; MAX_TEMPLATE_COEFFICIENTS]>,
     /// Residuals and Jacobian (row-major) of the (scaled) equations at `u`.
     pub residuals: TemplateResiduals,
     /// Largest residual of the (scaled) equations at `u`, each relative to the sum of its terms.
@@ -14797,13 +16070,12 @@ pub struct TemplateReduction {
     pub kept: &'static [u8],
     /// The unknowns solved from the linear equations, in the order of their affine forms.
     pub eliminated: &'static [u8],
-    /// The linear equations, one per eliminated unknown.
-    pub linear: &'static [u8],
-    /// Per template coefficient: its (reduced) equation.
-    pub term_equation: &'static [u8],
-    pub n_equations: usize,
-    /// The template's coefficients from the equations' and the affine forms.
-    pub reduce: fn(&[f64; MAX_TEMPLATE_COEFFICIENTS], &AffineForms) -> [f64; MAX_TEMPLATE_COEFFICIENTS],
+    /// The linear equations' coefficients as (row, column, coefficient index): row i the i-th
+    /// linear equation, columns the eliminated unknowns, the constant, the kept unknowns.
+    pub linear_fill: &'static [(u8, u8, u16)],
+    /// The template's coefficients from the equations' and the affine forms, each reduced
+    /// equation normalised by its largest; `None` if one vanishes.
+    pub reduce: fn(&[f64; MAX_TEMPLATE_COEFFICIENTS], &AffineForms) -> Option<[f64; MAX_TEMPLATE_COEFFICIENTS]>,
 }
 
 /// Per eliminated unknown, its affine form in the kept unknowns: the constant at 0, kept unknown
@@ -14814,7 +16086,6 @@ pub type AffineForms = [[f64; MAX_TEMPLATE_UNKNOWNS]; MAX_TEMPLATE_UNKNOWNS];
 /// partial pivoting of their eliminated columns; `None` if a pivot is below the rank tolerance
 /// of the rows' largest entry (a design these rows do not determine: the numeric solver decides).
 fn affine_forms(
-    t: &TemplateTables,
     r: &TemplateReduction,
     c: &[f64; MAX_TEMPLATE_COEFFICIENTS],
 ) -> Option<AffineForms> {
@@ -14822,29 +16093,11 @@ fn affine_forms(
     let (e, nk) = (r.eliminated.len(), r.kept.len());
     // Row i: [A_E | b | A_K] of linear equation i.
     let mut m = [[0.0_f64; 2 * N]; N];
-    let mut column = [0usize; N];
-    for (col, &u) in r.eliminated.iter().enumerate() {
-        column[usize::from(u)] = col;
-    }
-    for (j, &u) in r.kept.iter().enumerate() {
-        column[usize::from(u)] = e + 1 + j;
-    }
-    let mut row_of = [usize::MAX; MAX_TEMPLATE_EQUATIONS];
-    for (i, &eq) in r.linear.iter().enumerate() {
-        row_of[usize::from(eq)] = i;
-    }
     let mut largest = 0.0_f64;
-    for (k, (&eq, exponents)) in t.term_equation.iter().zip(t.term_exponents).enumerate() {
-        let i = row_of[usize::from(eq)];
-        if i == usize::MAX {
-            continue;
-        }
-        let col = exponents[..t.unknowns.len()]
-            .iter()
-            .position(|&x| x == 1)
-            .map_or(e, |u| column[u]);
-        m[i][col] += c[k];
-        largest = largest.max(c[k].abs());
+    for &(i, col, k) in r.linear_fill {
+        let v = c[usize::from(k)];
+        m[usize::from(i)][usize::from(col)] = v;
+        largest = largest.max(v.abs());
     }
     let width = e + 1 + nk;
     for k in 0..e {
@@ -15005,16 +16258,6 @@ const IMAGINARY_TOLERANCE: f64 = 1e-6;
 /// leaves a residual far above any absolute tolerance there.
 const ROOT_RESIDUAL_TOLERANCE: f64 = 1e-10;
 
-fn monomial_value(exponents: &[u8; MAX_TEMPLATE_UNKNOWNS], u: &[f64]) -> f64 {
-    let mut v = 1.0;
-    for (x, &e) in u.iter().zip(exponents) {
-        for _ in 0..e {
-            v *= x;
-        }
-    }
-    v
-}
-
 /// |f| relative to the sum of its terms' magnitudes `s` (|f| itself when every term vanishes).
 #[inline(always)]
 fn relative_residual(f: f64, s: f64) -> f64 {
@@ -15065,6 +16308,11 @@ fn solve_square(
 /// its square: a second step would change nothing.
 const NEWTON_CONVERGED: f64 = 1e-9;
 
+/// A root whose largest residual is at most this fraction of its equation's terms (Σ |c m(u)|)
+/// is polished: rounding in the sums alone leaves residuals of a few units of 1e-16 there, so a
+/// Newton step would move it by rounding.
+const POLISHED_RESIDUAL: f64 = 4.0 * f64::EPSILON;
+
 /// One Newton step on the equations (least squares if there are more equations than unknowns);
 /// whether it was no larger than [`NEWTON_CONVERGED`].
 fn template_newton(
@@ -15105,7 +16353,23 @@ pub fn null_vector(a: &[f64], n: usize, shift: f64) -> Option<[f64; MAX_TEMPLATE
     if n == 0 || n > MAX_TEMPLATE_ROOTS || a.len() < n * n {
         return None;
     }
+    // The small action matrices on a small buffer (zeroing the largest one costs more than the
+    // elimination of a 4 × 4), with their size a constant so that the loops unroll.
+    if n <= SMALL_EIGEN_MAX {
+        let mut b = [0.0_f64; SMALL_EIGEN_MAX * SMALL_EIGEN_MAX];
+        return match n {
+            4 => null_vector_in(a, 4, shift, &mut b),
+            3 => null_vector_in(a, 3, shift, &mut b),
+            _ => null_vector_in(a, n, shift, &mut b),
+        };
+    }
     let mut b = [0.0_f64; MAX_TEMPLATE_ROOTS * MAX_TEMPLATE_ROOTS];
+    null_vector_in(a, n, shift, &mut b)
+}
+
+/// [`null_vector`] on the work array `b` (at least n × n).
+#[inline(always)]
+fn null_vector_in(a: &[f64], n: usize, shift: f64, b: &mut [f64]) -> Option<[f64; MAX_TEMPLATE_ROOTS]> {
     for r in 0..n {
         for c in 0..n {
             b[r * n + c] = a[r * n + c] - if r == c { shift } else { 0.0 };
@@ -15284,17 +16548,23 @@ fn monic_value(c: &[f64], d: usize, x: f64) -> (f64, f64) {
 }
 
 /// The root of the monic polynomial in (lo, hi), where it is monotone and changes sign (`p_lo`,
-/// `p_hi` its values at the ends): Newton steps from the secant's zero, kept inside the bracket,
-/// bisection when one would leave it; converged when a step is at most `tolerance` of the larger
-/// of |x| and `unit` (roots near zero are determined to that absolute precision).
+/// `p_hi` its values at the ends): Newton steps from `start` (or the secant's zero when that is
+/// not inside), kept inside the bracket, bisection when one would leave it; converged when a step
+/// is at most `tolerance` of the larger of |x| and `unit` (roots near zero are determined to that
+/// absolute precision).
+#[inline(always)]
 fn bracketed_root(
     c: &[f64],
     d: usize,
     (mut lo, mut hi): (f64, f64),
     (p_lo, p_hi): (f64, f64),
     (tolerance, unit): (f64, f64),
+    start: f64,
 ) -> f64 {
-    let mut x = lo - p_lo * (hi - lo) / (p_hi - p_lo);
+    let mut x = start;
+    if !(x > lo && x < hi) {
+        x = lo - p_lo * (hi - lo) / (p_hi - p_lo);
+    }
     if !(x > lo && x < hi) {
         x = 0.5 * (lo + hi);
     }
@@ -15360,23 +16630,27 @@ fn monic_real_roots(
     let mut critical = [0.0_f64; SMALL_EIGEN_MAX];
     let n_critical = monic_real_roots(&derivative, d - 1, bound, false, &mut critical)?;
     // The eigenvalues to a few rounding units; the extrema (which only split ±bound and locate
-    // clusters, where p is flat to second order) to 1e-10.
+    // clusters, where p is flat to second order) to a last Newton step of 1e-6, which leaves an
+    // error of about its square: far inside the cluster tolerance.
     let convergence = if clusters {
         (4.0 * f64::EPSILON, 1e-8 * bound)
     } else {
-        (1e-10, 1e-3 * bound)
+        (1e-6, 1e-3 * bound)
     };
     let mut n = 0;
     let mut lo = -bound;
     let mut p_lo = monic_value(c, d, lo).0;
+    // Half the gap between the roots next to the extremum at lo (none at −bound).
+    let mut gap_lo = f64::INFINITY;
     for j in 0..=n_critical {
         let hi = if j < n_critical { critical[j].clamp(lo, bound) } else { bound };
         let (p_hi, _) = monic_value(c, d, hi);
-        if j < n_critical && clusters {
+        let mut gap_hi = f64::INFINITY;
+        if j < n_critical {
             // p'' = d · (p'/d)' at the extremum.
             let curvature = d as f64 * monic_value(&derivative, d - 1, hi).1;
-            let half_gap = (2.0 * p_hi / curvature).abs().sqrt();
-            if !(half_gap > CLUSTER_TOLERANCE) {
+            gap_hi = (2.0 * p_hi / curvature).abs().sqrt();
+            if clusters && !(gap_hi > CLUSTER_TOLERANCE) {
                 return None;
             }
         }
@@ -15384,10 +16658,19 @@ fn monic_real_roots(
             roots[n] = hi;
             n += 1;
         } else if (p_lo < 0.0) != (p_hi < 0.0) && p_lo != 0.0 {
-            roots[n] = bracketed_root(c, d, (lo, hi), (p_lo, p_hi), convergence);
+            // Newton from the root of the parabola p(x₀) + p''(x₀) (x − x₀)²/2 at the nearer
+            // extremum: a few steps fewer than from the secant, whose end at ±bound may be far.
+            let start = if gap_lo <= gap_hi { lo + gap_lo } else { hi - gap_hi };
+            // The degree a constant, so that Horner's loops unroll (d ≥ 3 here).
+            let (bracket, ends) = ((lo, hi), (p_lo, p_hi));
+            roots[n] = match d {
+                4 => bracketed_root(c, 4, bracket, ends, convergence, start),
+                3 => bracketed_root(c, 3, bracket, ends, convergence, start),
+                _ => bracketed_root(c, d, bracket, ends, convergence, start),
+            };
             n += 1;
         }
-        (lo, p_lo) = (hi, p_hi);
+        (lo, p_lo, gap_lo) = (hi, p_hi, gap_hi);
     }
     Some(n)
 }
@@ -15494,44 +16777,24 @@ fn solve_template(t: &TemplateTables, p: &[f64], raw: &[f64], pivoted: bool) -> 
         };
     }
     // Scaled coefficients, each equation normalised by its largest coefficient.
-    let mut c = [0.0_f64; MAX_TEMPLATE_COEFFICIENTS];
-    for ((x, v), e) in c.iter_mut().zip(raw).zip(t.term_exponents) {
-        *x = v * monomial_value(e, &scales[..n]);
-    }
-    let c_used = raw.len().min(MAX_TEMPLATE_COEFFICIENTS);
-    let mut norm = [0.0_f64; MAX_TEMPLATE_EQUATIONS];
-    for (v, &eq) in c[..c_used].iter().zip(t.term_equation) {
-        norm[usize::from(eq)] = norm[usize::from(eq)].max(v.abs());
-    }
-    if norm[..t.n_equations].iter().any(|v| *v == 0.0 || !v.is_finite()) {
+    let Some(c) = (t.scaled)(raw, &scales) else {
         out.singular = true;
         return out;
-    }
-    for (v, &eq) in c[..c_used].iter_mut().zip(t.term_equation) {
-        *v /= norm[usize::from(eq)];
-    }
+    };
     // The template's coefficients: the reduced equations', each normalised by its largest.
     let mut forms = [[0.0_f64; MAX_TEMPLATE_UNKNOWNS]; MAX_TEMPLATE_UNKNOWNS];
     let ct = match &t.reduction {
         None => c,
         Some(r) => {
-            let Some(a) = affine_forms(t, r, &c) else {
+            let Some(a) = affine_forms(r, &c) else {
                 out.singular = true;
                 return out;
             };
             forms = a;
-            let mut ct = (r.reduce)(&c, &forms);
-            let mut norm = [0.0_f64; MAX_TEMPLATE_EQUATIONS];
-            for (v, &eq) in ct.iter().zip(r.term_equation) {
-                norm[usize::from(eq)] = norm[usize::from(eq)].max(v.abs());
-            }
-            if norm[..r.n_equations].iter().any(|v| *v == 0.0 || !v.is_finite()) {
+            let Some(ct) = (r.reduce)(&c, &forms) else {
                 out.singular = true;
                 return out;
-            }
-            for (v, &eq) in ct.iter_mut().zip(r.term_equation) {
-                *v /= norm[usize::from(eq)];
-            }
+            };
             ct
         }
     };
@@ -15628,8 +16891,10 @@ fn solve_template(t: &TemplateTables, p: &[f64], raw: &[f64], pivoted: bool) -> 
                     + (0..r.kept.len()).map(|j| form[1 + j] * kept[j]).sum::<f64>();
             }
         }
-        // A second step only where the first still moved the root.
-        if !template_newton(t, &c, &mut u) {
+        // No step where the root already solves the equations to rounding (a step there only
+        // moves it by rounding); a second only where the first still moved the root.
+        if !((t.relative_residual)(&c, &u) <= POLISHED_RESIDUAL) && !template_newton(t, &c, &mut u)
+        {
             template_newton(t, &c, &mut u);
         }
         if !((t.relative_residual)(&c, &u) <= ROOT_RESIDUAL_TOLERANCE)

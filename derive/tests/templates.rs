@@ -62,7 +62,7 @@ fn a_finite_selection_gets_an_order_ideal_basis_and_a_template_that_holds() {
     let (s, solved) = selection(Plane::Mounting, 4, &["rx_m2", "ry_m2", "rz_m4", "ry_m4"]);
     let plan = template::plan(&s.system.equations, &solved).expect("finite selection");
     let t = &plan.template;
-    let n = plan.system.n_unknowns();
+    let n = plan.template_unknowns().len();
     // The standard monomials contain 1 and every divisor of each of their members.
     assert_eq!(t.basis[0], vec![0; n]);
     for b in &t.basis {
@@ -190,7 +190,7 @@ fn the_fixed_pivot_order_covers_the_elimination_of_unseen_instances() {
         let mut rng = Rng(0xC0FF_EE00);
         for p in PRIMES {
             let f = Field { p };
-            let instance = plan.system.instance(f, &mut rng);
+            let instance = plan.template_instance(f, &mut rng);
             let mut m: Vec<Vec<u64>> = t
                 .rows
                 .iter()
@@ -231,6 +231,70 @@ fn the_fixed_pivot_order_covers_the_elimination_of_unseen_instances() {
                     }
                 }
             }
+        }
+    }
+}
+
+/// The tilted four-mount selection has three equations linear in every unknown, (17a–c): three
+/// locations outside the quotient basis are solved from them, and the template is built on the
+/// other three equations in the kept unknowns (two locations and λ), far smaller than on all six.
+/// Over Z_p at instances and points the generator never saw: the affine forms solve the linear
+/// rows, and each reduced equation at the kept values is the original equation at the kept values
+/// and the eliminated ones from their affine forms (the expansion of every term is right).
+#[test]
+fn the_linear_rows_are_solved_first_and_the_reduced_equations_are_the_substituted_ones() {
+    use rollaxis_derive::template::field::{Field, PRIMES, Rng};
+    use rollaxis_derive::template::linear::{affine_forms, flat, reduced_instance};
+    let (s, solved) = selection(
+        Plane::General,
+        4,
+        &["ry_m1", "ry_m2", "rz_m2", "ry_m4", "rz_m4"],
+    );
+    let plan = template::plan(&s.system.equations, &solved).expect("finite selection");
+    let r = plan.reduction.as_ref().expect("three linear rows");
+    let names: Vec<&str> = r.eliminated.iter().map(|&i| plan.system.unknowns[i].as_str()).collect();
+    assert_eq!(names, ["ry_m1", "ry_m2", "rz_m2"]);
+    assert_eq!(r.linear.len(), 3);
+    assert_eq!(r.equations.len(), 3);
+    assert_eq!(plan.solutions(), 4);
+    // Rows × columns, against 70 × 74 on all six unknowns.
+    assert!(plan.template.rows.len() * plan.template.columns().len() < 70 * 74 / 10);
+    let value = |terms: &[(Vec<u32>, u64)], x: &[u64], f: Field| -> u64 {
+        terms.iter().fold(0, |acc, (m, c)| {
+            let v = m
+                .iter()
+                .zip(x)
+                .fold(*c, |v, (&e, &xi)| (0..e).fold(v, |v, _| f.mul(v, xi)));
+            (acc + v) % f.p
+        })
+    };
+    let mut rng = Rng(0xAFF1_2E00);
+    for p in PRIMES {
+        let f = Field { p };
+        let full = plan.system.instance(f, &mut rng);
+        let forms = affine_forms(f, &plan.system, r, &flat(&plan.system, &full)).expect("regular");
+        let reduced = reduced_instance(f, &plan.system, r, &full).expect("regular");
+        let kept: Vec<u64> = r.kept.iter().map(|_| rng.nonzero(f)).collect();
+        let mut x = vec![0u64; plan.system.n_unknowns()];
+        for (&k, &v) in r.kept.iter().zip(&kept) {
+            x[k] = v;
+        }
+        for (form, &e) in forms.iter().zip(&r.eliminated) {
+            x[e] = kept
+                .iter()
+                .enumerate()
+                .fold(form[0], |acc, (j, &v)| (acc + f.mul(form[1 + j], v)) % p);
+        }
+        for &l in &r.linear {
+            assert_eq!(value(&full[l], &x, f), 0, "p = {p}: linear row {l}");
+        }
+        let others: Vec<usize> = (0..full.len()).filter(|e| !r.linear.contains(e)).collect();
+        for (reduced_eq, &e) in reduced.iter().zip(&others) {
+            assert_eq!(
+                value(reduced_eq, &kept, f),
+                value(&full[e], &x, f),
+                "p = {p}: equation {e}"
+            );
         }
     }
 }

@@ -98,23 +98,11 @@ pub fn kernel(plan: &TemplatePlan, meta: &TemplateMeta) -> Result<TemplateKernel
         ));
     }
     // Coefficients in a flat order: equation-major, terms in the order of the system.
-    let mut coefficients = Vec::new();
-    let mut term_equation = Vec::new();
-    let mut term_exponents = Vec::new();
-    let mut first_term = Vec::new();
-    for (e, eq) in system.equations.iter().enumerate() {
-        first_term.push(coefficients.len());
-        for (m, c) in &eq.terms {
-            coefficients.push(c.clone());
-            term_equation.push(index(e));
-            let mut padded = [0u8; MAX_UNKNOWNS];
-            for (slot, &x) in padded.iter_mut().zip(m) {
-                *slot = u8::try_from(x).map_err(|_| "exponent too large")?;
-            }
-            let padded = padded.iter().map(|&x| index(usize::from(x)));
-            term_exponents.push(quote!([#(#padded),*]));
-        }
-    }
+    let coefficients: Vec<_> = system
+        .equations
+        .iter()
+        .flat_map(|eq| eq.terms.iter().map(|(_, c)| c.clone()))
+        .collect();
     let params: Vec<_> = meta
         .inputs
         .iter()
@@ -191,6 +179,8 @@ pub fn kernel(plan: &TemplatePlan, meta: &TemplateMeta) -> Result<TemplateKernel
             .map(|(k, _)| index(k))
             .collect()
     };
+    let scaled_body = scaled_body(system);
+    let scaled_ident = ident(&format!("{}_scaled", meta.name));
     let lengths = pick(&|n| meta.fixed.iter().any(|f| f == n));
     let stiffness = pick(&|n| n.starts_with('k') && !n.ends_with("_g2m"));
     let inertia = pick(&|n| n.starts_with('i'));
@@ -289,10 +279,17 @@ pub fn kernel(plan: &TemplatePlan, meta: &TemplateMeta) -> Result<TemplateKernel
 
         #reduction_fn
 
+        /// The coefficients in the non-dimensional unknowns (`s`: the unknowns' scales), each
+        /// equation normalised by its largest; `None` if an equation's terms all vanish.
+        fn #scaled_ident(
+            raw: &[f64],
+            s: &[f64; MAX_TEMPLATE_UNKNOWNS],
+        ) -> Option<[f64; MAX_TEMPLATE_COEFFICIENTS]> {
+            #scaled_body
+        }
+
         static #tables_ident: TemplateTables = TemplateTables {
             unknowns: &[#(#kinds),*],
-            term_equation: &[#(#term_equation),*],
-            term_exponents: &[#(#term_exponents),*],
             n_equations: #n_eq,
             n_rows: #n_rows,
             n_cols: #n_cols,
@@ -301,6 +298,7 @@ pub fn kernel(plan: &TemplatePlan, meta: &TemplateMeta) -> Result<TemplateKernel
             fill: &[#(#fill),*],
             filled: &[#(#filled),*],
             eliminate: [#elim_ident, #alternative_ident],
+            scaled: #scaled_ident,
             residuals: #residuals_ident,
             relative_residual: #relative_ident,
             multiplication: &[#(#multiplication),*],
@@ -342,6 +340,51 @@ pub fn kernel(plan: &TemplatePlan, meta: &TemplateMeta) -> Result<TemplateKernel
     })
 }
 
+/// `c[k] = raw[k]` times its monomial of the scales, then per equation the largest |c| and the
+/// division by it (the order of the operations of a loop over the exponent tables).
+fn scaled_body(system: &crate::template::system::PolySystem) -> TokenStream {
+    let mut lines = Vec::new();
+    let mut k = 0usize;
+    for eq in &system.equations {
+        let first = k;
+        for (m, _) in &eq.terms {
+            let factors: Vec<TokenStream> = m
+                .iter()
+                .enumerate()
+                .flat_map(|(i, &e)| {
+                    let i = index(i);
+                    (0..e).map(move |_| quote!(s[#i]))
+                })
+                .collect();
+            let ki = index(k);
+            lines.push(match factors.split_first() {
+                None => quote!(c[#ki] = raw[#ki];),
+                Some((first, rest)) => quote!(c[#ki] = raw[#ki] * (#first #(* #rest)*);),
+            });
+            k += 1;
+        }
+        let terms = (first..k).map(|j| {
+            let j = index(j);
+            quote!(.max(c[#j].abs()))
+        });
+        lines.push(quote! {
+            let norm = 0.0_f64 #(#terms)*;
+            if norm == 0.0 || !norm.is_finite() {
+                return None;
+            }
+        });
+        for j in first..k {
+            let j = index(j);
+            lines.push(quote!(c[#j] /= norm;));
+        }
+    }
+    quote! {
+        let mut c = [0.0_f64; MAX_TEMPLATE_COEFFICIENTS];
+        #(#lines)*
+        Some(c)
+    }
+}
+
 /// The linear elimination's code: the reduced coefficients as straight-line code and the
 /// `TemplateReduction` entry of the tables (`None` for a template on the selection's own
 /// equations).
@@ -358,9 +401,9 @@ fn reduction_tokens(plan: &TemplatePlan, name: &str) -> ReductionTokens {
         };
     };
     let mut lines = Vec::new();
-    let mut term_equation = Vec::new();
     let mut j = 0usize;
-    for (e, terms) in r.equations.iter().enumerate() {
+    for terms in &r.equations {
+        let first = j;
         for (_, products) in terms {
             let sum = products.iter().map(|p| {
                 let k = index(p.coefficient);
@@ -372,35 +415,66 @@ fn reduction_tokens(plan: &TemplatePlan, name: &str) -> ReductionTokens {
             });
             let ji = index(j);
             lines.push(quote!(r[#ji] = #(#sum)+*;));
-            term_equation.push(index(e));
             j += 1;
+        }
+        let terms = (first..j).map(|i| {
+            let i = index(i);
+            quote!(.max(r[#i].abs()))
+        });
+        lines.push(quote! {
+            let norm = 0.0_f64 #(#terms)*;
+            if norm == 0.0 || !norm.is_finite() {
+                return None;
+            }
+        });
+        for i in first..j {
+            let i = index(i);
+            lines.push(quote!(r[#i] /= norm;));
         }
     }
     let reduce_ident = ident(&format!("{name}_reduce"));
     let kept = r.kept.iter().map(|&i| index(i));
     let eliminated = r.eliminated.iter().map(|&i| index(i));
-    let linear = r.linear.iter().map(|&i| index(i));
-    let n_equations = index(r.equations.len());
+    // Each linear equation's terms (distinct monomials of degree ≤ 1) at their columns.
+    let e = r.eliminated.len();
+    let mut column_of = vec![0usize; plan.system.n_unknowns() + 1];
+    for (i, &u) in r.eliminated.iter().enumerate() {
+        column_of[u] = i;
+    }
+    for (j, &u) in r.kept.iter().enumerate() {
+        column_of[u] = e + 1 + j;
+    }
+    let mut k = 0usize;
+    let mut linear_fill = Vec::new();
+    for (eq, equation) in plan.system.equations.iter().enumerate() {
+        for (m, _) in &equation.terms {
+            if let Some(row) = r.linear.iter().position(|&l| l == eq) {
+                let col = m.iter().position(|&x| x == 1).map_or(e, |u| column_of[u]);
+                let (row, col, ki) = (index(row), index(col), index(k));
+                linear_fill.push(quote!((#row, #col, #ki)));
+            }
+            k += 1;
+        }
+    }
     ReductionTokens {
         function: quote! {
             /// The template's coefficients: the other equations' terms with every eliminated
-            /// unknown replaced by its affine form in the kept ones (`a`).
+            /// unknown replaced by its affine form in the kept ones (`a`), each equation
+            /// normalised by its largest; `None` if one vanishes.
             fn #reduce_ident(
                 c: &[f64; MAX_TEMPLATE_COEFFICIENTS],
                 a: &AffineForms,
-            ) -> [f64; MAX_TEMPLATE_COEFFICIENTS] {
+            ) -> Option<[f64; MAX_TEMPLATE_COEFFICIENTS]> {
                 let mut r = [0.0_f64; MAX_TEMPLATE_COEFFICIENTS];
                 #(#lines)*
-                r
+                Some(r)
             }
         },
         entry: quote! {
             Some(TemplateReduction {
                 kept: &[#(#kept),*],
                 eliminated: &[#(#eliminated),*],
-                linear: &[#(#linear),*],
-                term_equation: &[#(#term_equation),*],
-                n_equations: #n_equations,
+                linear_fill: &[#(#linear_fill),*],
                 reduce: #reduce_ident,
             })
         },

@@ -44,7 +44,7 @@ fn is_linear(terms: &[(Monomial, symbolica::prelude::Atom)]) -> bool {
 
 /// The coefficients of one instance, flat in the order of the system's terms (zero where the
 /// instance has no such monomial).
-fn flat(system: &PolySystem, instance: &Instance) -> Vec<u64> {
+pub fn flat(system: &PolySystem, instance: &Instance) -> Vec<u64> {
     system
         .equations
         .iter()
@@ -93,7 +93,7 @@ fn linear_rows(system: &PolySystem, linear: &[usize], c: &[u64]) -> Vec<Vec<u64>
 /// The affine forms of the eliminated unknowns over Z_p (`form[i][0]` the constant,
 /// `form[i][1 + j]` the coefficient of kept unknown j), or `None` if the linear rows are
 /// singular in the eliminated columns at this instance.
-fn affine_forms(
+pub fn affine_forms(
     f: Field,
     system: &PolySystem,
     r: &Reduction,
