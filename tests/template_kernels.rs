@@ -159,10 +159,11 @@ fn the_fixed_order_and_the_pivoted_elimination_give_the_numeric_solvers_roots() 
     let info = kernels::find_template("cond_i_general_plane_n4").expect("generated");
     let mut rng = Lcg(0x0F1E_D0DE);
     let (mut fixed, mut pivoted) = (0usize, 0usize);
-    let forced = kernels::TemplateInfo {
+    // The kernel with the pivoted elimination for every design, compared as a kernel of its own.
+    let forced: &'static kernels::TemplateInfo = Box::leak(Box::new(kernels::TemplateInfo {
         eval: info.eval_pivoted,
         ..*info
-    };
+    }));
     for _ in 0..2000 {
         if fixed >= 3 {
             break;
@@ -196,7 +197,7 @@ fn the_fixed_order_and_the_pivoted_elimination_give_the_numeric_solvers_roots() 
                 "the fallback is the pivoted elimination"
             );
         }
-        for kernel in [info, &forced] {
+        for kernel in [info, forced] {
             let c = compare(&design, kernel);
             assert!(!c.failed && c.refused.is_none(), "{c:?}");
         }
