@@ -16217,13 +16217,13 @@ pub fn find_template(name: &str) -> Option<&'static TemplateInfo> {
 /// Capacity of a template's equations (condition (i) has six rows).
 const MAX_TEMPLATE_EQUATIONS: usize = 16;
 
-/// Capacity of a template's columns (the widest template is 74 columns).
+/// Capacity of a template's columns (the widest template is 20 columns).
 const MAX_TEMPLATE_COLUMNS: usize = 256;
 
 /// Capacity of a template's coefficients (the largest system has 51).
 const MAX_TEMPLATE_COEFFICIENTS: usize = 128;
 
-/// Capacity of the reducible monomials in the basis, n_reducible × n_basis (at most 36 here).
+/// Capacity of the reducible monomials in the basis, n_reducible × n_basis (at most 20 here).
 const MAX_TEMPLATE_REDUCED: usize = 256;
 
 /// A pivot below this, relative to the largest entry of the template, marks it rank deficient.
@@ -16232,8 +16232,9 @@ const TEMPLATE_PIVOT_TOLERANCE: f64 = 1e-11;
 /// A fixed-order pivot below this fraction of the largest entry of its column sends the design
 /// to the partially pivoted elimination: each step then grows the entries by at most
 /// 1 + 1/ratio, as threshold pivoting in sparse LU codes bounds it. Far looser than their usual
-/// 0.1: the Markowitz order's smallest pivot is below 4e-4 of its column for half the tilted
-/// four-mount designs (below 1e-6 for about 5 %), and the digits a small pivot costs the action
+/// 0.1: on the 70×74 template the tilted four-mount selection had before its linear rows were
+/// solved first, the Markowitz order's smallest pivot was below 4e-4 of its column for half the
+/// designs (below 1e-6 for about 5 %), and the digits a small pivot costs the action
 /// matrix come back in the Newton polish on the equations themselves (the roots of the fixed and
 /// the pivoted path differ by 2e-11 at most on 1000 random designs per kernel;
 /// generated/STABILITY.md measures the result).

@@ -11,7 +11,9 @@
 //! nothing. The kernel acts with a fixed linear form of two unknowns instead (the pair with the
 //! smallest template), which separates the solutions unless both unknowns coincide at two of
 //! them; the multiplication matrices of all unknowns would be safer still but more than double
-//! the template (169×173 against 70×74 for the tilted four-mount selection).
+//! the template (169×173 against 70×74 for the tilted four-mount selection on all six unknowns).
+//! Its three linear rows are now solved first ([`super::linear`]), so ry_m1 is no longer a
+//! template unknown, but a kept unknown may be constant over the solutions of another design.
 
 use super::field::{Field, PRIMES, Rng, pivot_columns};
 use super::ideal::{grevlex, monomials_of_degree};
