@@ -202,7 +202,10 @@ fn the_fixed_order_and_the_pivoted_elimination_give_the_numeric_solvers_roots() 
             assert!(!c.failed && c.refused.is_none(), "{c:?}");
         }
     }
-    assert!(fixed >= 3, "{fixed} designs on the fixed path, {pivoted} pivoted");
+    assert!(
+        fixed >= 3,
+        "{fixed} designs on the fixed path, {pivoted} pivoted"
+    );
 }
 
 /// A template root the numeric reference lacks is a root of the model only when the model says

@@ -252,7 +252,11 @@ fn the_linear_rows_are_solved_first_and_the_reduced_equations_are_the_substitute
     );
     let plan = template::plan(&s.system.equations, &solved).expect("finite selection");
     let r = plan.reduction.as_ref().expect("three linear rows");
-    let names: Vec<&str> = r.eliminated.iter().map(|&i| plan.system.unknowns[i].as_str()).collect();
+    let names: Vec<&str> = r
+        .eliminated
+        .iter()
+        .map(|&i| plan.system.unknowns[i].as_str())
+        .collect();
     assert_eq!(names, ["ry_m1", "ry_m2", "rz_m2"]);
     assert_eq!(r.linear.len(), 3);
     assert_eq!(r.equations.len(), 3);

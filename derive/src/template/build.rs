@@ -220,7 +220,11 @@ const PRUNED_CANDIDATES: usize = 3;
 /// The template of a finite selection: of every pair of unknowns as the actions, the
 /// [`PRUNED_CANDIDATES`] with the smallest unpruned templates are pruned and the smallest result
 /// kept (ties: the first pair); checked on instances over every prime.
-pub fn build(system: &dyn TemplateEquations, basis: &[Monomial], seed: u64) -> Result<Template, String> {
+pub fn build(
+    system: &dyn TemplateEquations,
+    basis: &[Monomial],
+    seed: u64,
+) -> Result<Template, String> {
     let f = Field { p: PRIMES[1] };
     let mut rng = Rng(seed);
     let instance = system.instance(f, &mut rng);

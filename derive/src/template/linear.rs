@@ -50,12 +50,9 @@ pub fn flat(system: &PolySystem, instance: &Instance) -> Vec<u64> {
         .iter()
         .zip(instance)
         .flat_map(|(eq, terms)| {
-            eq.terms.iter().map(move |(m, _)| {
-                terms
-                    .iter()
-                    .find(|(t, _)| t == m)
-                    .map_or(0, |(_, c)| *c)
-            })
+            eq.terms
+                .iter()
+                .map(move |(m, _)| terms.iter().find(|(t, _)| t == m).map_or(0, |(_, c)| *c))
         })
         .collect()
 }
@@ -169,12 +166,7 @@ pub fn reduced_instance(
 
 /// The expansion of one term (coefficient `k`, monomial `m`) in the kept unknowns: each
 /// eliminated factor replaced by its affine form.
-fn expand(
-    k: usize,
-    m: &[u32],
-    kept: &[usize],
-    eliminated: &[usize],
-) -> Vec<(Monomial, Product)> {
+fn expand(k: usize, m: &[u32], kept: &[usize], eliminated: &[usize]) -> Vec<(Monomial, Product)> {
     let nk = kept.len();
     let mut base: Monomial = kept.iter().map(|&i| m[i]).collect();
     let mut out = vec![(
@@ -289,13 +281,7 @@ impl TemplateEquations for Reduced<'_> {
         self.reduction
             .equations
             .iter()
-            .map(|terms| {
-                terms
-                    .iter()
-                    .map(|(m, _)| m.iter().sum())
-                    .max()
-                    .unwrap_or(0)
-            })
+            .map(|terms| terms.iter().map(|(m, _)| m.iter().sum()).max().unwrap_or(0))
             .collect()
     }
 

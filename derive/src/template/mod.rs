@@ -158,9 +158,8 @@ pub fn plan(equations: &[Equation], solved: &[String]) -> Result<TemplatePlan, N
             let eqs = template_equations(&system, reduction.as_ref());
             let order = fixed_order::fixed_order(eqs.as_ref(), &template, SEED, None)
                 .map_err(NoTemplate::Failed)?;
-            let alternative =
-                fixed_order::fixed_order(eqs.as_ref(), &template, SEED, Some(&order))
-                    .map_err(NoTemplate::Failed)?;
+            let alternative = fixed_order::fixed_order(eqs.as_ref(), &template, SEED, Some(&order))
+                .map_err(NoTemplate::Failed)?;
             drop(eqs);
             Ok(TemplatePlan {
                 system,
