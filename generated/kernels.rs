@@ -16089,8 +16089,23 @@ fn affine_forms(
     r: &TemplateReduction,
     c: &[f64; MAX_TEMPLATE_COEFFICIENTS],
 ) -> Option<AffineForms> {
+    // The shipped sizes as constants, so that the loops unroll.
+    match (r.eliminated.len(), r.kept.len()) {
+        (3, 3) => affine_forms_in(r, c, 3, 3),
+        (2, 3) => affine_forms_in(r, c, 2, 3),
+        (e, nk) => affine_forms_in(r, c, e, nk),
+    }
+}
+
+/// [`affine_forms`] for `e` eliminated and `nk` kept unknowns.
+#[inline(always)]
+fn affine_forms_in(
+    r: &TemplateReduction,
+    c: &[f64; MAX_TEMPLATE_COEFFICIENTS],
+    e: usize,
+    nk: usize,
+) -> Option<AffineForms> {
     const N: usize = MAX_TEMPLATE_UNKNOWNS;
-    let (e, nk) = (r.eliminated.len(), r.kept.len());
     // Row i: [A_E | b | A_K] of linear equation i.
     let mut m = [[0.0_f64; 2 * N]; N];
     let mut largest = 0.0_f64;
@@ -16834,7 +16849,15 @@ fn solve_template(t: &TemplateTables, p: &[f64], raw: &[f64], pivoted: bool) -> 
     };
     // Action matrix: (w₀ u_a + w₁ u_b) · basis = A · basis, so the basis vector at a solution is a right
     // eigenvector of A for the action form's value there.
-    let mut a = [0.0_f64; MAX_TEMPLATE_ROOTS * MAX_TEMPLATE_ROOTS];
+    // A small matrix on a small buffer: zeroing the largest costs more than its eigenvalues.
+    let mut small = [0.0_f64; SMALL_EIGEN_MAX * SMALL_EIGEN_MAX];
+    let mut large;
+    let a: &mut [f64] = if n_basis <= SMALL_EIGEN_MAX {
+        &mut small
+    } else {
+        large = [0.0_f64; MAX_TEMPLATE_ROOTS * MAX_TEMPLATE_ROOTS];
+        &mut large
+    };
     for row in 0..n_basis {
         for col in 0..n_basis {
             a[row * n_basis + col] = ACTION_WEIGHTS
@@ -16863,7 +16886,7 @@ fn solve_template(t: &TemplateTables, p: &[f64], raw: &[f64], pivoted: bool) -> 
     let mut found = [[0.0_f64; MAX_TEMPLATE_UNKNOWNS]; MAX_TEMPLATE_ROOTS];
     let mut n_found = 0;
     for &e in &eigenvalues.values[..eigenvalues.n_real] {
-        let Some(v) = null_vector(&a, n_basis, e) else {
+        let Some(v) = null_vector(a, n_basis, e) else {
             out.rejected += 1;
             continue;
         };
