@@ -16001,7 +16001,7 @@ fn dispatch_batch<const NP: usize, const N: usize, K: AffineLanes<NP, N>>(
 pub const MAX_TEMPLATE_UNKNOWNS: usize = 8;
 
 /// Capacity of [`TemplateSolution`]: real roots.
-pub const MAX_TEMPLATE_ROOTS: usize = 16;
+pub const MAX_TEMPLATE_ROOTS: usize = 8;
 
 /// What a template unknown measures, for the non-dimensionalisation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -16088,23 +16088,25 @@ pub type AffineForms = [[f64; MAX_TEMPLATE_UNKNOWNS]; MAX_TEMPLATE_UNKNOWNS];
 fn affine_forms(
     r: &TemplateReduction,
     c: &[f64; MAX_TEMPLATE_COEFFICIENTS],
-) -> Option<AffineForms> {
+    forms: &mut AffineForms,
+) -> bool {
     // The shipped sizes as constants, so that the loops unroll.
     match (r.eliminated.len(), r.kept.len()) {
-        (3, 3) => affine_forms_in(r, c, 3, 3),
-        (2, 3) => affine_forms_in(r, c, 2, 3),
-        (e, nk) => affine_forms_in(r, c, e, nk),
+        (3, 3) => affine_forms_in(r, c, 3, 3, forms),
+        (2, 3) => affine_forms_in(r, c, 2, 3, forms),
+        (e, nk) => affine_forms_in(r, c, e, nk, forms),
     }
 }
 
-/// [`affine_forms`] for `e` eliminated and `nk` kept unknowns.
+/// [`affine_forms`] for `e` eliminated and `nk` kept unknowns, into the first `e` rows of `a`.
 #[inline(always)]
 fn affine_forms_in(
     r: &TemplateReduction,
     c: &[f64; MAX_TEMPLATE_COEFFICIENTS],
     e: usize,
     nk: usize,
-) -> Option<AffineForms> {
+    a: &mut AffineForms,
+) -> bool {
     const N: usize = MAX_TEMPLATE_UNKNOWNS;
     // Row i: [A_E | b | A_K] of linear equation i.
     let mut m = [[0.0_f64; 2 * N]; N];
@@ -16118,7 +16120,7 @@ fn affine_forms_in(
     for k in 0..e {
         let best = (k..e).fold(k, |b, i| if m[i][k].abs() > m[b][k].abs() { i } else { b });
         if !(m[best][k].abs() > TEMPLATE_PIVOT_TOLERANCE * largest) {
-            return None;
+            return false;
         }
         m.swap(k, best);
         let pivot = m[k];
@@ -16132,13 +16134,12 @@ fn affine_forms_in(
         }
     }
     // x_E = −(b + A_K x_K) / diag after the Gauss–Jordan sweep.
-    let mut a = [[0.0_f64; N]; N];
     for (k, form) in a.iter_mut().enumerate().take(e) {
         for (x, v) in form.iter_mut().zip(&m[k][e..width]) {
             *x = -v / m[k][k];
         }
     }
-    Some(a)
+    true
 }
 
 /// A template's elimination in one fixed pivot order: (scaled coefficients, their largest
@@ -16229,17 +16230,18 @@ pub fn find_template(name: &str) -> Option<&'static TemplateInfo> {
     TEMPLATE_KERNELS.iter().find(|k| k.name == name)
 }
 
-/// Capacity of a template's equations (condition (i) has six rows).
-const MAX_TEMPLATE_EQUATIONS: usize = 16;
+/// Capacity of a template's equations (condition (i) has six rows). The capacities are sized
+/// to the shipped kernels with a margin: every array of them is zeroed per design.
+const MAX_TEMPLATE_EQUATIONS: usize = 8;
 
 /// Capacity of a template's columns (the widest template is 20 columns).
 const MAX_TEMPLATE_COLUMNS: usize = 256;
 
 /// Capacity of a template's coefficients (the largest system has 51).
-const MAX_TEMPLATE_COEFFICIENTS: usize = 128;
+const MAX_TEMPLATE_COEFFICIENTS: usize = 64;
 
 /// Capacity of the reducible monomials in the basis, n_reducible × n_basis (at most 20 here).
-const MAX_TEMPLATE_REDUCED: usize = 256;
+const MAX_TEMPLATE_REDUCED: usize = 32;
 
 /// A pivot below this, relative to the largest entry of the template, marks it rank deficient.
 const TEMPLATE_PIVOT_TOLERANCE: f64 = 1e-11;
@@ -16802,11 +16804,10 @@ fn solve_template(t: &TemplateTables, p: &[f64], raw: &[f64], pivoted: bool) -> 
     let ct = match &t.reduction {
         None => c,
         Some(r) => {
-            let Some(a) = affine_forms(r, &c) else {
+            if !affine_forms(r, &c, &mut forms) {
                 out.singular = true;
                 return out;
-            };
-            forms = a;
+            }
             let Some(ct) = (r.reduce)(&c, &forms) else {
                 out.singular = true;
                 return out;
@@ -16883,7 +16884,7 @@ fn solve_template(t: &TemplateTables, p: &[f64], raw: &[f64], pivoted: bool) -> 
         return out;
     };
     out.n_complex = eigenvalues.n_complex;
-    let mut found = [[0.0_f64; MAX_TEMPLATE_UNKNOWNS]; MAX_TEMPLATE_ROOTS];
+    // The roots go straight into the result (non-dimensional until the end).
     let mut n_found = 0;
     for &e in &eigenvalues.values[..eigenvalues.n_real] {
         let Some(v) = null_vector(a, n_basis, e) else {
@@ -16916,25 +16917,27 @@ fn solve_template(t: &TemplateTables, p: &[f64], raw: &[f64], pivoted: bool) -> 
             }
         }
         // No step where the root already solves the equations to rounding (a step there only
-        // moves it by rounding); a second only where the first still moved the root.
-        if !((t.relative_residual)(&c, &u) <= POLISHED_RESIDUAL) && !template_newton(t, &c, &mut u)
-        {
+        // moves it by rounding; its residual check is then this one); a second only where the
+        // first still moved the root.
+        let residual = (t.relative_residual)(&c, &u);
+        let polished = residual <= POLISHED_RESIDUAL;
+        if !polished && !template_newton(t, &c, &mut u) {
             template_newton(t, &c, &mut u);
         }
-        if !((t.relative_residual)(&c, &u) <= ROOT_RESIDUAL_TOLERANCE)
+        if !(polished || (t.relative_residual)(&c, &u) <= ROOT_RESIDUAL_TOLERANCE)
             || !u[..n].iter().all(|x| x.is_finite())
         {
             out.rejected += 1;
             continue;
         }
         let u = &u[..n];
-        let duplicate = found[..n_found].iter().any(|g| {
+        let duplicate = out.values[..n_found].iter().any(|g| {
             g.iter()
                 .zip(u.iter())
                 .all(|(x, y)| (x - y).abs() <= 1e-9 * (1.0 + x.abs()))
         });
         if !duplicate && n_found < MAX_TEMPLATE_ROOTS {
-            found[n_found][..n].copy_from_slice(u);
+            out.values[n_found][..n].copy_from_slice(u);
             n_found += 1;
         }
     }
@@ -16943,11 +16946,11 @@ fn solve_template(t: &TemplateTables, p: &[f64], raw: &[f64], pivoted: bool) -> 
     if out.rejected > 0 && !pivoted {
         return solve_template(t, p, raw, true);
     }
-    let found = &mut found[..n_found];
+    let found = &mut out.values[..n_found];
     found.sort_by(|x, y| x[n - 1].total_cmp(&y[n - 1]));
-    for (r, u) in found.iter().enumerate() {
-        for j in 0..n {
-            out.values[r][j] = u[j] * scales[j];
+    for u in found.iter_mut() {
+        for (x, s) in u[..n].iter_mut().zip(&scales) {
+            *x *= s;
         }
     }
     out.n_roots = n_found;

@@ -24,16 +24,16 @@ const MAX_UNKNOWNS: usize = 8;
 
 /// Equations and template columns the support code has room for: `MAX_TEMPLATE_EQUATIONS`,
 /// `MAX_TEMPLATE_COLUMNS`.
-const MAX_EQUATIONS: usize = 16;
+const MAX_EQUATIONS: usize = 8;
 const MAX_COLUMNS: usize = 256;
 
 /// Solutions (the action matrix's size) the support code has room for: `MAX_TEMPLATE_ROOTS`.
-const MAX_ROOTS: usize = 16;
+const MAX_ROOTS: usize = 8;
 
 /// Coefficients of the equations and entries of the reducible monomials in the basis the
 /// support code has room for: `MAX_TEMPLATE_COEFFICIENTS`, `MAX_TEMPLATE_REDUCED`.
-const MAX_COEFFICIENTS: usize = 128;
-const MAX_REDUCED: usize = 256;
+const MAX_COEFFICIENTS: usize = 64;
+const MAX_REDUCED: usize = 32;
 
 /// A template kernel's tokens and registry entry.
 pub struct TemplateKernel {
