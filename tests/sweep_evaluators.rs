@@ -497,6 +497,40 @@ fn block_rows_equal_design_by_design_rows() {
 /// the scalar kernel's on that design alone. Swept inertias (Example II, reaching unphysical
 /// inertias, which have no inputs) and the frame kernel following swept powertrain mounts
 /// (Example IV).
+/// Every design of `space` evaluated in blocks and one at a time: the same status, λ and solved
+/// values bit for bit. Returns the statuses in design order and whether the evaluator ran blocks.
+fn blocks_against_scalar(
+    k: &KernelEvaluator,
+    space: &DesignSpace,
+    label: &str,
+) -> (Vec<Status>, bool) {
+    let mut statuses = Vec::new();
+    let (mut values, mut from_block, mut scalar) = (Vec::new(), Vec::new(), Vec::new());
+    let blocks = k.evaluate_blocks(space, 0..space.len(), &mut |block| {
+        values.resize(k.swept().len(), 0.0);
+        for d in 0..block.len {
+            let index = block.first + d as u64;
+            let status = block.design(d, &mut values, &mut from_block);
+            let expected = k.evaluate(&values, &mut scalar);
+            assert_eq!(status, expected, "{label}, design {index}: {values:?}");
+            assert_eq!(from_block.len(), scalar.len(), "{label}, design {index}");
+            for (a, b) in from_block.iter().zip(&scalar) {
+                assert_eq!(
+                    a.lambda_rad2_per_s2.to_bits(),
+                    b.lambda_rad2_per_s2.to_bits(),
+                    "{label}, design {index}: λ"
+                );
+                for (x, y) in a.solved.iter().zip(&b.solved) {
+                    assert_eq!(x.to_bits(), y.to_bits(), "{label}, design {index}: γ");
+                }
+            }
+            statuses.push(status);
+        }
+    });
+    assert_eq!(statuses.len() as u64, space.len(), "{label}");
+    (statuses, blocks)
+}
+
 #[test]
 fn full_path_blocks_equal_scalar_evaluations() {
     let cases: [(u8, &[&str], Status); 2] = [
@@ -529,31 +563,8 @@ fn full_path_blocks_equal_scalar_evaluations() {
         let variation = plan.variation(swept).expect("variation");
         let k = KernelEvaluator::new(kernel, &variation).expect("kernel evaluator");
         assert!(!k.is_direct(), "preset {preset}");
-        let mut statuses = Vec::new();
-        let (mut values, mut from_block, mut scalar) = (Vec::new(), Vec::new(), Vec::new());
-        let blocks = k.evaluate_blocks(&space, 0..space.len(), &mut |block| {
-            values.resize(k.swept().len(), 0.0);
-            for d in 0..block.len {
-                let index = block.first + d as u64;
-                let status = block.design(d, &mut values, &mut from_block);
-                let expected = k.evaluate(&values, &mut scalar);
-                assert_eq!(status, expected, "preset {preset}, design {index}");
-                assert_eq!(from_block.len(), scalar.len(), "design {index}");
-                for (a, b) in from_block.iter().zip(&scalar) {
-                    assert_eq!(
-                        a.lambda_rad2_per_s2.to_bits(),
-                        b.lambda_rad2_per_s2.to_bits(),
-                        "preset {preset}, design {index}: λ"
-                    );
-                    for (x, y) in a.solved.iter().zip(&b.solved) {
-                        assert_eq!(x.to_bits(), y.to_bits(), "design {index}: γ");
-                    }
-                }
-                statuses.push(status);
-            }
-        });
+        let (statuses, blocks) = blocks_against_scalar(&k, &space, &format!("preset {preset}"));
         assert!(blocks, "preset {preset}: the full path runs in blocks");
-        assert_eq!(statuses.len() as u64, space.len());
         for status in [Status::Roots, reached] {
             assert!(
                 statuses.contains(&status),
@@ -610,31 +621,8 @@ fn scalar_kernel_blocks_equal_scalar_evaluations() {
         let variation = plan.variation(swept.clone()).expect("variation");
         let k = KernelEvaluator::new(kernel, &variation).expect("kernel evaluator");
         assert_eq!(k.is_direct(), direct);
-        let mut statuses = Vec::new();
-        let (mut values, mut from_block, mut scalar) = (Vec::new(), Vec::new(), Vec::new());
-        let blocks = k.evaluate_blocks(&space, 0..space.len(), &mut |block| {
-            values.resize(k.swept().len(), 0.0);
-            for d in 0..block.len {
-                let index = block.first + d as u64;
-                let status = block.design(d, &mut values, &mut from_block);
-                let expected = k.evaluate(&values, &mut scalar);
-                assert_eq!(status, expected, "design {index}: {values:?}");
-                assert_eq!(from_block.len(), scalar.len(), "design {index}");
-                for (a, b) in from_block.iter().zip(&scalar) {
-                    assert_eq!(
-                        a.lambda_rad2_per_s2.to_bits(),
-                        b.lambda_rad2_per_s2.to_bits(),
-                        "design {index}: λ"
-                    );
-                    for (x, y) in a.solved.iter().zip(&b.solved) {
-                        assert_eq!(x.to_bits(), y.to_bits(), "design {index}: γ");
-                    }
-                }
-                statuses.push(status);
-            }
-        });
+        let (statuses, blocks) = blocks_against_scalar(&k, &space, &format!("{swept:?}"));
         assert!(blocks, "the scalar kernel runs in blocks");
-        assert_eq!(statuses.len() as u64, space.len());
         for status in [Status::Roots, reached] {
             assert!(
                 statuses.contains(&status),
