@@ -407,16 +407,54 @@ impl DesignEvaluator for DesignByDesign<'_> {
     }
 }
 
+/// The rows of `space` recorded a block at a time (feasible γ in [-1, 1]) equal those recorded
+/// design by design, all of them and the `top_k` best by Ω_TRA; returns the block-recorded rows.
+fn block_rows_against_design_by_design(
+    plan: &setup::Plan,
+    k: &KernelEvaluator,
+    variation: &rollaxis::sweep::variation::Variation,
+    swept: &[SweepParameter],
+    space: &DesignSpace,
+    top_k: usize,
+) -> Vec<arrow_array::RecordBatch> {
+    use rollaxis::sweep::design_rows::RowMaker;
+    use rollaxis::sweep::feasibility::{Bounds, Feasibility};
+    use rollaxis::sweep::run::Sweep;
+    use rollaxis::sweep::top::RankBy;
+
+    let feasibility = Feasibility::new(
+        &plan.design,
+        swept,
+        k.solved(),
+        Bounds::gamma(Some((-1.0, 1.0))),
+    )
+    .expect("feasibility");
+    let rows = RowMaker::new(feasibility, k.solved(), variation, false);
+    assert!(rows.takes_blocks());
+    let one_by_one = DesignByDesign(k);
+    let sweep = |evaluator: &dyn DesignEvaluator, top| {
+        Sweep {
+            evaluator,
+            rows: &rows,
+            space,
+            range: 0..space.len(),
+        }
+        .table(top, Vec::new())
+        .expect("table")
+    };
+    let blocks = sweep(k, None);
+    assert_eq!(blocks, sweep(&one_by_one, None), "every row");
+    let top = Some((top_k, RankBy::Omega));
+    assert_eq!(sweep(k, top), sweep(&one_by_one, top), "the --top rows");
+    blocks
+}
+
 /// Rows and `--top` list recorded a block at a time (feasibility on the block's columns, rows
 /// built column by column, top-k keys checked first) equal those recorded design by design, on
 /// designs that reach every kind of row: rootless, out of bounds, inside the body, feasible.
 #[test]
 fn block_rows_equal_design_by_design_rows() {
     use arrow_array::{Array, BooleanArray};
-    use rollaxis::sweep::design_rows::RowMaker;
-    use rollaxis::sweep::feasibility::{Bounds, Feasibility};
-    use rollaxis::sweep::run::Sweep;
-    use rollaxis::sweep::top::RankBy;
 
     let plan = setup::preset(2).expect("Example II");
     let kernel = plan.kernel.expect("kernel");
@@ -441,30 +479,7 @@ fn block_rows_equal_design_by_design_rows() {
     let variation = plan.variation(swept.clone()).expect("variation");
     let k = KernelEvaluator::new(kernel, &variation).expect("kernel evaluator");
     assert!(k.is_direct());
-    let feasibility = Feasibility::new(
-        &plan.design,
-        &swept,
-        k.solved(),
-        Bounds::gamma(Some((-1.0, 1.0))),
-    )
-    .expect("feasibility");
-    let rows = RowMaker::new(feasibility, k.solved(), &variation, false);
-    assert!(rows.takes_blocks());
-    let one_by_one = DesignByDesign(&k);
-    let sweep = |evaluator: &dyn DesignEvaluator, top| {
-        Sweep {
-            evaluator,
-            rows: &rows,
-            space: &space,
-            range: 0..space.len(),
-        }
-        .table(top, Vec::new())
-        .expect("table")
-    };
-    let blocks = sweep(&k, None);
-    assert_eq!(blocks, sweep(&one_by_one, None), "every row");
-    let top = Some((40, RankBy::Omega));
-    assert_eq!(sweep(&k, top), sweep(&one_by_one, top), "the --top rows");
+    let blocks = block_rows_against_design_by_design(&plan, &k, &variation, &swept, &space, 40);
     let flags = |name: &str| {
         let mut counts = [0usize; 3];
         for batch in &blocks {
@@ -582,11 +597,6 @@ fn full_path_blocks_equal_scalar_evaluations() {
 /// a block at a time equal those recorded design by design.
 #[test]
 fn scalar_kernel_blocks_equal_scalar_evaluations() {
-    use rollaxis::sweep::design_rows::RowMaker;
-    use rollaxis::sweep::feasibility::{Bounds, Feasibility};
-    use rollaxis::sweep::run::Sweep;
-    use rollaxis::sweep::top::RankBy;
-
     let plan = setup::preset(3).expect("Example III");
     let kernel = plan.kernel.expect("kernel");
     assert!(
@@ -632,28 +642,6 @@ fn scalar_kernel_blocks_equal_scalar_evaluations() {
         if !direct {
             continue;
         }
-        let feasibility = Feasibility::new(
-            &plan.design,
-            &swept,
-            k.solved(),
-            Bounds::gamma(Some((-1.0, 1.0))),
-        )
-        .expect("feasibility");
-        let rows = RowMaker::new(feasibility, k.solved(), &variation, false);
-        assert!(rows.takes_blocks());
-        let one_by_one = DesignByDesign(&k);
-        let sweep = |evaluator: &dyn DesignEvaluator, top| {
-            Sweep {
-                evaluator,
-                rows: &rows,
-                space: &space,
-                range: 0..space.len(),
-            }
-            .table(top, Vec::new())
-            .expect("table")
-        };
-        assert_eq!(sweep(&k, None), sweep(&one_by_one, None), "every row");
-        let top = Some((25, RankBy::Omega));
-        assert_eq!(sweep(&k, top), sweep(&one_by_one, top), "the --top rows");
+        block_rows_against_design_by_design(&plan, &k, &variation, &swept, &space, 25);
     }
 }
