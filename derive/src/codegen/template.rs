@@ -340,6 +340,19 @@ pub fn kernel(plan: &TemplatePlan, meta: &TemplateMeta) -> Result<TemplateKernel
     })
 }
 
+/// One equation's coefficients `array[range]` divided by their largest magnitude; `None` from
+/// the kernel when that is zero or not finite.
+fn normalised(array: &TokenStream, range: std::ops::Range<usize>) -> TokenStream {
+    let entries: Vec<_> = range.map(index).collect();
+    quote! {
+        let norm = 0.0_f64 #(.max(#array[#entries].abs()))*;
+        if norm == 0.0 || !norm.is_finite() {
+            return None;
+        }
+        #(#array[#entries] /= norm;)*
+    }
+}
+
 /// `c[k] = raw[k]` times its monomial of the scales, then per equation the largest |c| and the
 /// division by it (the order of the operations of a loop over the exponent tables).
 fn scaled_body(system: &crate::template::system::PolySystem) -> TokenStream {
@@ -363,20 +376,7 @@ fn scaled_body(system: &crate::template::system::PolySystem) -> TokenStream {
             });
             k += 1;
         }
-        let terms = (first..k).map(|j| {
-            let j = index(j);
-            quote!(.max(c[#j].abs()))
-        });
-        lines.push(quote! {
-            let norm = 0.0_f64 #(#terms)*;
-            if norm == 0.0 || !norm.is_finite() {
-                return None;
-            }
-        });
-        for j in first..k {
-            let j = index(j);
-            lines.push(quote!(c[#j] /= norm;));
-        }
+        lines.push(normalised(&quote!(c), first..k));
     }
     quote! {
         let mut c = [0.0_f64; MAX_TEMPLATE_COEFFICIENTS];
@@ -417,20 +417,7 @@ fn reduction_tokens(plan: &TemplatePlan, name: &str) -> ReductionTokens {
             lines.push(quote!(r[#ji] = #(#sum)+*;));
             j += 1;
         }
-        let terms = (first..j).map(|i| {
-            let i = index(i);
-            quote!(.max(r[#i].abs()))
-        });
-        lines.push(quote! {
-            let norm = 0.0_f64 #(#terms)*;
-            if norm == 0.0 || !norm.is_finite() {
-                return None;
-            }
-        });
-        for i in first..j {
-            let i = index(i);
-            lines.push(quote!(r[#i] /= norm;));
-        }
+        lines.push(normalised(&quote!(r), first..j));
     }
     let reduce_ident = ident(&format!("{name}_reduce"));
     let kept = r.kept.iter().map(|&i| index(i));
