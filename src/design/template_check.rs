@@ -197,13 +197,40 @@ pub const POLISHED_RESIDUAL: f64 = 1e-13;
 /// The recovery tolerance of issue 9: relative difference in λ and the solved values.
 const RECOVERED: f64 = 1e-8;
 
-fn relative_difference(a: &Solution, b: &Solution) -> f64 {
-    let scale = b.solved.iter().fold(1.0f64, |m, v| m.max(v.abs()));
-    a.solved
-        .iter()
-        .zip(&b.solved)
+/// A real positive root of the reference (the numeric solver), as much of it as the comparison
+/// reads, so that `cargo xtask stability` can keep a run's references for the next run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReferenceRoot {
+    /// λ_TRA in rad²/s².
+    pub lambda: f64,
+    /// The solved values, in the order of the kernel's selection.
+    pub solved: Vec<f64>,
+    /// The reference's residual on the assembled model relative to its terms.
+    pub max_residual: f64,
+}
+
+/// The reference of [`compare_with`]: the numeric solver's real positive roots (total-degree
+/// homotopy); its "no real positive root" is an empty set.
+pub fn reference_roots(design: &GammaDesign, info: &TemplateInfo) -> Vec<ReferenceRoot> {
+    numeric::solve(design, &kernel::template_selection_of(info))
+        .unwrap_or_default()
+        .into_iter()
+        .map(|s| ReferenceRoot {
+            lambda: s.lambda,
+            solved: s.solved,
+            max_residual: s.max_residual,
+        })
+        .collect()
+}
+
+/// Relative difference of root a to root b, each as (solved values, λ): λ relative to b's, the
+/// solved values relative to the largest of b's and 1.
+fn relative_difference((a, a_lambda): (&[f64], f64), (b, b_lambda): (&[f64], f64)) -> f64 {
+    let scale = b.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+    a.iter()
+        .zip(b)
         .map(|(x, y)| (x - y).abs() / scale)
-        .fold((a.lambda - b.lambda).abs() / b.lambda.abs(), f64::max)
+        .fold((a_lambda - b_lambda).abs() / b_lambda.abs(), f64::max)
 }
 
 /// The condition's residual vector on the assembled model and the size of its terms.
@@ -224,7 +251,7 @@ fn condition(problem: Problem, a: &crate::assembly::Assembled, lambda: f64) -> (
 /// values to the largest of them and 1, residuals relative to the terms): a residual ρ leaves
 /// the root uncertain by about ‖J⁻¹‖ ρ. Central differences, exact for the quadratic residuals
 /// up to rounding, of second order for the cubic k''·r·r terms.
-fn relative_condition(design: &GammaDesign, info: &TemplateInfo, s: &Solution) -> f64 {
+fn relative_condition(design: &GammaDesign, info: &TemplateInfo, s: &ReferenceRoot) -> f64 {
     let solved = kernel::template_selection_of(info).solved;
     let x_scale = s.solved.iter().fold(1.0f64, |m, v| m.max(v.abs()));
     let residual = |values: &[f64], lambda: f64| {
@@ -285,9 +312,15 @@ fn relative_condition(design: &GammaDesign, info: &TemplateInfo, s: &Solution) -
 /// (at least one rounding unit each) allow: no solver in double precision determines such a
 /// root better, the reference included.
 pub fn compare(design: &GammaDesign, info: &'static TemplateInfo) -> Comparison {
-    // The numeric solver's "no real positive root" is an empty reference set.
-    let reference =
-        numeric::solve(design, &kernel::template_selection_of(info)).unwrap_or_default();
+    compare_with(design, info, &reference_roots(design, info))
+}
+
+/// [`compare`] against a reference computed before ([`reference_roots`] of the same design).
+pub fn compare_with(
+    design: &GammaDesign,
+    info: &'static TemplateInfo,
+    reference: &[ReferenceRoot],
+) -> Comparison {
     let (template, refused) = match kernel::template_roots(design, info) {
         Ok(r) => (r.solutions, None),
         Err(
@@ -297,10 +330,15 @@ pub fn compare(design: &GammaDesign, info: &'static TemplateInfo) -> Comparison 
         ) => (Vec::new(), None),
         Err(e) => (Vec::new(), Some(e)),
     };
-    let nearest = |s: &Solution, among: &[Solution]| {
+    let nearest = |s: &ReferenceRoot, among: &[Solution]| {
         among
             .iter()
-            .map(|t| (relative_difference(t, s), t.max_residual))
+            .map(|t| {
+                (
+                    relative_difference((&t.solved, t.lambda), (&s.solved, s.lambda)),
+                    t.max_residual,
+                )
+            })
             .fold((f64::INFINITY, 0.0), |a, b| if b.0 < a.0 { b } else { a })
     };
     let floor = |rho: f64| rho.max(f64::EPSILON);
@@ -328,10 +366,9 @@ pub fn compare(design: &GammaDesign, info: &'static TemplateInfo) -> Comparison 
     let mut spurious = false;
     let mut reference_missed = 0;
     for t in &template {
-        let matched = reference
-            .iter()
-            .zip(&tolerance)
-            .any(|(r, tol)| relative_difference(t, r) <= *tol);
+        let matched = reference.iter().zip(&tolerance).any(|(r, tol)| {
+            relative_difference((&t.solved, t.lambda), (&r.solved, r.lambda)) <= *tol
+        });
         if matched {
             continue;
         }
@@ -364,7 +401,8 @@ pub fn compare(design: &GammaDesign, info: &'static TemplateInfo) -> Comparison 
 /// ‖J⁻¹‖ ρ on its location from its residual ρ cannot do.
 pub fn confirmed_by_model(design: &GammaDesign, info: &TemplateInfo, t: &Solution) -> bool {
     numeric::polish(design, &kernel::template_selection_of(info), &t.solved).is_some_and(|p| {
-        p.max_residual <= POLISHED_RESIDUAL && relative_difference(&p, t) <= POLISH_AGREEMENT
+        p.max_residual <= POLISHED_RESIDUAL
+            && relative_difference((&p.solved, p.lambda), (&t.solved, t.lambda)) <= POLISH_AGREEMENT
     })
 }
 

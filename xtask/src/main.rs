@@ -2,10 +2,12 @@
 //! report). `cargo xtask gen --check`: regenerate in memory and fail if `generated/` is stale.
 //! `cargo xtask test`: every test (cargo tests single-threaded, then the Python package; see `test`).
 //! `cargo xtask slurm-test`: a sharded sweep on a one-node Slurm cluster (see `slurm_test`).
-//! `cargo xtask stability [designs] [--kernel NAME]…`: the template kernels against the numeric
-//! solver on random designs (default 10⁵ per kernel), written to `generated/STABILITY.md`
-//! (release build of the runtime only; no Symbolica); with `--kernel`, only those kernels, the
-//! other rows kept from the report.
+//! `cargo xtask stability [designs] [--kernel NAME]… [--fresh-reference]`: the template kernels
+//! against the numeric solver on random designs (default 10⁵ per kernel), written to
+//! `generated/STABILITY.md` (release build of the runtime only; no Symbolica); with `--kernel`,
+//! only those kernels, the other rows kept from the report. The numeric solver's roots are kept
+//! in `target/stability-reference/` for the next run (checked on a probe of designs before use);
+//! `--fresh-reference` recomputes them.
 
 mod slurm_test;
 mod test;
@@ -74,10 +76,13 @@ fn run(check: bool) -> Result<bool, String> {
     Ok(true)
 }
 
-/// Runs the runtime's `template_stability` example in release mode; `rest` (`--kernel NAME`…)
-/// goes to it as given, and it checks the names.
+/// Runs the runtime's `template_stability` example in release mode; `rest` (`--kernel NAME`…,
+/// `--fresh-reference`) goes to it as given, and it checks the names.
 fn stability(designs: &str, rest: &[String]) -> ExitCode {
     let root = workspace_root();
+    let cache = std::env::var_os("CARGO_TARGET_DIR")
+        .map_or_else(|| root.join("target"), PathBuf::from)
+        .join("stability-reference");
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".to_string());
     let status = std::process::Command::new(cargo)
         .current_dir(&root)
@@ -93,6 +98,8 @@ fn stability(designs: &str, rest: &[String]) -> ExitCode {
             designs,
             "generated/STABILITY.md",
         ])
+        .arg("--reference-cache")
+        .arg(&cache)
         .args(rest)
         .status();
     match status {
@@ -130,7 +137,7 @@ fn main() -> ExitCode {
         _ => {
             eprintln!(
                 "usage: cargo xtask gen [--check] | cargo xtask test | \
-                 cargo xtask stability [designs per kernel] [--kernel NAME]… | \
+                 cargo xtask stability [designs per kernel] [--kernel NAME]… [--fresh-reference] | \
                  cargo xtask slurm-test"
             );
             return ExitCode::from(2);

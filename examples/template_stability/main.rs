@@ -2,18 +2,28 @@
 //! solver on random designs of its structure, plus near-degenerate ones, and writes
 //! `generated/STABILITY.md` (through a temporary file, so it is never half-written).
 //!
-//! Usage: `template_stability <designs per kernel> <output path> [--kernel NAME]…`. With
-//! `--kernel`, only the named kernels are run; every other kernel keeps its row of the report
-//! already at the output path (and is run when it has none), so that a long run can be done
-//! kernel by kernel.
+//! Usage: `template_stability <designs per kernel> <output path> [--kernel NAME]…
+//! [--reference-cache DIR] [--fresh-reference]`. With `--kernel`, only the named kernels are
+//! run; every other kernel keeps its row of the report already at the output path (and is run
+//! when it has none), so that a long run can be done kernel by kernel. With `--reference-cache`,
+//! the numeric solver's roots are kept in DIR and reused (see `reference_cache`);
+//! `--fresh-reference` recomputes them all (and refreshes the cache).
+
+mod reference_cache;
 
 use std::fmt::Write as _;
+use std::path::Path;
 use std::time::Instant;
 
 use rayon::prelude::*;
 
-use rollaxis::design::template_check::{Degeneracy, Lcg, PHYSICAL_GAMMA, compare, random_design};
+use rollaxis::design::parameters::GammaDesign;
+use rollaxis::design::template_check::{
+    Degeneracy, Lcg, PHYSICAL_GAMMA, compare_with, random_design,
+};
 use rollaxis::kernels::{TEMPLATE_KERNELS, TemplateInfo};
+
+use reference_cache::ReferenceCache;
 
 /// Targets of issue 9: median and 99th percentile of log10 relative error, failure rate.
 const MEDIAN_TARGET: f64 = -12.0;
@@ -30,16 +40,29 @@ struct Tally {
     beyond_physical: usize,
 }
 
-/// The designs are drawn in sequence (the same for a seed whatever the thread count), then
-/// compared on every core.
-fn run(info: &'static TemplateInfo, designs: usize, degeneracy: Degeneracy, seed: u64) -> Tally {
+/// The designs are drawn in sequence (the same for a seed whatever the thread count).
+fn draw(
+    info: &'static TemplateInfo,
+    designs: usize,
+    degeneracy: Degeneracy,
+    seed: u64,
+) -> Vec<GammaDesign> {
     let mut rng = Lcg(seed);
-    let drawn: Vec<_> = (0..designs)
+    (0..designs)
         .map(|_| random_design(info, &mut rng, degeneracy))
+        .collect()
+}
+
+/// The designs compared on every core, their references from `cache` where it has them.
+fn run(info: &'static TemplateInfo, drawn: &[GammaDesign], cache: &mut ReferenceCache) -> Tally {
+    let references = cache.references(drawn, info);
+    let comparisons: Vec<_> = drawn
+        .par_iter()
+        .zip(&references)
+        .map(|(d, r)| compare_with(d, info, r))
         .collect();
-    let comparisons: Vec<_> = drawn.par_iter().map(|d| compare(d, info)).collect();
     let mut t = Tally {
-        designs,
+        designs: drawn.len(),
         errors: Vec::new(),
         failures: 0,
         refused: 0,
@@ -71,9 +94,19 @@ fn fmt(v: Option<f64>) -> String {
     v.map_or_else(|| "—".to_string(), |x| format!("{x:.1}"))
 }
 
-/// The command line: designs per kernel, output path, the kernels to run (all when empty).
-fn parse(args: &[String]) -> Result<(usize, &str, Vec<&str>), String> {
-    let usage = "usage: template_stability <designs per kernel> <output path> [--kernel NAME]…";
+/// The command line.
+struct Args<'a> {
+    designs: usize,
+    path: &'a str,
+    /// The kernels to run (all when empty).
+    kernels: Vec<&'a str>,
+    reference_cache: Option<&'a Path>,
+    fresh_reference: bool,
+}
+
+fn parse(args: &[String]) -> Result<Args<'_>, String> {
+    let usage = "usage: template_stability <designs per kernel> <output path> [--kernel NAME]… \
+                 [--reference-cache DIR] [--fresh-reference]";
     let (Some(designs), Some(path)) = (
         args.first()
             .and_then(|a| a.parse::<usize>().ok())
@@ -82,9 +115,26 @@ fn parse(args: &[String]) -> Result<(usize, &str, Vec<&str>), String> {
     ) else {
         return Err(usage.to_string());
     };
-    let mut kernels = Vec::new();
+    let mut parsed = Args {
+        designs,
+        path,
+        kernels: Vec::new(),
+        reference_cache: None,
+        fresh_reference: false,
+    };
     let mut rest = args[2..].iter();
     while let Some(flag) = rest.next() {
+        if flag == "--fresh-reference" {
+            parsed.fresh_reference = true;
+            continue;
+        }
+        if flag == "--reference-cache" {
+            let dir = rest
+                .next()
+                .ok_or_else(|| format!("--reference-cache needs a directory; {usage}"))?;
+            parsed.reference_cache = Some(Path::new(dir));
+            continue;
+        }
         let (true, Some(name)) = (flag == "--kernel", rest.next()) else {
             return Err(format!("unexpected argument `{flag}`; {usage}"));
         };
@@ -95,9 +145,9 @@ fn parse(args: &[String]) -> Result<(usize, &str, Vec<&str>), String> {
                 names.join(", ")
             ));
         }
-        kernels.push(name.as_str());
+        parsed.kernels.push(name.as_str());
     }
-    Ok((designs, path, kernels))
+    Ok(parsed)
 }
 
 /// The rows of a report, by kernel name (the first cell, in backticks).
@@ -113,7 +163,13 @@ fn report_rows(report: &str) -> Vec<(&str, &str)> {
 
 fn main() -> std::process::ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let (designs, path, selected) = match parse(&args) {
+    let Args {
+        designs,
+        path,
+        kernels: selected,
+        reference_cache,
+        fresh_reference,
+    } = match parse(&args) {
         Ok(parsed) => parsed,
         Err(e) => {
             eprintln!("{e}");
@@ -167,9 +223,23 @@ fn main() -> std::process::ExitCode {
             continue;
         }
         let start = Instant::now();
-        let generic = run(info, designs, Degeneracy::Generic, 0x5EED);
-        let coincident = run(info, designs / 100, Degeneracy::CoincidentMounts, 0xC0C0);
-        let soft = run(info, designs / 100, Degeneracy::SoftMount, 0x50F7);
+        let generic_designs = draw(info, designs, Degeneracy::Generic, 0x5EED);
+        let mut cache = ReferenceCache::open(reference_cache, info, !fresh_reference);
+        cache.probe(&generic_designs, info);
+        let generic = run(info, &generic_designs, &mut cache);
+        let coincident = run(
+            info,
+            &draw(info, designs / 100, Degeneracy::CoincidentMounts, 0xC0C0),
+            &mut cache,
+        );
+        let soft = run(
+            info,
+            &draw(info, designs / 100, Degeneracy::SoftMount, 0x50F7),
+            &mut cache,
+        );
+        if let Err(e) = cache.save() {
+            eprintln!("{}: reference cache not written: {e}", info.name);
+        }
         let (median, p99) = (
             quantile(&generic.errors, 0.5),
             quantile(&generic.errors, 0.99),
