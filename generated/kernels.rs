@@ -5200,7 +5200,6 @@ fn cond_i_general_plane_n4_equation_jacobian(
 /// basis into `tr`, and the smallest pivot ratio (`Err` when a pivot is too small).
 fn cond_i_general_plane_n4_eliminate(
     c: &[f64; MAX_TEMPLATE_COEFFICIENTS],
-    scale: f64,
     tr: &mut [f64; MAX_TEMPLATE_REDUCED],
 ) -> Result<f64, f64> {
     let mut smallest = 1.0_f64;
@@ -5278,7 +5277,7 @@ fn cond_i_general_plane_n4_eliminate(
     if !fixed_pivot(
         m[9],
         0.0_f64.max(m[35].abs()).max(m[63].abs()),
-        scale,
+        0.0_f64.max((c[4]).abs()).max((c[16]).abs()).max((c[25]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -5300,7 +5299,13 @@ fn cond_i_general_plane_n4_eliminate(
     if !fixed_pivot(
         m[36],
         0.0_f64.max(m[16].abs()).max(m[42].abs()).max(m[64].abs()).max(m[70].abs()),
-        scale,
+        0.0_f64
+            .max((c[3]).abs())
+            .max((c[4]).abs())
+            .max((c[15]).abs())
+            .max((c[16]).abs())
+            .max((c[24]).abs())
+            .max((c[25]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -5332,7 +5337,13 @@ fn cond_i_general_plane_n4_eliminate(
     if !fixed_pivot(
         m[65],
         0.0_f64.max(m[17].abs()).max(m[43].abs()).max(m[71].abs()),
-        scale,
+        0.0_f64
+            .max((c[2]).abs())
+            .max((c[3]).abs())
+            .max((c[13]).abs())
+            .max((c[15]).abs())
+            .max((c[24]).abs())
+            .max((c[27]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -5355,7 +5366,7 @@ fn cond_i_general_plane_n4_eliminate(
     if !fixed_pivot(
         m[18],
         0.0_f64.max(m[44].abs()).max(m[72].abs()),
-        scale,
+        0.0_f64.max((c[2]).abs()).max((c[13]).abs()).max((c[27]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -5379,7 +5390,13 @@ fn cond_i_general_plane_n4_eliminate(
     if !fixed_pivot(
         m[0],
         0.0_f64.max(m[26].abs()).max(m[45].abs()).max(m[54].abs()).max(m[73].abs()),
-        scale,
+        0.0_f64
+            .max((c[4]).abs())
+            .max((c[5]).abs())
+            .max((c[14]).abs())
+            .max((c[16]).abs())
+            .max((c[23]).abs())
+            .max((c[25]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -5415,7 +5432,16 @@ fn cond_i_general_plane_n4_eliminate(
     if !fixed_pivot(
         m[27],
         0.0_f64.max(m[46].abs()).max(m[55].abs()).max(m[74].abs()),
-        scale,
+        0.0_f64
+            .max((c[3]).abs())
+            .max((c[5]).abs())
+            .max((c[6]).abs())
+            .max((c[12]).abs())
+            .max((c[14]).abs())
+            .max((c[15]).abs())
+            .max((c[22]).abs())
+            .max((c[23]).abs())
+            .max((c[24]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -5441,7 +5467,13 @@ fn cond_i_general_plane_n4_eliminate(
     if !fixed_pivot(
         m[56],
         0.0_f64.max(m[47].abs()).max(m[75].abs()),
-        scale,
+        0.0_f64
+            .max((c[2]).abs())
+            .max((c[6]).abs())
+            .max((c[12]).abs())
+            .max((c[13]).abs())
+            .max((c[22]).abs())
+            .max((c[27]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -5456,7 +5488,18 @@ fn cond_i_general_plane_n4_eliminate(
     m[79] = m[79] - f * m[60];
     m[80] = m[80] - f * m[61];
     m[81] = m[81] - f * m[62];
-    if !fixed_pivot(m[48], 0.0_f64.max(m[76].abs()), scale, &mut smallest) {
+    if !fixed_pivot(
+        m[48],
+        0.0_f64.max(m[76].abs()),
+        0.0_f64
+            .max((c[1]).abs())
+            .max((c[7]).abs())
+            .max((c[11]).abs())
+            .max((c[17]).abs())
+            .max((c[21]).abs())
+            .max((c[26]).abs()),
+        &mut smallest,
+    ) {
         return Err(smallest);
     }
     f = m[76] / m[48];
@@ -5465,7 +5508,18 @@ fn cond_i_general_plane_n4_eliminate(
     m[79] = m[79] - f * m[51];
     m[80] = m[80] - f * m[52];
     m[81] = m[81] - f * m[53];
-    if !fixed_pivot(m[77], 0.0_f64, scale, &mut smallest) {
+    if !fixed_pivot(
+        m[77],
+        0.0_f64,
+        0.0_f64
+            .max((c[1]).abs())
+            .max((c[8]).abs())
+            .max((c[11]).abs())
+            .max((c[18]).abs())
+            .max((c[21]).abs())
+            .max((c[28]).abs()),
+        &mut smallest,
+    ) {
         return Err(smallest);
     }
     tr[16] = -(m[78]) / m[77];
@@ -5495,7 +5549,6 @@ fn cond_i_general_plane_n4_eliminate(
 /// The same in the alternative order, for a design whose pivot in the first is too small.
 fn cond_i_general_plane_n4_eliminate_alternative(
     c: &[f64; MAX_TEMPLATE_COEFFICIENTS],
-    scale: f64,
     tr: &mut [f64; MAX_TEMPLATE_REDUCED],
 ) -> Result<f64, f64> {
     let mut smallest = 1.0_f64;
@@ -5573,7 +5626,7 @@ fn cond_i_general_plane_n4_eliminate_alternative(
     if !fixed_pivot(
         m[35],
         0.0_f64.max(m[9].abs()).max(m[61].abs()),
-        scale,
+        0.0_f64.max((c[4]).abs()).max((c[16]).abs()).max((c[25]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -5595,7 +5648,13 @@ fn cond_i_general_plane_n4_eliminate_alternative(
     if !fixed_pivot(
         m[10],
         0.0_f64.max(m[16].abs()).max(m[42].abs()).max(m[62].abs()).max(m[74].abs()),
-        scale,
+        0.0_f64
+            .max((c[3]).abs())
+            .max((c[4]).abs())
+            .max((c[15]).abs())
+            .max((c[16]).abs())
+            .max((c[24]).abs())
+            .max((c[25]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -5627,7 +5686,13 @@ fn cond_i_general_plane_n4_eliminate_alternative(
     if !fixed_pivot(
         m[17],
         0.0_f64.max(m[43].abs()).max(m[63].abs()).max(m[75].abs()),
-        scale,
+        0.0_f64
+            .max((c[2]).abs())
+            .max((c[3]).abs())
+            .max((c[13]).abs())
+            .max((c[15]).abs())
+            .max((c[24]).abs())
+            .max((c[27]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -5662,7 +5727,7 @@ fn cond_i_general_plane_n4_eliminate_alternative(
     if !fixed_pivot(
         m[44],
         0.0_f64.max(m[64].abs()).max(m[76].abs()),
-        scale,
+        0.0_f64.max((c[2]).abs()).max((c[13]).abs()).max((c[27]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -5686,7 +5751,13 @@ fn cond_i_general_plane_n4_eliminate_alternative(
     if !fixed_pivot(
         m[26],
         0.0_f64.max(m[0].abs()).max(m[52].abs()).max(m[65].abs()).max(m[77].abs()),
-        scale,
+        0.0_f64
+            .max((c[4]).abs())
+            .max((c[5]).abs())
+            .max((c[14]).abs())
+            .max((c[16]).abs())
+            .max((c[23]).abs())
+            .max((c[25]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -5722,7 +5793,16 @@ fn cond_i_general_plane_n4_eliminate_alternative(
     if !fixed_pivot(
         m[1],
         0.0_f64.max(m[53].abs()).max(m[66].abs()).max(m[78].abs()),
-        scale,
+        0.0_f64
+            .max((c[3]).abs())
+            .max((c[5]).abs())
+            .max((c[6]).abs())
+            .max((c[12]).abs())
+            .max((c[14]).abs())
+            .max((c[15]).abs())
+            .max((c[22]).abs())
+            .max((c[23]).abs())
+            .max((c[24]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -5748,7 +5828,13 @@ fn cond_i_general_plane_n4_eliminate_alternative(
     if !fixed_pivot(
         m[67],
         0.0_f64.max(m[54].abs()).max(m[79].abs()),
-        scale,
+        0.0_f64
+            .max((c[2]).abs())
+            .max((c[6]).abs())
+            .max((c[12]).abs())
+            .max((c[13]).abs())
+            .max((c[22]).abs())
+            .max((c[27]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -5767,7 +5853,18 @@ fn cond_i_general_plane_n4_eliminate_alternative(
     m[83] = m[83] - f * m[71];
     m[84] = m[84] - f * m[72];
     m[85] = m[85] - f * m[73];
-    if !fixed_pivot(m[55], 0.0_f64.max(m[80].abs()), scale, &mut smallest) {
+    if !fixed_pivot(
+        m[55],
+        0.0_f64.max(m[80].abs()),
+        0.0_f64
+            .max((c[1]).abs())
+            .max((c[7]).abs())
+            .max((c[11]).abs())
+            .max((c[17]).abs())
+            .max((c[21]).abs())
+            .max((c[26]).abs()),
+        &mut smallest,
+    ) {
         return Err(smallest);
     }
     f = m[80] / m[55];
@@ -5776,7 +5873,18 @@ fn cond_i_general_plane_n4_eliminate_alternative(
     m[83] = m[83] - f * m[58];
     m[84] = m[84] - f * m[59];
     m[85] = m[85] - f * m[60];
-    if !fixed_pivot(m[81], 0.0_f64, scale, &mut smallest) {
+    if !fixed_pivot(
+        m[81],
+        0.0_f64,
+        0.0_f64
+            .max((c[1]).abs())
+            .max((c[8]).abs())
+            .max((c[11]).abs())
+            .max((c[18]).abs())
+            .max((c[21]).abs())
+            .max((c[28]).abs()),
+        &mut smallest,
+    ) {
         return Err(smallest);
     }
     tr[16] = -(m[82]) / m[81];
@@ -6377,10 +6485,6 @@ static COND_I_GENERAL_PLANE_N4_TABLES: TemplateTables = TemplateTables {
         (8, 1, 25),
         (8, 3, 27),
     ],
-    filled: &[
-        0, 1, 2, 3, 4, 5, 6, 7, 8, 10, 11, 12, 13, 14, 15, 16, 17, 18, 20, 21, 22, 23,
-        24, 25, 26, 27, 28,
-    ],
     eliminate: [
         cond_i_general_plane_n4_eliminate,
         cond_i_general_plane_n4_eliminate_alternative,
@@ -6535,7 +6639,6 @@ fn cond_i_general_plane_n3_equation_jacobian(
 /// basis into `tr`, and the smallest pivot ratio (`Err` when a pivot is too small).
 fn cond_i_general_plane_n3_eliminate(
     c: &[f64; MAX_TEMPLATE_COEFFICIENTS],
-    scale: f64,
     tr: &mut [f64; MAX_TEMPLATE_REDUCED],
 ) -> Result<f64, f64> {
     let mut smallest = 1.0_f64;
@@ -6613,7 +6716,7 @@ fn cond_i_general_plane_n3_eliminate(
     if !fixed_pivot(
         m[9],
         0.0_f64.max(m[35].abs()).max(m[63].abs()),
-        scale,
+        0.0_f64.max((c[4]).abs()).max((c[16]).abs()).max((c[25]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -6635,7 +6738,13 @@ fn cond_i_general_plane_n3_eliminate(
     if !fixed_pivot(
         m[36],
         0.0_f64.max(m[16].abs()).max(m[42].abs()).max(m[64].abs()).max(m[70].abs()),
-        scale,
+        0.0_f64
+            .max((c[3]).abs())
+            .max((c[4]).abs())
+            .max((c[15]).abs())
+            .max((c[16]).abs())
+            .max((c[24]).abs())
+            .max((c[25]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -6667,7 +6776,13 @@ fn cond_i_general_plane_n3_eliminate(
     if !fixed_pivot(
         m[65],
         0.0_f64.max(m[17].abs()).max(m[43].abs()).max(m[71].abs()),
-        scale,
+        0.0_f64
+            .max((c[2]).abs())
+            .max((c[3]).abs())
+            .max((c[13]).abs())
+            .max((c[15]).abs())
+            .max((c[24]).abs())
+            .max((c[27]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -6690,7 +6805,7 @@ fn cond_i_general_plane_n3_eliminate(
     if !fixed_pivot(
         m[18],
         0.0_f64.max(m[44].abs()).max(m[72].abs()),
-        scale,
+        0.0_f64.max((c[2]).abs()).max((c[13]).abs()).max((c[27]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -6714,7 +6829,13 @@ fn cond_i_general_plane_n3_eliminate(
     if !fixed_pivot(
         m[0],
         0.0_f64.max(m[26].abs()).max(m[45].abs()).max(m[54].abs()).max(m[73].abs()),
-        scale,
+        0.0_f64
+            .max((c[4]).abs())
+            .max((c[5]).abs())
+            .max((c[14]).abs())
+            .max((c[16]).abs())
+            .max((c[23]).abs())
+            .max((c[25]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -6750,7 +6871,16 @@ fn cond_i_general_plane_n3_eliminate(
     if !fixed_pivot(
         m[27],
         0.0_f64.max(m[46].abs()).max(m[55].abs()).max(m[74].abs()),
-        scale,
+        0.0_f64
+            .max((c[3]).abs())
+            .max((c[5]).abs())
+            .max((c[6]).abs())
+            .max((c[12]).abs())
+            .max((c[14]).abs())
+            .max((c[15]).abs())
+            .max((c[22]).abs())
+            .max((c[23]).abs())
+            .max((c[24]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -6776,7 +6906,13 @@ fn cond_i_general_plane_n3_eliminate(
     if !fixed_pivot(
         m[56],
         0.0_f64.max(m[47].abs()).max(m[75].abs()),
-        scale,
+        0.0_f64
+            .max((c[2]).abs())
+            .max((c[6]).abs())
+            .max((c[12]).abs())
+            .max((c[13]).abs())
+            .max((c[22]).abs())
+            .max((c[27]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -6791,7 +6927,18 @@ fn cond_i_general_plane_n3_eliminate(
     m[79] = m[79] - f * m[60];
     m[80] = m[80] - f * m[61];
     m[81] = m[81] - f * m[62];
-    if !fixed_pivot(m[48], 0.0_f64.max(m[76].abs()), scale, &mut smallest) {
+    if !fixed_pivot(
+        m[48],
+        0.0_f64.max(m[76].abs()),
+        0.0_f64
+            .max((c[1]).abs())
+            .max((c[7]).abs())
+            .max((c[11]).abs())
+            .max((c[17]).abs())
+            .max((c[21]).abs())
+            .max((c[26]).abs()),
+        &mut smallest,
+    ) {
         return Err(smallest);
     }
     f = m[76] / m[48];
@@ -6800,7 +6947,18 @@ fn cond_i_general_plane_n3_eliminate(
     m[79] = m[79] - f * m[51];
     m[80] = m[80] - f * m[52];
     m[81] = m[81] - f * m[53];
-    if !fixed_pivot(m[77], 0.0_f64, scale, &mut smallest) {
+    if !fixed_pivot(
+        m[77],
+        0.0_f64,
+        0.0_f64
+            .max((c[1]).abs())
+            .max((c[8]).abs())
+            .max((c[11]).abs())
+            .max((c[18]).abs())
+            .max((c[21]).abs())
+            .max((c[28]).abs()),
+        &mut smallest,
+    ) {
         return Err(smallest);
     }
     tr[16] = -(m[78]) / m[77];
@@ -6830,7 +6988,6 @@ fn cond_i_general_plane_n3_eliminate(
 /// The same in the alternative order, for a design whose pivot in the first is too small.
 fn cond_i_general_plane_n3_eliminate_alternative(
     c: &[f64; MAX_TEMPLATE_COEFFICIENTS],
-    scale: f64,
     tr: &mut [f64; MAX_TEMPLATE_REDUCED],
 ) -> Result<f64, f64> {
     let mut smallest = 1.0_f64;
@@ -6908,7 +7065,7 @@ fn cond_i_general_plane_n3_eliminate_alternative(
     if !fixed_pivot(
         m[35],
         0.0_f64.max(m[9].abs()).max(m[61].abs()),
-        scale,
+        0.0_f64.max((c[4]).abs()).max((c[16]).abs()).max((c[25]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -6930,7 +7087,13 @@ fn cond_i_general_plane_n3_eliminate_alternative(
     if !fixed_pivot(
         m[10],
         0.0_f64.max(m[16].abs()).max(m[42].abs()).max(m[62].abs()).max(m[74].abs()),
-        scale,
+        0.0_f64
+            .max((c[3]).abs())
+            .max((c[4]).abs())
+            .max((c[15]).abs())
+            .max((c[16]).abs())
+            .max((c[24]).abs())
+            .max((c[25]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -6962,7 +7125,13 @@ fn cond_i_general_plane_n3_eliminate_alternative(
     if !fixed_pivot(
         m[17],
         0.0_f64.max(m[43].abs()).max(m[63].abs()).max(m[75].abs()),
-        scale,
+        0.0_f64
+            .max((c[2]).abs())
+            .max((c[3]).abs())
+            .max((c[13]).abs())
+            .max((c[15]).abs())
+            .max((c[24]).abs())
+            .max((c[27]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -6997,7 +7166,7 @@ fn cond_i_general_plane_n3_eliminate_alternative(
     if !fixed_pivot(
         m[44],
         0.0_f64.max(m[64].abs()).max(m[76].abs()),
-        scale,
+        0.0_f64.max((c[2]).abs()).max((c[13]).abs()).max((c[27]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -7021,7 +7190,13 @@ fn cond_i_general_plane_n3_eliminate_alternative(
     if !fixed_pivot(
         m[26],
         0.0_f64.max(m[0].abs()).max(m[52].abs()).max(m[65].abs()).max(m[77].abs()),
-        scale,
+        0.0_f64
+            .max((c[4]).abs())
+            .max((c[5]).abs())
+            .max((c[14]).abs())
+            .max((c[16]).abs())
+            .max((c[23]).abs())
+            .max((c[25]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -7057,7 +7232,16 @@ fn cond_i_general_plane_n3_eliminate_alternative(
     if !fixed_pivot(
         m[1],
         0.0_f64.max(m[53].abs()).max(m[66].abs()).max(m[78].abs()),
-        scale,
+        0.0_f64
+            .max((c[3]).abs())
+            .max((c[5]).abs())
+            .max((c[6]).abs())
+            .max((c[12]).abs())
+            .max((c[14]).abs())
+            .max((c[15]).abs())
+            .max((c[22]).abs())
+            .max((c[23]).abs())
+            .max((c[24]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -7083,7 +7267,13 @@ fn cond_i_general_plane_n3_eliminate_alternative(
     if !fixed_pivot(
         m[67],
         0.0_f64.max(m[54].abs()).max(m[79].abs()),
-        scale,
+        0.0_f64
+            .max((c[2]).abs())
+            .max((c[6]).abs())
+            .max((c[12]).abs())
+            .max((c[13]).abs())
+            .max((c[22]).abs())
+            .max((c[27]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -7102,7 +7292,18 @@ fn cond_i_general_plane_n3_eliminate_alternative(
     m[83] = m[83] - f * m[71];
     m[84] = m[84] - f * m[72];
     m[85] = m[85] - f * m[73];
-    if !fixed_pivot(m[55], 0.0_f64.max(m[80].abs()), scale, &mut smallest) {
+    if !fixed_pivot(
+        m[55],
+        0.0_f64.max(m[80].abs()),
+        0.0_f64
+            .max((c[1]).abs())
+            .max((c[7]).abs())
+            .max((c[11]).abs())
+            .max((c[17]).abs())
+            .max((c[21]).abs())
+            .max((c[26]).abs()),
+        &mut smallest,
+    ) {
         return Err(smallest);
     }
     f = m[80] / m[55];
@@ -7111,7 +7312,18 @@ fn cond_i_general_plane_n3_eliminate_alternative(
     m[83] = m[83] - f * m[58];
     m[84] = m[84] - f * m[59];
     m[85] = m[85] - f * m[60];
-    if !fixed_pivot(m[81], 0.0_f64, scale, &mut smallest) {
+    if !fixed_pivot(
+        m[81],
+        0.0_f64,
+        0.0_f64
+            .max((c[1]).abs())
+            .max((c[8]).abs())
+            .max((c[11]).abs())
+            .max((c[18]).abs())
+            .max((c[21]).abs())
+            .max((c[28]).abs()),
+        &mut smallest,
+    ) {
         return Err(smallest);
     }
     tr[16] = -(m[82]) / m[81];
@@ -7712,10 +7924,6 @@ static COND_I_GENERAL_PLANE_N3_TABLES: TemplateTables = TemplateTables {
         (8, 1, 25),
         (8, 3, 27),
     ],
-    filled: &[
-        0, 1, 2, 3, 4, 5, 6, 7, 8, 10, 11, 12, 13, 14, 15, 16, 17, 18, 20, 21, 22, 23,
-        24, 25, 26, 27, 28,
-    ],
     eliminate: [
         cond_i_general_plane_n3_eliminate,
         cond_i_general_plane_n3_eliminate_alternative,
@@ -7937,7 +8145,6 @@ fn cond_i_stiffness_m2_m4_n4_equation_jacobian(
 /// basis into `tr`, and the smallest pivot ratio (`Err` when a pivot is too small).
 fn cond_i_stiffness_m2_m4_n4_eliminate(
     c: &[f64; MAX_TEMPLATE_COEFFICIENTS],
-    scale: f64,
     tr: &mut [f64; MAX_TEMPLATE_REDUCED],
 ) -> Result<f64, f64> {
     let mut smallest = 1.0_f64;
@@ -7973,7 +8180,12 @@ fn cond_i_stiffness_m2_m4_n4_eliminate(
     if !fixed_pivot(
         m[0],
         0.0_f64.max(m[5].abs()).max(m[10].abs()).max(m[16].abs()).max(m[22].abs()),
-        scale,
+        0.0_f64
+            .max((c[4]).abs())
+            .max((c[9]).abs())
+            .max((c[15]).abs())
+            .max((c[21]).abs())
+            .max((c[27]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -8000,7 +8212,12 @@ fn cond_i_stiffness_m2_m4_n4_eliminate(
     if !fixed_pivot(
         m[6],
         0.0_f64.max(m[11].abs()).max(m[17].abs()),
-        scale,
+        0.0_f64
+            .max((c[3]).abs())
+            .max((c[8]).abs())
+            .max((c[14]).abs())
+            .max((c[20]).abs())
+            .max((c[26]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -8016,7 +8233,12 @@ fn cond_i_stiffness_m2_m4_n4_eliminate(
     if !fixed_pivot(
         m[12],
         0.0_f64.max(m[18].abs()).max(m[24].abs()),
-        scale,
+        0.0_f64
+            .max((c[2]).abs())
+            .max((c[7]).abs())
+            .max((c[13]).abs())
+            .max((c[19]).abs())
+            .max((c[25]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -8029,13 +8251,28 @@ fn cond_i_stiffness_m2_m4_n4_eliminate(
     m[25] = m[25] - f * m[13];
     m[26] = m[26] - f * m[14];
     m[27] = m[27] - f * m[15];
-    if !fixed_pivot(m[19], 0.0_f64.max(m[25].abs()), scale, &mut smallest) {
+    if !fixed_pivot(
+        m[19],
+        0.0_f64.max(m[25].abs()),
+        0.0_f64
+            .max((c[1]).abs())
+            .max((c[6]).abs())
+            .max((c[12]).abs())
+            .max((c[18]).abs())
+            .max((c[24]).abs()),
+        &mut smallest,
+    ) {
         return Err(smallest);
     }
     f = m[25] / m[19];
     m[26] = m[26] - f * m[20];
     m[27] = m[27] - f * m[21];
-    if !fixed_pivot(m[26], 0.0_f64, scale, &mut smallest) {
+    if !fixed_pivot(
+        m[26],
+        0.0_f64,
+        0.0_f64.max((c[11]).abs()).max((c[17]).abs()).max((c[23]).abs()),
+        &mut smallest,
+    ) {
         return Err(smallest);
     }
     tr[4] = -(m[27]) / m[26];
@@ -8048,7 +8285,6 @@ fn cond_i_stiffness_m2_m4_n4_eliminate(
 /// The same in the alternative order, for a design whose pivot in the first is too small.
 fn cond_i_stiffness_m2_m4_n4_eliminate_alternative(
     c: &[f64; MAX_TEMPLATE_COEFFICIENTS],
-    scale: f64,
     tr: &mut [f64; MAX_TEMPLATE_REDUCED],
 ) -> Result<f64, f64> {
     let mut smallest = 1.0_f64;
@@ -8084,7 +8320,12 @@ fn cond_i_stiffness_m2_m4_n4_eliminate_alternative(
     if !fixed_pivot(
         m[5],
         0.0_f64.max(m[0].abs()).max(m[10].abs()).max(m[16].abs()).max(m[22].abs()),
-        scale,
+        0.0_f64
+            .max((c[4]).abs())
+            .max((c[9]).abs())
+            .max((c[15]).abs())
+            .max((c[21]).abs())
+            .max((c[27]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -8111,7 +8352,12 @@ fn cond_i_stiffness_m2_m4_n4_eliminate_alternative(
     if !fixed_pivot(
         m[1],
         0.0_f64.max(m[11].abs()).max(m[23].abs()),
-        scale,
+        0.0_f64
+            .max((c[3]).abs())
+            .max((c[8]).abs())
+            .max((c[14]).abs())
+            .max((c[20]).abs())
+            .max((c[26]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -8127,7 +8373,12 @@ fn cond_i_stiffness_m2_m4_n4_eliminate_alternative(
     if !fixed_pivot(
         m[18],
         0.0_f64.max(m[12].abs()).max(m[24].abs()),
-        scale,
+        0.0_f64
+            .max((c[2]).abs())
+            .max((c[7]).abs())
+            .max((c[13]).abs())
+            .max((c[19]).abs())
+            .max((c[25]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -8140,13 +8391,28 @@ fn cond_i_stiffness_m2_m4_n4_eliminate_alternative(
     m[25] = m[25] - f * m[19];
     m[26] = m[26] - f * m[20];
     m[27] = m[27] - f * m[21];
-    if !fixed_pivot(m[13], 0.0_f64.max(m[25].abs()), scale, &mut smallest) {
+    if !fixed_pivot(
+        m[13],
+        0.0_f64.max(m[25].abs()),
+        0.0_f64
+            .max((c[1]).abs())
+            .max((c[6]).abs())
+            .max((c[12]).abs())
+            .max((c[18]).abs())
+            .max((c[24]).abs()),
+        &mut smallest,
+    ) {
         return Err(smallest);
     }
     f = m[25] / m[13];
     m[26] = m[26] - f * m[14];
     m[27] = m[27] - f * m[15];
-    if !fixed_pivot(m[26], 0.0_f64, scale, &mut smallest) {
+    if !fixed_pivot(
+        m[26],
+        0.0_f64,
+        0.0_f64.max((c[11]).abs()).max((c[17]).abs()).max((c[23]).abs()),
+        &mut smallest,
+    ) {
         return Err(smallest);
     }
     tr[4] = -(m[27]) / m[26];
@@ -8404,10 +8670,6 @@ static COND_I_STIFFNESS_M2_M4_N4_TABLES: TemplateTables = TemplateTables {
         (4, 2, 25),
         (4, 1, 26),
         (4, 0, 27),
-    ],
-    filled: &[
-        0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22,
-        23, 24, 25, 26, 27,
     ],
     eliminate: [
         cond_i_stiffness_m2_m4_n4_eliminate,
@@ -8718,7 +8980,6 @@ fn cond_i_general_plane_stiffness_m2_m4_n4_equation_jacobian(
 /// basis into `tr`, and the smallest pivot ratio (`Err` when a pivot is too small).
 fn cond_i_general_plane_stiffness_m2_m4_n4_eliminate(
     c: &[f64; MAX_TEMPLATE_COEFFICIENTS],
-    scale: f64,
     tr: &mut [f64; MAX_TEMPLATE_REDUCED],
 ) -> Result<f64, f64> {
     let mut smallest = 1.0_f64;
@@ -8770,7 +9031,13 @@ fn cond_i_general_plane_stiffness_m2_m4_n4_eliminate(
             .max(m[18].abs())
             .max(m[25].abs())
             .max(m[32].abs()),
-        scale,
+        0.0_f64
+            .max((c[5]).abs())
+            .max((c[11]).abs())
+            .max((c[17]).abs())
+            .max((c[24]).abs())
+            .max((c[31]).abs())
+            .max((c[38]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -8807,7 +9074,13 @@ fn cond_i_general_plane_stiffness_m2_m4_n4_eliminate(
     if !fixed_pivot(
         m[7],
         0.0_f64.max(m[13].abs()).max(m[19].abs()).max(m[26].abs()).max(m[33].abs()),
-        scale,
+        0.0_f64
+            .max((c[4]).abs())
+            .max((c[10]).abs())
+            .max((c[16]).abs())
+            .max((c[23]).abs())
+            .max((c[30]).abs())
+            .max((c[37]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -8834,7 +9107,13 @@ fn cond_i_general_plane_stiffness_m2_m4_n4_eliminate(
     if !fixed_pivot(
         m[14],
         0.0_f64.max(m[20].abs()).max(m[27].abs()),
-        scale,
+        0.0_f64
+            .max((c[3]).abs())
+            .max((c[9]).abs())
+            .max((c[15]).abs())
+            .max((c[22]).abs())
+            .max((c[29]).abs())
+            .max((c[36]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -8850,7 +9129,13 @@ fn cond_i_general_plane_stiffness_m2_m4_n4_eliminate(
     if !fixed_pivot(
         m[21],
         0.0_f64.max(m[28].abs()).max(m[35].abs()),
-        scale,
+        0.0_f64
+            .max((c[2]).abs())
+            .max((c[8]).abs())
+            .max((c[14]).abs())
+            .max((c[21]).abs())
+            .max((c[28]).abs())
+            .max((c[35]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -8863,13 +9148,29 @@ fn cond_i_general_plane_stiffness_m2_m4_n4_eliminate(
     m[36] = m[36] - f * m[22];
     m[37] = m[37] - f * m[23];
     m[38] = m[38] - f * m[24];
-    if !fixed_pivot(m[29], 0.0_f64.max(m[36].abs()), scale, &mut smallest) {
+    if !fixed_pivot(
+        m[29],
+        0.0_f64.max(m[36].abs()),
+        0.0_f64
+            .max((c[1]).abs())
+            .max((c[7]).abs())
+            .max((c[13]).abs())
+            .max((c[20]).abs())
+            .max((c[27]).abs())
+            .max((c[34]).abs()),
+        &mut smallest,
+    ) {
         return Err(smallest);
     }
     f = m[36] / m[29];
     m[37] = m[37] - f * m[30];
     m[38] = m[38] - f * m[31];
-    if !fixed_pivot(m[37], 0.0_f64, scale, &mut smallest) {
+    if !fixed_pivot(
+        m[37],
+        0.0_f64,
+        0.0_f64.max((c[19]).abs()).max((c[26]).abs()).max((c[33]).abs()),
+        &mut smallest,
+    ) {
         return Err(smallest);
     }
     tr[5] = -(m[38]) / m[37];
@@ -8883,7 +9184,6 @@ fn cond_i_general_plane_stiffness_m2_m4_n4_eliminate(
 /// The same in the alternative order, for a design whose pivot in the first is too small.
 fn cond_i_general_plane_stiffness_m2_m4_n4_eliminate_alternative(
     c: &[f64; MAX_TEMPLATE_COEFFICIENTS],
-    scale: f64,
     tr: &mut [f64; MAX_TEMPLATE_REDUCED],
 ) -> Result<f64, f64> {
     let mut smallest = 1.0_f64;
@@ -8935,7 +9235,13 @@ fn cond_i_general_plane_stiffness_m2_m4_n4_eliminate_alternative(
             .max(m[19].abs())
             .max(m[26].abs())
             .max(m[33].abs()),
-        scale,
+        0.0_f64
+            .max((c[5]).abs())
+            .max((c[11]).abs())
+            .max((c[17]).abs())
+            .max((c[24]).abs())
+            .max((c[31]).abs())
+            .max((c[38]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -8972,7 +9278,13 @@ fn cond_i_general_plane_stiffness_m2_m4_n4_eliminate_alternative(
     if !fixed_pivot(
         m[1],
         0.0_f64.max(m[13].abs()).max(m[20].abs()).max(m[27].abs()).max(m[34].abs()),
-        scale,
+        0.0_f64
+            .max((c[4]).abs())
+            .max((c[10]).abs())
+            .max((c[16]).abs())
+            .max((c[23]).abs())
+            .max((c[30]).abs())
+            .max((c[37]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -8999,7 +9311,13 @@ fn cond_i_general_plane_stiffness_m2_m4_n4_eliminate_alternative(
     if !fixed_pivot(
         m[21],
         0.0_f64.max(m[14].abs()).max(m[28].abs()),
-        scale,
+        0.0_f64
+            .max((c[3]).abs())
+            .max((c[9]).abs())
+            .max((c[15]).abs())
+            .max((c[22]).abs())
+            .max((c[29]).abs())
+            .max((c[36]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -9017,7 +9335,13 @@ fn cond_i_general_plane_stiffness_m2_m4_n4_eliminate_alternative(
     if !fixed_pivot(
         m[15],
         0.0_f64.max(m[29].abs()).max(m[36].abs()),
-        scale,
+        0.0_f64
+            .max((c[2]).abs())
+            .max((c[8]).abs())
+            .max((c[14]).abs())
+            .max((c[21]).abs())
+            .max((c[28]).abs())
+            .max((c[35]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -9030,13 +9354,29 @@ fn cond_i_general_plane_stiffness_m2_m4_n4_eliminate_alternative(
     m[37] = m[37] - f * m[16];
     m[38] = m[38] - f * m[17];
     m[39] = m[39] - f * m[18];
-    if !fixed_pivot(m[37], 0.0_f64.max(m[30].abs()), scale, &mut smallest) {
+    if !fixed_pivot(
+        m[37],
+        0.0_f64.max(m[30].abs()),
+        0.0_f64
+            .max((c[1]).abs())
+            .max((c[7]).abs())
+            .max((c[13]).abs())
+            .max((c[20]).abs())
+            .max((c[27]).abs())
+            .max((c[34]).abs()),
+        &mut smallest,
+    ) {
         return Err(smallest);
     }
     f = m[30] / m[37];
     m[31] = m[31] - f * m[38];
     m[32] = m[32] - f * m[39];
-    if !fixed_pivot(m[31], 0.0_f64, scale, &mut smallest) {
+    if !fixed_pivot(
+        m[31],
+        0.0_f64,
+        0.0_f64.max((c[19]).abs()).max((c[26]).abs()).max((c[33]).abs()),
+        &mut smallest,
+    ) {
         return Err(smallest);
     }
     tr[5] = -(m[32]) / m[31];
@@ -9372,10 +9712,6 @@ static COND_I_GENERAL_PLANE_STIFFNESS_M2_M4_N4_TABLES: TemplateTables = Template
         (5, 1, 37),
         (5, 0, 38),
     ],
-    filled: &[
-        0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22,
-        23, 24, 25, 26, 27, 28, 29, 30, 31, 32, 33, 34, 35, 36, 37, 38,
-    ],
     eliminate: [
         cond_i_general_plane_stiffness_m2_m4_n4_eliminate,
         cond_i_general_plane_stiffness_m2_m4_n4_eliminate_alternative,
@@ -9542,7 +9878,6 @@ fn cond_i_mixed_stiffness_location_n4_equation_jacobian(
 /// basis into `tr`, and the smallest pivot ratio (`Err` when a pivot is too small).
 fn cond_i_mixed_stiffness_location_n4_eliminate(
     c: &[f64; MAX_TEMPLATE_COEFFICIENTS],
-    scale: f64,
     tr: &mut [f64; MAX_TEMPLATE_REDUCED],
 ) -> Result<f64, f64> {
     let mut smallest = 1.0_f64;
@@ -9648,7 +9983,11 @@ fn cond_i_mixed_stiffness_location_n4_eliminate(
     if !fixed_pivot(
         m[0],
         0.0_f64.max(m[39].abs()).max(m[82].abs()).max(m[103].abs()),
-        scale,
+        0.0_f64
+            .max((c[4]).abs())
+            .max((c[9]).abs())
+            .max((c[16]).abs())
+            .max((c[22]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -9676,7 +10015,15 @@ fn cond_i_mixed_stiffness_location_n4_eliminate(
             .max(m[104].abs())
             .max(m[109].abs())
             .max(m[124].abs()),
-        scale,
+        0.0_f64
+            .max((c[3]).abs())
+            .max((c[4]).abs())
+            .max((c[8]).abs())
+            .max((c[9]).abs())
+            .max((c[15]).abs())
+            .max((c[21]).abs())
+            .max((c[22]).abs())
+            .max((c[28]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -9703,7 +10050,12 @@ fn cond_i_mixed_stiffness_location_n4_eliminate(
     if !fixed_pivot(
         m[6],
         0.0_f64.max(m[45].abs()).max(m[84].abs()).max(m[110].abs()).max(m[125].abs()),
-        scale,
+        0.0_f64
+            .max((c[3]).abs())
+            .max((c[8]).abs())
+            .max((c[14]).abs())
+            .max((c[21]).abs())
+            .max((c[27]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -9740,7 +10092,13 @@ fn cond_i_mixed_stiffness_location_n4_eliminate(
             .max(m[85].abs())
             .max(m[111].abs())
             .max(m[133].abs()),
-        scale,
+        0.0_f64
+            .max((c[2]).abs())
+            .max((c[4]).abs())
+            .max((c[7]).abs())
+            .max((c[9]).abs())
+            .max((c[20]).abs())
+            .max((c[28]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -9774,7 +10132,14 @@ fn cond_i_mixed_stiffness_location_n4_eliminate(
             .max(m[86].abs())
             .max(m[112].abs())
             .max(m[134].abs()),
-        scale,
+        0.0_f64
+            .max((c[2]).abs())
+            .max((c[3]).abs())
+            .max((c[7]).abs())
+            .max((c[8]).abs())
+            .max((c[20]).abs())
+            .max((c[26]).abs())
+            .max((c[27]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -9802,7 +10167,7 @@ fn cond_i_mixed_stiffness_location_n4_eliminate(
     if !fixed_pivot(
         m[15],
         0.0_f64.max(m[60].abs()).max(m[135].abs()),
-        scale,
+        0.0_f64.max((c[2]).abs()).max((c[7]).abs()).max((c[26]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -9830,7 +10195,13 @@ fn cond_i_mixed_stiffness_location_n4_eliminate(
             .max(m[113].abs())
             .max(m[136].abs())
             .max(m[150].abs()),
-        scale,
+        0.0_f64
+            .max((c[1]).abs())
+            .max((c[4]).abs())
+            .max((c[6]).abs())
+            .max((c[9]).abs())
+            .max((c[19]).abs())
+            .max((c[28]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -9867,7 +10238,14 @@ fn cond_i_mixed_stiffness_location_n4_eliminate(
     if !fixed_pivot(
         m[73],
         0.0_f64.max(m[49].abs()).max(m[62].abs()).max(m[114].abs()).max(m[137].abs()),
-        scale,
+        0.0_f64
+            .max((c[1]).abs())
+            .max((c[3]).abs())
+            .max((c[6]).abs())
+            .max((c[8]).abs())
+            .max((c[19]).abs())
+            .max((c[25]).abs())
+            .max((c[27]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -9891,7 +10269,13 @@ fn cond_i_mixed_stiffness_location_n4_eliminate(
     if !fixed_pivot(
         m[152],
         0.0_f64.max(m[50].abs()).max(m[63].abs()).max(m[115].abs()).max(m[138].abs()),
-        scale,
+        0.0_f64
+            .max((c[1]).abs())
+            .max((c[2]).abs())
+            .max((c[6]).abs())
+            .max((c[7]).abs())
+            .max((c[25]).abs())
+            .max((c[26]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -9914,7 +10298,7 @@ fn cond_i_mixed_stiffness_location_n4_eliminate(
     if !fixed_pivot(
         m[51],
         0.0_f64.max(m[64].abs()).max(m[116].abs()).max(m[139].abs()),
-        scale,
+        0.0_f64.max((c[1]).abs()).max((c[6]).abs()).max((c[25]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -9938,7 +10322,7 @@ fn cond_i_mixed_stiffness_location_n4_eliminate(
     if !fixed_pivot(
         m[29],
         0.0_f64.max(m[77].abs()).max(m[140].abs()),
-        scale,
+        0.0_f64.max((c[2]).abs()).max((c[7]).abs()).max((c[24]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -9954,7 +10338,7 @@ fn cond_i_mixed_stiffness_location_n4_eliminate(
     if !fixed_pivot(
         m[78],
         0.0_f64.max(m[117].abs()).max(m[141].abs()),
-        scale,
+        0.0_f64.max((c[1]).abs()).max((c[6]).abs()).max((c[24]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -9965,7 +10349,12 @@ fn cond_i_mixed_stiffness_location_n4_eliminate(
     m[123] = -(f * m[81]);
     f = m[141] / m[78];
     m[149] = m[149] - f * m[81];
-    if !fixed_pivot(m[118], 0.0_f64.max(m[89].abs()), scale, &mut smallest) {
+    if !fixed_pivot(
+        m[118],
+        0.0_f64.max(m[89].abs()),
+        0.0_f64.max((c[4]).abs()).max((c[9]).abs()).max((c[18]).abs()),
+        &mut smallest,
+    ) {
         return Err(smallest);
     }
     f = m[89] / m[118];
@@ -9974,13 +10363,27 @@ fn cond_i_mixed_stiffness_location_n4_eliminate(
     m[92] = m[92] - f * m[121];
     m[94] = m[94] - f * m[122];
     m[96] = m[96] - f * m[123];
-    if !fixed_pivot(m[90], 0.0_f64, scale, &mut smallest) {
+    if !fixed_pivot(
+        m[90],
+        0.0_f64,
+        0.0_f64
+            .max((c[3]).abs())
+            .max((c[8]).abs())
+            .max((c[18]).abs())
+            .max((c[24]).abs()),
+        &mut smallest,
+    ) {
         return Err(smallest);
     }
     if !fixed_pivot(
         m[68],
         0.0_f64.max(m[34].abs()).max(m[97].abs()).max(m[144].abs()),
-        scale,
+        0.0_f64
+            .max((c[0]).abs())
+            .max((c[5]).abs())
+            .max((c[9]).abs())
+            .max((c[17]).abs())
+            .max((c[22]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -10000,7 +10403,13 @@ fn cond_i_mixed_stiffness_location_n4_eliminate(
     if !fixed_pivot(
         m[35],
         0.0_f64.max(m[98].abs()).max(m[145].abs()),
-        scale,
+        0.0_f64
+            .max((c[0]).abs())
+            .max((c[5]).abs())
+            .max((c[8]).abs())
+            .max((c[17]).abs())
+            .max((c[21]).abs())
+            .max((c[23]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -10013,14 +10422,36 @@ fn cond_i_mixed_stiffness_location_n4_eliminate(
     m[146] = m[146] - f * m[36];
     m[147] = m[147] - f * m[37];
     m[148] = -(f * m[38]);
-    if !fixed_pivot(m[99], 0.0_f64.max(m[146].abs()), scale, &mut smallest) {
+    if !fixed_pivot(
+        m[99],
+        0.0_f64.max(m[146].abs()),
+        0.0_f64
+            .max((c[0]).abs())
+            .max((c[5]).abs())
+            .max((c[7]).abs())
+            .max((c[13]).abs())
+            .max((c[20]).abs())
+            .max((c[23]).abs()),
+        &mut smallest,
+    ) {
         return Err(smallest);
     }
     f = m[146] / m[99];
     m[147] = m[147] - f * m[100];
     m[148] = m[148] - f * m[101];
     m[149] = m[149] - f * m[102];
-    if !fixed_pivot(m[147], 0.0_f64, scale, &mut smallest) {
+    if !fixed_pivot(
+        m[147],
+        0.0_f64,
+        0.0_f64
+            .max((c[0]).abs())
+            .max((c[5]).abs())
+            .max((c[6]).abs())
+            .max((c[12]).abs())
+            .max((c[19]).abs())
+            .max((c[23]).abs()),
+        &mut smallest,
+    ) {
         return Err(smallest);
     }
     tr[10] = -(m[148]) / m[147];
@@ -10044,7 +10475,6 @@ fn cond_i_mixed_stiffness_location_n4_eliminate(
 /// The same in the alternative order, for a design whose pivot in the first is too small.
 fn cond_i_mixed_stiffness_location_n4_eliminate_alternative(
     c: &[f64; MAX_TEMPLATE_COEFFICIENTS],
-    scale: f64,
     tr: &mut [f64; MAX_TEMPLATE_REDUCED],
 ) -> Result<f64, f64> {
     let mut smallest = 1.0_f64;
@@ -10148,7 +10578,11 @@ fn cond_i_mixed_stiffness_location_n4_eliminate_alternative(
     if !fixed_pivot(
         m[39],
         0.0_f64.max(m[0].abs()).max(m[67].abs()).max(m[93].abs()),
-        scale,
+        0.0_f64
+            .max((c[4]).abs())
+            .max((c[9]).abs())
+            .max((c[16]).abs())
+            .max((c[22]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -10175,7 +10609,15 @@ fn cond_i_mixed_stiffness_location_n4_eliminate_alternative(
             .max(m[68].abs())
             .max(m[107].abs())
             .max(m[126].abs()),
-        scale,
+        0.0_f64
+            .max((c[3]).abs())
+            .max((c[4]).abs())
+            .max((c[8]).abs())
+            .max((c[9]).abs())
+            .max((c[15]).abs())
+            .max((c[21]).abs())
+            .max((c[22]).abs())
+            .max((c[28]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -10201,7 +10643,12 @@ fn cond_i_mixed_stiffness_location_n4_eliminate_alternative(
     if !fixed_pivot(
         m[45],
         0.0_f64.max(m[6].abs()).max(m[69].abs()).max(m[108].abs()).max(m[127].abs()),
-        scale,
+        0.0_f64
+            .max((c[3]).abs())
+            .max((c[8]).abs())
+            .max((c[14]).abs())
+            .max((c[21]).abs())
+            .max((c[27]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -10241,7 +10688,13 @@ fn cond_i_mixed_stiffness_location_n4_eliminate_alternative(
             .max(m[95].abs())
             .max(m[128].abs())
             .max(m[144].abs()),
-        scale,
+        0.0_f64
+            .max((c[2]).abs())
+            .max((c[4]).abs())
+            .max((c[7]).abs())
+            .max((c[9]).abs())
+            .max((c[20]).abs())
+            .max((c[28]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -10281,7 +10734,14 @@ fn cond_i_mixed_stiffness_location_n4_eliminate_alternative(
             .max(m[96].abs())
             .max(m[110].abs())
             .max(m[129].abs()),
-        scale,
+        0.0_f64
+            .max((c[2]).abs())
+            .max((c[3]).abs())
+            .max((c[7]).abs())
+            .max((c[8]).abs())
+            .max((c[20]).abs())
+            .max((c[26]).abs())
+            .max((c[27]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -10307,7 +10767,7 @@ fn cond_i_mixed_stiffness_location_n4_eliminate_alternative(
     if !fixed_pivot(
         m[146],
         0.0_f64.max(m[72].abs()).max(m[97].abs()).max(m[111].abs()).max(m[130].abs()),
-        scale,
+        0.0_f64.max((c[2]).abs()).max((c[7]).abs()).max((c[26]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -10337,7 +10797,13 @@ fn cond_i_mixed_stiffness_location_n4_eliminate_alternative(
             .max(m[98].abs())
             .max(m[131].abs())
             .max(m[150].abs()),
-        scale,
+        0.0_f64
+            .max((c[1]).abs())
+            .max((c[4]).abs())
+            .max((c[6]).abs())
+            .max((c[9]).abs())
+            .max((c[19]).abs())
+            .max((c[28]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -10379,7 +10845,14 @@ fn cond_i_mixed_stiffness_location_n4_eliminate_alternative(
             .max(m[113].abs())
             .max(m[132].abs())
             .max(m[151].abs()),
-        scale,
+        0.0_f64
+            .max((c[1]).abs())
+            .max((c[3]).abs())
+            .max((c[6]).abs())
+            .max((c[8]).abs())
+            .max((c[19]).abs())
+            .max((c[25]).abs())
+            .max((c[27]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -10409,7 +10882,13 @@ fn cond_i_mixed_stiffness_location_n4_eliminate_alternative(
     if !fixed_pivot(
         m[100],
         0.0_f64.max(m[75].abs()).max(m[114].abs()).max(m[133].abs()).max(m[152].abs()),
-        scale,
+        0.0_f64
+            .max((c[1]).abs())
+            .max((c[2]).abs())
+            .max((c[6]).abs())
+            .max((c[7]).abs())
+            .max((c[25]).abs())
+            .max((c[26]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -10444,7 +10923,7 @@ fn cond_i_mixed_stiffness_location_n4_eliminate_alternative(
     if !fixed_pivot(
         m[153],
         0.0_f64.max(m[76].abs()).max(m[115].abs()).max(m[134].abs()),
-        scale,
+        0.0_f64.max((c[1]).abs()).max((c[6]).abs()).max((c[25]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -10471,7 +10950,7 @@ fn cond_i_mixed_stiffness_location_n4_eliminate_alternative(
     if !fixed_pivot(
         m[62],
         0.0_f64.max(m[28].abs()).max(m[77].abs()).max(m[116].abs()).max(m[135].abs()),
-        scale,
+        0.0_f64.max((c[2]).abs()).max((c[7]).abs()).max((c[24]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -10496,7 +10975,7 @@ fn cond_i_mixed_stiffness_location_n4_eliminate_alternative(
     if !fixed_pivot(
         m[29],
         0.0_f64.max(m[78].abs()).max(m[136].abs()),
-        scale,
+        0.0_f64.max((c[1]).abs()).max((c[6]).abs()).max((c[24]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -10507,7 +10986,12 @@ fn cond_i_mixed_stiffness_location_n4_eliminate_alternative(
     m[86] = m[86] - f * m[32];
     f = m[136] / m[29];
     m[143] = m[143] - f * m[32];
-    if !fixed_pivot(m[79], 0.0_f64.max(m[118].abs()), scale, &mut smallest) {
+    if !fixed_pivot(
+        m[79],
+        0.0_f64.max(m[118].abs()),
+        0.0_f64.max((c[4]).abs()).max((c[9]).abs()).max((c[18]).abs()),
+        &mut smallest,
+    ) {
         return Err(smallest);
     }
     f = m[118] / m[79];
@@ -10518,13 +11002,27 @@ fn cond_i_mixed_stiffness_location_n4_eliminate_alternative(
     m[123] = m[123] - f * m[84];
     m[124] = -(f * m[85]);
     m[125] = m[125] - f * m[86];
-    if !fixed_pivot(m[119], 0.0_f64, scale, &mut smallest) {
+    if !fixed_pivot(
+        m[119],
+        0.0_f64,
+        0.0_f64
+            .max((c[3]).abs())
+            .max((c[8]).abs())
+            .max((c[18]).abs())
+            .max((c[24]).abs()),
+        &mut smallest,
+    ) {
         return Err(smallest);
     }
     if !fixed_pivot(
         m[14],
         0.0_f64.max(m[33].abs()).max(m[87].abs()).max(m[139].abs()),
-        scale,
+        0.0_f64
+            .max((c[0]).abs())
+            .max((c[5]).abs())
+            .max((c[9]).abs())
+            .max((c[17]).abs())
+            .max((c[22]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -10544,7 +11042,13 @@ fn cond_i_mixed_stiffness_location_n4_eliminate_alternative(
     if !fixed_pivot(
         m[140],
         0.0_f64.max(m[34].abs()).max(m[88].abs()),
-        scale,
+        0.0_f64
+            .max((c[0]).abs())
+            .max((c[5]).abs())
+            .max((c[8]).abs())
+            .max((c[17]).abs())
+            .max((c[21]).abs())
+            .max((c[23]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -10557,14 +11061,36 @@ fn cond_i_mixed_stiffness_location_n4_eliminate_alternative(
     m[89] = m[89] - f * m[141];
     m[90] = m[90] - f * m[142];
     m[92] = m[92] - f * m[143];
-    if !fixed_pivot(m[35], 0.0_f64.max(m[89].abs()), scale, &mut smallest) {
+    if !fixed_pivot(
+        m[35],
+        0.0_f64.max(m[89].abs()),
+        0.0_f64
+            .max((c[0]).abs())
+            .max((c[5]).abs())
+            .max((c[7]).abs())
+            .max((c[13]).abs())
+            .max((c[20]).abs())
+            .max((c[23]).abs()),
+        &mut smallest,
+    ) {
         return Err(smallest);
     }
     f = m[89] / m[35];
     m[90] = m[90] - f * m[36];
     m[91] = m[91] - f * m[37];
     m[92] = m[92] - f * m[38];
-    if !fixed_pivot(m[90], 0.0_f64, scale, &mut smallest) {
+    if !fixed_pivot(
+        m[90],
+        0.0_f64,
+        0.0_f64
+            .max((c[0]).abs())
+            .max((c[5]).abs())
+            .max((c[6]).abs())
+            .max((c[12]).abs())
+            .max((c[19]).abs())
+            .max((c[23]).abs()),
+        &mut smallest,
+    ) {
         return Err(smallest);
     }
     tr[10] = -(m[91]) / m[90];
@@ -10908,10 +11434,6 @@ static COND_I_MIXED_STIFFNESS_LOCATION_N4_TABLES: TemplateTables = TemplateTable
         (17, 7, 27),
         (17, 6, 28),
     ],
-    filled: &[
-        0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22,
-        23, 24, 25, 26, 27, 28,
-    ],
     eliminate: [
         cond_i_mixed_stiffness_location_n4_eliminate,
         cond_i_mixed_stiffness_location_n4_eliminate_alternative,
@@ -11052,7 +11574,6 @@ fn cond_i_same_mount_x_and_y_n4_equation_jacobian(
 /// basis into `tr`, and the smallest pivot ratio (`Err` when a pivot is too small).
 fn cond_i_same_mount_x_and_y_n4_eliminate(
     c: &[f64; MAX_TEMPLATE_COEFFICIENTS],
-    scale: f64,
     tr: &mut [f64; MAX_TEMPLATE_REDUCED],
 ) -> Result<f64, f64> {
     let mut smallest = 1.0_f64;
@@ -11093,7 +11614,7 @@ fn cond_i_same_mount_x_and_y_n4_eliminate(
     if !fixed_pivot(
         m[8],
         0.0_f64.max(m[18].abs()).max(m[33].abs()),
-        scale,
+        0.0_f64.max((c[2]).abs()).max((c[15]).abs()).max((c[22]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -11109,7 +11630,13 @@ fn cond_i_same_mount_x_and_y_n4_eliminate(
     if !fixed_pivot(
         m[12],
         0.0_f64.max(m[19].abs()).max(m[27].abs()).max(m[34].abs()),
-        scale,
+        0.0_f64
+            .max((c[3]).abs())
+            .max((c[4]).abs())
+            .max((c[13]).abs())
+            .max((c[15]).abs())
+            .max((c[20]).abs())
+            .max((c[22]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -11132,7 +11659,7 @@ fn cond_i_same_mount_x_and_y_n4_eliminate(
     if !fixed_pivot(
         m[1],
         0.0_f64.max(m[20].abs()).max(m[35].abs()),
-        scale,
+        0.0_f64.max((c[2]).abs()).max((c[12]).abs()).max((c[19]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -11145,7 +11672,16 @@ fn cond_i_same_mount_x_and_y_n4_eliminate(
     m[39] = m[39] - f * m[5];
     m[40] = m[40] - f * m[6];
     m[41] = m[41] - f * m[7];
-    if !fixed_pivot(m[21], 0.0_f64.max(m[36].abs()), scale, &mut smallest) {
+    if !fixed_pivot(
+        m[21],
+        0.0_f64.max(m[36].abs()),
+        0.0_f64
+            .max((c[1]).abs())
+            .max((c[8]).abs())
+            .max((c[16]).abs())
+            .max((c[23]).abs()),
+        &mut smallest,
+    ) {
         return Err(smallest);
     }
     f = m[36] / m[21];
@@ -11154,10 +11690,24 @@ fn cond_i_same_mount_x_and_y_n4_eliminate(
     m[39] = m[39] - f * m[24];
     m[40] = m[40] - f * m[25];
     m[41] = m[41] - f * m[26];
-    if !fixed_pivot(m[37], 0.0_f64, scale, &mut smallest) {
+    if !fixed_pivot(
+        m[37],
+        0.0_f64,
+        0.0_f64.max((c[5]).abs()).max((c[11]).abs()).max((c[18]).abs()),
+        &mut smallest,
+    ) {
         return Err(smallest);
     }
-    if !fixed_pivot(m[29], 0.0_f64, scale, &mut smallest) {
+    if !fixed_pivot(
+        m[29],
+        0.0_f64,
+        0.0_f64
+            .max((c[0]).abs())
+            .max((c[6]).abs())
+            .max((c[13]).abs())
+            .max((c[20]).abs()),
+        &mut smallest,
+    ) {
         return Err(smallest);
     }
     tr[12] = -(m[30]) / m[29];
@@ -11180,7 +11730,6 @@ fn cond_i_same_mount_x_and_y_n4_eliminate(
 /// The same in the alternative order, for a design whose pivot in the first is too small.
 fn cond_i_same_mount_x_and_y_n4_eliminate_alternative(
     c: &[f64; MAX_TEMPLATE_COEFFICIENTS],
-    scale: f64,
     tr: &mut [f64; MAX_TEMPLATE_REDUCED],
 ) -> Result<f64, f64> {
     let mut smallest = 1.0_f64;
@@ -11220,7 +11769,7 @@ fn cond_i_same_mount_x_and_y_n4_eliminate_alternative(
     if !fixed_pivot(
         m[22],
         0.0_f64.max(m[8].abs()).max(m[34].abs()),
-        scale,
+        0.0_f64.max((c[2]).abs()).max((c[15]).abs()).max((c[22]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -11238,7 +11787,13 @@ fn cond_i_same_mount_x_and_y_n4_eliminate_alternative(
     if !fixed_pivot(
         m[35],
         0.0_f64.max(m[9].abs()).max(m[15].abs()).max(m[27].abs()),
-        scale,
+        0.0_f64
+            .max((c[3]).abs())
+            .max((c[4]).abs())
+            .max((c[13]).abs())
+            .max((c[15]).abs())
+            .max((c[20]).abs())
+            .max((c[22]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -11252,7 +11807,12 @@ fn cond_i_same_mount_x_and_y_n4_eliminate_alternative(
     f = m[27] / m[35];
     m[29] = -(f * m[37]);
     m[33] = m[33] - f * m[38];
-    if !fixed_pivot(m[10], 0.0_f64.max(m[1].abs()), scale, &mut smallest) {
+    if !fixed_pivot(
+        m[10],
+        0.0_f64.max(m[1].abs()),
+        0.0_f64.max((c[2]).abs()).max((c[12]).abs()).max((c[19]).abs()),
+        &mut smallest,
+    ) {
         return Err(smallest);
     }
     f = m[1] / m[10];
@@ -11260,10 +11820,24 @@ fn cond_i_same_mount_x_and_y_n4_eliminate_alternative(
     m[3] = m[3] - f * m[12];
     m[4] = m[4] - f * m[13];
     m[7] = m[7] - f * m[14];
-    if !fixed_pivot(m[2], 0.0_f64, scale, &mut smallest) {
+    if !fixed_pivot(
+        m[2],
+        0.0_f64,
+        0.0_f64
+            .max((c[1]).abs())
+            .max((c[8]).abs())
+            .max((c[16]).abs())
+            .max((c[23]).abs()),
+        &mut smallest,
+    ) {
         return Err(smallest);
     }
-    if !fixed_pivot(m[17], 0.0_f64.max(m[29].abs()), scale, &mut smallest) {
+    if !fixed_pivot(
+        m[17],
+        0.0_f64.max(m[29].abs()),
+        0.0_f64.max((c[5]).abs()).max((c[11]).abs()).max((c[18]).abs()),
+        &mut smallest,
+    ) {
         return Err(smallest);
     }
     f = m[29] / m[17];
@@ -11271,7 +11845,16 @@ fn cond_i_same_mount_x_and_y_n4_eliminate_alternative(
     m[31] = m[31] - f * m[19];
     m[32] = m[32] - f * m[20];
     m[33] = m[33] - f * m[21];
-    if !fixed_pivot(m[30], 0.0_f64, scale, &mut smallest) {
+    if !fixed_pivot(
+        m[30],
+        0.0_f64,
+        0.0_f64
+            .max((c[0]).abs())
+            .max((c[6]).abs())
+            .max((c[13]).abs())
+            .max((c[20]).abs()),
+        &mut smallest,
+    ) {
         return Err(smallest);
     }
     tr[12] = -(m[31]) / m[30];
@@ -11633,7 +12216,6 @@ static COND_I_SAME_MOUNT_X_AND_Y_N4_TABLES: TemplateTables = TemplateTables {
         (5, 1, 20),
         (5, 0, 22),
     ],
-    filled: &[0, 1, 2, 3, 4, 5, 6, 8, 10, 11, 12, 13, 15, 16, 17, 18, 19, 20, 22, 23],
     eliminate: [
         cond_i_same_mount_x_and_y_n4_eliminate,
         cond_i_same_mount_x_and_y_n4_eliminate_alternative,
@@ -11833,7 +12415,6 @@ fn cond_i_general_plane_n5_equation_jacobian(
 /// basis into `tr`, and the smallest pivot ratio (`Err` when a pivot is too small).
 fn cond_i_general_plane_n5_eliminate(
     c: &[f64; MAX_TEMPLATE_COEFFICIENTS],
-    scale: f64,
     tr: &mut [f64; MAX_TEMPLATE_REDUCED],
 ) -> Result<f64, f64> {
     let mut smallest = 1.0_f64;
@@ -11911,7 +12492,7 @@ fn cond_i_general_plane_n5_eliminate(
     if !fixed_pivot(
         m[9],
         0.0_f64.max(m[35].abs()).max(m[63].abs()),
-        scale,
+        0.0_f64.max((c[4]).abs()).max((c[16]).abs()).max((c[25]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -11933,7 +12514,13 @@ fn cond_i_general_plane_n5_eliminate(
     if !fixed_pivot(
         m[36],
         0.0_f64.max(m[16].abs()).max(m[42].abs()).max(m[64].abs()).max(m[70].abs()),
-        scale,
+        0.0_f64
+            .max((c[3]).abs())
+            .max((c[4]).abs())
+            .max((c[15]).abs())
+            .max((c[16]).abs())
+            .max((c[24]).abs())
+            .max((c[25]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -11965,7 +12552,13 @@ fn cond_i_general_plane_n5_eliminate(
     if !fixed_pivot(
         m[65],
         0.0_f64.max(m[17].abs()).max(m[43].abs()).max(m[71].abs()),
-        scale,
+        0.0_f64
+            .max((c[2]).abs())
+            .max((c[3]).abs())
+            .max((c[13]).abs())
+            .max((c[15]).abs())
+            .max((c[24]).abs())
+            .max((c[27]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -11988,7 +12581,7 @@ fn cond_i_general_plane_n5_eliminate(
     if !fixed_pivot(
         m[18],
         0.0_f64.max(m[44].abs()).max(m[72].abs()),
-        scale,
+        0.0_f64.max((c[2]).abs()).max((c[13]).abs()).max((c[27]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -12012,7 +12605,13 @@ fn cond_i_general_plane_n5_eliminate(
     if !fixed_pivot(
         m[0],
         0.0_f64.max(m[26].abs()).max(m[45].abs()).max(m[54].abs()).max(m[73].abs()),
-        scale,
+        0.0_f64
+            .max((c[4]).abs())
+            .max((c[5]).abs())
+            .max((c[14]).abs())
+            .max((c[16]).abs())
+            .max((c[23]).abs())
+            .max((c[25]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -12048,7 +12647,16 @@ fn cond_i_general_plane_n5_eliminate(
     if !fixed_pivot(
         m[27],
         0.0_f64.max(m[46].abs()).max(m[55].abs()).max(m[74].abs()),
-        scale,
+        0.0_f64
+            .max((c[3]).abs())
+            .max((c[5]).abs())
+            .max((c[6]).abs())
+            .max((c[12]).abs())
+            .max((c[14]).abs())
+            .max((c[15]).abs())
+            .max((c[22]).abs())
+            .max((c[23]).abs())
+            .max((c[24]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -12074,7 +12682,13 @@ fn cond_i_general_plane_n5_eliminate(
     if !fixed_pivot(
         m[56],
         0.0_f64.max(m[47].abs()).max(m[75].abs()),
-        scale,
+        0.0_f64
+            .max((c[2]).abs())
+            .max((c[6]).abs())
+            .max((c[12]).abs())
+            .max((c[13]).abs())
+            .max((c[22]).abs())
+            .max((c[27]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -12089,7 +12703,18 @@ fn cond_i_general_plane_n5_eliminate(
     m[79] = m[79] - f * m[60];
     m[80] = m[80] - f * m[61];
     m[81] = m[81] - f * m[62];
-    if !fixed_pivot(m[48], 0.0_f64.max(m[76].abs()), scale, &mut smallest) {
+    if !fixed_pivot(
+        m[48],
+        0.0_f64.max(m[76].abs()),
+        0.0_f64
+            .max((c[1]).abs())
+            .max((c[7]).abs())
+            .max((c[11]).abs())
+            .max((c[17]).abs())
+            .max((c[21]).abs())
+            .max((c[26]).abs()),
+        &mut smallest,
+    ) {
         return Err(smallest);
     }
     f = m[76] / m[48];
@@ -12098,7 +12723,18 @@ fn cond_i_general_plane_n5_eliminate(
     m[79] = m[79] - f * m[51];
     m[80] = m[80] - f * m[52];
     m[81] = m[81] - f * m[53];
-    if !fixed_pivot(m[77], 0.0_f64, scale, &mut smallest) {
+    if !fixed_pivot(
+        m[77],
+        0.0_f64,
+        0.0_f64
+            .max((c[1]).abs())
+            .max((c[8]).abs())
+            .max((c[11]).abs())
+            .max((c[18]).abs())
+            .max((c[21]).abs())
+            .max((c[28]).abs()),
+        &mut smallest,
+    ) {
         return Err(smallest);
     }
     tr[16] = -(m[78]) / m[77];
@@ -12128,7 +12764,6 @@ fn cond_i_general_plane_n5_eliminate(
 /// The same in the alternative order, for a design whose pivot in the first is too small.
 fn cond_i_general_plane_n5_eliminate_alternative(
     c: &[f64; MAX_TEMPLATE_COEFFICIENTS],
-    scale: f64,
     tr: &mut [f64; MAX_TEMPLATE_REDUCED],
 ) -> Result<f64, f64> {
     let mut smallest = 1.0_f64;
@@ -12206,7 +12841,7 @@ fn cond_i_general_plane_n5_eliminate_alternative(
     if !fixed_pivot(
         m[35],
         0.0_f64.max(m[9].abs()).max(m[61].abs()),
-        scale,
+        0.0_f64.max((c[4]).abs()).max((c[16]).abs()).max((c[25]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -12228,7 +12863,13 @@ fn cond_i_general_plane_n5_eliminate_alternative(
     if !fixed_pivot(
         m[10],
         0.0_f64.max(m[16].abs()).max(m[42].abs()).max(m[62].abs()).max(m[74].abs()),
-        scale,
+        0.0_f64
+            .max((c[3]).abs())
+            .max((c[4]).abs())
+            .max((c[15]).abs())
+            .max((c[16]).abs())
+            .max((c[24]).abs())
+            .max((c[25]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -12260,7 +12901,13 @@ fn cond_i_general_plane_n5_eliminate_alternative(
     if !fixed_pivot(
         m[17],
         0.0_f64.max(m[43].abs()).max(m[63].abs()).max(m[75].abs()),
-        scale,
+        0.0_f64
+            .max((c[2]).abs())
+            .max((c[3]).abs())
+            .max((c[13]).abs())
+            .max((c[15]).abs())
+            .max((c[24]).abs())
+            .max((c[27]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -12295,7 +12942,7 @@ fn cond_i_general_plane_n5_eliminate_alternative(
     if !fixed_pivot(
         m[44],
         0.0_f64.max(m[64].abs()).max(m[76].abs()),
-        scale,
+        0.0_f64.max((c[2]).abs()).max((c[13]).abs()).max((c[27]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -12319,7 +12966,13 @@ fn cond_i_general_plane_n5_eliminate_alternative(
     if !fixed_pivot(
         m[26],
         0.0_f64.max(m[0].abs()).max(m[52].abs()).max(m[65].abs()).max(m[77].abs()),
-        scale,
+        0.0_f64
+            .max((c[4]).abs())
+            .max((c[5]).abs())
+            .max((c[14]).abs())
+            .max((c[16]).abs())
+            .max((c[23]).abs())
+            .max((c[25]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -12355,7 +13008,16 @@ fn cond_i_general_plane_n5_eliminate_alternative(
     if !fixed_pivot(
         m[1],
         0.0_f64.max(m[53].abs()).max(m[66].abs()).max(m[78].abs()),
-        scale,
+        0.0_f64
+            .max((c[3]).abs())
+            .max((c[5]).abs())
+            .max((c[6]).abs())
+            .max((c[12]).abs())
+            .max((c[14]).abs())
+            .max((c[15]).abs())
+            .max((c[22]).abs())
+            .max((c[23]).abs())
+            .max((c[24]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -12381,7 +13043,13 @@ fn cond_i_general_plane_n5_eliminate_alternative(
     if !fixed_pivot(
         m[67],
         0.0_f64.max(m[54].abs()).max(m[79].abs()),
-        scale,
+        0.0_f64
+            .max((c[2]).abs())
+            .max((c[6]).abs())
+            .max((c[12]).abs())
+            .max((c[13]).abs())
+            .max((c[22]).abs())
+            .max((c[27]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -12400,7 +13068,18 @@ fn cond_i_general_plane_n5_eliminate_alternative(
     m[83] = m[83] - f * m[71];
     m[84] = m[84] - f * m[72];
     m[85] = m[85] - f * m[73];
-    if !fixed_pivot(m[55], 0.0_f64.max(m[80].abs()), scale, &mut smallest) {
+    if !fixed_pivot(
+        m[55],
+        0.0_f64.max(m[80].abs()),
+        0.0_f64
+            .max((c[1]).abs())
+            .max((c[7]).abs())
+            .max((c[11]).abs())
+            .max((c[17]).abs())
+            .max((c[21]).abs())
+            .max((c[26]).abs()),
+        &mut smallest,
+    ) {
         return Err(smallest);
     }
     f = m[80] / m[55];
@@ -12409,7 +13088,18 @@ fn cond_i_general_plane_n5_eliminate_alternative(
     m[83] = m[83] - f * m[58];
     m[84] = m[84] - f * m[59];
     m[85] = m[85] - f * m[60];
-    if !fixed_pivot(m[81], 0.0_f64, scale, &mut smallest) {
+    if !fixed_pivot(
+        m[81],
+        0.0_f64,
+        0.0_f64
+            .max((c[1]).abs())
+            .max((c[8]).abs())
+            .max((c[11]).abs())
+            .max((c[18]).abs())
+            .max((c[21]).abs())
+            .max((c[28]).abs()),
+        &mut smallest,
+    ) {
         return Err(smallest);
     }
     tr[16] = -(m[82]) / m[81];
@@ -13010,10 +13700,6 @@ static COND_I_GENERAL_PLANE_N5_TABLES: TemplateTables = TemplateTables {
         (8, 1, 25),
         (8, 3, 27),
     ],
-    filled: &[
-        0, 1, 2, 3, 4, 5, 6, 7, 8, 10, 11, 12, 13, 14, 15, 16, 17, 18, 20, 21, 22, 23,
-        24, 25, 26, 27, 28,
-    ],
     eliminate: [
         cond_i_general_plane_n5_eliminate,
         cond_i_general_plane_n5_eliminate_alternative,
@@ -13206,7 +13892,6 @@ fn frame_general_plane_n4_equation_jacobian(
 /// basis into `tr`, and the smallest pivot ratio (`Err` when a pivot is too small).
 fn frame_general_plane_n4_eliminate(
     c: &[f64; MAX_TEMPLATE_COEFFICIENTS],
-    scale: f64,
     tr: &mut [f64; MAX_TEMPLATE_REDUCED],
 ) -> Result<f64, f64> {
     let mut smallest = 1.0_f64;
@@ -13284,7 +13969,7 @@ fn frame_general_plane_n4_eliminate(
     if !fixed_pivot(
         m[9],
         0.0_f64.max(m[35].abs()).max(m[63].abs()),
-        scale,
+        0.0_f64.max((c[4]).abs()).max((c[16]).abs()).max((c[25]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -13306,7 +13991,13 @@ fn frame_general_plane_n4_eliminate(
     if !fixed_pivot(
         m[36],
         0.0_f64.max(m[16].abs()).max(m[42].abs()).max(m[64].abs()).max(m[70].abs()),
-        scale,
+        0.0_f64
+            .max((c[3]).abs())
+            .max((c[4]).abs())
+            .max((c[15]).abs())
+            .max((c[16]).abs())
+            .max((c[24]).abs())
+            .max((c[25]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -13338,7 +14029,13 @@ fn frame_general_plane_n4_eliminate(
     if !fixed_pivot(
         m[65],
         0.0_f64.max(m[17].abs()).max(m[43].abs()).max(m[71].abs()),
-        scale,
+        0.0_f64
+            .max((c[2]).abs())
+            .max((c[3]).abs())
+            .max((c[13]).abs())
+            .max((c[15]).abs())
+            .max((c[24]).abs())
+            .max((c[27]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -13361,7 +14058,7 @@ fn frame_general_plane_n4_eliminate(
     if !fixed_pivot(
         m[18],
         0.0_f64.max(m[44].abs()).max(m[72].abs()),
-        scale,
+        0.0_f64.max((c[2]).abs()).max((c[13]).abs()).max((c[27]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -13385,7 +14082,13 @@ fn frame_general_plane_n4_eliminate(
     if !fixed_pivot(
         m[0],
         0.0_f64.max(m[26].abs()).max(m[45].abs()).max(m[54].abs()).max(m[73].abs()),
-        scale,
+        0.0_f64
+            .max((c[4]).abs())
+            .max((c[5]).abs())
+            .max((c[14]).abs())
+            .max((c[16]).abs())
+            .max((c[23]).abs())
+            .max((c[25]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -13421,7 +14124,16 @@ fn frame_general_plane_n4_eliminate(
     if !fixed_pivot(
         m[27],
         0.0_f64.max(m[46].abs()).max(m[55].abs()).max(m[74].abs()),
-        scale,
+        0.0_f64
+            .max((c[3]).abs())
+            .max((c[5]).abs())
+            .max((c[6]).abs())
+            .max((c[12]).abs())
+            .max((c[14]).abs())
+            .max((c[15]).abs())
+            .max((c[22]).abs())
+            .max((c[23]).abs())
+            .max((c[24]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -13447,7 +14159,13 @@ fn frame_general_plane_n4_eliminate(
     if !fixed_pivot(
         m[56],
         0.0_f64.max(m[47].abs()).max(m[75].abs()),
-        scale,
+        0.0_f64
+            .max((c[2]).abs())
+            .max((c[6]).abs())
+            .max((c[12]).abs())
+            .max((c[13]).abs())
+            .max((c[22]).abs())
+            .max((c[27]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -13462,7 +14180,18 @@ fn frame_general_plane_n4_eliminate(
     m[79] = m[79] - f * m[60];
     m[80] = m[80] - f * m[61];
     m[81] = m[81] - f * m[62];
-    if !fixed_pivot(m[48], 0.0_f64.max(m[76].abs()), scale, &mut smallest) {
+    if !fixed_pivot(
+        m[48],
+        0.0_f64.max(m[76].abs()),
+        0.0_f64
+            .max((c[1]).abs())
+            .max((c[7]).abs())
+            .max((c[11]).abs())
+            .max((c[17]).abs())
+            .max((c[21]).abs())
+            .max((c[26]).abs()),
+        &mut smallest,
+    ) {
         return Err(smallest);
     }
     f = m[76] / m[48];
@@ -13471,7 +14200,18 @@ fn frame_general_plane_n4_eliminate(
     m[79] = m[79] - f * m[51];
     m[80] = m[80] - f * m[52];
     m[81] = m[81] - f * m[53];
-    if !fixed_pivot(m[77], 0.0_f64, scale, &mut smallest) {
+    if !fixed_pivot(
+        m[77],
+        0.0_f64,
+        0.0_f64
+            .max((c[1]).abs())
+            .max((c[8]).abs())
+            .max((c[11]).abs())
+            .max((c[18]).abs())
+            .max((c[21]).abs())
+            .max((c[28]).abs()),
+        &mut smallest,
+    ) {
         return Err(smallest);
     }
     tr[16] = -(m[78]) / m[77];
@@ -13501,7 +14241,6 @@ fn frame_general_plane_n4_eliminate(
 /// The same in the alternative order, for a design whose pivot in the first is too small.
 fn frame_general_plane_n4_eliminate_alternative(
     c: &[f64; MAX_TEMPLATE_COEFFICIENTS],
-    scale: f64,
     tr: &mut [f64; MAX_TEMPLATE_REDUCED],
 ) -> Result<f64, f64> {
     let mut smallest = 1.0_f64;
@@ -13579,7 +14318,7 @@ fn frame_general_plane_n4_eliminate_alternative(
     if !fixed_pivot(
         m[35],
         0.0_f64.max(m[9].abs()).max(m[61].abs()),
-        scale,
+        0.0_f64.max((c[4]).abs()).max((c[16]).abs()).max((c[25]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -13601,7 +14340,13 @@ fn frame_general_plane_n4_eliminate_alternative(
     if !fixed_pivot(
         m[10],
         0.0_f64.max(m[16].abs()).max(m[42].abs()).max(m[62].abs()).max(m[74].abs()),
-        scale,
+        0.0_f64
+            .max((c[3]).abs())
+            .max((c[4]).abs())
+            .max((c[15]).abs())
+            .max((c[16]).abs())
+            .max((c[24]).abs())
+            .max((c[25]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -13633,7 +14378,13 @@ fn frame_general_plane_n4_eliminate_alternative(
     if !fixed_pivot(
         m[17],
         0.0_f64.max(m[43].abs()).max(m[63].abs()).max(m[75].abs()),
-        scale,
+        0.0_f64
+            .max((c[2]).abs())
+            .max((c[3]).abs())
+            .max((c[13]).abs())
+            .max((c[15]).abs())
+            .max((c[24]).abs())
+            .max((c[27]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -13668,7 +14419,7 @@ fn frame_general_plane_n4_eliminate_alternative(
     if !fixed_pivot(
         m[44],
         0.0_f64.max(m[64].abs()).max(m[76].abs()),
-        scale,
+        0.0_f64.max((c[2]).abs()).max((c[13]).abs()).max((c[27]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -13692,7 +14443,13 @@ fn frame_general_plane_n4_eliminate_alternative(
     if !fixed_pivot(
         m[26],
         0.0_f64.max(m[0].abs()).max(m[52].abs()).max(m[65].abs()).max(m[77].abs()),
-        scale,
+        0.0_f64
+            .max((c[4]).abs())
+            .max((c[5]).abs())
+            .max((c[14]).abs())
+            .max((c[16]).abs())
+            .max((c[23]).abs())
+            .max((c[25]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -13728,7 +14485,16 @@ fn frame_general_plane_n4_eliminate_alternative(
     if !fixed_pivot(
         m[1],
         0.0_f64.max(m[53].abs()).max(m[66].abs()).max(m[78].abs()),
-        scale,
+        0.0_f64
+            .max((c[3]).abs())
+            .max((c[5]).abs())
+            .max((c[6]).abs())
+            .max((c[12]).abs())
+            .max((c[14]).abs())
+            .max((c[15]).abs())
+            .max((c[22]).abs())
+            .max((c[23]).abs())
+            .max((c[24]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -13754,7 +14520,13 @@ fn frame_general_plane_n4_eliminate_alternative(
     if !fixed_pivot(
         m[67],
         0.0_f64.max(m[54].abs()).max(m[79].abs()),
-        scale,
+        0.0_f64
+            .max((c[2]).abs())
+            .max((c[6]).abs())
+            .max((c[12]).abs())
+            .max((c[13]).abs())
+            .max((c[22]).abs())
+            .max((c[27]).abs()),
         &mut smallest,
     ) {
         return Err(smallest);
@@ -13773,7 +14545,18 @@ fn frame_general_plane_n4_eliminate_alternative(
     m[83] = m[83] - f * m[71];
     m[84] = m[84] - f * m[72];
     m[85] = m[85] - f * m[73];
-    if !fixed_pivot(m[55], 0.0_f64.max(m[80].abs()), scale, &mut smallest) {
+    if !fixed_pivot(
+        m[55],
+        0.0_f64.max(m[80].abs()),
+        0.0_f64
+            .max((c[1]).abs())
+            .max((c[7]).abs())
+            .max((c[11]).abs())
+            .max((c[17]).abs())
+            .max((c[21]).abs())
+            .max((c[26]).abs()),
+        &mut smallest,
+    ) {
         return Err(smallest);
     }
     f = m[80] / m[55];
@@ -13782,7 +14565,18 @@ fn frame_general_plane_n4_eliminate_alternative(
     m[83] = m[83] - f * m[58];
     m[84] = m[84] - f * m[59];
     m[85] = m[85] - f * m[60];
-    if !fixed_pivot(m[81], 0.0_f64, scale, &mut smallest) {
+    if !fixed_pivot(
+        m[81],
+        0.0_f64,
+        0.0_f64
+            .max((c[1]).abs())
+            .max((c[8]).abs())
+            .max((c[11]).abs())
+            .max((c[18]).abs())
+            .max((c[21]).abs())
+            .max((c[28]).abs()),
+        &mut smallest,
+    ) {
         return Err(smallest);
     }
     tr[16] = -(m[82]) / m[81];
@@ -14382,10 +15176,6 @@ static FRAME_GENERAL_PLANE_N4_TABLES: TemplateTables = TemplateTables {
         (8, 2, 24),
         (8, 1, 25),
         (8, 3, 27),
-    ],
-    filled: &[
-        0, 1, 2, 3, 4, 5, 6, 7, 8, 10, 11, 12, 13, 14, 15, 16, 17, 18, 20, 21, 22, 23,
-        24, 25, 26, 27, 28,
     ],
     eliminate: [
         frame_general_plane_n4_eliminate,
@@ -16034,8 +16824,6 @@ pub struct TemplateTables {
     pub n_reducible: usize,
     /// (row, column, coefficient index): the scatter of the coefficients into the template.
     pub fill: &'static [(u16, u16, u16)],
-    /// The coefficients the fill scatters (each once, ascending): the template's entries.
-    pub filled: &'static [u16],
     /// The elimination in the two pivot orders fixed at gen time (straight-line code), tried
     /// in turn: the reducible monomials in the basis (`n_reducible × n_basis`, row-major) and
     /// the smallest pivot ratio, or `Err` with it when a pivot is below [`FIXED_PIVOT_RATIO`] of
@@ -16142,10 +16930,10 @@ fn affine_forms_in(
     true
 }
 
-/// A template's elimination in one fixed pivot order: (scaled coefficients, their largest
-/// magnitude, the reducible monomials in the basis) → the smallest pivot ratio, `Err` if too small.
+/// A template's elimination in one fixed pivot order: (the template's coefficients, the
+/// reducible monomials in the basis) → the smallest pivot ratio, `Err` if too small.
 pub type TemplateElimination =
-    fn(&[f64; MAX_TEMPLATE_COEFFICIENTS], f64, &mut [f64; MAX_TEMPLATE_REDUCED]) -> Result<f64, f64>;
+    fn(&[f64; MAX_TEMPLATE_COEFFICIENTS], &mut [f64; MAX_TEMPLATE_REDUCED]) -> Result<f64, f64>;
 
 /// A template's equations at `u` (scaled coefficients, non-dimensional unknowns): the residuals
 /// and the Jacobian (row-major).
@@ -16243,7 +17031,15 @@ const MAX_TEMPLATE_COEFFICIENTS: usize = 64;
 /// Capacity of the reducible monomials in the basis, n_reducible × n_basis (at most 20 here).
 const MAX_TEMPLATE_REDUCED: usize = 32;
 
-/// A pivot below this, relative to the largest entry of the template, marks it rank deficient.
+/// A pivot below this, relative to the largest entry of its column as filled, marks the template
+/// rank deficient (for the linear rows: relative to their largest entry). Relative to the column,
+/// not to the whole template: the test is then the one on the template with every column scaled
+/// to a largest entry of one (the pivots of the row operations scale with their column, the
+/// choice of a pivot row by magnitude within a column does not change), so a monomial whose
+/// coefficients are all small is not read as a lost rank. With one mount 1e-6 as stiff (the
+/// "soft" designs of generated/STABILITY.md) the reduced equations of
+/// `cond_i_same_mount_x_and_y_n4` carry the soft mount's 1/k from its eliminated location
+/// next to its k, and the test against the template's largest entry refused nearly all of them.
 const TEMPLATE_PIVOT_TOLERANCE: f64 = 1e-11;
 
 /// A fixed-order pivot below this fraction of the largest entry of its column sends the design
@@ -16283,17 +17079,33 @@ fn relative_residual(f: f64, s: f64) -> f64 {
 }
 
 /// Whether a fixed-order pivot passes: not below [`FIXED_PIVOT_RATIO`] of the largest other
-/// entry of its column (`column`), nor below the rank tolerance; `smallest` tracks the ratio.
+/// entry of its column (`column`), nor below the rank tolerance of the largest entry of its
+/// column as filled (`reference`); `smallest` tracks the ratio.
 #[inline(always)]
-fn fixed_pivot(pivot: f64, column: f64, scale: f64, smallest: &mut f64) -> bool {
+fn fixed_pivot(pivot: f64, column: f64, reference: f64, smallest: &mut f64) -> bool {
     let ratio = if column > 0.0 { (pivot.abs() / column).min(1.0) } else { 1.0 };
     *smallest = smallest.min(ratio);
-    ratio >= FIXED_PIVOT_RATIO && pivot.abs() > TEMPLATE_PIVOT_TOLERANCE * scale
+    ratio >= FIXED_PIVOT_RATIO && pivot.abs() > TEMPLATE_PIVOT_TOLERANCE * reference
 }
 
 /// Solves the square system `a x = b` in place (`b` becomes x) by Gaussian elimination with
 /// partial pivoting; `false` if a pivot vanishes.
 fn solve_square(
+    a: &mut [[f64; MAX_TEMPLATE_UNKNOWNS]; MAX_TEMPLATE_EQUATIONS],
+    b: &mut [f64; MAX_TEMPLATE_EQUATIONS],
+    n: usize,
+) -> bool {
+    // The shipped sizes (five or six unknowns with λ) as constants, so that the loops unroll.
+    match n {
+        6 => solve_square_in(a, b, 6),
+        5 => solve_square_in(a, b, 5),
+        _ => solve_square_in(a, b, n),
+    }
+}
+
+/// [`solve_square`] for `n` unknowns.
+#[inline(always)]
+fn solve_square_in(
     a: &mut [[f64; MAX_TEMPLATE_UNKNOWNS]; MAX_TEMPLATE_EQUATIONS],
     b: &mut [f64; MAX_TEMPLATE_EQUATIONS],
     n: usize,
@@ -16441,7 +17253,6 @@ fn null_vector_in(a: &[f64], n: usize, shift: f64, b: &mut [f64]) -> Option<[f64
 fn pivoted_elimination(
     t: &TemplateTables,
     c: &[f64; MAX_TEMPLATE_COEFFICIENTS],
-    scale: f64,
     tr: &mut [f64; MAX_TEMPLATE_REDUCED],
 ) -> bool {
     let (rows, cols) = (t.n_rows, t.n_cols);
@@ -16449,11 +17260,15 @@ fn pivoted_elimination(
     for &(r, col, k) in t.fill {
         m[usize::from(r) * cols + usize::from(col)] += c[usize::from(k)];
     }
+    // Each pivot column's largest entry as filled: the reference of its rank test.
+    let reference: Vec<f64> = (0..t.n_elim)
+        .map(|col| (0..rows).fold(0.0_f64, |a, r| a.max(m[r * cols + col].abs())))
+        .collect();
     for col in 0..t.n_elim {
         let (best, value) = (col..rows)
             .map(|r| (r, m[r * cols + col].abs()))
             .fold((col, -1.0), |a, b| if b.1 > a.1 { b } else { a });
-        if !(value > TEMPLATE_PIVOT_TOLERANCE * scale) {
+        if !(value > TEMPLATE_PIVOT_TOLERANCE * reference[col]) {
             return false;
         }
         if best != col {
@@ -16693,6 +17508,39 @@ fn monic_real_roots(
     Some(n)
 }
 
+/// The characteristic polynomial of the D × D matrix `b` (D ≥ 2), monic (x^k at k), by
+/// Faddeev–LeVerrier: M₁ = I; c_{D−k} = −tr(B M_k)/k; M_{k+1} = B M_k + c_{D−k} I. The last
+/// product only for its trace (its diagonal).
+#[inline(always)]
+fn characteristic_polynomial<const D: usize>(
+    b: &[[f64; SMALL_EIGEN_MAX]; SMALL_EIGEN_MAX],
+) -> [f64; SMALL_EIGEN_MAX] {
+    let mut c = [0.0_f64; SMALL_EIGEN_MAX];
+    let mut m = [[0.0_f64; D]; D];
+    for (k, row) in m.iter_mut().enumerate() {
+        row[k] = 1.0;
+    }
+    for k in 1..D {
+        let mut bm = [[0.0_f64; D]; D];
+        for r in 0..D {
+            for col in 0..D {
+                bm[r][col] = (0..D).map(|j| b[r][j] * m[j][col]).sum();
+            }
+        }
+        let trace: f64 = (0..D).map(|j| bm[j][j]).sum();
+        c[D - k] = -trace / k as f64;
+        m = bm;
+        for (j, row) in m.iter_mut().enumerate() {
+            row[j] += c[D - k];
+        }
+    }
+    let trace: f64 = (0..D)
+        .map(|r| (0..D).map(|j| b[r][j] * m[j][r]).sum::<f64>())
+        .sum();
+    c[0] = -trace / D as f64;
+    c
+}
+
 /// The real eigenvalues of `a` (n × n, row-major, n ≤ [`SMALL_EIGEN_MAX`]) as the real roots of
 /// its characteristic polynomial (Faddeev–LeVerrier on b = a / max |a_ij|, whose eigenvalues lie
 /// inside ±‖b‖_∞); `None` when the matrix is not finite or two roots are
@@ -16718,28 +17566,12 @@ pub fn small_real_eigenvalues(a: &[f64], n: usize) -> Option<RealEigenvalues> {
             b[r][col] = a[r * n + col] / s;
         }
     }
-    // M₁ = I; c_{n−k} = −tr(B M_k)/k; M_{k+1} = B M_k + c_{n−k} I.
-    let mut c = [0.0_f64; N];
-    let mut m = [[0.0_f64; N]; N];
-    for (k, row) in m.iter_mut().enumerate().take(n) {
-        row[k] = 1.0;
-    }
-    for k in 1..=n {
-        let mut bm = [[0.0_f64; N]; N];
-        for r in 0..n {
-            for col in 0..n {
-                bm[r][col] = (0..n).map(|j| b[r][j] * m[j][col]).sum();
-            }
-        }
-        let trace: f64 = (0..n).map(|j| bm[j][j]).sum();
-        c[n - k] = -trace / k as f64;
-        if k < n {
-            m = bm;
-            for (j, row) in m.iter_mut().enumerate().take(n) {
-                row[j] += c[n - k];
-            }
-        }
-    }
+    // The size a constant, so that the products unroll.
+    let c = match n {
+        4 => characteristic_polynomial::<4>(&b),
+        3 => characteristic_polynomial::<3>(&b),
+        _ => characteristic_polynomial::<2>(&b),
+    };
     // |λ| ≤ ‖b‖_∞ ≥ 1: ±bound is strictly outside every root.
     let row_sum = |r: &[f64; N]| r[..n].iter().map(|x| x.abs()).sum::<f64>();
     let bound = 1.0625 * b[..n].iter().map(row_sum).fold(0.0_f64, f64::max);
@@ -16815,17 +17647,12 @@ fn solve_template(t: &TemplateTables, p: &[f64], raw: &[f64], pivoted: bool) -> 
             ct
         }
     };
-    // Every entry is one coefficient (the terms of an equation are distinct monomials).
-    let scale = t
-        .filled
-        .iter()
-        .fold(0.0_f64, |a, &k| a.max(ct[usize::from(k)].abs()));
     let mut tr = [0.0_f64; MAX_TEMPLATE_REDUCED];
     let mut fixed = Err(0.0_f64);
     if !pivoted {
         for eliminate in t.eliminate {
             let ratio = fixed.err().unwrap_or(0.0);
-            fixed = eliminate(&ct, scale, &mut tr).map_err(|r| r.max(ratio));
+            fixed = eliminate(&ct, &mut tr).map_err(|r| r.max(ratio));
             if fixed.is_ok() {
                 break;
             }
@@ -16835,7 +17662,7 @@ fn solve_template(t: &TemplateTables, p: &[f64], raw: &[f64], pivoted: bool) -> 
         Ok(ratio) => out.fixed_pivot_ratio = ratio,
         Err(ratio) => {
             out.fixed_pivot_ratio = ratio;
-            if !pivoted_elimination(t, &ct, scale, &mut tr) {
+            if !pivoted_elimination(t, &ct, &mut tr) {
                 out.singular = true;
                 return out;
             }

@@ -137,8 +137,6 @@ pub fn kernel(plan: &TemplatePlan, meta: &TemplateMeta) -> Result<TemplateKernel
             }
         }
     }
-    let filled: BTreeSet<usize> = fill_positions.iter().map(|&(_, _, k)| k).collect();
-    let filled = filled.into_iter().map(index);
     let mut eliminations = Vec::new();
     for order in [&plan.order, &plan.alternative] {
         let (at, compact) = compact_fill(order, &fill_positions)?;
@@ -248,7 +246,6 @@ pub fn kernel(plan: &TemplatePlan, meta: &TemplateMeta) -> Result<TemplateKernel
         /// basis into `tr`, and the smallest pivot ratio (`Err` when a pivot is too small).
         fn #elim_ident(
             c: &[f64; MAX_TEMPLATE_COEFFICIENTS],
-            scale: f64,
             tr: &mut [f64; MAX_TEMPLATE_REDUCED],
         ) -> Result<f64, f64> {
             #elimination
@@ -257,7 +254,6 @@ pub fn kernel(plan: &TemplatePlan, meta: &TemplateMeta) -> Result<TemplateKernel
         /// The same in the alternative order, for a design whose pivot in the first is too small.
         fn #alternative_ident(
             c: &[f64; MAX_TEMPLATE_COEFFICIENTS],
-            scale: f64,
             tr: &mut [f64; MAX_TEMPLATE_REDUCED],
         ) -> Result<f64, f64> {
             #alternative
@@ -296,7 +292,6 @@ pub fn kernel(plan: &TemplatePlan, meta: &TemplateMeta) -> Result<TemplateKernel
             n_elim: #n_elim,
             n_reducible: #n_red,
             fill: &[#(#fill),*],
-            filled: &[#(#filled),*],
             eliminate: [#elim_ident, #alternative_ident],
             scaled: #scaled_ident,
             residuals: #residuals_ident,

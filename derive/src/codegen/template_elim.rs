@@ -64,9 +64,10 @@ impl Emitter {
     }
 }
 
-/// The body of the elimination in `order` (`c`: the scaled coefficients, `scale`: their
-/// largest magnitude, `tr`: the reducible monomials in the basis, row-major), given the slot of
-/// every touched (row, column) and the fill (slot, coefficient index).
+/// The body of the elimination in `order` (`c`: the template's coefficients, `tr`: the
+/// reducible monomials in the basis, row-major), given the slot of every touched (row, column)
+/// and the fill (slot, coefficient index). Each pivot's rank test is against the largest entry
+/// of its column as filled (the template's columns equilibrated, see `fixed_pivot`).
 pub fn elimination_body(
     plan: &TemplatePlan,
     order: &FixedOrder,
@@ -88,15 +89,39 @@ pub fn elimination_body(
     for &(s, k) in fill {
         sums.entry(s).or_default().push(k);
     }
-    for (s, ks) in sums {
+    let column_of: BTreeMap<usize, usize> = at.iter().map(|(&(_, c), &s)| (s, c)).collect();
+    // Per column, its distinct entries as filled (each a sum of coefficients).
+    let mut entries: BTreeMap<usize, BTreeSet<Vec<usize>>> = BTreeMap::new();
+    let sum = |ks: &[usize]| {
         let terms = ks.iter().map(|&k| {
             let k = index(k);
             quote!(c[#k])
         });
-        e.define_slot(s, Vec::new(), quote!(#(#terms)+*));
+        quote!(#(#terms)+*)
+    };
+    for (s, ks) in sums {
+        if let Some(&col) = column_of.get(&s) {
+            entries.entry(col).or_default().insert(ks.clone());
+        }
+        e.define_slot(s, Vec::new(), sum(&ks));
     }
+    // The column's rank reference: the largest magnitude of its entries as filled.
+    let references: BTreeMap<usize, TokenStream> = entries
+        .into_iter()
+        .map(|(col, set)| {
+            let magnitudes = set.iter().map(|ks| {
+                let v = sum(ks);
+                quote!((#v).abs())
+            });
+            (col, quote!(0.0_f64#(.max(#magnitudes))*))
+        })
+        .collect();
     for (k, step) in order.steps.iter().enumerate() {
         let mut reads = Vec::new();
+        let reference = references
+            .get(&k)
+            .cloned()
+            .ok_or_else(|| format!("template column {k} has no entry"))?;
         let pivot = e.read(slot(step.pivot, k)?, &mut reads);
         let mut column = quote!(0.0_f64);
         for &r in &step.targets {
@@ -107,7 +132,7 @@ pub fn elimination_body(
             defines: None,
             reads,
             code: quote! {
-                if !fixed_pivot(#pivot, #column, scale, &mut smallest) {
+                if !fixed_pivot(#pivot, #column, #reference, &mut smallest) {
                     return Err(smallest);
                 }
             },
