@@ -24,7 +24,7 @@
 //! - Output: `Solution` with every real root λ (ascending) and the solved locations in
 //!   `KernelInfo::solved` order, `complex_roots` when the quadratic has none, `singular`
 //!   when the linear system is singular; never NaN. Positive roots are Ω² = λ.
-//! - Batched (exact-condition kernels): `KernelInfo::eval_batch` takes one input column
+//! - Batched (every kernel of `KERNELS`): `KernelInfo::eval_batch` takes one input column
 //!   per name of `KernelInfo::inputs` (one value per design) and writes into a
 //!   caller-provided `BatchOutput`: λ of root r of design d at `[r * n + d]`, location j
 //!   at `[(r * n_solved + j) * n + d]`, a `DesignStatus` per design (number of roots,
@@ -37,7 +37,8 @@
 //!   rank/nullity and operation count; `eval` is the flat entry point, `find` looks up.
 //! - Least squares: A_γ is rank deficient (see `rank`, `nullity`); the kernel solves the
 //!   reduced 4×4 normal equations in (P2, P3, P5, P6), returns the minimum-norm locations
-//!   in γ (r = s γ) and λ from (17d); `null_space` gives a basis in the locations.
+//!   in γ (r = s γ) and λ from (17d); `null_space` gives a basis in the locations. Its
+//!   solves pivot by selects as the LU does, so it is lane-generic and batched too.
 //! - `EQUATION_JACOBIANS`: per closed-form, least-squares and template kernel, its own
 //!   equations F(u, λ; p) linearised at a point (∂F/∂(u, λ), ∂F/∂p for every input),
 //!   by the kernel's entry code run in forward mode (dual numbers): the sensitivities of
@@ -486,8 +487,8 @@ pub static KERNELS: &[KernelInfo] = &[
             "s_rz_m4",
         ],
         operation_count: OperationCount {
-            additions: 271,
-            multiplications: 500,
+            additions: 235,
+            multiplications: 458,
             divisions: 46,
             square_roots: 1,
         },
@@ -495,8 +496,8 @@ pub static KERNELS: &[KernelInfo] = &[
         nullity: 3,
         eval: least_squares_example_iii_n4_flat,
         null_space: Some(least_squares_example_iii_n4_null_space),
-        eval_batch: None,
-        eval_batch_on: None,
+        eval_batch: Some(least_squares_example_iii_n4_batch_flat),
+        eval_batch_on: Some(least_squares_example_iii_n4_batch_on),
     },
     KernelInfo {
         name: "least_squares_example_iii_n3",
@@ -532,8 +533,8 @@ pub static KERNELS: &[KernelInfo] = &[
             "s_rz_m3",
         ],
         operation_count: OperationCount {
-            additions: 213,
-            multiplications: 411,
+            additions: 189,
+            multiplications: 381,
             divisions: 46,
             square_roots: 1,
         },
@@ -541,8 +542,8 @@ pub static KERNELS: &[KernelInfo] = &[
         nullity: 1,
         eval: least_squares_example_iii_n3_flat,
         null_space: Some(least_squares_example_iii_n3_null_space),
-        eval_batch: None,
-        eval_batch_on: None,
+        eval_batch: Some(least_squares_example_iii_n3_batch_flat),
+        eval_batch_on: Some(least_squares_example_iii_n3_batch_on),
     },
 ];
 /// Every generated elimination-template kernel (selections with finitely many solutions
@@ -4171,7 +4172,7 @@ impl LeastSquaresExampleIiiN4Input {
 ///
 /// Inputs in order: kyy_m1 [N/m], kzz_m1 [N/m], kyz_m1 [N/m], kyy_m2 [N/m], kzz_m2 [N/m], kyz_m2 [N/m], kyy_m3 [N/m], kzz_m3 [N/m], kyz_m3 [N/m], kyy_m4 [N/m], kzz_m4 [N/m], kyz_m4 [N/m], rx_m1 [m], rz_m1 [m], rx_m2 [m], rx_m3 [m], rx_m4 [m], ix_g1 [kg·m²], ixy_g1 [kg·m²], ixz_g1 [kg·m²], rx_g1g2 [m], ry_g1g2 [m], rz_g1g2 [m], s_ry_m1 [m], s_ry_m2 [m], s_ry_m3 [m], s_ry_m4 [m], s_rz_m2 [m], s_rz_m3 [m], s_rz_m4 [m].
 ///
-/// Operation count: 818 (additions 271, multiplications 500, divisions 46, square roots 1; negations not counted): 56 for the 59 entries of L^T L, −L^T c, D_γ, p_fixed and (17d) (Symbolica-optimised), 146 for the reduced 4×4 normal equations, 470 for the minimum-norm locations (Gram matrix and a 4×4 solve), 109 for the quadratic coefficients, 37 for the roots and locations.
+/// Operation count: 740 (additions 235, multiplications 458, divisions 46, square roots 1; negations not counted): 56 for the 59 entries of L^T L, −L^T c, D_γ, p_fixed and (17d) (Symbolica-optimised), 146 for the reduced 4×4 normal equations, 392 for the minimum-norm locations (Gram matrix and a 4×4 solve), 109 for the quadratic coefficients, 37 for the roots and locations.
 pub fn least_squares_example_iii_n4(input: &LeastSquaresExampleIiiN4Input) -> Solution {
     least_squares_example_iii_n4_core(&input.to_array())
 }
@@ -4183,9 +4184,7 @@ pub fn least_squares_example_iii_n4_flat(
 }
 /// The entries and the minimum-norm locations x0 + λ x1 of the normal equations at λ.
 #[inline(always)]
-fn least_squares_example_iii_n4_affine<V: Lane<Mask = bool>>(
-    p: &[V; 30],
-) -> MinimumNorm<V, 59, 7> {
+fn least_squares_example_iii_n4_affine<V: Lane>(p: &[V; 30]) -> MinimumNorm<V, 59, 7> {
     let mut o = [V::splat(0.0); 59];
     o[4] = p[20] * p[20];
     o[0] = p[22] * p[22];
@@ -4272,9 +4271,7 @@ fn least_squares_example_iii_n4_affine<V: Lane<Mask = bool>>(
         [V::splat(0.0), o[12]],
         [V::splat(0.0), o[13]],
     ];
-    if !solve_in_place(&mut g, &mut h) {
-        return None;
-    }
+    let reduced = pivoted_solve_4_2(&mut g, &mut h);
     let dg = [
         [o[14], o[15], o[16], o[17], o[18], o[19], o[20]],
         [o[21], o[22], o[23], o[24], o[25], o[26], o[27]],
@@ -4288,12 +4285,10 @@ fn least_squares_example_iii_n4_affine<V: Lane<Mask = bool>>(
         [h[2][0] - o[44], h[2][1]],
         [h[3][0] - o[45], h[3][1]],
     ];
-    if !solve_in_place(&mut m, &mut w) {
-        return None;
-    }
-    Some((
+    let minimum_norm = pivoted_solve_4_2(&mut m, &mut w);
+    MinimumNorm {
         o,
-        [
+        x0: [
             p[23]
                 * (dg[0][0] * w[0][0] + dg[1][0] * w[1][0] + dg[2][0] * w[2][0]
                     + dg[3][0] * w[3][0]),
@@ -4316,7 +4311,7 @@ fn least_squares_example_iii_n4_affine<V: Lane<Mask = bool>>(
                 * (dg[0][6] * w[0][0] + dg[1][6] * w[1][0] + dg[2][6] * w[2][0]
                     + dg[3][6] * w[3][0]),
         ],
-        [
+        x1: [
             p[23]
                 * (dg[0][0] * w[0][1] + dg[1][0] * w[1][1] + dg[2][0] * w[2][1]
                     + dg[3][0] * w[3][1]),
@@ -4339,27 +4334,32 @@ fn least_squares_example_iii_n4_affine<V: Lane<Mask = bool>>(
                 * (dg[0][6] * w[0][1] + dg[1][6] * w[1][1] + dg[2][6] * w[2][1]
                     + dg[3][6] * w[3][1]),
         ],
-    ))
+        regular: reduced & minimum_norm,
+    }
 }
-fn least_squares_example_iii_n4_core(p: &[f64; 30]) -> Solution {
-    let Some((o, x0, x1)) = least_squares_example_iii_n4_affine::<f64>(p) else {
-        return Solution::singular(7);
-    };
+/// The kernel for one design (`V = f64`) or a block of designs (`V = F64x2` …).
+#[inline(always)]
+fn least_squares_example_iii_n4_lanes<V: Lane>(p: &[V; 30]) -> AffineRoots<V, 7> {
+    let MinimumNorm { o, x0, x1, regular } = least_squares_example_iii_n4_affine(p);
     let qa = o[48] * x1[0] * x1[0] + o[49] * x1[1] * x1[1] + o[50] * x1[1] * x1[4]
         + o[51] * x1[2] * x1[2] + o[52] * x1[2] * x1[5] + o[53] * x1[3] * x1[3]
         + o[54] * x1[3] * x1[6] + o[55] * x1[4] * x1[4] + o[56] * x1[5] * x1[5]
         + o[57] * x1[6] * x1[6];
-    let qb = o[58] + o[47] * x1[0] + 2.0 * o[48] * x0[0] * x1[0]
-        + 2.0 * o[49] * x0[1] * x1[1] + o[50] * x0[1] * x1[4] + o[50] * x1[1] * x0[4]
-        + 2.0 * o[51] * x0[2] * x1[2] + o[52] * x0[2] * x1[5] + o[52] * x1[2] * x0[5]
-        + 2.0 * o[53] * x0[3] * x1[3] + o[54] * x0[3] * x1[6] + o[54] * x1[3] * x0[6]
-        + 2.0 * o[55] * x0[4] * x1[4] + 2.0 * o[56] * x0[5] * x1[5]
-        + 2.0 * o[57] * x0[6] * x1[6];
+    let qb = o[58] + o[47] * x1[0] + V::splat(2.0) * o[48] * x0[0] * x1[0]
+        + V::splat(2.0) * o[49] * x0[1] * x1[1] + o[50] * x0[1] * x1[4]
+        + o[50] * x1[1] * x0[4] + V::splat(2.0) * o[51] * x0[2] * x1[2]
+        + o[52] * x0[2] * x1[5] + o[52] * x1[2] * x0[5]
+        + V::splat(2.0) * o[53] * x0[3] * x1[3] + o[54] * x0[3] * x1[6]
+        + o[54] * x1[3] * x0[6] + V::splat(2.0) * o[55] * x0[4] * x1[4]
+        + V::splat(2.0) * o[56] * x0[5] * x1[5] + V::splat(2.0) * o[57] * x0[6] * x1[6];
     let qc = o[46] + o[47] * x0[0] + o[48] * x0[0] * x0[0] + o[49] * x0[1] * x0[1]
         + o[50] * x0[1] * x0[4] + o[51] * x0[2] * x0[2] + o[52] * x0[2] * x0[5]
         + o[53] * x0[3] * x0[3] + o[54] * x0[3] * x0[6] + o[55] * x0[4] * x0[4]
         + o[56] * x0[5] * x0[5] + o[57] * x0[6] * x0[6];
-    Solution::from_affine(qa, qb, qc, &x0, &x1)
+    least_squares_roots(regular, [qa, qb, qc], &x0, &x1)
+}
+fn least_squares_example_iii_n4_core(p: &[f64; 30]) -> Solution {
+    least_squares_example_iii_n4_lanes::<f64>(p).to_solution()
 }
 /// (17d) at (x, λ), from the entries `o`.
 #[inline(always)]
@@ -4381,6 +4381,136 @@ fn least_squares_example_iii_n4_equation_jacobian(
         least_squares_example_iii_n4_affine::<Dual>,
         least_squares_example_iii_n4_final_row::<Dual>,
     )
+}
+/// Inputs of [`least_squares_example_iii_n4_batch`] for many designs, one slice per input (all the same length), SI units.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct LeastSquaresExampleIiiN4Batch<'a> {
+    /// `kyy_m1` in N/m, one per design.
+    pub kyy_m1_n_per_m: &'a [f64],
+    /// `kzz_m1` in N/m, one per design.
+    pub kzz_m1_n_per_m: &'a [f64],
+    /// `kyz_m1` in N/m, one per design.
+    pub kyz_m1_n_per_m: &'a [f64],
+    /// `kyy_m2` in N/m, one per design.
+    pub kyy_m2_n_per_m: &'a [f64],
+    /// `kzz_m2` in N/m, one per design.
+    pub kzz_m2_n_per_m: &'a [f64],
+    /// `kyz_m2` in N/m, one per design.
+    pub kyz_m2_n_per_m: &'a [f64],
+    /// `kyy_m3` in N/m, one per design.
+    pub kyy_m3_n_per_m: &'a [f64],
+    /// `kzz_m3` in N/m, one per design.
+    pub kzz_m3_n_per_m: &'a [f64],
+    /// `kyz_m3` in N/m, one per design.
+    pub kyz_m3_n_per_m: &'a [f64],
+    /// `kyy_m4` in N/m, one per design.
+    pub kyy_m4_n_per_m: &'a [f64],
+    /// `kzz_m4` in N/m, one per design.
+    pub kzz_m4_n_per_m: &'a [f64],
+    /// `kyz_m4` in N/m, one per design.
+    pub kyz_m4_n_per_m: &'a [f64],
+    /// `rx_m1` in m, one per design.
+    pub rx_m1_m: &'a [f64],
+    /// `rz_m1` in m, one per design.
+    pub rz_m1_m: &'a [f64],
+    /// `rx_m2` in m, one per design.
+    pub rx_m2_m: &'a [f64],
+    /// `rx_m3` in m, one per design.
+    pub rx_m3_m: &'a [f64],
+    /// `rx_m4` in m, one per design.
+    pub rx_m4_m: &'a [f64],
+    /// `ix_g1` in kg·m², one per design.
+    pub ix_g1_kg_m2: &'a [f64],
+    /// `ixy_g1` in kg·m², one per design.
+    pub ixy_g1_kg_m2: &'a [f64],
+    /// `ixz_g1` in kg·m², one per design.
+    pub ixz_g1_kg_m2: &'a [f64],
+    /// `rx_g1g2` in m, one per design.
+    pub rx_g1g2_m: &'a [f64],
+    /// `ry_g1g2` in m, one per design.
+    pub ry_g1g2_m: &'a [f64],
+    /// `rz_g1g2` in m, one per design.
+    pub rz_g1g2_m: &'a [f64],
+    /// `s_ry_m1` in m, one per design.
+    pub s_ry_m1_m: &'a [f64],
+    /// `s_ry_m2` in m, one per design.
+    pub s_ry_m2_m: &'a [f64],
+    /// `s_ry_m3` in m, one per design.
+    pub s_ry_m3_m: &'a [f64],
+    /// `s_ry_m4` in m, one per design.
+    pub s_ry_m4_m: &'a [f64],
+    /// `s_rz_m2` in m, one per design.
+    pub s_rz_m2_m: &'a [f64],
+    /// `s_rz_m3` in m, one per design.
+    pub s_rz_m3_m: &'a [f64],
+    /// `s_rz_m4` in m, one per design.
+    pub s_rz_m4_m: &'a [f64],
+}
+impl<'a> LeastSquaresExampleIiiN4Batch<'a> {
+    /// The input columns in the order of the flat entry point.
+    pub fn columns(&self) -> [&'a [f64]; 30] {
+        [
+            self.kyy_m1_n_per_m,
+            self.kzz_m1_n_per_m,
+            self.kyz_m1_n_per_m,
+            self.kyy_m2_n_per_m,
+            self.kzz_m2_n_per_m,
+            self.kyz_m2_n_per_m,
+            self.kyy_m3_n_per_m,
+            self.kzz_m3_n_per_m,
+            self.kyz_m3_n_per_m,
+            self.kyy_m4_n_per_m,
+            self.kzz_m4_n_per_m,
+            self.kyz_m4_n_per_m,
+            self.rx_m1_m,
+            self.rz_m1_m,
+            self.rx_m2_m,
+            self.rx_m3_m,
+            self.rx_m4_m,
+            self.ix_g1_kg_m2,
+            self.ixy_g1_kg_m2,
+            self.ixz_g1_kg_m2,
+            self.rx_g1g2_m,
+            self.ry_g1g2_m,
+            self.rz_g1g2_m,
+            self.s_ry_m1_m,
+            self.s_ry_m2_m,
+            self.s_ry_m3_m,
+            self.s_ry_m4_m,
+            self.s_rz_m2_m,
+            self.s_rz_m3_m,
+            self.s_rz_m4_m,
+        ]
+    }
+}
+/// [`least_squares_example_iii_n4`] for many designs per call (structure of arrays): `out.status.len()` designs, outputs laid out as documented on [`BatchOutput`]. Bitwise the results of the scalar kernel, in blocks of designs on the widest instruction set of this CPU ([`InstructionSet::best`]).
+pub fn least_squares_example_iii_n4_batch(
+    input: &LeastSquaresExampleIiiN4Batch<'_>,
+    out: &mut BatchOutput<'_>,
+) -> Result<(), KernelError> {
+    least_squares_example_iii_n4_batch_flat(&input.columns(), out)
+}
+/// [`least_squares_example_iii_n4_batch`] over input columns in the order of `KernelInfo::inputs`.
+pub fn least_squares_example_iii_n4_batch_flat(
+    columns: &[&[f64]],
+    out: &mut BatchOutput<'_>,
+) -> Result<(), KernelError> {
+    least_squares_example_iii_n4_batch_on(columns, out, InstructionSet::best())
+}
+/// [`least_squares_example_iii_n4_batch_flat`] on instruction set `isa`.
+pub fn least_squares_example_iii_n4_batch_on(
+    columns: &[&[f64]],
+    out: &mut BatchOutput<'_>,
+    isa: InstructionSet,
+) -> Result<(), KernelError> {
+    dispatch_batch::<30, 7, LeastSquaresExampleIiiN4Lanes>(columns, out, isa)
+}
+struct LeastSquaresExampleIiiN4Lanes;
+impl AffineLanes<30, 7> for LeastSquaresExampleIiiN4Lanes {
+    #[inline(always)]
+    fn lanes<V: Lane>(p: &[V; 30]) -> AffineRoots<V, 7> {
+        least_squares_example_iii_n4_lanes(p)
+    }
 }
 /// Null-space basis of the normal equations of [`least_squares_example_iii_n4`] in the solved locations.
 pub fn least_squares_example_iii_n4_null_space(
@@ -4430,7 +4560,7 @@ pub fn least_squares_example_iii_n4_null_space(
         [-(o[18]), -(o[19]), -(o[20])],
         [-(o[25]), -(o[26]), -(o[27])],
     ];
-    if !solve_in_place(&mut a, &mut b) {
+    if !pivoted_solve_4_3(&mut a, &mut b) {
         return Ok(false);
     }
     basis[0][4] = 1.0;
@@ -4545,7 +4675,7 @@ impl LeastSquaresExampleIiiN3Input {
 ///
 /// Inputs in order: kyy_m1 [N/m], kzz_m1 [N/m], kyz_m1 [N/m], kyy_m2 [N/m], kzz_m2 [N/m], kyz_m2 [N/m], kyy_m3 [N/m], kzz_m3 [N/m], kyz_m3 [N/m], rx_m1 [m], rz_m1 [m], rx_m2 [m], rx_m3 [m], ix_g1 [kg·m²], ixy_g1 [kg·m²], ixz_g1 [kg·m²], rx_g1g2 [m], ry_g1g2 [m], rz_g1g2 [m], s_ry_m1 [m], s_ry_m2 [m], s_ry_m3 [m], s_rz_m2 [m], s_rz_m3 [m].
 ///
-/// Operation count: 671 (additions 213, multiplications 411, divisions 46, square roots 1; negations not counted): 45 for the 48 entries of L^T L, −L^T c, D_γ, p_fixed and (17d) (Symbolica-optimised), 146 for the reduced 4×4 normal equations, 374 for the minimum-norm locations (Gram matrix and a 4×4 solve), 77 for the quadratic coefficients, 29 for the roots and locations.
+/// Operation count: 617 (additions 189, multiplications 381, divisions 46, square roots 1; negations not counted): 45 for the 48 entries of L^T L, −L^T c, D_γ, p_fixed and (17d) (Symbolica-optimised), 146 for the reduced 4×4 normal equations, 320 for the minimum-norm locations (Gram matrix and a 4×4 solve), 77 for the quadratic coefficients, 29 for the roots and locations.
 pub fn least_squares_example_iii_n3(input: &LeastSquaresExampleIiiN3Input) -> Solution {
     least_squares_example_iii_n3_core(&input.to_array())
 }
@@ -4557,9 +4687,7 @@ pub fn least_squares_example_iii_n3_flat(
 }
 /// The entries and the minimum-norm locations x0 + λ x1 of the normal equations at λ.
 #[inline(always)]
-fn least_squares_example_iii_n3_affine<V: Lane<Mask = bool>>(
-    p: &[V; 24],
-) -> MinimumNorm<V, 48, 5> {
+fn least_squares_example_iii_n3_affine<V: Lane>(p: &[V; 24]) -> MinimumNorm<V, 48, 5> {
     let mut o = [V::splat(0.0); 48];
     o[4] = p[16] * p[16];
     o[0] = p[18] * p[18];
@@ -4633,9 +4761,7 @@ fn least_squares_example_iii_n3_affine<V: Lane<Mask = bool>>(
         [V::splat(0.0), o[12]],
         [V::splat(0.0), o[13]],
     ];
-    if !solve_in_place(&mut g, &mut h) {
-        return None;
-    }
+    let reduced = pivoted_solve_4_2(&mut g, &mut h);
     let dg = [
         [o[14], o[15], o[16], o[17], o[18]],
         [o[19], o[20], o[21], o[22], o[23]],
@@ -4649,12 +4775,10 @@ fn least_squares_example_iii_n3_affine<V: Lane<Mask = bool>>(
         [h[2][0] - o[36], h[2][1]],
         [h[3][0] - o[37], h[3][1]],
     ];
-    if !solve_in_place(&mut m, &mut w) {
-        return None;
-    }
-    Some((
+    let minimum_norm = pivoted_solve_4_2(&mut m, &mut w);
+    MinimumNorm {
         o,
-        [
+        x0: [
             p[19]
                 * (dg[0][0] * w[0][0] + dg[1][0] * w[1][0] + dg[2][0] * w[2][0]
                     + dg[3][0] * w[3][0]),
@@ -4671,7 +4795,7 @@ fn least_squares_example_iii_n3_affine<V: Lane<Mask = bool>>(
                 * (dg[0][4] * w[0][0] + dg[1][4] * w[1][0] + dg[2][4] * w[2][0]
                     + dg[3][4] * w[3][0]),
         ],
-        [
+        x1: [
             p[19]
                 * (dg[0][0] * w[0][1] + dg[1][0] * w[1][1] + dg[2][0] * w[2][1]
                     + dg[3][0] * w[3][1]),
@@ -4688,23 +4812,28 @@ fn least_squares_example_iii_n3_affine<V: Lane<Mask = bool>>(
                 * (dg[0][4] * w[0][1] + dg[1][4] * w[1][1] + dg[2][4] * w[2][1]
                     + dg[3][4] * w[3][1]),
         ],
-    ))
+        regular: reduced & minimum_norm,
+    }
 }
-fn least_squares_example_iii_n3_core(p: &[f64; 24]) -> Solution {
-    let Some((o, x0, x1)) = least_squares_example_iii_n3_affine::<f64>(p) else {
-        return Solution::singular(5);
-    };
+/// The kernel for one design (`V = f64`) or a block of designs (`V = F64x2` …).
+#[inline(always)]
+fn least_squares_example_iii_n3_lanes<V: Lane>(p: &[V; 24]) -> AffineRoots<V, 5> {
+    let MinimumNorm { o, x0, x1, regular } = least_squares_example_iii_n3_affine(p);
     let qa = o[40] * x1[0] * x1[0] + o[41] * x1[1] * x1[1] + o[42] * x1[1] * x1[3]
         + o[43] * x1[2] * x1[2] + o[44] * x1[2] * x1[4] + o[45] * x1[3] * x1[3]
         + o[46] * x1[4] * x1[4];
-    let qb = o[47] + o[39] * x1[0] + 2.0 * o[40] * x0[0] * x1[0]
-        + 2.0 * o[41] * x0[1] * x1[1] + o[42] * x0[1] * x1[3] + o[42] * x1[1] * x0[3]
-        + 2.0 * o[43] * x0[2] * x1[2] + o[44] * x0[2] * x1[4] + o[44] * x1[2] * x0[4]
-        + 2.0 * o[45] * x0[3] * x1[3] + 2.0 * o[46] * x0[4] * x1[4];
+    let qb = o[47] + o[39] * x1[0] + V::splat(2.0) * o[40] * x0[0] * x1[0]
+        + V::splat(2.0) * o[41] * x0[1] * x1[1] + o[42] * x0[1] * x1[3]
+        + o[42] * x1[1] * x0[3] + V::splat(2.0) * o[43] * x0[2] * x1[2]
+        + o[44] * x0[2] * x1[4] + o[44] * x1[2] * x0[4]
+        + V::splat(2.0) * o[45] * x0[3] * x1[3] + V::splat(2.0) * o[46] * x0[4] * x1[4];
     let qc = o[38] + o[39] * x0[0] + o[40] * x0[0] * x0[0] + o[41] * x0[1] * x0[1]
         + o[42] * x0[1] * x0[3] + o[43] * x0[2] * x0[2] + o[44] * x0[2] * x0[4]
         + o[45] * x0[3] * x0[3] + o[46] * x0[4] * x0[4];
-    Solution::from_affine(qa, qb, qc, &x0, &x1)
+    least_squares_roots(regular, [qa, qb, qc], &x0, &x1)
+}
+fn least_squares_example_iii_n3_core(p: &[f64; 24]) -> Solution {
+    least_squares_example_iii_n3_lanes::<f64>(p).to_solution()
 }
 /// (17d) at (x, λ), from the entries `o`.
 #[inline(always)]
@@ -4725,6 +4854,118 @@ fn least_squares_example_iii_n3_equation_jacobian(
         least_squares_example_iii_n3_affine::<Dual>,
         least_squares_example_iii_n3_final_row::<Dual>,
     )
+}
+/// Inputs of [`least_squares_example_iii_n3_batch`] for many designs, one slice per input (all the same length), SI units.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct LeastSquaresExampleIiiN3Batch<'a> {
+    /// `kyy_m1` in N/m, one per design.
+    pub kyy_m1_n_per_m: &'a [f64],
+    /// `kzz_m1` in N/m, one per design.
+    pub kzz_m1_n_per_m: &'a [f64],
+    /// `kyz_m1` in N/m, one per design.
+    pub kyz_m1_n_per_m: &'a [f64],
+    /// `kyy_m2` in N/m, one per design.
+    pub kyy_m2_n_per_m: &'a [f64],
+    /// `kzz_m2` in N/m, one per design.
+    pub kzz_m2_n_per_m: &'a [f64],
+    /// `kyz_m2` in N/m, one per design.
+    pub kyz_m2_n_per_m: &'a [f64],
+    /// `kyy_m3` in N/m, one per design.
+    pub kyy_m3_n_per_m: &'a [f64],
+    /// `kzz_m3` in N/m, one per design.
+    pub kzz_m3_n_per_m: &'a [f64],
+    /// `kyz_m3` in N/m, one per design.
+    pub kyz_m3_n_per_m: &'a [f64],
+    /// `rx_m1` in m, one per design.
+    pub rx_m1_m: &'a [f64],
+    /// `rz_m1` in m, one per design.
+    pub rz_m1_m: &'a [f64],
+    /// `rx_m2` in m, one per design.
+    pub rx_m2_m: &'a [f64],
+    /// `rx_m3` in m, one per design.
+    pub rx_m3_m: &'a [f64],
+    /// `ix_g1` in kg·m², one per design.
+    pub ix_g1_kg_m2: &'a [f64],
+    /// `ixy_g1` in kg·m², one per design.
+    pub ixy_g1_kg_m2: &'a [f64],
+    /// `ixz_g1` in kg·m², one per design.
+    pub ixz_g1_kg_m2: &'a [f64],
+    /// `rx_g1g2` in m, one per design.
+    pub rx_g1g2_m: &'a [f64],
+    /// `ry_g1g2` in m, one per design.
+    pub ry_g1g2_m: &'a [f64],
+    /// `rz_g1g2` in m, one per design.
+    pub rz_g1g2_m: &'a [f64],
+    /// `s_ry_m1` in m, one per design.
+    pub s_ry_m1_m: &'a [f64],
+    /// `s_ry_m2` in m, one per design.
+    pub s_ry_m2_m: &'a [f64],
+    /// `s_ry_m3` in m, one per design.
+    pub s_ry_m3_m: &'a [f64],
+    /// `s_rz_m2` in m, one per design.
+    pub s_rz_m2_m: &'a [f64],
+    /// `s_rz_m3` in m, one per design.
+    pub s_rz_m3_m: &'a [f64],
+}
+impl<'a> LeastSquaresExampleIiiN3Batch<'a> {
+    /// The input columns in the order of the flat entry point.
+    pub fn columns(&self) -> [&'a [f64]; 24] {
+        [
+            self.kyy_m1_n_per_m,
+            self.kzz_m1_n_per_m,
+            self.kyz_m1_n_per_m,
+            self.kyy_m2_n_per_m,
+            self.kzz_m2_n_per_m,
+            self.kyz_m2_n_per_m,
+            self.kyy_m3_n_per_m,
+            self.kzz_m3_n_per_m,
+            self.kyz_m3_n_per_m,
+            self.rx_m1_m,
+            self.rz_m1_m,
+            self.rx_m2_m,
+            self.rx_m3_m,
+            self.ix_g1_kg_m2,
+            self.ixy_g1_kg_m2,
+            self.ixz_g1_kg_m2,
+            self.rx_g1g2_m,
+            self.ry_g1g2_m,
+            self.rz_g1g2_m,
+            self.s_ry_m1_m,
+            self.s_ry_m2_m,
+            self.s_ry_m3_m,
+            self.s_rz_m2_m,
+            self.s_rz_m3_m,
+        ]
+    }
+}
+/// [`least_squares_example_iii_n3`] for many designs per call (structure of arrays): `out.status.len()` designs, outputs laid out as documented on [`BatchOutput`]. Bitwise the results of the scalar kernel, in blocks of designs on the widest instruction set of this CPU ([`InstructionSet::best`]).
+pub fn least_squares_example_iii_n3_batch(
+    input: &LeastSquaresExampleIiiN3Batch<'_>,
+    out: &mut BatchOutput<'_>,
+) -> Result<(), KernelError> {
+    least_squares_example_iii_n3_batch_flat(&input.columns(), out)
+}
+/// [`least_squares_example_iii_n3_batch`] over input columns in the order of `KernelInfo::inputs`.
+pub fn least_squares_example_iii_n3_batch_flat(
+    columns: &[&[f64]],
+    out: &mut BatchOutput<'_>,
+) -> Result<(), KernelError> {
+    least_squares_example_iii_n3_batch_on(columns, out, InstructionSet::best())
+}
+/// [`least_squares_example_iii_n3_batch_flat`] on instruction set `isa`.
+pub fn least_squares_example_iii_n3_batch_on(
+    columns: &[&[f64]],
+    out: &mut BatchOutput<'_>,
+    isa: InstructionSet,
+) -> Result<(), KernelError> {
+    dispatch_batch::<24, 5, LeastSquaresExampleIiiN3Lanes>(columns, out, isa)
+}
+struct LeastSquaresExampleIiiN3Lanes;
+impl AffineLanes<24, 5> for LeastSquaresExampleIiiN3Lanes {
+    #[inline(always)]
+    fn lanes<V: Lane>(p: &[V; 24]) -> AffineRoots<V, 5> {
+        least_squares_example_iii_n3_lanes(p)
+    }
 }
 /// Null-space basis of the normal equations of [`least_squares_example_iii_n3`] in the solved locations.
 pub fn least_squares_example_iii_n3_null_space(
@@ -4761,7 +5002,7 @@ pub fn least_squares_example_iii_n3_null_space(
         [o[15], o[16], o[17], o[18]],
     ];
     let mut b = [[-(o[4])], [-(o[9])], [-(o[14])], [-(o[19])]];
-    if !solve_in_place(&mut a, &mut b) {
+    if !pivoted_solve_4_1(&mut a, &mut b) {
         return Ok(false);
     }
     basis[0][4] = 1.0;
@@ -5057,6 +5298,1026 @@ fn lu_solve_4<V: Lane>(lu: &Lu<V, 4>, b: &[V; 4]) -> [V; 4] {
     y[2] = y[2] * lu.col_inv[2];
     y[3] = y[3] * lu.col_inv[3];
     y
+}
+/// A X = B in place for a 4×4 A and 1 right-hand sides, the pivoted elimination of the least-squares kernels; false (per lane) where A is singular to working precision.
+#[inline(always)]
+fn pivoted_solve_4_1<V: Lane>(a: &mut [[V; 4]; 4], b: &mut [[V; 1]; 4]) -> V::Mask {
+    let zero = V::splat(0.0);
+    let one = V::splat(1.0);
+    let mut regular = V::mask(true);
+    let mut col_inv = [one; 4];
+    let mut pivots = [one; 4];
+    let mut s = zero;
+    let v = a[0][0].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[0][1].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[0][2].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[0][3].abs();
+    s = V::select(v.gt(s), v, s);
+    let nonzero = s.gt(zero);
+    regular = regular & nonzero;
+    let inv = one / V::select(nonzero, s, one);
+    a[0][0] = a[0][0] * inv;
+    a[0][1] = a[0][1] * inv;
+    a[0][2] = a[0][2] * inv;
+    a[0][3] = a[0][3] * inv;
+    b[0][0] = b[0][0] * inv;
+    let mut s = zero;
+    let v = a[1][0].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[1][1].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[1][2].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[1][3].abs();
+    s = V::select(v.gt(s), v, s);
+    let nonzero = s.gt(zero);
+    regular = regular & nonzero;
+    let inv = one / V::select(nonzero, s, one);
+    a[1][0] = a[1][0] * inv;
+    a[1][1] = a[1][1] * inv;
+    a[1][2] = a[1][2] * inv;
+    a[1][3] = a[1][3] * inv;
+    b[1][0] = b[1][0] * inv;
+    let mut s = zero;
+    let v = a[2][0].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[2][1].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[2][2].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[2][3].abs();
+    s = V::select(v.gt(s), v, s);
+    let nonzero = s.gt(zero);
+    regular = regular & nonzero;
+    let inv = one / V::select(nonzero, s, one);
+    a[2][0] = a[2][0] * inv;
+    a[2][1] = a[2][1] * inv;
+    a[2][2] = a[2][2] * inv;
+    a[2][3] = a[2][3] * inv;
+    b[2][0] = b[2][0] * inv;
+    let mut s = zero;
+    let v = a[3][0].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[3][1].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[3][2].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[3][3].abs();
+    s = V::select(v.gt(s), v, s);
+    let nonzero = s.gt(zero);
+    regular = regular & nonzero;
+    let inv = one / V::select(nonzero, s, one);
+    a[3][0] = a[3][0] * inv;
+    a[3][1] = a[3][1] * inv;
+    a[3][2] = a[3][2] * inv;
+    a[3][3] = a[3][3] * inv;
+    b[3][0] = b[3][0] * inv;
+    let mut s = zero;
+    let v = a[0][0].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[1][0].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[2][0].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[3][0].abs();
+    s = V::select(v.gt(s), v, s);
+    let nonzero = s.gt(zero);
+    regular = regular & nonzero;
+    col_inv[0] = one / V::select(nonzero, s, one);
+    a[0][0] = a[0][0] * col_inv[0];
+    a[1][0] = a[1][0] * col_inv[0];
+    a[2][0] = a[2][0] * col_inv[0];
+    a[3][0] = a[3][0] * col_inv[0];
+    let mut s = zero;
+    let v = a[0][1].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[1][1].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[2][1].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[3][1].abs();
+    s = V::select(v.gt(s), v, s);
+    let nonzero = s.gt(zero);
+    regular = regular & nonzero;
+    col_inv[1] = one / V::select(nonzero, s, one);
+    a[0][1] = a[0][1] * col_inv[1];
+    a[1][1] = a[1][1] * col_inv[1];
+    a[2][1] = a[2][1] * col_inv[1];
+    a[3][1] = a[3][1] * col_inv[1];
+    let mut s = zero;
+    let v = a[0][2].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[1][2].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[2][2].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[3][2].abs();
+    s = V::select(v.gt(s), v, s);
+    let nonzero = s.gt(zero);
+    regular = regular & nonzero;
+    col_inv[2] = one / V::select(nonzero, s, one);
+    a[0][2] = a[0][2] * col_inv[2];
+    a[1][2] = a[1][2] * col_inv[2];
+    a[2][2] = a[2][2] * col_inv[2];
+    a[3][2] = a[3][2] * col_inv[2];
+    let mut s = zero;
+    let v = a[0][3].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[1][3].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[2][3].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[3][3].abs();
+    s = V::select(v.gt(s), v, s);
+    let nonzero = s.gt(zero);
+    regular = regular & nonzero;
+    col_inv[3] = one / V::select(nonzero, s, one);
+    a[0][3] = a[0][3] * col_inv[3];
+    a[1][3] = a[1][3] * col_inv[3];
+    a[2][3] = a[2][3] * col_inv[3];
+    a[3][3] = a[3][3] * col_inv[3];
+    {
+        let mut best = a[0][0].abs();
+        let v = a[1][0].abs();
+        let larger_1 = v.gt(best);
+        best = V::select(larger_1, v, best);
+        let v = a[2][0].abs();
+        let larger_2 = v.gt(best);
+        best = V::select(larger_2, v, best);
+        let v = a[3][0].abs();
+        let larger_3 = v.gt(best);
+        best = V::select(larger_3, v, best);
+        let usable = best.gt(V::splat(PIVOT_TOLERANCE));
+        regular = regular & usable;
+        let chosen_1 = larger_1 & !larger_2 & !larger_3;
+        let (upper, lower) = (a[0][0], a[1][0]);
+        a[0][0] = V::select(chosen_1, lower, upper);
+        a[1][0] = V::select(chosen_1, upper, lower);
+        let (upper, lower) = (a[0][1], a[1][1]);
+        a[0][1] = V::select(chosen_1, lower, upper);
+        a[1][1] = V::select(chosen_1, upper, lower);
+        let (upper, lower) = (a[0][2], a[1][2]);
+        a[0][2] = V::select(chosen_1, lower, upper);
+        a[1][2] = V::select(chosen_1, upper, lower);
+        let (upper, lower) = (a[0][3], a[1][3]);
+        a[0][3] = V::select(chosen_1, lower, upper);
+        a[1][3] = V::select(chosen_1, upper, lower);
+        let (upper, lower) = (b[0][0], b[1][0]);
+        b[0][0] = V::select(chosen_1, lower, upper);
+        b[1][0] = V::select(chosen_1, upper, lower);
+        let chosen_2 = larger_2 & !larger_3;
+        let (upper, lower) = (a[0][0], a[2][0]);
+        a[0][0] = V::select(chosen_2, lower, upper);
+        a[2][0] = V::select(chosen_2, upper, lower);
+        let (upper, lower) = (a[0][1], a[2][1]);
+        a[0][1] = V::select(chosen_2, lower, upper);
+        a[2][1] = V::select(chosen_2, upper, lower);
+        let (upper, lower) = (a[0][2], a[2][2]);
+        a[0][2] = V::select(chosen_2, lower, upper);
+        a[2][2] = V::select(chosen_2, upper, lower);
+        let (upper, lower) = (a[0][3], a[2][3]);
+        a[0][3] = V::select(chosen_2, lower, upper);
+        a[2][3] = V::select(chosen_2, upper, lower);
+        let (upper, lower) = (b[0][0], b[2][0]);
+        b[0][0] = V::select(chosen_2, lower, upper);
+        b[2][0] = V::select(chosen_2, upper, lower);
+        let chosen_3 = larger_3;
+        let (upper, lower) = (a[0][0], a[3][0]);
+        a[0][0] = V::select(chosen_3, lower, upper);
+        a[3][0] = V::select(chosen_3, upper, lower);
+        let (upper, lower) = (a[0][1], a[3][1]);
+        a[0][1] = V::select(chosen_3, lower, upper);
+        a[3][1] = V::select(chosen_3, upper, lower);
+        let (upper, lower) = (a[0][2], a[3][2]);
+        a[0][2] = V::select(chosen_3, lower, upper);
+        a[3][2] = V::select(chosen_3, upper, lower);
+        let (upper, lower) = (a[0][3], a[3][3]);
+        a[0][3] = V::select(chosen_3, lower, upper);
+        a[3][3] = V::select(chosen_3, upper, lower);
+        let (upper, lower) = (b[0][0], b[3][0]);
+        b[0][0] = V::select(chosen_3, lower, upper);
+        b[3][0] = V::select(chosen_3, upper, lower);
+        pivots[0] = V::select(usable, a[0][0], one);
+        let f = a[1][0] / pivots[0];
+        a[1][1] = a[1][1] - f * a[0][1];
+        a[1][2] = a[1][2] - f * a[0][2];
+        a[1][3] = a[1][3] - f * a[0][3];
+        b[1][0] = b[1][0] - f * b[0][0];
+        let f = a[2][0] / pivots[0];
+        a[2][1] = a[2][1] - f * a[0][1];
+        a[2][2] = a[2][2] - f * a[0][2];
+        a[2][3] = a[2][3] - f * a[0][3];
+        b[2][0] = b[2][0] - f * b[0][0];
+        let f = a[3][0] / pivots[0];
+        a[3][1] = a[3][1] - f * a[0][1];
+        a[3][2] = a[3][2] - f * a[0][2];
+        a[3][3] = a[3][3] - f * a[0][3];
+        b[3][0] = b[3][0] - f * b[0][0];
+    }
+    {
+        let mut best = a[1][1].abs();
+        let v = a[2][1].abs();
+        let larger_2 = v.gt(best);
+        best = V::select(larger_2, v, best);
+        let v = a[3][1].abs();
+        let larger_3 = v.gt(best);
+        best = V::select(larger_3, v, best);
+        let usable = best.gt(V::splat(PIVOT_TOLERANCE));
+        regular = regular & usable;
+        let chosen_2 = larger_2 & !larger_3;
+        let (upper, lower) = (a[1][1], a[2][1]);
+        a[1][1] = V::select(chosen_2, lower, upper);
+        a[2][1] = V::select(chosen_2, upper, lower);
+        let (upper, lower) = (a[1][2], a[2][2]);
+        a[1][2] = V::select(chosen_2, lower, upper);
+        a[2][2] = V::select(chosen_2, upper, lower);
+        let (upper, lower) = (a[1][3], a[2][3]);
+        a[1][3] = V::select(chosen_2, lower, upper);
+        a[2][3] = V::select(chosen_2, upper, lower);
+        let (upper, lower) = (b[1][0], b[2][0]);
+        b[1][0] = V::select(chosen_2, lower, upper);
+        b[2][0] = V::select(chosen_2, upper, lower);
+        let chosen_3 = larger_3;
+        let (upper, lower) = (a[1][1], a[3][1]);
+        a[1][1] = V::select(chosen_3, lower, upper);
+        a[3][1] = V::select(chosen_3, upper, lower);
+        let (upper, lower) = (a[1][2], a[3][2]);
+        a[1][2] = V::select(chosen_3, lower, upper);
+        a[3][2] = V::select(chosen_3, upper, lower);
+        let (upper, lower) = (a[1][3], a[3][3]);
+        a[1][3] = V::select(chosen_3, lower, upper);
+        a[3][3] = V::select(chosen_3, upper, lower);
+        let (upper, lower) = (b[1][0], b[3][0]);
+        b[1][0] = V::select(chosen_3, lower, upper);
+        b[3][0] = V::select(chosen_3, upper, lower);
+        pivots[1] = V::select(usable, a[1][1], one);
+        let f = a[2][1] / pivots[1];
+        a[2][2] = a[2][2] - f * a[1][2];
+        a[2][3] = a[2][3] - f * a[1][3];
+        b[2][0] = b[2][0] - f * b[1][0];
+        let f = a[3][1] / pivots[1];
+        a[3][2] = a[3][2] - f * a[1][2];
+        a[3][3] = a[3][3] - f * a[1][3];
+        b[3][0] = b[3][0] - f * b[1][0];
+    }
+    {
+        let mut best = a[2][2].abs();
+        let v = a[3][2].abs();
+        let larger_3 = v.gt(best);
+        best = V::select(larger_3, v, best);
+        let usable = best.gt(V::splat(PIVOT_TOLERANCE));
+        regular = regular & usable;
+        let chosen_3 = larger_3;
+        let (upper, lower) = (a[2][2], a[3][2]);
+        a[2][2] = V::select(chosen_3, lower, upper);
+        a[3][2] = V::select(chosen_3, upper, lower);
+        let (upper, lower) = (a[2][3], a[3][3]);
+        a[2][3] = V::select(chosen_3, lower, upper);
+        a[3][3] = V::select(chosen_3, upper, lower);
+        let (upper, lower) = (b[2][0], b[3][0]);
+        b[2][0] = V::select(chosen_3, lower, upper);
+        b[3][0] = V::select(chosen_3, upper, lower);
+        pivots[2] = V::select(usable, a[2][2], one);
+        let f = a[3][2] / pivots[2];
+        a[3][3] = a[3][3] - f * a[2][3];
+        b[3][0] = b[3][0] - f * b[2][0];
+    }
+    {
+        let mut best = a[3][3].abs();
+        let usable = best.gt(V::splat(PIVOT_TOLERANCE));
+        regular = regular & usable;
+        pivots[3] = V::select(usable, a[3][3], one);
+    }
+    b[3][0] = (b[3][0]) / pivots[3];
+    b[2][0] = (b[2][0] - a[2][3] * b[3][0]) / pivots[2];
+    b[1][0] = (b[1][0] - a[1][2] * b[2][0] - a[1][3] * b[3][0]) / pivots[1];
+    b[0][0] = (b[0][0] - a[0][1] * b[1][0] - a[0][2] * b[2][0] - a[0][3] * b[3][0])
+        / pivots[0];
+    b[0][0] = b[0][0] * col_inv[0];
+    b[1][0] = b[1][0] * col_inv[1];
+    b[2][0] = b[2][0] * col_inv[2];
+    b[3][0] = b[3][0] * col_inv[3];
+    regular
+}
+/// A X = B in place for a 4×4 A and 2 right-hand sides, the pivoted elimination of the least-squares kernels; false (per lane) where A is singular to working precision.
+#[inline(always)]
+fn pivoted_solve_4_2<V: Lane>(a: &mut [[V; 4]; 4], b: &mut [[V; 2]; 4]) -> V::Mask {
+    let zero = V::splat(0.0);
+    let one = V::splat(1.0);
+    let mut regular = V::mask(true);
+    let mut col_inv = [one; 4];
+    let mut pivots = [one; 4];
+    let mut s = zero;
+    let v = a[0][0].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[0][1].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[0][2].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[0][3].abs();
+    s = V::select(v.gt(s), v, s);
+    let nonzero = s.gt(zero);
+    regular = regular & nonzero;
+    let inv = one / V::select(nonzero, s, one);
+    a[0][0] = a[0][0] * inv;
+    a[0][1] = a[0][1] * inv;
+    a[0][2] = a[0][2] * inv;
+    a[0][3] = a[0][3] * inv;
+    b[0][0] = b[0][0] * inv;
+    b[0][1] = b[0][1] * inv;
+    let mut s = zero;
+    let v = a[1][0].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[1][1].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[1][2].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[1][3].abs();
+    s = V::select(v.gt(s), v, s);
+    let nonzero = s.gt(zero);
+    regular = regular & nonzero;
+    let inv = one / V::select(nonzero, s, one);
+    a[1][0] = a[1][0] * inv;
+    a[1][1] = a[1][1] * inv;
+    a[1][2] = a[1][2] * inv;
+    a[1][3] = a[1][3] * inv;
+    b[1][0] = b[1][0] * inv;
+    b[1][1] = b[1][1] * inv;
+    let mut s = zero;
+    let v = a[2][0].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[2][1].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[2][2].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[2][3].abs();
+    s = V::select(v.gt(s), v, s);
+    let nonzero = s.gt(zero);
+    regular = regular & nonzero;
+    let inv = one / V::select(nonzero, s, one);
+    a[2][0] = a[2][0] * inv;
+    a[2][1] = a[2][1] * inv;
+    a[2][2] = a[2][2] * inv;
+    a[2][3] = a[2][3] * inv;
+    b[2][0] = b[2][0] * inv;
+    b[2][1] = b[2][1] * inv;
+    let mut s = zero;
+    let v = a[3][0].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[3][1].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[3][2].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[3][3].abs();
+    s = V::select(v.gt(s), v, s);
+    let nonzero = s.gt(zero);
+    regular = regular & nonzero;
+    let inv = one / V::select(nonzero, s, one);
+    a[3][0] = a[3][0] * inv;
+    a[3][1] = a[3][1] * inv;
+    a[3][2] = a[3][2] * inv;
+    a[3][3] = a[3][3] * inv;
+    b[3][0] = b[3][0] * inv;
+    b[3][1] = b[3][1] * inv;
+    let mut s = zero;
+    let v = a[0][0].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[1][0].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[2][0].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[3][0].abs();
+    s = V::select(v.gt(s), v, s);
+    let nonzero = s.gt(zero);
+    regular = regular & nonzero;
+    col_inv[0] = one / V::select(nonzero, s, one);
+    a[0][0] = a[0][0] * col_inv[0];
+    a[1][0] = a[1][0] * col_inv[0];
+    a[2][0] = a[2][0] * col_inv[0];
+    a[3][0] = a[3][0] * col_inv[0];
+    let mut s = zero;
+    let v = a[0][1].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[1][1].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[2][1].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[3][1].abs();
+    s = V::select(v.gt(s), v, s);
+    let nonzero = s.gt(zero);
+    regular = regular & nonzero;
+    col_inv[1] = one / V::select(nonzero, s, one);
+    a[0][1] = a[0][1] * col_inv[1];
+    a[1][1] = a[1][1] * col_inv[1];
+    a[2][1] = a[2][1] * col_inv[1];
+    a[3][1] = a[3][1] * col_inv[1];
+    let mut s = zero;
+    let v = a[0][2].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[1][2].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[2][2].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[3][2].abs();
+    s = V::select(v.gt(s), v, s);
+    let nonzero = s.gt(zero);
+    regular = regular & nonzero;
+    col_inv[2] = one / V::select(nonzero, s, one);
+    a[0][2] = a[0][2] * col_inv[2];
+    a[1][2] = a[1][2] * col_inv[2];
+    a[2][2] = a[2][2] * col_inv[2];
+    a[3][2] = a[3][2] * col_inv[2];
+    let mut s = zero;
+    let v = a[0][3].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[1][3].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[2][3].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[3][3].abs();
+    s = V::select(v.gt(s), v, s);
+    let nonzero = s.gt(zero);
+    regular = regular & nonzero;
+    col_inv[3] = one / V::select(nonzero, s, one);
+    a[0][3] = a[0][3] * col_inv[3];
+    a[1][3] = a[1][3] * col_inv[3];
+    a[2][3] = a[2][3] * col_inv[3];
+    a[3][3] = a[3][3] * col_inv[3];
+    {
+        let mut best = a[0][0].abs();
+        let v = a[1][0].abs();
+        let larger_1 = v.gt(best);
+        best = V::select(larger_1, v, best);
+        let v = a[2][0].abs();
+        let larger_2 = v.gt(best);
+        best = V::select(larger_2, v, best);
+        let v = a[3][0].abs();
+        let larger_3 = v.gt(best);
+        best = V::select(larger_3, v, best);
+        let usable = best.gt(V::splat(PIVOT_TOLERANCE));
+        regular = regular & usable;
+        let chosen_1 = larger_1 & !larger_2 & !larger_3;
+        let (upper, lower) = (a[0][0], a[1][0]);
+        a[0][0] = V::select(chosen_1, lower, upper);
+        a[1][0] = V::select(chosen_1, upper, lower);
+        let (upper, lower) = (a[0][1], a[1][1]);
+        a[0][1] = V::select(chosen_1, lower, upper);
+        a[1][1] = V::select(chosen_1, upper, lower);
+        let (upper, lower) = (a[0][2], a[1][2]);
+        a[0][2] = V::select(chosen_1, lower, upper);
+        a[1][2] = V::select(chosen_1, upper, lower);
+        let (upper, lower) = (a[0][3], a[1][3]);
+        a[0][3] = V::select(chosen_1, lower, upper);
+        a[1][3] = V::select(chosen_1, upper, lower);
+        let (upper, lower) = (b[0][0], b[1][0]);
+        b[0][0] = V::select(chosen_1, lower, upper);
+        b[1][0] = V::select(chosen_1, upper, lower);
+        let (upper, lower) = (b[0][1], b[1][1]);
+        b[0][1] = V::select(chosen_1, lower, upper);
+        b[1][1] = V::select(chosen_1, upper, lower);
+        let chosen_2 = larger_2 & !larger_3;
+        let (upper, lower) = (a[0][0], a[2][0]);
+        a[0][0] = V::select(chosen_2, lower, upper);
+        a[2][0] = V::select(chosen_2, upper, lower);
+        let (upper, lower) = (a[0][1], a[2][1]);
+        a[0][1] = V::select(chosen_2, lower, upper);
+        a[2][1] = V::select(chosen_2, upper, lower);
+        let (upper, lower) = (a[0][2], a[2][2]);
+        a[0][2] = V::select(chosen_2, lower, upper);
+        a[2][2] = V::select(chosen_2, upper, lower);
+        let (upper, lower) = (a[0][3], a[2][3]);
+        a[0][3] = V::select(chosen_2, lower, upper);
+        a[2][3] = V::select(chosen_2, upper, lower);
+        let (upper, lower) = (b[0][0], b[2][0]);
+        b[0][0] = V::select(chosen_2, lower, upper);
+        b[2][0] = V::select(chosen_2, upper, lower);
+        let (upper, lower) = (b[0][1], b[2][1]);
+        b[0][1] = V::select(chosen_2, lower, upper);
+        b[2][1] = V::select(chosen_2, upper, lower);
+        let chosen_3 = larger_3;
+        let (upper, lower) = (a[0][0], a[3][0]);
+        a[0][0] = V::select(chosen_3, lower, upper);
+        a[3][0] = V::select(chosen_3, upper, lower);
+        let (upper, lower) = (a[0][1], a[3][1]);
+        a[0][1] = V::select(chosen_3, lower, upper);
+        a[3][1] = V::select(chosen_3, upper, lower);
+        let (upper, lower) = (a[0][2], a[3][2]);
+        a[0][2] = V::select(chosen_3, lower, upper);
+        a[3][2] = V::select(chosen_3, upper, lower);
+        let (upper, lower) = (a[0][3], a[3][3]);
+        a[0][3] = V::select(chosen_3, lower, upper);
+        a[3][3] = V::select(chosen_3, upper, lower);
+        let (upper, lower) = (b[0][0], b[3][0]);
+        b[0][0] = V::select(chosen_3, lower, upper);
+        b[3][0] = V::select(chosen_3, upper, lower);
+        let (upper, lower) = (b[0][1], b[3][1]);
+        b[0][1] = V::select(chosen_3, lower, upper);
+        b[3][1] = V::select(chosen_3, upper, lower);
+        pivots[0] = V::select(usable, a[0][0], one);
+        let f = a[1][0] / pivots[0];
+        a[1][1] = a[1][1] - f * a[0][1];
+        a[1][2] = a[1][2] - f * a[0][2];
+        a[1][3] = a[1][3] - f * a[0][3];
+        b[1][0] = b[1][0] - f * b[0][0];
+        b[1][1] = b[1][1] - f * b[0][1];
+        let f = a[2][0] / pivots[0];
+        a[2][1] = a[2][1] - f * a[0][1];
+        a[2][2] = a[2][2] - f * a[0][2];
+        a[2][3] = a[2][3] - f * a[0][3];
+        b[2][0] = b[2][0] - f * b[0][0];
+        b[2][1] = b[2][1] - f * b[0][1];
+        let f = a[3][0] / pivots[0];
+        a[3][1] = a[3][1] - f * a[0][1];
+        a[3][2] = a[3][2] - f * a[0][2];
+        a[3][3] = a[3][3] - f * a[0][3];
+        b[3][0] = b[3][0] - f * b[0][0];
+        b[3][1] = b[3][1] - f * b[0][1];
+    }
+    {
+        let mut best = a[1][1].abs();
+        let v = a[2][1].abs();
+        let larger_2 = v.gt(best);
+        best = V::select(larger_2, v, best);
+        let v = a[3][1].abs();
+        let larger_3 = v.gt(best);
+        best = V::select(larger_3, v, best);
+        let usable = best.gt(V::splat(PIVOT_TOLERANCE));
+        regular = regular & usable;
+        let chosen_2 = larger_2 & !larger_3;
+        let (upper, lower) = (a[1][1], a[2][1]);
+        a[1][1] = V::select(chosen_2, lower, upper);
+        a[2][1] = V::select(chosen_2, upper, lower);
+        let (upper, lower) = (a[1][2], a[2][2]);
+        a[1][2] = V::select(chosen_2, lower, upper);
+        a[2][2] = V::select(chosen_2, upper, lower);
+        let (upper, lower) = (a[1][3], a[2][3]);
+        a[1][3] = V::select(chosen_2, lower, upper);
+        a[2][3] = V::select(chosen_2, upper, lower);
+        let (upper, lower) = (b[1][0], b[2][0]);
+        b[1][0] = V::select(chosen_2, lower, upper);
+        b[2][0] = V::select(chosen_2, upper, lower);
+        let (upper, lower) = (b[1][1], b[2][1]);
+        b[1][1] = V::select(chosen_2, lower, upper);
+        b[2][1] = V::select(chosen_2, upper, lower);
+        let chosen_3 = larger_3;
+        let (upper, lower) = (a[1][1], a[3][1]);
+        a[1][1] = V::select(chosen_3, lower, upper);
+        a[3][1] = V::select(chosen_3, upper, lower);
+        let (upper, lower) = (a[1][2], a[3][2]);
+        a[1][2] = V::select(chosen_3, lower, upper);
+        a[3][2] = V::select(chosen_3, upper, lower);
+        let (upper, lower) = (a[1][3], a[3][3]);
+        a[1][3] = V::select(chosen_3, lower, upper);
+        a[3][3] = V::select(chosen_3, upper, lower);
+        let (upper, lower) = (b[1][0], b[3][0]);
+        b[1][0] = V::select(chosen_3, lower, upper);
+        b[3][0] = V::select(chosen_3, upper, lower);
+        let (upper, lower) = (b[1][1], b[3][1]);
+        b[1][1] = V::select(chosen_3, lower, upper);
+        b[3][1] = V::select(chosen_3, upper, lower);
+        pivots[1] = V::select(usable, a[1][1], one);
+        let f = a[2][1] / pivots[1];
+        a[2][2] = a[2][2] - f * a[1][2];
+        a[2][3] = a[2][3] - f * a[1][3];
+        b[2][0] = b[2][0] - f * b[1][0];
+        b[2][1] = b[2][1] - f * b[1][1];
+        let f = a[3][1] / pivots[1];
+        a[3][2] = a[3][2] - f * a[1][2];
+        a[3][3] = a[3][3] - f * a[1][3];
+        b[3][0] = b[3][0] - f * b[1][0];
+        b[3][1] = b[3][1] - f * b[1][1];
+    }
+    {
+        let mut best = a[2][2].abs();
+        let v = a[3][2].abs();
+        let larger_3 = v.gt(best);
+        best = V::select(larger_3, v, best);
+        let usable = best.gt(V::splat(PIVOT_TOLERANCE));
+        regular = regular & usable;
+        let chosen_3 = larger_3;
+        let (upper, lower) = (a[2][2], a[3][2]);
+        a[2][2] = V::select(chosen_3, lower, upper);
+        a[3][2] = V::select(chosen_3, upper, lower);
+        let (upper, lower) = (a[2][3], a[3][3]);
+        a[2][3] = V::select(chosen_3, lower, upper);
+        a[3][3] = V::select(chosen_3, upper, lower);
+        let (upper, lower) = (b[2][0], b[3][0]);
+        b[2][0] = V::select(chosen_3, lower, upper);
+        b[3][0] = V::select(chosen_3, upper, lower);
+        let (upper, lower) = (b[2][1], b[3][1]);
+        b[2][1] = V::select(chosen_3, lower, upper);
+        b[3][1] = V::select(chosen_3, upper, lower);
+        pivots[2] = V::select(usable, a[2][2], one);
+        let f = a[3][2] / pivots[2];
+        a[3][3] = a[3][3] - f * a[2][3];
+        b[3][0] = b[3][0] - f * b[2][0];
+        b[3][1] = b[3][1] - f * b[2][1];
+    }
+    {
+        let mut best = a[3][3].abs();
+        let usable = best.gt(V::splat(PIVOT_TOLERANCE));
+        regular = regular & usable;
+        pivots[3] = V::select(usable, a[3][3], one);
+    }
+    b[3][0] = (b[3][0]) / pivots[3];
+    b[3][1] = (b[3][1]) / pivots[3];
+    b[2][0] = (b[2][0] - a[2][3] * b[3][0]) / pivots[2];
+    b[2][1] = (b[2][1] - a[2][3] * b[3][1]) / pivots[2];
+    b[1][0] = (b[1][0] - a[1][2] * b[2][0] - a[1][3] * b[3][0]) / pivots[1];
+    b[1][1] = (b[1][1] - a[1][2] * b[2][1] - a[1][3] * b[3][1]) / pivots[1];
+    b[0][0] = (b[0][0] - a[0][1] * b[1][0] - a[0][2] * b[2][0] - a[0][3] * b[3][0])
+        / pivots[0];
+    b[0][1] = (b[0][1] - a[0][1] * b[1][1] - a[0][2] * b[2][1] - a[0][3] * b[3][1])
+        / pivots[0];
+    b[0][0] = b[0][0] * col_inv[0];
+    b[0][1] = b[0][1] * col_inv[0];
+    b[1][0] = b[1][0] * col_inv[1];
+    b[1][1] = b[1][1] * col_inv[1];
+    b[2][0] = b[2][0] * col_inv[2];
+    b[2][1] = b[2][1] * col_inv[2];
+    b[3][0] = b[3][0] * col_inv[3];
+    b[3][1] = b[3][1] * col_inv[3];
+    regular
+}
+/// A X = B in place for a 4×4 A and 3 right-hand sides, the pivoted elimination of the least-squares kernels; false (per lane) where A is singular to working precision.
+#[inline(always)]
+fn pivoted_solve_4_3<V: Lane>(a: &mut [[V; 4]; 4], b: &mut [[V; 3]; 4]) -> V::Mask {
+    let zero = V::splat(0.0);
+    let one = V::splat(1.0);
+    let mut regular = V::mask(true);
+    let mut col_inv = [one; 4];
+    let mut pivots = [one; 4];
+    let mut s = zero;
+    let v = a[0][0].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[0][1].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[0][2].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[0][3].abs();
+    s = V::select(v.gt(s), v, s);
+    let nonzero = s.gt(zero);
+    regular = regular & nonzero;
+    let inv = one / V::select(nonzero, s, one);
+    a[0][0] = a[0][0] * inv;
+    a[0][1] = a[0][1] * inv;
+    a[0][2] = a[0][2] * inv;
+    a[0][3] = a[0][3] * inv;
+    b[0][0] = b[0][0] * inv;
+    b[0][1] = b[0][1] * inv;
+    b[0][2] = b[0][2] * inv;
+    let mut s = zero;
+    let v = a[1][0].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[1][1].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[1][2].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[1][3].abs();
+    s = V::select(v.gt(s), v, s);
+    let nonzero = s.gt(zero);
+    regular = regular & nonzero;
+    let inv = one / V::select(nonzero, s, one);
+    a[1][0] = a[1][0] * inv;
+    a[1][1] = a[1][1] * inv;
+    a[1][2] = a[1][2] * inv;
+    a[1][3] = a[1][3] * inv;
+    b[1][0] = b[1][0] * inv;
+    b[1][1] = b[1][1] * inv;
+    b[1][2] = b[1][2] * inv;
+    let mut s = zero;
+    let v = a[2][0].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[2][1].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[2][2].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[2][3].abs();
+    s = V::select(v.gt(s), v, s);
+    let nonzero = s.gt(zero);
+    regular = regular & nonzero;
+    let inv = one / V::select(nonzero, s, one);
+    a[2][0] = a[2][0] * inv;
+    a[2][1] = a[2][1] * inv;
+    a[2][2] = a[2][2] * inv;
+    a[2][3] = a[2][3] * inv;
+    b[2][0] = b[2][0] * inv;
+    b[2][1] = b[2][1] * inv;
+    b[2][2] = b[2][2] * inv;
+    let mut s = zero;
+    let v = a[3][0].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[3][1].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[3][2].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[3][3].abs();
+    s = V::select(v.gt(s), v, s);
+    let nonzero = s.gt(zero);
+    regular = regular & nonzero;
+    let inv = one / V::select(nonzero, s, one);
+    a[3][0] = a[3][0] * inv;
+    a[3][1] = a[3][1] * inv;
+    a[3][2] = a[3][2] * inv;
+    a[3][3] = a[3][3] * inv;
+    b[3][0] = b[3][0] * inv;
+    b[3][1] = b[3][1] * inv;
+    b[3][2] = b[3][2] * inv;
+    let mut s = zero;
+    let v = a[0][0].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[1][0].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[2][0].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[3][0].abs();
+    s = V::select(v.gt(s), v, s);
+    let nonzero = s.gt(zero);
+    regular = regular & nonzero;
+    col_inv[0] = one / V::select(nonzero, s, one);
+    a[0][0] = a[0][0] * col_inv[0];
+    a[1][0] = a[1][0] * col_inv[0];
+    a[2][0] = a[2][0] * col_inv[0];
+    a[3][0] = a[3][0] * col_inv[0];
+    let mut s = zero;
+    let v = a[0][1].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[1][1].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[2][1].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[3][1].abs();
+    s = V::select(v.gt(s), v, s);
+    let nonzero = s.gt(zero);
+    regular = regular & nonzero;
+    col_inv[1] = one / V::select(nonzero, s, one);
+    a[0][1] = a[0][1] * col_inv[1];
+    a[1][1] = a[1][1] * col_inv[1];
+    a[2][1] = a[2][1] * col_inv[1];
+    a[3][1] = a[3][1] * col_inv[1];
+    let mut s = zero;
+    let v = a[0][2].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[1][2].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[2][2].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[3][2].abs();
+    s = V::select(v.gt(s), v, s);
+    let nonzero = s.gt(zero);
+    regular = regular & nonzero;
+    col_inv[2] = one / V::select(nonzero, s, one);
+    a[0][2] = a[0][2] * col_inv[2];
+    a[1][2] = a[1][2] * col_inv[2];
+    a[2][2] = a[2][2] * col_inv[2];
+    a[3][2] = a[3][2] * col_inv[2];
+    let mut s = zero;
+    let v = a[0][3].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[1][3].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[2][3].abs();
+    s = V::select(v.gt(s), v, s);
+    let v = a[3][3].abs();
+    s = V::select(v.gt(s), v, s);
+    let nonzero = s.gt(zero);
+    regular = regular & nonzero;
+    col_inv[3] = one / V::select(nonzero, s, one);
+    a[0][3] = a[0][3] * col_inv[3];
+    a[1][3] = a[1][3] * col_inv[3];
+    a[2][3] = a[2][3] * col_inv[3];
+    a[3][3] = a[3][3] * col_inv[3];
+    {
+        let mut best = a[0][0].abs();
+        let v = a[1][0].abs();
+        let larger_1 = v.gt(best);
+        best = V::select(larger_1, v, best);
+        let v = a[2][0].abs();
+        let larger_2 = v.gt(best);
+        best = V::select(larger_2, v, best);
+        let v = a[3][0].abs();
+        let larger_3 = v.gt(best);
+        best = V::select(larger_3, v, best);
+        let usable = best.gt(V::splat(PIVOT_TOLERANCE));
+        regular = regular & usable;
+        let chosen_1 = larger_1 & !larger_2 & !larger_3;
+        let (upper, lower) = (a[0][0], a[1][0]);
+        a[0][0] = V::select(chosen_1, lower, upper);
+        a[1][0] = V::select(chosen_1, upper, lower);
+        let (upper, lower) = (a[0][1], a[1][1]);
+        a[0][1] = V::select(chosen_1, lower, upper);
+        a[1][1] = V::select(chosen_1, upper, lower);
+        let (upper, lower) = (a[0][2], a[1][2]);
+        a[0][2] = V::select(chosen_1, lower, upper);
+        a[1][2] = V::select(chosen_1, upper, lower);
+        let (upper, lower) = (a[0][3], a[1][3]);
+        a[0][3] = V::select(chosen_1, lower, upper);
+        a[1][3] = V::select(chosen_1, upper, lower);
+        let (upper, lower) = (b[0][0], b[1][0]);
+        b[0][0] = V::select(chosen_1, lower, upper);
+        b[1][0] = V::select(chosen_1, upper, lower);
+        let (upper, lower) = (b[0][1], b[1][1]);
+        b[0][1] = V::select(chosen_1, lower, upper);
+        b[1][1] = V::select(chosen_1, upper, lower);
+        let (upper, lower) = (b[0][2], b[1][2]);
+        b[0][2] = V::select(chosen_1, lower, upper);
+        b[1][2] = V::select(chosen_1, upper, lower);
+        let chosen_2 = larger_2 & !larger_3;
+        let (upper, lower) = (a[0][0], a[2][0]);
+        a[0][0] = V::select(chosen_2, lower, upper);
+        a[2][0] = V::select(chosen_2, upper, lower);
+        let (upper, lower) = (a[0][1], a[2][1]);
+        a[0][1] = V::select(chosen_2, lower, upper);
+        a[2][1] = V::select(chosen_2, upper, lower);
+        let (upper, lower) = (a[0][2], a[2][2]);
+        a[0][2] = V::select(chosen_2, lower, upper);
+        a[2][2] = V::select(chosen_2, upper, lower);
+        let (upper, lower) = (a[0][3], a[2][3]);
+        a[0][3] = V::select(chosen_2, lower, upper);
+        a[2][3] = V::select(chosen_2, upper, lower);
+        let (upper, lower) = (b[0][0], b[2][0]);
+        b[0][0] = V::select(chosen_2, lower, upper);
+        b[2][0] = V::select(chosen_2, upper, lower);
+        let (upper, lower) = (b[0][1], b[2][1]);
+        b[0][1] = V::select(chosen_2, lower, upper);
+        b[2][1] = V::select(chosen_2, upper, lower);
+        let (upper, lower) = (b[0][2], b[2][2]);
+        b[0][2] = V::select(chosen_2, lower, upper);
+        b[2][2] = V::select(chosen_2, upper, lower);
+        let chosen_3 = larger_3;
+        let (upper, lower) = (a[0][0], a[3][0]);
+        a[0][0] = V::select(chosen_3, lower, upper);
+        a[3][0] = V::select(chosen_3, upper, lower);
+        let (upper, lower) = (a[0][1], a[3][1]);
+        a[0][1] = V::select(chosen_3, lower, upper);
+        a[3][1] = V::select(chosen_3, upper, lower);
+        let (upper, lower) = (a[0][2], a[3][2]);
+        a[0][2] = V::select(chosen_3, lower, upper);
+        a[3][2] = V::select(chosen_3, upper, lower);
+        let (upper, lower) = (a[0][3], a[3][3]);
+        a[0][3] = V::select(chosen_3, lower, upper);
+        a[3][3] = V::select(chosen_3, upper, lower);
+        let (upper, lower) = (b[0][0], b[3][0]);
+        b[0][0] = V::select(chosen_3, lower, upper);
+        b[3][0] = V::select(chosen_3, upper, lower);
+        let (upper, lower) = (b[0][1], b[3][1]);
+        b[0][1] = V::select(chosen_3, lower, upper);
+        b[3][1] = V::select(chosen_3, upper, lower);
+        let (upper, lower) = (b[0][2], b[3][2]);
+        b[0][2] = V::select(chosen_3, lower, upper);
+        b[3][2] = V::select(chosen_3, upper, lower);
+        pivots[0] = V::select(usable, a[0][0], one);
+        let f = a[1][0] / pivots[0];
+        a[1][1] = a[1][1] - f * a[0][1];
+        a[1][2] = a[1][2] - f * a[0][2];
+        a[1][3] = a[1][3] - f * a[0][3];
+        b[1][0] = b[1][0] - f * b[0][0];
+        b[1][1] = b[1][1] - f * b[0][1];
+        b[1][2] = b[1][2] - f * b[0][2];
+        let f = a[2][0] / pivots[0];
+        a[2][1] = a[2][1] - f * a[0][1];
+        a[2][2] = a[2][2] - f * a[0][2];
+        a[2][3] = a[2][3] - f * a[0][3];
+        b[2][0] = b[2][0] - f * b[0][0];
+        b[2][1] = b[2][1] - f * b[0][1];
+        b[2][2] = b[2][2] - f * b[0][2];
+        let f = a[3][0] / pivots[0];
+        a[3][1] = a[3][1] - f * a[0][1];
+        a[3][2] = a[3][2] - f * a[0][2];
+        a[3][3] = a[3][3] - f * a[0][3];
+        b[3][0] = b[3][0] - f * b[0][0];
+        b[3][1] = b[3][1] - f * b[0][1];
+        b[3][2] = b[3][2] - f * b[0][2];
+    }
+    {
+        let mut best = a[1][1].abs();
+        let v = a[2][1].abs();
+        let larger_2 = v.gt(best);
+        best = V::select(larger_2, v, best);
+        let v = a[3][1].abs();
+        let larger_3 = v.gt(best);
+        best = V::select(larger_3, v, best);
+        let usable = best.gt(V::splat(PIVOT_TOLERANCE));
+        regular = regular & usable;
+        let chosen_2 = larger_2 & !larger_3;
+        let (upper, lower) = (a[1][1], a[2][1]);
+        a[1][1] = V::select(chosen_2, lower, upper);
+        a[2][1] = V::select(chosen_2, upper, lower);
+        let (upper, lower) = (a[1][2], a[2][2]);
+        a[1][2] = V::select(chosen_2, lower, upper);
+        a[2][2] = V::select(chosen_2, upper, lower);
+        let (upper, lower) = (a[1][3], a[2][3]);
+        a[1][3] = V::select(chosen_2, lower, upper);
+        a[2][3] = V::select(chosen_2, upper, lower);
+        let (upper, lower) = (b[1][0], b[2][0]);
+        b[1][0] = V::select(chosen_2, lower, upper);
+        b[2][0] = V::select(chosen_2, upper, lower);
+        let (upper, lower) = (b[1][1], b[2][1]);
+        b[1][1] = V::select(chosen_2, lower, upper);
+        b[2][1] = V::select(chosen_2, upper, lower);
+        let (upper, lower) = (b[1][2], b[2][2]);
+        b[1][2] = V::select(chosen_2, lower, upper);
+        b[2][2] = V::select(chosen_2, upper, lower);
+        let chosen_3 = larger_3;
+        let (upper, lower) = (a[1][1], a[3][1]);
+        a[1][1] = V::select(chosen_3, lower, upper);
+        a[3][1] = V::select(chosen_3, upper, lower);
+        let (upper, lower) = (a[1][2], a[3][2]);
+        a[1][2] = V::select(chosen_3, lower, upper);
+        a[3][2] = V::select(chosen_3, upper, lower);
+        let (upper, lower) = (a[1][3], a[3][3]);
+        a[1][3] = V::select(chosen_3, lower, upper);
+        a[3][3] = V::select(chosen_3, upper, lower);
+        let (upper, lower) = (b[1][0], b[3][0]);
+        b[1][0] = V::select(chosen_3, lower, upper);
+        b[3][0] = V::select(chosen_3, upper, lower);
+        let (upper, lower) = (b[1][1], b[3][1]);
+        b[1][1] = V::select(chosen_3, lower, upper);
+        b[3][1] = V::select(chosen_3, upper, lower);
+        let (upper, lower) = (b[1][2], b[3][2]);
+        b[1][2] = V::select(chosen_3, lower, upper);
+        b[3][2] = V::select(chosen_3, upper, lower);
+        pivots[1] = V::select(usable, a[1][1], one);
+        let f = a[2][1] / pivots[1];
+        a[2][2] = a[2][2] - f * a[1][2];
+        a[2][3] = a[2][3] - f * a[1][3];
+        b[2][0] = b[2][0] - f * b[1][0];
+        b[2][1] = b[2][1] - f * b[1][1];
+        b[2][2] = b[2][2] - f * b[1][2];
+        let f = a[3][1] / pivots[1];
+        a[3][2] = a[3][2] - f * a[1][2];
+        a[3][3] = a[3][3] - f * a[1][3];
+        b[3][0] = b[3][0] - f * b[1][0];
+        b[3][1] = b[3][1] - f * b[1][1];
+        b[3][2] = b[3][2] - f * b[1][2];
+    }
+    {
+        let mut best = a[2][2].abs();
+        let v = a[3][2].abs();
+        let larger_3 = v.gt(best);
+        best = V::select(larger_3, v, best);
+        let usable = best.gt(V::splat(PIVOT_TOLERANCE));
+        regular = regular & usable;
+        let chosen_3 = larger_3;
+        let (upper, lower) = (a[2][2], a[3][2]);
+        a[2][2] = V::select(chosen_3, lower, upper);
+        a[3][2] = V::select(chosen_3, upper, lower);
+        let (upper, lower) = (a[2][3], a[3][3]);
+        a[2][3] = V::select(chosen_3, lower, upper);
+        a[3][3] = V::select(chosen_3, upper, lower);
+        let (upper, lower) = (b[2][0], b[3][0]);
+        b[2][0] = V::select(chosen_3, lower, upper);
+        b[3][0] = V::select(chosen_3, upper, lower);
+        let (upper, lower) = (b[2][1], b[3][1]);
+        b[2][1] = V::select(chosen_3, lower, upper);
+        b[3][1] = V::select(chosen_3, upper, lower);
+        let (upper, lower) = (b[2][2], b[3][2]);
+        b[2][2] = V::select(chosen_3, lower, upper);
+        b[3][2] = V::select(chosen_3, upper, lower);
+        pivots[2] = V::select(usable, a[2][2], one);
+        let f = a[3][2] / pivots[2];
+        a[3][3] = a[3][3] - f * a[2][3];
+        b[3][0] = b[3][0] - f * b[2][0];
+        b[3][1] = b[3][1] - f * b[2][1];
+        b[3][2] = b[3][2] - f * b[2][2];
+    }
+    {
+        let mut best = a[3][3].abs();
+        let usable = best.gt(V::splat(PIVOT_TOLERANCE));
+        regular = regular & usable;
+        pivots[3] = V::select(usable, a[3][3], one);
+    }
+    b[3][0] = (b[3][0]) / pivots[3];
+    b[3][1] = (b[3][1]) / pivots[3];
+    b[3][2] = (b[3][2]) / pivots[3];
+    b[2][0] = (b[2][0] - a[2][3] * b[3][0]) / pivots[2];
+    b[2][1] = (b[2][1] - a[2][3] * b[3][1]) / pivots[2];
+    b[2][2] = (b[2][2] - a[2][3] * b[3][2]) / pivots[2];
+    b[1][0] = (b[1][0] - a[1][2] * b[2][0] - a[1][3] * b[3][0]) / pivots[1];
+    b[1][1] = (b[1][1] - a[1][2] * b[2][1] - a[1][3] * b[3][1]) / pivots[1];
+    b[1][2] = (b[1][2] - a[1][2] * b[2][2] - a[1][3] * b[3][2]) / pivots[1];
+    b[0][0] = (b[0][0] - a[0][1] * b[1][0] - a[0][2] * b[2][0] - a[0][3] * b[3][0])
+        / pivots[0];
+    b[0][1] = (b[0][1] - a[0][1] * b[1][1] - a[0][2] * b[2][1] - a[0][3] * b[3][1])
+        / pivots[0];
+    b[0][2] = (b[0][2] - a[0][1] * b[1][2] - a[0][2] * b[2][2] - a[0][3] * b[3][2])
+        / pivots[0];
+    b[0][0] = b[0][0] * col_inv[0];
+    b[0][1] = b[0][1] * col_inv[0];
+    b[0][2] = b[0][2] * col_inv[0];
+    b[1][0] = b[1][0] * col_inv[1];
+    b[1][1] = b[1][1] * col_inv[1];
+    b[1][2] = b[1][2] * col_inv[1];
+    b[2][0] = b[2][0] * col_inv[2];
+    b[2][1] = b[2][1] * col_inv[2];
+    b[2][2] = b[2][2] * col_inv[2];
+    b[3][0] = b[3][0] * col_inv[3];
+    b[3][1] = b[3][1] * col_inv[3];
+    b[3][2] = b[3][2] * col_inv[3];
+    regular
 }
 /// Condition (i), Eq. (16a) for 4 powertrain mounts (General plane) — tilted mounts (fully populated K_mi): ry·rz and squares enter (17e) and (17f) — elimination-template kernel.
 ///
@@ -15798,12 +17059,6 @@ impl Solution {
         }
     }
 
-    const fn singular(n_solved: usize) -> Self {
-        let mut s = Self::empty(n_solved);
-        s.singular = true;
-        s
-    }
-
     /// The real roots with their solved locations.
     pub fn roots(&self) -> impl Iterator<Item = (f64, &[f64])> + '_ {
         (0..self.n_roots).map(|r| {
@@ -15812,39 +17067,6 @@ impl Solution {
                 &self.positions_m[r][..self.n_solved],
             )
         })
-    }
-
-    /// Locations x = x0 + λ x1 at every real root of qa λ² + qb λ + qc = 0 (least squares).
-    fn from_affine<const N: usize>(
-        qa: f64,
-        qb: f64,
-        qc: f64,
-        x0: &[f64; N],
-        x1: &[f64; N],
-    ) -> Self {
-        let q = quadratic_roots(qa, qb, qc);
-        if q.degenerate {
-            return Self::singular(N);
-        }
-        let mut s = Self::empty(N);
-        s.complex_roots = q.complex;
-        let mut roots = q.lambda;
-        if q.valid[1] && roots[1] < roots[0] {
-            roots.swap(0, 1);
-        }
-        // A second root exists only with a first, so valid roots fill the slots in order.
-        for r in 0..2 {
-            if q.valid[r] {
-                s.lambda_rad2_per_s2[r] = roots[r];
-                for j in 0..N {
-                    s.positions_m[r][j] = x0[j] + roots[r] * x1[j];
-                }
-                s.n_roots += 1;
-            }
-        }
-        let finite = s.lambda_rad2_per_s2.iter().all(|v| v.is_finite())
-            && s.positions_m.iter().flatten().all(|v| v.is_finite());
-        if finite { s } else { Self::singular(N) }
     }
 }
 
@@ -15874,9 +17096,9 @@ pub struct KernelInfo {
     pub nullity: usize,
     /// Flat entry point: `inputs` in the order of [`KernelInfo::inputs`].
     pub eval: fn(&[f64]) -> Result<Solution, KernelError>,
-    /// Structure-of-arrays entry point for many designs per call (exact-condition kernels):
-    /// bitwise the results of `eval`, vectorised over blocks of designs on the widest
-    /// instruction set of this CPU ([`InstructionSet::best`]).
+    /// Structure-of-arrays entry point for many designs per call: bitwise the results of
+    /// `eval`, vectorised over blocks of designs on the widest instruction set of this CPU
+    /// ([`InstructionSet::best`]).
     pub eval_batch: Option<BatchFn>,
     /// `eval_batch` on a chosen instruction set, to compare or time the paths.
     pub eval_batch_on: Option<BatchOnFn>,
@@ -15908,96 +17130,78 @@ fn check_inputs<const N: usize>(inputs: &[f64]) -> Result<[f64; N], KernelError>
     Ok(p)
 }
 
-/// Solves A X = B in place (X overwrites B) for a fixed-size system: row and column
-/// equilibration, then Gaussian elimination with partial pivoting. Returns false when A is
-/// singular to working precision. Generic so that the least-squares kernels' sensitivities run
-/// the same solve in forward mode ([`Dual`]); for `f64` the operations are those of a plain loop.
-fn solve_in_place<V: Lane<Mask = bool>, const N: usize, const M: usize>(
-    a: &mut [[V; N]; N],
-    b: &mut [[V; M]; N],
-) -> bool {
-    let zero = V::splat(0.0);
-    // max(m, |v|), ignoring a NaN v as f64::max does.
-    let larger = |m: V, v: V| {
-        let v = v.abs();
-        if v.gt(m) { v } else { m }
-    };
-    for i in 0..N {
-        let s = a[i].iter().fold(zero, |m, v| larger(m, *v));
-        if !s.gt(zero) {
-            return false;
-        }
-        let inv = V::splat(1.0) / s;
-        for v in a[i].iter_mut() {
-            *v = *v * inv;
-        }
-        for v in b[i].iter_mut() {
-            *v = *v * inv;
-        }
-    }
-    let mut col_inv = [zero; N];
-    for j in 0..N {
-        let s = a.iter().fold(zero, |m, row| larger(m, row[j]));
-        if !s.gt(zero) {
-            return false;
-        }
-        col_inv[j] = V::splat(1.0) / s;
-        for row in a.iter_mut() {
-            row[j] = row[j] * col_inv[j];
-        }
-    }
-    for k in 0..N {
-        let mut p = k;
-        for i in k + 1..N {
-            if a[i][k].abs().gt(a[p][k].abs()) {
-                p = i;
-            }
-        }
-        if !a[p][k].abs().gt(V::splat(PIVOT_TOLERANCE)) {
-            return false;
-        }
-        a.swap(k, p);
-        b.swap(k, p);
-        for i in k + 1..N {
-            let f = a[i][k] / a[k][k];
-            for j in k + 1..N {
-                a[i][j] = a[i][j] - f * a[k][j];
-            }
-            for m in 0..M {
-                b[i][m] = b[i][m] - f * b[k][m];
-            }
-        }
-    }
-    for k in (0..N).rev() {
-        for m in 0..M {
-            let mut s = b[k][m];
-            for j in k + 1..N {
-                s = s - a[k][j] * b[j][m];
-            }
-            b[k][m] = s / a[k][k];
-        }
-    }
-    for j in 0..N {
-        for m in 0..M {
-            b[j][m] = b[j][m] * col_inv[j];
-        }
-    }
-    true
-}
-
-/// D D^T for a fixed-size R×C matrix.
+/// D D^T for a fixed-size R×C matrix. Entry (j, i) is entry (i, j): the same products (a
+/// product does not depend on the order of its factors) summed in the same order.
+#[inline(always)]
 fn gram<V: Lane, const R: usize, const C: usize>(d: &[[V; C]; R]) -> [[V; R]; R] {
     let mut g = [[V::splat(0.0); R]; R];
     for i in 0..R {
-        for j in 0..R {
+        for j in i..R {
             let mut s = d[i][0] * d[j][0];
             for k in 1..C {
                 s = s + d[i][k] * d[j][k];
             }
             g[i][j] = s;
+            g[j][i] = s;
         }
     }
     g
+}
+
+/// A least-squares kernel's entries `o` and the minimum-norm locations x0 + λ x1 of its normal
+/// equations at λ, for one design or a block; where `regular` does not hold a solve was
+/// singular and the rest is not meaningful.
+struct MinimumNorm<V: Lane, const O: usize, const N: usize> {
+    o: [V; O],
+    x0: [V; N],
+    x1: [V; N],
+    regular: V::Mask,
+}
+
+/// The least-squares kernels' roots: every real root λ of qa λ² + qb λ + qc = 0 (ascending)
+/// with its locations x0 + λ x1, as the exact-condition kernels' [`AffineRoots`] and with the
+/// flags of [`Solution`]: singular where a solve was (`regular` false), the quadratic
+/// degenerates or a reported value is not finite; complex where the quadratic has no real root.
+#[inline(always)]
+fn least_squares_roots<V: Lane, const N: usize>(
+    regular: V::Mask,
+    quadratic: [V; 3],
+    x0: &[V; N],
+    x1: &[V; N],
+) -> AffineRoots<V, N> {
+    let zero = V::splat(0.0);
+    let q = quadratic_roots(quadratic[0], quadratic[1], quadratic[2]);
+    // A second root exists only with a first, so valid roots fill the slots in order.
+    let swap = q.valid[1] & q.lambda[1].lt(q.lambda[0]);
+    let mut lambda = [
+        V::select(swap, q.lambda[1], q.lambda[0]),
+        V::select(swap, q.lambda[0], q.lambda[1]),
+    ];
+    let mut x = [[zero; N]; 2];
+    let mut finite = regular & !q.degenerate;
+    for r in 0..2 {
+        let mut root_finite = lambda[r].is_finite();
+        for j in 0..N {
+            x[r][j] = x0[j] + lambda[r] * x1[j];
+            root_finite = root_finite & x[r][j].is_finite();
+        }
+        finite = finite & (!q.valid[r] | root_finite);
+    }
+    let mut valid = [V::mask(false); 2];
+    for r in 0..2 {
+        valid[r] = q.valid[r] & finite;
+        lambda[r] = V::select(valid[r], lambda[r], zero);
+        for j in 0..N {
+            x[r][j] = V::select(valid[r], x[r][j], zero);
+        }
+    }
+    AffineRoots {
+        lambda,
+        x,
+        valid,
+        complex: q.complex & finite,
+        singular: !finite,
+    }
 }
 
 /// Capacity of [`AlignmentSolution::values`].
@@ -16053,7 +17257,7 @@ pub struct AlignmentInfo {
     pub jacobian: AlignmentJacobianFn,
 }
 
-/// The arithmetic of the exact-condition kernels, written once for one design (`f64`) and for
+/// The arithmetic of the kernels of `KERNELS`, written once for one design (`f64`) and for
 /// a block of designs (`F64x2`, `F64x4`, `F64x8`: one design per lane). The scalar and the batched kernel run
 /// the same operations in the same order, so their results are bitwise identical (Rust never
 /// contracts a·b + c into a fused multiply-add). Decisions are masks and selects, never
@@ -16610,8 +17814,8 @@ fn check_batch<'c, const NP: usize, const N: usize>(
     Ok(columns)
 }
 
-/// An exact-condition kernel with NP inputs and N solved locations as one lane-generic
-/// function, for the batched driver. A trait rather than a closure: a static call to an
+/// A kernel (exact-condition or least-squares) with NP inputs and N solved locations as one
+/// lane-generic function, for the batched driver. A trait rather than a closure: a static call to an
 /// `#[inline(always)]` method is inlined into the AVX2 copy of the driver, so the kernel's
 /// arithmetic is compiled with the driver's target features.
 trait AffineLanes<const NP: usize, const N: usize> {
@@ -18068,10 +19272,6 @@ fn affine_jacobian<const P: usize, const N: usize, const O: usize>(
     Ok(out)
 }
 
-/// A least-squares kernel's entries `o` and the minimum-norm locations x0 + λ x1 of its normal
-/// equations at λ; `None` when a solve is singular.
-type MinimumNorm<V, const O: usize, const N: usize> = Option<([V; O], [V; N], [V; N])>;
-
 /// The least-squares kernels' equations: x − (x0 + λ x1) = 0, where x0 + λ x1 is the
 /// minimum-norm solution of the normal equations at λ as the kernel computes it (`affine`: the
 /// entries, the reduced normal equations and the minimum-norm solve, straight-line code and
@@ -18086,7 +19286,10 @@ fn least_squares_jacobian<const P: usize, const N: usize, const O: usize>(
     let p = check_inputs::<P>(inputs).map_err(JacobianError::Input)?;
     let x = check_point::<N>(solved, lambda)?;
     let mut out = EquationJacobian::zeros(N + 1, N, P);
-    let (o, x0, x1) = affine(&seeded(&p, P)).ok_or(JacobianError::Singular)?;
+    let MinimumNorm { o, x0, x1, regular } = affine(&seeded(&p, P));
+    if !regular {
+        return Err(JacobianError::Singular);
+    }
     for i in 0..N {
         out.residual[i] = x[i] - x0[i].v - lambda * x1[i].v;
         out.d_unknowns[i * (N + 1) + i] = 1.0;
@@ -18100,7 +19303,10 @@ fn least_squares_jacobian<const P: usize, const N: usize, const O: usize>(
     }
     let (u, l) = seeded_point(&x, lambda, N + 1);
     for k in 0..P {
-        let (o, x0, x1) = affine(&seeded(&p, k)).ok_or(JacobianError::Singular)?;
+        let MinimumNorm { o, x0, x1, regular } = affine(&seeded(&p, k));
+        if !regular {
+            return Err(JacobianError::Singular);
+        }
         for i in 0..N {
             out.d_inputs[i * P + k] = -(x0[i].d + lambda * x1[i].d);
         }

@@ -173,7 +173,8 @@ pub fn affine_kernel(spec: &KernelSpec) -> Result<AffineKernel, String> {
         rank: plan.rank,
         nullity: spec.solved.len() - plan.rank,
         has_null_space: false,
-        batched: true,
+        lu: Some(spec.solved.len()),
+        pivoted_solves: Vec::new(),
         doc,
     };
     let tokens = meta.entry_points(core, None);
@@ -206,9 +207,9 @@ pub fn least_squares_kernel(spec: &KernelSpec) -> Result<LeastSquaresKernel, Str
         .map(|s| crate::symbols::scale_name(s))
         .collect();
     let inputs = selection.inputs(&used, &scales);
-    let (core, ops, breakdown) =
-        crate::codegen::least_squares::core(&spec.name, &derivation, &inputs)?;
-    let (null_body, _) = crate::codegen::least_squares::null_space(&derivation, &inputs)?;
+    let core = crate::codegen::least_squares::core(&spec.name, &derivation, &inputs)?;
+    let (null_body, _, null_solve) =
+        crate::codegen::least_squares::null_space(&derivation, &inputs)?;
     let nullity = spec.solved.len() - derivation.rank;
     let doc = vec![
         format!(
@@ -231,16 +232,21 @@ pub fn least_squares_kernel(spec: &KernelSpec) -> Result<LeastSquaresKernel, Str
         fixed: derivation.fixed.clone(),
         solved: spec.solved.clone(),
         inputs,
-        ops,
-        ops_breakdown: breakdown,
+        ops: core.ops,
+        ops_breakdown: core.breakdown,
         rank: derivation.rank,
         nullity,
         has_null_space: nullity > 0,
-        batched: false,
+        lu: None,
+        pivoted_solves: if nullity > 0 {
+            vec![core.solve, null_solve]
+        } else {
+            vec![core.solve]
+        },
         doc,
     };
     let null_core = (nullity > 0).then_some(null_body);
-    let tokens = meta.entry_points(core, null_core);
+    let tokens = meta.entry_points(core.tokens, null_core);
     Ok(LeastSquaresKernel {
         spec: spec.clone(),
         derivation,

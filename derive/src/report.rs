@@ -388,18 +388,27 @@ fn section_kernels(out: &mut String, affine: &[AffineKernel], ls: &[LeastSquares
          the minimum-norm x(λ) and have no further exact rows to refine.\n\n",
     );
     out.push_str(
-        "Every exact-condition kernel is written once, generic over a lane type, and \
+        "Every kernel of this table is written once, generic over a lane type, and \
          instantiated for one design (`eval`) and for blocks of 2, 4 or 8 designs \
          (`eval_batch`: structure of arrays, SSE2 / AVX2+FMA / AVX-512F chosen at run time): \
          the same operations in the same order, hence bitwise the same results. Decisions are \
          selects, not branches (pivoting, complex roots via √max(disc, 0) and a flag, \
-         singular systems), and comparisons and selects are not counted above.\n\n",
+         singular systems), and comparisons and selects are not counted above. The \
+         least-squares kernels' two 4×4 solves keep the arithmetic of a textbook elimination \
+         (a division by the pivot per multiplier and per back-substituted entry, the first row \
+         of largest |entry| swapped in whole into the pivot position), with the swaps as \
+         selects; their Gram matrix D_γ D_γ^T is summed on and above the diagonal only.\n\n",
     );
-    if let Some(k) = affine.first() {
+    for meta in affine
+        .first()
+        .map(|k| &k.meta)
+        .into_iter()
+        .chain(ls.first().map(|k| &k.meta))
+    {
         let _ = writeln!(
             out,
             "Operation count of `{}` by stage: {}.\n",
-            k.meta.name, k.meta.ops_breakdown
+            meta.name, meta.ops_breakdown
         );
     }
 }

@@ -8,6 +8,7 @@ use symbolica::prelude::*;
 
 use super::evaluator::{Numbers, emit, emit_in, index};
 use super::final_row::push_final_row;
+use super::lu;
 use super::meta::{Input, ident};
 use super::ops::Ops;
 use super::terms::{Outputs, check_symbols, value, value_in};
@@ -25,17 +26,24 @@ fn lit_rows(slots: &[Vec<Option<usize>>]) -> Vec<TokenStream> {
 }
 
 /// The entries and the minimum-norm solve are generic over the support code's `Lane` type, so
-/// that the kernel (`f64`) and its linearisation (forward mode) run the same code.
+/// that the kernel (`f64`), its batched variant (a block of designs) and its linearisation
+/// (forward mode) run the same code.
 const LANES: Numbers = Numbers::Lanes;
 
+/// The tokens of a least-squares kernel with its operation count, their breakdown by stage and
+/// the size (n, right-hand sides) of its pivoted solves.
+pub struct Core {
+    pub tokens: TokenStream,
+    pub ops: Ops,
+    pub breakdown: String,
+    pub solve: (usize, usize),
+}
+
 /// `<name>_affine<V>(p)` (the entries and x0, x1 of the minimum-norm locations x0 + λ x1),
-/// `<name>_core(p) -> Solution`, `<name>_final_row` ((17d) at a point) and the linearisation
-/// entry point, with the operation count of the kernel and its breakdown.
-pub fn core(
-    name: &str,
-    ls: &LeastSquares,
-    inputs: &[Input],
-) -> Result<(TokenStream, Ops, String), String> {
+/// `<name>_lanes<V>(p)` (the kernel for one design or a block of designs, as the exact-condition
+/// kernels' `_lanes`), `<name>_core(p) -> Solution`, `<name>_final_row` ((17d) at a point) and
+/// the linearisation entry point.
+pub fn core(name: &str, ls: &LeastSquares, inputs: &[Input]) -> Result<Core, String> {
     let n = ls.solved.len();
     let m = ls.l[0].len();
     let mut out = Outputs::default();
@@ -129,37 +137,44 @@ pub fn core(
     let n_lit = index(n);
     let np = index(inputs.len());
     let no = index(emitted.outputs);
-    let (quadratic, q_ops) = fin.quadratic_coefficients(Numbers::F64);
+    let (quadratic, q_ops) = fin.quadratic_coefficients(LANES);
     let (f, _, _, _) = fin.value_and_gradient(n);
     let affine = ident(&format!("{name}_affine"));
+    let lanes = ident(&format!("{name}_lanes"));
     let scalar = ident(&format!("{name}_core"));
     let final_row = ident(&format!("{name}_final_row"));
     let jacobian = ident(&super::sensitivity::jacobian_name(name));
+    let solve = lu::pivoted_solve_ident(m, 2);
     let tokens = quote! {
         /// The entries and the minimum-norm locations x0 + λ x1 of the normal equations at λ.
         #[inline(always)]
-        fn #affine<V: Lane<Mask = bool>>(p: &[V; #np]) -> MinimumNorm<V, #no, #n_lit> {
+        fn #affine<V: Lane>(p: &[V; #np]) -> MinimumNorm<V, #no, #n_lit> {
             #statements
             let mut g = [#(#g_rows),*];
             let mut h = [#(#h_rows),*];
-            if !solve_in_place(&mut g, &mut h) {
-                return None;
-            }
+            let reduced = #solve(&mut g, &mut h);
             let dg = [#(#dg_rows),*];
             let mut m = gram(&dg);
             let mut w = [#(#w_rows),*];
-            if !solve_in_place(&mut m, &mut w) {
-                return None;
+            let minimum_norm = #solve(&mut m, &mut w);
+            MinimumNorm {
+                o,
+                x0: [#(#x0),*],
+                x1: [#(#x1),*],
+                regular: reduced & minimum_norm,
             }
-            Some((o, [#(#x0),*], [#(#x1),*]))
+        }
+
+        /// The kernel for one design (`V = f64`) or a block of designs (`V = F64x2` …).
+        #[inline(always)]
+        fn #lanes<V: Lane>(p: &[V; #np]) -> AffineRoots<V, #n_lit> {
+            let MinimumNorm { o, x0, x1, regular } = #affine(p);
+            #quadratic
+            least_squares_roots(regular, [qa, qb, qc], &x0, &x1)
         }
 
         fn #scalar(p: &[f64; #np]) -> Solution {
-            let Some((o, x0, x1)) = #affine::<f64>(p) else {
-                return Solution::singular(#n_lit);
-            };
-            #quadratic
-            Solution::from_affine(qa, qb, qc, &x0, &x1)
+            #lanes::<f64>(p).to_solution()
         }
 
         /// (17d) at (x, λ), from the entries `o`.
@@ -201,14 +216,22 @@ pub fn core(
         q_ops.total(),
         roots.total()
     );
-    Ok((tokens, ops, breakdown))
+    Ok(Core {
+        tokens,
+        ops,
+        breakdown,
+        solve: (m, 2),
+    })
 }
 
 /// The body of `<name>_null_space`: with the pivot columns of the symbolic reduced echelon
 /// form of D, each basis vector sets one free location to 1 and solves D_pivot y = −D_free for
 /// the pivot locations (a fixed-size solve, which is better conditioned than evaluating the
-/// symbolic rational entries).
-pub fn null_space(ls: &LeastSquares, inputs: &[Input]) -> Result<(TokenStream, Ops), String> {
+/// symbolic rational entries). Also the size of its pivoted solve.
+pub fn null_space(
+    ls: &LeastSquares,
+    inputs: &[Input],
+) -> Result<(TokenStream, Ops, (usize, usize)), String> {
     let n = ls.solved.len();
     let free: Vec<usize> = ls
         .null_basis
@@ -260,16 +283,18 @@ pub fn null_space(ls: &LeastSquares, inputs: &[Input]) -> Result<(TokenStream, O
             assigns.extend(quote!(basis[#kl][#pl] = b[#rl][#kl];));
         }
     }
+    let size = (pivots.len(), free.len());
+    let solve = lu::pivoted_solve_ident(size.0, size.1);
     let tokens = quote! {
         #statements
         *basis = [[0.0; MAX_SOLVED]; MAX_NULLITY];
         let mut a = [#(#a_rows),*];
         let mut b = [#(#b_rows),*];
-        if !solve_in_place(&mut a, &mut b) {
+        if !#solve(&mut a, &mut b) {
             return Ok(false);
         }
         #assigns
         Ok(true)
     };
-    Ok((tokens, emitted.ops + Ops::solve(pivots.len(), free.len())))
+    Ok((tokens, emitted.ops + Ops::solve(size.0, size.1), size))
 }

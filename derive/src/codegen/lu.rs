@@ -4,6 +4,8 @@
 //! generic size is not unrolled inside a large kernel, and its indexed memory traffic costs more
 //! than the arithmetic.) Equilibration of rows and columns, then Gaussian elimination with
 //! partial pivoting by compare-and-swap down each column: a select per entry, no branch.
+//! Likewise the pivoted solve of the least-squares kernels (`pivoted_solve_<n>_<m>`), whose
+//! arithmetic is that of a textbook elimination.
 
 use proc_macro2::{Ident, TokenStream};
 use quote::quote;
@@ -210,5 +212,168 @@ pub fn solve_ops(n: usize) -> Ops {
         multiplications: 3 * n + n * (n - 1),
         additions: n * (n - 1),
         ..Ops::default()
+    }
+}
+
+pub fn pivoted_solve_ident(n: usize, m: usize) -> Ident {
+    ident(&format!("pivoted_solve_{n}_{m}"))
+}
+
+/// The largest |entry| of line `i` (a row, or a column when `rows` is false) into `s`, as
+/// `f64::max` from zero (a NaN entry is passed over), then its reciprocal into `#inv`; a zero
+/// line clears `regular`.
+fn pivoted_scale(n: usize, i: usize, rows: bool, inv: TokenStream) -> TokenStream {
+    let entry = |k: usize| if rows { at_a(i, k) } else { at_a(k, i) };
+    let maxima: Vec<TokenStream> = (0..n)
+        .map(|k| {
+            let e = entry(k);
+            quote! {
+                let v = #e.abs();
+                s = V::select(v.gt(s), v, s);
+            }
+        })
+        .collect();
+    quote! {
+        let mut s = zero;
+        #(#maxima)*
+        let nonzero = s.gt(zero);
+        regular = regular & nonzero;
+        #inv = one / V::select(nonzero, s, one);
+    }
+}
+
+/// `a[i][j]`
+fn at_a(i: usize, j: usize) -> TokenStream {
+    let (i, j) = (index(i), index(j));
+    quote!(a[#i][#j])
+}
+
+/// `b[i][j]`
+fn at_b(i: usize, j: usize) -> TokenStream {
+    let (i, j) = (index(i), index(j));
+    quote!(b[#i][#j])
+}
+
+/// `pivoted_solve_<n>_<m>(a, b) -> regular`: A X = B in place (X overwrites B) for the
+/// least-squares kernels, as straight-line code for one size. The arithmetic is the textbook
+/// one these kernels have always had, operation for operation: row equilibration (of A and B),
+/// column equilibration (of A), Gaussian elimination with partial pivoting (the first row of
+/// largest |entry| becomes the pivot row, swapped in whole with the current one; each
+/// multiplier a division by the pivot), back substitution dividing by the pivots, unscaling.
+/// (The exact-condition kernels' `lu_factor_<n>` multiplies by inverted pivots and pivots by
+/// compare-and-swap, which rounds differently.) Decisions are masks and selects, so that the
+/// same text runs for one design, a block of designs and in forward mode; where `regular`
+/// is cleared (a zero line, a pivot below [`PIVOT_TOLERANCE`]) the offending scale or pivot
+/// is replaced by 1 and the lane computes on, finite where its inputs are.
+pub fn pivoted_solve(n: usize, m: usize) -> TokenStream {
+    let (nl, ml) = (index(n), index(m));
+    let name = pivoted_solve_ident(n, m);
+    let mut body = TokenStream::new();
+    for i in 0..n {
+        body.extend(pivoted_scale(n, i, true, quote!(let inv)));
+        let scaled: Vec<TokenStream> = (0..n)
+            .map(|j| at_a(i, j))
+            .chain((0..m).map(|j| at_b(i, j)))
+            .collect();
+        body.extend(quote!(#( #scaled = #scaled * inv; )*));
+    }
+    for j in 0..n {
+        let jl = index(j);
+        body.extend(pivoted_scale(n, j, false, quote!(col_inv[#jl])));
+        let scaled: Vec<TokenStream> = (0..n).map(|i| at_a(i, j)).collect();
+        body.extend(quote!(#( #scaled = #scaled * col_inv[#jl]; )*));
+    }
+    for k in 0..n {
+        let kl = index(k);
+        let diagonal = at_a(k, k);
+        // chosen[i]: row i holds the first largest |entry| below the pivot (strictly larger
+        // than every row before it, and no later row strictly larger).
+        let larger: Vec<TokenStream> = (k + 1..n)
+            .map(|i| {
+                let (e, c) = (at_a(i, k), ident(&format!("larger_{i}")));
+                quote! {
+                    let v = #e.abs();
+                    let #c = v.gt(best);
+                    best = V::select(#c, v, best);
+                }
+            })
+            .collect();
+        let mut step = quote! {
+            let mut best = #diagonal.abs();
+            #(#larger)*
+            let usable = best.gt(V::splat(PIVOT_TOLERANCE));
+            regular = regular & usable;
+        };
+        for i in k + 1..n {
+            let chosen = ident(&format!("chosen_{i}"));
+            let later: Vec<Ident> = (i + 1..n).map(|l| ident(&format!("larger_{l}"))).collect();
+            let this = ident(&format!("larger_{i}"));
+            let swaps: Vec<TokenStream> = (k..n)
+                .map(|j| (at_a(k, j), at_a(i, j)))
+                .chain((0..m).map(|j| (at_b(k, j), at_b(i, j))))
+                .map(|(upper, lower)| {
+                    quote! {
+                        let (upper, lower) = (#upper, #lower);
+                        #upper = V::select(#chosen, lower, upper);
+                        #lower = V::select(#chosen, upper, lower);
+                    }
+                })
+                .collect();
+            step.extend(quote! {
+                let #chosen = #this #(& !#later)*;
+                #(#swaps)*
+            });
+        }
+        step.extend(quote! {
+            pivots[#kl] = V::select(usable, #diagonal, one);
+        });
+        for i in k + 1..n {
+            let below = at_a(i, k);
+            let updates: Vec<TokenStream> = (k + 1..n)
+                .map(|j| (at_a(i, j), at_a(k, j)))
+                .chain((0..m).map(|j| (at_b(i, j), at_b(k, j))))
+                .map(|(e, upper)| quote!(#e = #e - f * #upper;))
+                .collect();
+            step.extend(quote! {
+                let f = #below / pivots[#kl];
+                #(#updates)*
+            });
+        }
+        body.extend(quote!({ #step }));
+    }
+    for k in (0..n).rev() {
+        let kl = index(k);
+        for c in 0..m {
+            let e = at_b(k, c);
+            let terms: Vec<TokenStream> = (k + 1..n)
+                .map(|j| {
+                    let (u, x) = (at_a(k, j), at_b(j, c));
+                    quote!(- #u * #x)
+                })
+                .collect();
+            body.extend(quote!(#e = (#e #(#terms)*) / pivots[#kl];));
+        }
+    }
+    for j in 0..n {
+        let jl = index(j);
+        let unscaled: Vec<TokenStream> = (0..m).map(|c| at_b(j, c)).collect();
+        body.extend(quote!(#( #unscaled = #unscaled * col_inv[#jl]; )*));
+    }
+    let doc = format!(
+        " A X = B in place for a {n}×{n} A and {m} right-hand sides, the pivoted elimination of \
+         the least-squares kernels; false (per lane) where A is singular to working precision."
+    );
+    quote! {
+        #[doc = #doc]
+        #[inline(always)]
+        fn #name<V: Lane>(a: &mut [[V; #nl]; #nl], b: &mut [[V; #ml]; #nl]) -> V::Mask {
+            let zero = V::splat(0.0);
+            let one = V::splat(1.0);
+            let mut regular = V::mask(true);
+            let mut col_inv = [one; #nl];
+            let mut pivots = [one; #nl];
+            #body
+            regular
+        }
     }
 }

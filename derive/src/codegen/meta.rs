@@ -88,8 +88,12 @@ pub struct KernelMeta {
     pub rank: usize,
     pub nullity: usize,
     pub has_null_space: bool,
-    /// Whether the kernel is lane-generic (`<name>_lanes`) and gets batched entry points.
-    pub batched: bool,
+    /// The size of the exact-condition kernel's LU (`lu_factor_<n>`), `None` for a
+    /// least-squares kernel.
+    pub lu: Option<usize>,
+    /// The sizes (n, right-hand sides) of the least-squares kernel's pivoted solves
+    /// (`pivoted_solve_<n>_<m>`).
+    pub pivoted_solves: Vec<(usize, usize)>,
     /// Free-form paragraphs for the doc comment (first one is the summary line).
     pub doc: Vec<String>,
 }
@@ -131,7 +135,8 @@ impl KernelMeta {
         ident(&format!("{}_batch_on", self.name))
     }
 
-    /// The batch input struct, the typed and flat batched entry points around `<name>_lanes`.
+    /// The batch input struct, the typed and flat batched entry points around `<name>_lanes`
+    /// (every kernel of this kind is lane-generic).
     fn batch_entry_points(&self) -> TokenStream {
         let np = index(self.inputs.len());
         let n = index(self.solved.len());
@@ -276,9 +281,7 @@ impl KernelMeta {
 
             #core
         };
-        if self.batched {
-            out.extend(self.batch_entry_points());
-        }
+        out.extend(self.batch_entry_points());
         if let Some(null_core) = null_core {
             let null_ident = self.null_space_ident();
             let null_doc = format!(
@@ -323,12 +326,7 @@ impl KernelMeta {
         } else {
             quote!(None)
         };
-        let (eval_batch, eval_batch_on) = if self.batched {
-            let (b, on) = (self.batch_flat_ident(), self.batch_on_ident());
-            (quote!(Some(#b)), quote!(Some(#on)))
-        } else {
-            (quote!(None), quote!(None))
-        };
+        let (eval_batch, eval_batch_on) = (self.batch_flat_ident(), self.batch_on_ident());
         quote! {
             KernelInfo {
                 name: #name,
@@ -348,8 +346,8 @@ impl KernelMeta {
                 nullity: #nullity,
                 eval: #flat,
                 null_space: #null_space,
-                eval_batch: #eval_batch,
-                eval_batch_on: #eval_batch_on,
+                eval_batch: Some(#eval_batch),
+                eval_batch_on: Some(#eval_batch_on),
             }
         }
     }

@@ -19,11 +19,11 @@ use proc_macro2::TokenStream;
 use quote::quote;
 
 /// The support code shared by all kernels, copied verbatim (with its comments) after the
-/// formatted kernels: solution and registry types, the fixed-size solve (`support`), lane
-/// arithmetic for one design or a block of designs (`lanes`), the lane-generic LU, roots and
-/// Newton step of the exact-condition kernels (`affine`), and the batched driver (`batch`),
-/// the template kernels' support (`template`) and the linearisations of every kernel's
-/// equations in forward mode (`sensitivity`).
+/// formatted kernels: solution and registry types, the least-squares kernels' Gram matrix and
+/// roots (`support`), lane arithmetic for one design or a block of designs (`lanes`), the
+/// lane-generic LU, roots and Newton step of the exact-condition kernels (`affine`), the
+/// batched driver (`batch`), the template kernels' support (`template`) and the
+/// linearisations of every kernel's equations in forward mode (`sensitivity`).
 const SUPPORT: [&str; 6] = [
     include_str!("support.rs.in"),
     include_str!("lanes.rs.in"),
@@ -71,14 +71,24 @@ pub fn kernels_file(
             )
         }))
         .collect();
-    let mut lu_sizes: Vec<usize> = kernels
-        .iter()
-        .filter(|(m, _)| m.batched)
-        .map(|(m, _)| m.solved.len())
-        .collect();
+    let mut lu_sizes: Vec<usize> = kernels.iter().filter_map(|(m, _)| m.lu).collect();
     lu_sizes.sort_unstable();
     lu_sizes.dedup();
-    let lu_functions: Vec<TokenStream> = lu_sizes.into_iter().map(lu::functions).collect();
+    let mut pivoted_sizes: Vec<(usize, usize)> = kernels
+        .iter()
+        .flat_map(|(m, _)| m.pivoted_solves.iter().copied())
+        .collect();
+    pivoted_sizes.sort_unstable();
+    pivoted_sizes.dedup();
+    let lu_functions: Vec<TokenStream> = lu_sizes
+        .into_iter()
+        .map(lu::functions)
+        .chain(
+            pivoted_sizes
+                .into_iter()
+                .map(|(n, m)| lu::pivoted_solve(n, m)),
+        )
+        .collect();
     let file = quote! {
         //! Closed-form TRA decoupling kernels derived symbolically from the matrix model of
         //! Liette, Dreyer and Singh (2014) by `rollaxis-derive`. See `generated/DERIVATION.md`.
@@ -105,7 +115,7 @@ pub fn kernels_file(
         //! - Output: `Solution` with every real root λ (ascending) and the solved locations in
         //!   `KernelInfo::solved` order, `complex_roots` when the quadratic has none, `singular`
         //!   when the linear system is singular; never NaN. Positive roots are Ω² = λ.
-        //! - Batched (exact-condition kernels): `KernelInfo::eval_batch` takes one input column
+        //! - Batched (every kernel of `KERNELS`): `KernelInfo::eval_batch` takes one input column
         //!   per name of `KernelInfo::inputs` (one value per design) and writes into a
         //!   caller-provided `BatchOutput`: λ of root r of design d at `[r * n + d]`, location j
         //!   at `[(r * n_solved + j) * n + d]`, a `DesignStatus` per design (number of roots,
@@ -118,7 +128,8 @@ pub fn kernels_file(
         //!   rank/nullity and operation count; `eval` is the flat entry point, `find` looks up.
         //! - Least squares: A_γ is rank deficient (see `rank`, `nullity`); the kernel solves the
         //!   reduced 4×4 normal equations in (P2, P3, P5, P6), returns the minimum-norm locations
-        //!   in γ (r = s γ) and λ from (17d); `null_space` gives a basis in the locations.
+        //!   in γ (r = s γ) and λ from (17d); `null_space` gives a basis in the locations. Its
+        //!   solves pivot by selects as the LU does, so it is lane-generic and batched too.
         //! - `EQUATION_JACOBIANS`: per closed-form, least-squares and template kernel, its own
         //!   equations F(u, λ; p) linearised at a point (∂F/∂(u, λ), ∂F/∂p for every input),
         //!   by the kernel's entry code run in forward mode (dual numbers): the sensitivities of

@@ -16,8 +16,8 @@ impl Ops {
         self.additions + self.multiplications + self.divisions + self.square_roots
     }
 
-    /// `solve_in_place::<n, m>` of the support code: equilibration, elimination with partial
-    /// pivoting, back substitution and unscaling.
+    /// `pivoted_solve_<n>_<m>` (`super::lu::pivoted_solve`): equilibration, elimination with
+    /// partial pivoting, back substitution and unscaling.
     pub fn solve(n: usize, m: usize) -> Ops {
         let mut ops = Ops {
             divisions: 2 * n,
@@ -58,16 +58,17 @@ impl Ops {
         }
     }
 
-    /// `gram::<r, c>` of the support code.
+    /// `gram::<r, c>` of the support code: the entries on and above the diagonal.
     pub fn gram(r: usize, c: usize) -> Ops {
+        let entries = r * (r + 1) / 2;
         Ops {
-            multiplications: r * r * c,
-            additions: r * r * (c - 1),
+            multiplications: entries * c,
+            additions: entries * (c - 1),
             ..Ops::default()
         }
     }
 
-    /// `quadratic_roots` plus the locations x0 + λ x1 for two roots of `Solution::from_affine`.
+    /// `quadratic_roots` plus the locations x0 + λ x1 for two roots of `least_squares_roots`.
     pub fn quadratic_and_locations(n: usize) -> Ops {
         Ops {
             additions: 2 + 2 * n,
