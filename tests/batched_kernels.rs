@@ -1,7 +1,9 @@
-//! The batched (structure-of-arrays) kernels against the scalar kernels, design by design: the
-//! same lane-generic code runs in both, so every root, location and flag must agree bit for
-//! bit, on every instruction-set path this CPU has, for designs with real roots, complex roots,
-//! singular systems and non-finite inputs, mixed within blocks and in the scalar tail.
+//! The batched (structure-of-arrays) kernels against the scalar kernels, design by design, for
+//! the exact-condition and the least-squares kernels: the same lane-generic code runs in both,
+//! so every root, location and flag must agree bit for bit, on every instruction-set path this
+//! CPU has, for designs with real roots, complex roots, singular and nearly singular systems,
+//! identical mounts (ties between pivot candidates) and non-finite inputs, mixed within blocks
+//! and in the scalar tail.
 
 use rollaxis::design::kernel;
 use rollaxis::design::parameters::GammaDesign;
@@ -12,8 +14,9 @@ use rollaxis::kernels::{
 };
 use rollaxis::model::MountOrientation;
 
-/// Example I with `info`'s mount count, every mount's stiffness, angle and γ drawn at random.
-fn random_design(info: &KernelInfo, rng: &mut Lcg) -> GammaDesign {
+/// Example I with `info`'s mount count, every mount's stiffness, angle and γ drawn at random,
+/// or (`identical`) one mount drawn and copied to every position.
+fn random_design(info: &KernelInfo, rng: &mut Lcg, identical: bool) -> GammaDesign {
     let mut design = presets::example_i();
     let n = info.n_mounts;
     let mut element = |mut e: rollaxis::model::MountElement| {
@@ -41,7 +44,7 @@ fn random_design(info: &KernelInfo, rng: &mut Lcg) -> GammaDesign {
             })
             .collect();
     }
-    let gammas: Vec<nalgebra::Vector3<f64>> = (0..n)
+    let mut gammas: Vec<nalgebra::Vector3<f64>> = (0..n)
         .map(|_| {
             nalgebra::Vector3::new(
                 rng.uniform(0.5, 1.5),
@@ -50,6 +53,25 @@ fn random_design(info: &KernelInfo, rng: &mut Lcg) -> GammaDesign {
             )
         })
         .collect();
+    if identical {
+        let first = gammas[0];
+        gammas.iter_mut().for_each(|g| *g = first);
+        if frame {
+            let first = design.base.frame_mounts[0].element;
+            design
+                .base
+                .frame_mounts
+                .iter_mut()
+                .for_each(|m| m.element = first);
+        } else {
+            let first = design.base.powertrain_mounts[0].element;
+            design
+                .base
+                .powertrain_mounts
+                .iter_mut()
+                .for_each(|m| m.element = first);
+        }
+    }
     if frame {
         design.frame_gamma = gammas;
     } else {
@@ -58,10 +80,11 @@ fn random_design(info: &KernelInfo, rng: &mut Lcg) -> GammaDesign {
     design
 }
 
-/// Input rows of many designs: mostly physical designs, some with every input scaled by a
-/// random factor of either sign (complex pairs and negative roots), some all zero (singular),
-/// some without the stiffness of a mount whose location is solved (singular), some with a NaN
-/// or infinite input.
+/// Input rows of many designs: mostly physical designs, some with identical mounts, some with
+/// every input scaled by a random factor of either sign (complex pairs and negative roots), some
+/// all zero (singular), some without the stiffness of a mount whose location is solved
+/// (singular) or with it 10⁻⁴–10⁻¹⁴ of its value (pivots on both sides of the singularity
+/// tolerance), some with a NaN or infinite input.
 fn designs(info: &'static KernelInfo, count: usize, seed: u64) -> Vec<Vec<f64>> {
     let mut rng = Lcg(seed);
     let solved_mount = info.solved[0]
@@ -70,14 +93,24 @@ fn designs(info: &'static KernelInfo, count: usize, seed: u64) -> Vec<Vec<f64>> 
         .expect("locations are named r?_<mount>");
     (0..count)
         .map(|d| {
-            let design = random_design(info, &mut rng);
+            let design = random_design(info, &mut rng, d % 11 == 1);
             let mut row = kernel::inputs_for(&design, info).expect("kernel applies");
+            let solved_stiffness =
+                |name: &str| name.starts_with('k') && name.ends_with(&solved_mount);
             match d % 11 {
                 3 | 7 => row.iter_mut().for_each(|v| *v *= rng.uniform(-1.5, 1.5)),
                 5 => row.iter_mut().for_each(|v| *v = 0.0),
+                2 => {
+                    let factor = 10f64.powf(-rng.uniform(4.0, 14.0));
+                    for (v, name) in row.iter_mut().zip(info.inputs) {
+                        if solved_stiffness(name) {
+                            *v *= factor;
+                        }
+                    }
+                }
                 9 => {
                     for (v, name) in row.iter_mut().zip(info.inputs) {
-                        if name.starts_with('k') && name.ends_with(&solved_mount) {
+                        if solved_stiffness(name) {
                             *v = 0.0;
                         }
                     }
@@ -113,28 +146,25 @@ fn run_batch(info: &KernelInfo, rows: &[Vec<f64>], isa: Option<InstructionSet>) 
         status: &mut batch.status,
     };
     match isa {
-        None => (info
-            .eval_batch
-            .expect("exact-condition kernels are batched"))(&columns, &mut out),
+        None => (info.eval_batch.expect("every kernel is batched"))(&columns, &mut out),
         Some(isa) => (info.eval_batch_on.expect("batched"))(&columns, &mut out, isa),
     }
     .expect("well-shaped batch");
     batch
 }
 
-fn batched_kernels() -> impl Iterator<Item = &'static KernelInfo> {
-    kernels::KERNELS
-        .iter()
-        .filter(|k| k.problem != Problem::LeastSquares)
-}
-
 #[test]
-fn every_exact_condition_kernel_has_a_batched_variant() {
+fn every_kernel_has_a_batched_variant() {
+    let mut least_squares = 0;
     for k in kernels::KERNELS {
-        let exact = k.problem != Problem::LeastSquares;
-        assert_eq!(k.eval_batch.is_some(), exact, "{}", k.name);
-        assert_eq!(k.eval_batch_on.is_some(), exact, "{}", k.name);
+        assert!(k.eval_batch.is_some(), "{}", k.name);
+        assert!(k.eval_batch_on.is_some(), "{}", k.name);
+        least_squares += usize::from(k.problem == Problem::LeastSquares);
     }
+    assert!(
+        least_squares > 0,
+        "the least-squares kernels are among them"
+    );
 }
 
 #[test]
@@ -147,7 +177,7 @@ fn batched_kernels_reproduce_the_scalar_kernels_bit_for_bit() {
         .collect();
     assert!(paths.contains(&InstructionSet::Baseline));
     assert!(paths.contains(&InstructionSet::best()));
-    for info in batched_kernels() {
+    for info in kernels::KERNELS {
         let rows = designs(info, count, 0x5eed ^ info.inputs.len() as u64);
         for isa in &paths {
             compare_with_scalar(info, &rows, &run_batch(info, &rows, Some(*isa)));

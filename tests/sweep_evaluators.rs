@@ -5,6 +5,7 @@ use rollaxis::assembly::assemble;
 use rollaxis::design::conditions::{condition_i, condition_i_scale};
 use rollaxis::design::kernel::{find, find_for as matching};
 use rollaxis::design::presets::example_ii;
+use rollaxis::kernels::KernelInfo;
 use rollaxis::sweep::evaluator::{DesignEvaluator, Root, Status};
 use rollaxis::sweep::kernel_evaluator::KernelEvaluator;
 use rollaxis::sweep::numeric_evaluator::NumericEvaluator;
@@ -589,21 +590,27 @@ fn full_path_blocks_equal_scalar_evaluations() {
     }
 }
 
-/// A kernel without a batched variant (Example III's least squares) solves its blocks with the
-/// scalar kernel on each lane of the block's columns: every design's status and roots, bit for
-/// bit, are those of the scalar kernel on that design alone, on the direct path (fixed γ and a
-/// stiffness, wide enough to reach designs with complex roots) and on the full path
-/// (swept inertias, reaching unphysical ones). The direct path's rows and `--top` list recorded
-/// a block at a time equal those recorded design by design.
+/// Example III's least-squares kernel solves its blocks with its batched variant, and a kernel
+/// without one (the same kernel with its batched entry points taken away) with the scalar
+/// kernel on each lane of the block's columns: either way every design's status and roots, bit
+/// for bit, are those of the scalar kernel on that design alone, on the direct path (fixed γ and
+/// a stiffness, wide enough to reach designs with complex roots) and on the full path (swept
+/// inertias, reaching unphysical ones). The direct path's rows and `--top` list recorded a
+/// block at a time equal those recorded design by design.
 #[test]
-fn scalar_kernel_blocks_equal_scalar_evaluations() {
+fn least_squares_blocks_equal_scalar_evaluations() {
     let plan = setup::preset(3).expect("Example III");
-    let kernel = plan.kernel.expect("kernel");
+    let batched = plan.kernel.expect("kernel");
     assert!(
-        kernel.eval_batch.is_none(),
-        "{} has a batched variant: this test is for the scalar one",
-        kernel.name
+        batched.eval_batch.is_some(),
+        "{} has no batched variant",
+        batched.name
     );
+    let scalar_only: &'static KernelInfo = Box::leak(Box::new(KernelInfo {
+        eval_batch: None,
+        eval_batch_on: None,
+        ..*batched
+    }));
     let cases: [(&[&str], bool, Status); 2] = [
         (
             &[
@@ -624,19 +631,23 @@ fn scalar_kernel_blocks_equal_scalar_evaluations() {
             Status::UnphysicalInertia,
         ),
     ];
-    for (axes, direct, reached) in cases {
+    for (kernel, (axes, direct, reached)) in [batched, scalar_only]
+        .into_iter()
+        .flat_map(|kernel| cases.map(|case| (kernel, case)))
+    {
         let axes: Vec<SweepAxis> = axes.iter().map(|s| s.parse().expect("axis")).collect();
         let swept: Vec<SweepParameter> = axes.iter().map(|a| a.parameter).collect();
         let space = DesignSpace::new(axes, Sampling::Grid).expect("space");
         let variation = plan.variation(swept.clone()).expect("variation");
         let k = KernelEvaluator::new(kernel, &variation).expect("kernel evaluator");
         assert_eq!(k.is_direct(), direct);
-        let (statuses, blocks) = blocks_against_scalar(&k, &space, &format!("{swept:?}"));
-        assert!(blocks, "the scalar kernel runs in blocks");
+        let label = format!("{swept:?}, batched {}", kernel.eval_batch.is_some());
+        let (statuses, blocks) = blocks_against_scalar(&k, &space, &label);
+        assert!(blocks, "{label}: the kernel runs in blocks");
         for status in [Status::Roots, reached] {
             assert!(
                 statuses.contains(&status),
-                "{swept:?}: the ranges should reach {status:?} designs"
+                "{label}: the ranges should reach {status:?} designs"
             );
         }
         if !direct {

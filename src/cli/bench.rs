@@ -92,6 +92,12 @@ pub fn render(r: &BenchReport) -> String {
         "least-squares kernel, Example III (scalar) [ns/design]".to_string(),
         ns(r.least_squares_ns_per_design),
     ]);
+    if let Some(b) = r.least_squares_batched_ns_per_design {
+        t.row([
+            "least-squares kernel, Example III (batched) [ns/design]".to_string(),
+            ns(b),
+        ]);
+    }
     t.row([
         format!(
             "sweep Example III, lhs_top, {} threads [designs/s]",

@@ -88,6 +88,9 @@ pub struct BenchReport {
     /// The Example III least-squares kernel (`least_squares_example_iii_n4`), scalar flat entry
     /// point, on its own prepared designs ([`EXAMPLE_III_AXES`]).
     pub least_squares_ns_per_design: f64,
+    /// Its batched kernel on the same prepared designs, one call for all of them (as
+    /// `batched_ns_per_design`); `None` for a kernel without a batched variant.
+    pub least_squares_batched_ns_per_design: Option<f64>,
     /// A Latin-hypercube sweep of those axes with `--top 100` on all threads, through the
     /// sweep's code path (median over consecutive parts, as `sweep_cases`).
     pub example_iii_sweep_designs_per_s: f64,
@@ -543,6 +546,19 @@ pub fn run(settings: &BenchSettings) -> Result<BenchReport, BenchError> {
     let least_squares_ns = per_item_ns(settings.repetitions, example_iii.designs(), || {
         example_iii.run_scalar()
     });
+    let mut buffers = example_iii.batch_buffers();
+    let least_squares_batched_ns = example_iii.kernel.eval_batch.map(|_| {
+        per_item_ns(settings.repetitions, example_iii.designs(), || {
+            if let Some(Err(e)) = example_iii.run_batched(&mut buffers) {
+                failed = Some(e);
+            }
+        })
+    });
+    if let Some(e) = failed {
+        return Err(BenchError::Setup(format!(
+            "batched least-squares kernel: {e}"
+        )));
+    }
     let example_iii_sweep = example_iii.sweep_case(
         "example_iii_lhs_top",
         &space(&EXAMPLE_III_AXES, EXAMPLE_III_SWEEP_DESIGNS)?,
@@ -566,6 +582,7 @@ pub fn run(settings: &BenchSettings) -> Result<BenchReport, BenchError> {
         sweep_efficiency: lhs_top.efficiency,
         sweep_cases,
         least_squares_ns_per_design: least_squares_ns,
+        least_squares_batched_ns_per_design: least_squares_batched_ns,
         example_iii_sweep_designs_per_s: example_iii_sweep.designs_per_s,
         threads,
         designs: n,
