@@ -56,21 +56,15 @@ fn random_design(info: &KernelInfo, rng: &mut Lcg, identical: bool) -> GammaDesi
     if identical {
         let first = gammas[0];
         gammas.iter_mut().for_each(|g| *g = first);
-        if frame {
-            let first = design.base.frame_mounts[0].element;
-            design
-                .base
-                .frame_mounts
-                .iter_mut()
-                .for_each(|m| m.element = first);
+        let mut elements: Vec<&mut _> = if frame {
+            let mounts = design.base.frame_mounts.iter_mut();
+            mounts.map(|m| &mut m.element).collect()
         } else {
-            let first = design.base.powertrain_mounts[0].element;
-            design
-                .base
-                .powertrain_mounts
-                .iter_mut()
-                .for_each(|m| m.element = first);
-        }
+            let mounts = design.base.powertrain_mounts.iter_mut();
+            mounts.map(|m| &mut m.element).collect()
+        };
+        let first = *elements[0];
+        elements.iter_mut().for_each(|e| **e = first);
     }
     if frame {
         design.frame_gamma = gammas;

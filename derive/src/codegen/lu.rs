@@ -28,19 +28,23 @@ fn at(i: usize, j: usize) -> TokenStream {
     quote!(m[#i][#j])
 }
 
-/// Row (`rows = true`) or column equilibration of line `i`.
-fn equilibrate(n: usize, i: usize, rows: bool) -> TokenStream {
-    let entry = |k: usize| if rows { at(i, k) } else { at(k, i) };
-    let first = entry(0);
-    let maxima: Vec<TokenStream> = (1..n)
-        .map(|k| {
-            let e = entry(k);
+/// `s` raised to each |entry| in turn, by a select (a NaN entry is passed over).
+fn running_max(entries: impl Iterator<Item = TokenStream>) -> TokenStream {
+    entries
+        .map(|e| {
             quote! {
                 let v = #e.abs();
                 s = V::select(v.gt(s), v, s);
             }
         })
-        .collect();
+        .collect()
+}
+
+/// Row (`rows = true`) or column equilibration of line `i`.
+fn equilibrate(n: usize, i: usize, rows: bool) -> TokenStream {
+    let entry = |k: usize| if rows { at(i, k) } else { at(k, i) };
+    let first = entry(0);
+    let maxima = running_max((1..n).map(entry));
     let scaled: Vec<TokenStream> = (0..n).map(entry).collect();
     let il = index(i);
     let inv = if rows {
@@ -50,7 +54,7 @@ fn equilibrate(n: usize, i: usize, rows: bool) -> TokenStream {
     };
     quote! {
         let mut s = #first.abs();
-        #(#maxima)*
+        #maxima
         let nonzero = s.gt(zero);
         regular = regular & nonzero;
         #inv[#il] = one / V::select(nonzero, s, one);
@@ -224,18 +228,10 @@ pub fn pivoted_solve_ident(n: usize, m: usize) -> Ident {
 /// line clears `regular`.
 fn pivoted_scale(n: usize, i: usize, rows: bool, inv: TokenStream) -> TokenStream {
     let entry = |k: usize| if rows { at_a(i, k) } else { at_a(k, i) };
-    let maxima: Vec<TokenStream> = (0..n)
-        .map(|k| {
-            let e = entry(k);
-            quote! {
-                let v = #e.abs();
-                s = V::select(v.gt(s), v, s);
-            }
-        })
-        .collect();
+    let maxima = running_max((0..n).map(entry));
     quote! {
         let mut s = zero;
-        #(#maxima)*
+        #maxima
         let nonzero = s.gt(zero);
         regular = regular & nonzero;
         #inv = one / V::select(nonzero, s, one);
