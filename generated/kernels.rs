@@ -7475,6 +7475,16 @@ fn cond_i_general_plane_n4_reduce(
     r[29] /= norm;
     Some(r)
 }
+/// The template's three equations as rows [1, x, y, λ, x², x y, y²].
+fn cond_i_general_plane_n4_conic_rows<V: Lane>(
+    ct: &[V; MAX_TEMPLATE_COEFFICIENTS],
+) -> ConicRows<V> {
+    [
+        [ct[0], ct[5], ct[6], ct[1], ct[4], ct[3], ct[2]],
+        [ct[10], ct[14], ct[12], ct[11], ct[16], ct[15], ct[13]],
+        [ct[20], ct[23], ct[22], ct[21], ct[25], ct[24], ct[27]],
+    ]
+}
 /// The coefficients in the non-dimensional unknowns (`s`: the unknowns' scales), each
 /// equation normalised by its largest; `None` if an equation's terms all vanish.
 fn cond_i_general_plane_n4_scaled(
@@ -7788,6 +7798,12 @@ static COND_I_GENERAL_PLANE_N4_TABLES: TemplateTables = TemplateTables {
             (2, 0, 17),
         ],
         reduce: cond_i_general_plane_n4_reduce,
+    }),
+    conics: Some(TemplateConics {
+        rows: cond_i_general_plane_n4_conic_rows::<f64>,
+        x: 0,
+        y: 1,
+        w: 2,
     }),
     length_inputs: &[20, 21, 22, 23, 24, 25, 26],
     stiffness_inputs: &[
@@ -8914,6 +8930,16 @@ fn cond_i_general_plane_n3_reduce(
     r[29] /= norm;
     Some(r)
 }
+/// The template's three equations as rows [1, x, y, λ, x², x y, y²].
+fn cond_i_general_plane_n3_conic_rows<V: Lane>(
+    ct: &[V; MAX_TEMPLATE_COEFFICIENTS],
+) -> ConicRows<V> {
+    [
+        [ct[0], ct[5], ct[6], ct[1], ct[4], ct[3], ct[2]],
+        [ct[10], ct[14], ct[12], ct[11], ct[16], ct[15], ct[13]],
+        [ct[20], ct[23], ct[22], ct[21], ct[25], ct[24], ct[27]],
+    ]
+}
 /// The coefficients in the non-dimensional unknowns (`s`: the unknowns' scales), each
 /// equation normalised by its largest; `None` if an equation's terms all vanish.
 fn cond_i_general_plane_n3_scaled(
@@ -9227,6 +9253,12 @@ static COND_I_GENERAL_PLANE_N3_TABLES: TemplateTables = TemplateTables {
             (2, 0, 17),
         ],
         reduce: cond_i_general_plane_n3_reduce,
+    }),
+    conics: Some(TemplateConics {
+        rows: cond_i_general_plane_n3_conic_rows::<f64>,
+        x: 0,
+        y: 1,
+        w: 2,
     }),
     length_inputs: &[15, 16, 17, 18],
     stiffness_inputs: &[0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14],
@@ -9948,6 +9980,7 @@ static COND_I_STIFFNESS_M2_M4_N4_TABLES: TemplateTables = TemplateTables {
         Reduced::Reducible(4),
     ],
     reduction: None,
+    conics: None,
     length_inputs: &[18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29],
     stiffness_inputs: &[0, 1, 2, 9, 10, 11],
     inertia_inputs: &[30, 31, 32],
@@ -10990,6 +11023,7 @@ static COND_I_GENERAL_PLANE_STIFFNESS_M2_M4_N4_TABLES: TemplateTables = Template
         Reduced::Reducible(5),
     ],
     reduction: None,
+    conics: None,
     length_inputs: &[41, 42, 43, 44, 45, 46, 47, 48, 49, 50, 51, 52],
     stiffness_inputs: &[0, 1, 2, 3, 4, 20, 21, 22, 23, 24, 25],
     inertia_inputs: &[53, 54, 55],
@@ -12716,6 +12750,7 @@ static COND_I_MIXED_STIFFNESS_LOCATION_N4_TABLES: TemplateTables = TemplateTable
         Reduced::Basis(1),
     ],
     reduction: None,
+    conics: None,
     length_inputs: &[15, 16, 17, 18, 19, 20, 21, 22, 23, 24],
     stiffness_inputs: &[0, 1, 2, 3, 4, 5, 6, 7, 8],
     inertia_inputs: &[25, 26, 27],
@@ -13508,6 +13543,7 @@ static COND_I_SAME_MOUNT_X_AND_Y_N4_TABLES: TemplateTables = TemplateTables {
         ],
         reduce: cond_i_same_mount_x_and_y_n4_reduce,
     }),
+    conics: None,
     length_inputs: &[12, 13, 14, 15, 16, 17, 18, 19],
     stiffness_inputs: &[0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11],
     inertia_inputs: &[20, 21, 22],
@@ -14690,6 +14726,16 @@ fn cond_i_general_plane_n5_reduce(
     r[29] /= norm;
     Some(r)
 }
+/// The template's three equations as rows [1, x, y, λ, x², x y, y²].
+fn cond_i_general_plane_n5_conic_rows<V: Lane>(
+    ct: &[V; MAX_TEMPLATE_COEFFICIENTS],
+) -> ConicRows<V> {
+    [
+        [ct[0], ct[5], ct[6], ct[1], ct[4], ct[3], ct[2]],
+        [ct[10], ct[14], ct[12], ct[11], ct[16], ct[15], ct[13]],
+        [ct[20], ct[23], ct[22], ct[21], ct[25], ct[24], ct[27]],
+    ]
+}
 /// The coefficients in the non-dimensional unknowns (`s`: the unknowns' scales), each
 /// equation normalised by its largest; `None` if an equation's terms all vanish.
 fn cond_i_general_plane_n5_scaled(
@@ -15003,6 +15049,12 @@ static COND_I_GENERAL_PLANE_N5_TABLES: TemplateTables = TemplateTables {
             (2, 0, 17),
         ],
         reduce: cond_i_general_plane_n5_reduce,
+    }),
+    conics: Some(TemplateConics {
+        rows: cond_i_general_plane_n5_conic_rows::<f64>,
+        x: 0,
+        y: 1,
+        w: 2,
     }),
     length_inputs: &[25, 26, 27, 28, 29, 30, 31, 32, 33, 34],
     stiffness_inputs: &[
@@ -16167,6 +16219,16 @@ fn frame_general_plane_n4_reduce(
     r[29] /= norm;
     Some(r)
 }
+/// The template's three equations as rows [1, x, y, λ, x², x y, y²].
+fn frame_general_plane_n4_conic_rows<V: Lane>(
+    ct: &[V; MAX_TEMPLATE_COEFFICIENTS],
+) -> ConicRows<V> {
+    [
+        [ct[0], ct[5], ct[6], ct[1], ct[4], ct[3], ct[2]],
+        [ct[10], ct[14], ct[12], ct[11], ct[16], ct[15], ct[13]],
+        [ct[20], ct[23], ct[22], ct[21], ct[25], ct[24], ct[27]],
+    ]
+}
 /// The coefficients in the non-dimensional unknowns (`s`: the unknowns' scales), each
 /// equation normalised by its largest; `None` if an equation's terms all vanish.
 fn frame_general_plane_n4_scaled(
@@ -16480,6 +16542,12 @@ static FRAME_GENERAL_PLANE_N4_TABLES: TemplateTables = TemplateTables {
             (2, 0, 17),
         ],
         reduce: frame_general_plane_n4_reduce,
+    }),
+    conics: Some(TemplateConics {
+        rows: frame_general_plane_n4_conic_rows::<f64>,
+        x: 0,
+        y: 1,
+        w: 2,
     }),
     length_inputs: &[20, 21, 22, 23, 24, 25, 26],
     stiffness_inputs: &[
@@ -18047,6 +18115,9 @@ pub struct TemplateTables {
     /// The unknowns solved from the linear equations before the template, if any: the template
     /// is then on the reduced equations, in the kept unknowns.
     pub reduction: Option<TemplateReduction>,
+    /// The reduced equations as two conics after λ, when their structure allows it: the fast
+    /// path that replaces the template's elimination and eigen step by a quartic.
+    pub conics: Option<TemplateConics>,
     /// Inputs that are fixed locations / stiffness entries / inertia entries (for the scales).
     pub length_inputs: &'static [u16],
     pub stiffness_inputs: &'static [u16],
@@ -18068,6 +18139,53 @@ pub struct TemplateReduction {
     /// The template's coefficients from the equations' and the affine forms, each reduced
     /// equation normalised by its largest; `None` if one vanishes.
     pub reduce: fn(&[f64; MAX_TEMPLATE_COEFFICIENTS], &AffineForms) -> Option<[f64; MAX_TEMPLATE_COEFFICIENTS]>,
+}
+
+/// Coefficient slots of a conic kernel's row: 1, x, y, λ, x², x y, y².
+pub const CONIC_SLOTS: usize = 7;
+
+/// The three reduced equations of a conic kernel, one row of [`CONIC_SLOTS`] each.
+pub type ConicRows<V> = [[V; CONIC_SLOTS]; 3];
+
+/// A template kernel whose three reduced equations are a λ + q(x, y) = 0 (a a number, q of
+/// degree ≤ 2 in two locations x, y; generated/DERIVATION.md §7a): the row with the largest |a|
+/// gives λ, the other two with λ eliminated are two conics, and their resultant in y is a
+/// quartic in x.
+#[derive(Debug)]
+pub struct TemplateConics {
+    /// The rows from the template's coefficients.
+    pub rows: fn(&[f64; MAX_TEMPLATE_COEFFICIENTS]) -> ConicRows<f64>,
+    /// Positions of x, y and λ among the kept unknowns.
+    pub x: usize,
+    pub y: usize,
+    pub w: usize,
+}
+
+/// Why a conic kernel's design left the quartic for the template (which then answers it).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ConicFallback {
+    /// No row has a λ coefficient above the rank tolerance, or a conic vanishes.
+    NoLambdaRow,
+    /// The quartic's leading coefficient is (nearly) zero: a solution at infinity in x.
+    LeadingCoefficient,
+    /// Two real roots of the quartic are close (a near-double root, or a complex pair of small
+    /// imaginary part): the eigen step of the template tells them apart.
+    CloseRoots,
+    /// The linear coefficient E(x) of y vanishes at a root: two solutions share that x.
+    SharedX,
+    /// A root failed the polish or the residual check, or two polished to the same solution.
+    RootRejected,
+}
+
+/// Which path a template kernel's design took.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ConicPath {
+    /// The kernel has no conic form, or the pivoted elimination was asked for.
+    NotApplicable,
+    /// The quartic answered.
+    Solved,
+    /// The template answered, for this reason.
+    Fallback(ConicFallback),
 }
 
 /// Per eliminated unknown, its affine form in the kept unknowns: the constant at 0, kept unknown
@@ -18172,6 +18290,9 @@ pub struct TemplateSolution {
     /// passed, or the larger of the two orders' when neither did: below [`FIXED_PIVOT_RATIO`]
     /// the design took the partially pivoted elimination instead.
     pub fixed_pivot_ratio: f64,
+    /// The conic fast path's outcome (`fixed_pivot_ratio` is 1 where it answered: no template
+    /// elimination ran).
+    pub conics: ConicPath,
 }
 
 impl TemplateSolution {
@@ -18184,6 +18305,7 @@ impl TemplateSolution {
             rejected: 0,
             singular: false,
             fixed_pivot_ratio: 0.0,
+            conics: ConicPath::NotApplicable,
         }
     }
 
@@ -18851,6 +18973,20 @@ fn solve_template(t: &TemplateTables, p: &[f64], raw: &[f64], pivoted: bool) -> 
             ct
         }
     };
+    if let (Some(conics), false) = (&t.conics, pivoted) {
+        let mut n_found = 0;
+        match solve_conics(t, conics, &c, &ct, &forms, &mut out, &mut n_found) {
+            Ok(()) => {
+                out.conics = ConicPath::Solved;
+                out.fixed_pivot_ratio = 1.0;
+                return finish(out, n_found, &scales);
+            }
+            Err(reason) => {
+                out = TemplateSolution::empty(n);
+                out.conics = ConicPath::Fallback(reason);
+            }
+        }
+    }
     let mut tr = [0.0_f64; MAX_TEMPLATE_REDUCED];
     let mut fixed = Err(0.0_f64);
     if !pivoted {
@@ -18937,55 +19073,207 @@ fn solve_template(t: &TemplateTables, p: &[f64], raw: &[f64], pivoted: bool) -> 
         for (x, &r) in u.iter_mut().zip(t.readout) {
             *x = reduced(r, &basis[..n_basis]);
         }
-        if let Some(r) = &t.reduction {
-            let kept = u;
-            for (j, &k) in r.kept.iter().enumerate() {
-                u[usize::from(k)] = kept[j];
+        match polished_root(t, &c, &forms, u) {
+            Some(u) => {
+                push_root(&mut out, &mut n_found, &u[..n]);
             }
-            for (form, &e) in forms.iter().zip(r.eliminated) {
-                u[usize::from(e)] = form[0]
-                    + (0..r.kept.len()).map(|j| form[1 + j] * kept[j]).sum::<f64>();
-            }
-        }
-        // No step where the root already solves the equations to rounding (a step there only
-        // moves it by rounding; its residual check is then this one); a second only where the
-        // first still moved the root.
-        let residual = (t.relative_residual)(&c, &u);
-        let polished = residual <= POLISHED_RESIDUAL;
-        if !polished && !template_newton(t, &c, &mut u) {
-            template_newton(t, &c, &mut u);
-        }
-        if !(polished || (t.relative_residual)(&c, &u) <= ROOT_RESIDUAL_TOLERANCE)
-            || !u[..n].iter().all(|x| x.is_finite())
-        {
-            out.rejected += 1;
-            continue;
-        }
-        let u = &u[..n];
-        let duplicate = out.values[..n_found].iter().any(|g| {
-            g.iter()
-                .zip(u.iter())
-                .all(|(x, y)| (x - y).abs() <= 1e-9 * (1.0 + x.abs()))
-        });
-        if !duplicate && n_found < MAX_TEMPLATE_ROOTS {
-            out.values[n_found][..n].copy_from_slice(u);
-            n_found += 1;
+            None => out.rejected += 1,
         }
     }
     // A real eigenvalue whose root fails the polish after a fixed-order elimination may be the
     // price of a small fixed pivot: the pivoted path decides for that design.
     if out.rejected > 0 && !pivoted {
-        return solve_template(t, p, raw, true);
+        let mut again = solve_template(t, p, raw, true);
+        again.conics = out.conics;
+        return again;
     }
+    finish(out, n_found, &scales)
+}
+
+/// The first `n_found` roots of `out` sorted by λ and in their units.
+fn finish(
+    mut out: TemplateSolution,
+    n_found: usize,
+    scales: &[f64; MAX_TEMPLATE_UNKNOWNS],
+) -> TemplateSolution {
+    let n = out.n_unknowns;
     let found = &mut out.values[..n_found];
     found.sort_by(|x, y| x[n - 1].total_cmp(&y[n - 1]));
     for u in found.iter_mut() {
-        for (x, s) in u[..n].iter_mut().zip(&scales) {
+        for (x, s) in u[..n].iter_mut().zip(scales) {
             *x *= s;
         }
     }
     out.n_roots = n_found;
     out
+}
+
+/// The root whose template unknowns are `u` (all unknowns when there is no reduction; the kept
+/// ones in their order otherwise): the eliminated unknowns from their affine forms, then no, one
+/// or two Newton steps on the (scaled) equations and the residual check; `None` if it fails them.
+#[inline(always)]
+fn polished_root(
+    t: &TemplateTables,
+    c: &[f64; MAX_TEMPLATE_COEFFICIENTS],
+    forms: &AffineForms,
+    mut u: [f64; MAX_TEMPLATE_UNKNOWNS],
+) -> Option<[f64; MAX_TEMPLATE_UNKNOWNS]> {
+    let n = t.unknowns.len();
+    if let Some(r) = &t.reduction {
+        let kept = u;
+        for (j, &k) in r.kept.iter().enumerate() {
+            u[usize::from(k)] = kept[j];
+        }
+        for (form, &e) in forms.iter().zip(r.eliminated) {
+            u[usize::from(e)] =
+                form[0] + (0..r.kept.len()).map(|j| form[1 + j] * kept[j]).sum::<f64>();
+        }
+    }
+    // No step where the root already solves the equations to rounding (a step there only
+    // moves it by rounding; its residual check is then this one); a second only where the
+    // first still moved the root.
+    let residual = (t.relative_residual)(c, &u);
+    let polished = residual <= POLISHED_RESIDUAL;
+    if !polished && !template_newton(t, c, &mut u) {
+        template_newton(t, c, &mut u);
+    }
+    if !(polished || (t.relative_residual)(c, &u) <= ROOT_RESIDUAL_TOLERANCE)
+        || !u[..n].iter().all(|x| x.is_finite())
+    {
+        return None;
+    }
+    Some(u)
+}
+
+/// Adds the root `u` (non-dimensional) to the first `n_found` of `out` unless it is one of them
+/// to 1e-9 (relative) or `out` is full; whether it was a duplicate.
+fn push_root(out: &mut TemplateSolution, n_found: &mut usize, u: &[f64]) -> bool {
+    let duplicate = out.values[..*n_found].iter().any(|g| {
+        g.iter()
+            .zip(u.iter())
+            .all(|(x, y)| (x - y).abs() <= 1e-9 * (1.0 + x.abs()))
+    });
+    if !duplicate && *n_found < MAX_TEMPLATE_ROOTS {
+        out.values[*n_found][..u.len()].copy_from_slice(u);
+        *n_found += 1;
+    }
+    duplicate
+}
+
+/// The quartic's leading coefficient below this fraction of its largest marks a solution at
+/// infinity in x (or one so far out, beyond ~1e9 of the length scale, that the template's
+/// eigen step is the better judge): the template answers.
+const CONIC_LEADING_TOLERANCE: f64 = 1e-9;
+
+/// E(x), the coefficient of y in the combination of the conics without y², below this fraction
+/// of its terms' magnitudes at a root marks two solutions that share x (D(x) vanishes there
+/// too, so y = −D/E is not determined): the template answers.
+const CONIC_SHARED_X_TOLERANCE: f64 = 1e-8;
+
+/// The resultant in y of two conics [1, x, y, x², x y, y²]: the quartic D² − E F (coefficient
+/// of x^k at k), D (x⁰…x²) and E (x⁰, x¹), with D = a₁c₂ − a₂c₁, E = a₁b₂ − a₂b₁,
+/// F = b₁c₂ − b₂c₁ for Cᵢ = aᵢ y² + bᵢ(x) y + cᵢ(x); a₂C₁ − a₁C₂ = −(E y + D). Straight-line,
+/// generic over `Lane`.
+#[inline(always)]
+fn conic_resultant<V: Lane>(c1: &[V; 6], c2: &[V; 6]) -> ([V; 5], [V; 3], [V; 2]) {
+    let (a1, a2) = (c1[5], c2[5]);
+    let (b1, b2) = ([c1[2], c1[4]], [c2[2], c2[4]]);
+    let (k1, k2) = ([c1[0], c1[1], c1[3]], [c2[0], c2[1], c2[3]]);
+    let d = [a1 * k2[0] - a2 * k1[0], a1 * k2[1] - a2 * k1[1], a1 * k2[2] - a2 * k1[2]];
+    let e = [a1 * b2[0] - a2 * b1[0], a1 * b2[1] - a2 * b1[1]];
+    let f = [
+        b1[0] * k2[0] - b2[0] * k1[0],
+        b1[0] * k2[1] + b1[1] * k2[0] - b2[0] * k1[1] - b2[1] * k1[0],
+        b1[0] * k2[2] + b1[1] * k2[1] - b2[0] * k1[2] - b2[1] * k1[1],
+        b1[1] * k2[2] - b2[1] * k1[2],
+    ];
+    let two = V::splat(2.0);
+    let p = [
+        d[0] * d[0] - e[0] * f[0],
+        two * d[0] * d[1] - (e[0] * f[1] + e[1] * f[0]),
+        d[1] * d[1] + two * d[0] * d[2] - (e[0] * f[2] + e[1] * f[1]),
+        two * d[1] * d[2] - (e[0] * f[3] + e[1] * f[2]),
+        d[2] * d[2] - e[1] * f[3],
+    ];
+    (p, d, e)
+}
+
+/// The conic fast path: λ eliminated by the row with the largest |λ coefficient|, the two
+/// conics' resultant in y, its real roots x, per root y = −D(x)/E(x), λ from the eliminating row,
+/// the eliminated unknowns from their affine forms and the template's polish on the equations.
+/// The roots (non-dimensional, unsorted) into `out`, or why the template must answer (then
+/// `out`'s roots are to be discarded).
+fn solve_conics(
+    t: &TemplateTables,
+    conics: &TemplateConics,
+    c: &[f64; MAX_TEMPLATE_COEFFICIENTS],
+    ct: &[f64; MAX_TEMPLATE_COEFFICIENTS],
+    forms: &AffineForms,
+    out: &mut TemplateSolution,
+    n_found: &mut usize,
+) -> Result<(), ConicFallback> {
+    // The rows are normalised by their largest coefficient, so their scale is one.
+    let q = (conics.rows)(ct);
+    let pivot = (0..3).fold(0, |b, e| if q[e][3].abs() > q[b][3].abs() { e } else { b });
+    let r = &q[pivot];
+    if !(r[3].abs() > TEMPLATE_PIVOT_TOLERANCE) {
+        return Err(ConicFallback::NoLambdaRow);
+    }
+    let mut conic = [[0.0_f64; 6]; 2];
+    for (k, e) in (0..3).filter(|&e| e != pivot).enumerate() {
+        let factor = q[e][3] / r[3];
+        for (x, s) in conic[k].iter_mut().zip([0, 1, 2, 4, 5, 6]) {
+            *x = q[e][s] - factor * r[s];
+        }
+        let norm = conic[k].iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+        if !(norm > 0.0 && norm.is_finite()) {
+            return Err(ConicFallback::NoLambdaRow);
+        }
+        for x in &mut conic[k] {
+            *x /= norm;
+        }
+    }
+    let (p, d, e) = conic_resultant(&conic[0], &conic[1]);
+    let largest = p.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+    if !(p[4].abs() > CONIC_LEADING_TOLERANCE * largest && largest.is_finite()) {
+        return Err(ConicFallback::LeadingCoefficient);
+    }
+    let monic = [p[0] / p[4], p[1] / p[4], p[2] / p[4], p[3] / p[4]];
+    // Fujiwara's bound on the roots' magnitudes, a little outside.
+    let bound = 2.0
+        * 1.0625
+        * monic[3]
+            .abs()
+            .max(monic[2].abs().sqrt())
+            .max(monic[1].abs().cbrt())
+            .max((0.5 * monic[0]).abs().sqrt().sqrt());
+    let mut roots = [0.0_f64; SMALL_EIGEN_MAX];
+    let Some(n_real) = monic_real_roots(&monic, 4, bound.max(f64::MIN_POSITIVE), true, &mut roots)
+    else {
+        return Err(ConicFallback::CloseRoots);
+    };
+    let [c1, c2] = &conic;
+    for &x in &roots[..n_real] {
+        let ex = e[0] + e[1] * x;
+        let terms = (c1[5] * (c2[2] + c2[4] * x)).abs() + (c2[5] * (c1[2] + c1[4] * x)).abs();
+        if !(ex.abs() > CONIC_SHARED_X_TOLERANCE * terms) {
+            return Err(ConicFallback::SharedX);
+        }
+        let y = -(d[0] + d[1] * x + d[2] * x * x) / ex;
+        let mut u = [0.0_f64; MAX_TEMPLATE_UNKNOWNS];
+        u[conics.x] = x;
+        u[conics.y] = y;
+        u[conics.w] =
+            -(r[0] + r[1] * x + r[2] * y + r[4] * x * x + r[5] * x * y + r[6] * y * y) / r[3];
+        let Some(u) = polished_root(t, c, forms, u) else {
+            return Err(ConicFallback::RootRejected);
+        };
+        if push_root(out, n_found, &u[..t.unknowns.len()]) {
+            return Err(ConicFallback::RootRejected);
+        }
+    }
+    out.n_complex = (t.n_cols - t.n_elim) - n_real;
+    Ok(())
 }
 
 /// A number with its derivative in one direction: forward-mode differentiation of the kernels'

@@ -144,19 +144,26 @@ fn the_tilted_design_of_issue_9_gets_the_numeric_solvers_roots_from_its_template
         assert!(t.max_residual <= 1e-9, "{}", t.max_residual);
     }
     assert_eq!(found.discarded.complex, 2);
+    let inputs = kernel::template_inputs_for(&design, info).expect("inputs");
+    let solution = (info.eval)(&inputs).expect("kernel");
+    assert_eq!(
+        solution.conics,
+        kernels::ConicPath::Solved,
+        "the quartic answers it"
+    );
     let c = compare(&design, info);
     assert!(!c.failed && c.refused.is_none(), "{c:?}");
 }
 
 /// The eliminations of a template kernel: the two fixed pivot orders (most designs) and the
-/// partially pivoted one (a design with a pivot below `FIXED_PIVOT_RATIO` of its column in both;
-/// none of 2000 random tilted four-mount designs since the linear rows are solved before the
-/// 9×13 template). On random designs: one on the fixed path gets the pivoted kernel's roots to
+/// partially pivoted one (a design with a pivot below `FIXED_PIVOT_RATIO` of its column in both).
+/// On the mixed stiffness + location kernel's 18×20 template: the tilted location kernels' 9×13
+/// ones are skipped by the conic fast path on nearly every design (tested below). On random designs: one on the fixed path gets the pivoted kernel's roots to
 /// 1e-10, one on the pivoted path (if any) exactly what the forced pivoted kernel gives, and the
 /// kernel as well as the forced pivoted kernel agree with the numeric solver (`compare`).
 #[test]
 fn the_fixed_order_and_the_pivoted_elimination_give_the_numeric_solvers_roots() {
-    let info = kernels::find_template("cond_i_general_plane_n4").expect("generated");
+    let info = kernels::find_template("cond_i_mixed_stiffness_location_n4").expect("generated");
     let mut rng = Lcg(0x0F1E_D0DE);
     let (mut fixed, mut pivoted) = (0usize, 0usize);
     // The kernel with the pivoted elimination for every design, compared as a kernel of its own.
@@ -267,4 +274,96 @@ fn the_model_confirms_a_far_template_root_and_not_a_perturbed_one() {
         info,
         &moved(&near)
     ));
+}
+
+/// The conic fast path (λ eliminated, a quartic instead of the template's eigen step) of the
+/// tilted location and frame kernels: on random designs nearly every design takes it, and its
+/// roots are the template's (the kernel with the pivoted elimination, which never takes the
+/// fast path) to 1e-10 and the numeric solver's (`compare`); a design that leaves it says why
+/// and still gets the numeric solver's roots from the template.
+#[test]
+fn the_conic_fast_path_gives_the_templates_and_the_numeric_solvers_roots() {
+    let designs = if cfg!(debug_assertions) { 20 } else { 300 };
+    for name in [
+        "cond_i_general_plane_n4",
+        "cond_i_general_plane_n3",
+        "cond_i_general_plane_n5",
+        "frame_general_plane_n4",
+    ] {
+        let info = kernels::find_template(name).expect("generated");
+        let forced: &'static kernels::TemplateInfo = Box::leak(Box::new(kernels::TemplateInfo {
+            eval: info.eval_pivoted,
+            ..*info
+        }));
+        let mut rng = Lcg(0xC0_41C5);
+        let (mut solved, mut fallbacks) = (0usize, Vec::new());
+        for _ in 0..designs {
+            let design = random_design(info, &mut rng, Degeneracy::Generic);
+            let inputs = kernel::template_inputs_for(&design, info).expect("inputs");
+            let a = (info.eval)(&inputs).expect("kernel");
+            let b = (info.eval_pivoted)(&inputs).expect("pivoted kernel");
+            assert_eq!(b.conics, kernels::ConicPath::NotApplicable);
+            match a.conics {
+                kernels::ConicPath::Solved => {
+                    solved += 1;
+                    assert_eq!(a.n_roots, b.n_roots, "{name}: {a:?} vs {b:?}");
+                    assert_eq!(a.n_complex, b.n_complex, "{name}");
+                    for (x, y) in a.roots().zip(b.roots()) {
+                        assert!(
+                            (x.0 - y.0).abs() <= 1e-10 * y.0.abs(),
+                            "{name}: λ {} vs {}",
+                            x.0,
+                            y.0
+                        );
+                        for (p, q) in x.1.iter().zip(y.1) {
+                            assert!(
+                                (p - q).abs() <= 1e-10 * q.abs().max(1e-3),
+                                "{name}: {p} vs {q}"
+                            );
+                        }
+                    }
+                }
+                kernels::ConicPath::Fallback(reason) => fallbacks.push(reason),
+                kernels::ConicPath::NotApplicable => panic!("{name} has a conic form"),
+            }
+            for kernel in [info, forced] {
+                let c = compare(&design, kernel);
+                assert!(!c.failed && c.refused.is_none(), "{name}: {c:?}");
+            }
+        }
+        assert!(
+            solved * 100 >= designs * 95,
+            "{name}: {solved} of {designs}, {fallbacks:?}"
+        );
+    }
+}
+
+/// A degenerate design must leave the fast path, never return a wrong root: with one mount 1e-6
+/// as stiff (the stability report's "soft" designs) the solutions in that mount's locations run
+/// off towards |γ| ~ 1/k, and the quartic's leading coefficient falls below its tolerance of
+/// the largest (a solution at infinity in x). Such a design is answered by the template, with
+/// the reason, and the roots are the numeric solver's.
+#[test]
+fn a_soft_mount_design_leaves_the_conic_fast_path_for_the_template_with_the_reason() {
+    for name in ["cond_i_general_plane_n4", "frame_general_plane_n4"] {
+        let info = kernels::find_template(name).expect("generated");
+        let mut rng = Lcg(5);
+        let mut fallbacks = 0;
+        for _ in 0..5 {
+            let design = random_design(info, &mut rng, Degeneracy::SoftMount);
+            let inputs = kernel::template_inputs_for(&design, info).expect("inputs");
+            let a = (info.eval)(&inputs).expect("kernel");
+            if a.conics == kernels::ConicPath::Fallback(kernels::ConicFallback::LeadingCoefficient)
+            {
+                fallbacks += 1;
+                assert!(a.values.iter().flatten().all(|x| x.is_finite()), "{a:?}");
+                let c = compare(&design, info);
+                assert!(!c.failed && c.refused.is_none(), "{name}: {c:?}");
+            }
+        }
+        assert!(
+            fallbacks >= 3,
+            "{name}: {fallbacks} of 5 soft designs left the fast path"
+        );
+    }
 }

@@ -606,13 +606,25 @@ fn section_templates(out: &mut String, templates: &[TemplateSelection]) {
          and the result is checked on the other instances. The action matrix is a fixed linear form of \
          the multiplication matrices of two unknowns: a single action unknown fails on designs \
          where it takes one value at every solution (the mirrored tilted mounts of issue 9 fix \
-         ry_m1). Selections without a finite answer \
+         ry_m1). Where the reduced equations are three rows a λ + q(x, y) = 0 in two kept \
+         locations and λ (a a number: λ multiplies inertia entries only and the linear rows have \
+         no λ, so no product of λ survives the substitution; q of degree ≤ 2), the kernel skips \
+         the template on a fast path (\"quartic\"): the row with the largest |a| gives λ, the other \
+         two with λ eliminated are two conics Cᵢ = aᵢ y² + bᵢ(x) y + cᵢ(x), their resultant in y \
+         D² − E F (D = a₁c₂ − a₂c₁, E = a₁b₂ − a₂b₁, F = b₁c₂ − b₂c₁) is a quartic in x whose real \
+         roots are isolated between its derivative's, y = −D/E from a₂C₁ − a₁C₂ = −(E y + D), λ \
+         from its row, then the eliminated locations and the same Newton polish on the full \
+         equations. The generator checks at random instances over every prime that the quartic \
+         has the Gröbner count of distinct roots (degree 4, coprime to its derivative), so each \
+         root is the x of one solution. A design whose quartic has a leading coefficient ~0 (a \
+         solution at infinity), close roots, E ~0 at a root (two solutions sharing x), or a root \
+         that fails the polish takes the template instead. Selections without a finite answer \
          are refused in Section 3 with the dimension and free unknowns, or with the count of \
          independent equations. Numerical stability: `generated/STABILITY.md` \
          (`cargo xtask stability`).\n\n",
     );
     out.push_str(
-        "| kernel | solved | no closed form because | solutions | from the linear rows | basis | template |\n|---|---|---|---|---|---|---|\n",
+        "| kernel | solved | no closed form because | solutions | from the linear rows | basis | template | quartic |\n|---|---|---|---|---|---|---|---|\n",
     );
     for t in templates {
         let names: Vec<String> = t
@@ -640,9 +652,13 @@ fn section_templates(out: &mut String, templates: &[TemplateSelection]) {
                 n => n,
             })
             .collect();
+        let quartic = match &t.plan.conics {
+            Some(c) => format!("in {}, then {}, λ", names[c.x], names[c.y]),
+            None => "—".to_string(),
+        };
         let _ = writeln!(
             out,
-            "| `{}` | {}, λ | {} | {} | {} | {} | {}×{} ({} excessive, {} reducible, {} basis) |",
+            "| `{}` | {}, λ | {} | {} | {} | {} | {}×{} ({} excessive, {} reducible, {} basis) | {} |",
             t.spec.name,
             t.spec.solved.join(", "),
             t.refusal.reason,
@@ -653,7 +669,8 @@ fn section_templates(out: &mut String, templates: &[TemplateSelection]) {
             t.plan.template.columns().len(),
             t.plan.template.excessive.len(),
             t.plan.template.reducible.len(),
-            t.plan.template.basis.len()
+            t.plan.template.basis.len(),
+            quartic
         );
     }
     out.push('\n');

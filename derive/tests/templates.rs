@@ -302,3 +302,73 @@ fn the_linear_rows_are_solved_first_and_the_reduced_equations_are_the_substitute
         }
     }
 }
+
+/// The tilted four-mount selection's reduced equations are λ times a number plus a quadratic in
+/// the two kept locations (no linear row has λ, so no product of λ survives the substitution):
+/// one row gives λ, the other two with λ eliminated are two conics, and their resultant in y is a
+/// quartic in x (the kernel's fast path instead of the template's eigen step). Over Z_p at
+/// instances the generator never saw, made to vanish at a random point by their constant terms:
+/// the quartic vanishes at the point's x, y = −D/E and λ from the eliminating row give the
+/// point back, and at the instances themselves the quartic has the Gröbner count of distinct
+/// roots (degree four, coprime to its derivative). A selection with three solutions (the same
+/// mount's x and y) has no conic form and keeps the template path.
+#[test]
+fn the_tilted_selection_is_two_conics_after_lambda_and_their_quartic_vanishes_at_the_solutions() {
+    use rollaxis_derive::template::conics::{
+        self, SLOTS, W, conics_of, degree, quartic, quartic_separates, resultant_parts,
+    };
+    use rollaxis_derive::template::field::{Field, PRIMES, Rng};
+    let (s, solved) = selection(
+        Plane::General,
+        4,
+        &["ry_m1", "ry_m2", "rz_m2", "ry_m4", "rz_m4"],
+    );
+    let plan = template::plan(&s.system.equations, &solved).expect("finite selection");
+    let c = plan.conics.as_ref().expect("conic form");
+    let r = plan.reduction.as_ref().expect("linear rows");
+    assert_eq!(plan.system.unknowns[r.kept[c.w]], "lambda");
+    // The slots' monomials, in the order of `SLOTS`, at a point (x, y, λ).
+    let at = |x: u64, y: u64, l: u64, f: Field| -> [u64; SLOTS] {
+        [1, x, y, l, f.mul(x, x), f.mul(x, y), f.mul(y, y)]
+    };
+    let mut rng = Rng(0xC0_41C5_7E57);
+    for p in PRIMES {
+        let f = Field { p };
+        for _ in 0..3 {
+            let instance = plan.template_instance(f, &mut rng);
+            let mut rows = c.rows(&instance).expect("every term in a slot");
+            assert!(quartic_separates(f, &rows, plan.solutions()), "p = {p}");
+            let (x, y, l) = (rng.nonzero(f), rng.nonzero(f), rng.nonzero(f));
+            let point = at(x, y, l, f);
+            for row in &mut rows {
+                let v = row
+                    .iter()
+                    .zip(&point)
+                    .fold(0, |acc, (&a, &m)| (acc + f.mul(a, m)) % p);
+                row[0] = f.sub(row[0], v);
+            }
+            let (pair, pivot) = conics_of(f, &rows).expect("a row with λ");
+            let q = quartic(f, &pair);
+            assert_eq!(degree(&q), Some(plan.solutions()), "p = {p}");
+            assert_eq!(
+                conics::value(f, &q, x),
+                0,
+                "p = {p}: the quartic at the point's x"
+            );
+            let (d, e, _) = resultant_parts(f, &pair);
+            let ex = conics::value(f, &e, x);
+            assert_ne!(ex, 0, "p = {p}: E at a generic point");
+            let y_back = f.mul(f.sub(0, conics::value(f, &d, x)), f.inv(ex));
+            assert_eq!(y_back, y, "p = {p}: y from the conics' linear combination");
+            let row = &rows[pivot];
+            let rest = (0..SLOTS)
+                .filter(|&s| s != W)
+                .fold(0, |acc, s| (acc + f.mul(row[s], point[s])) % p);
+            assert_eq!(f.mul(f.sub(0, rest), f.inv(row[W])), l, "p = {p}: λ back");
+        }
+    }
+    let (s, solved) = selection(Plane::Mounting, 4, &["rx_m2", "ry_m2", "rz_m4", "ry_m4"]);
+    let plan = template::plan(&s.system.equations, &solved).expect("finite selection");
+    assert_eq!(plan.solutions(), 3);
+    assert!(plan.conics.is_none());
+}

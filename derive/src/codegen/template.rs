@@ -188,6 +188,8 @@ pub fn kernel(plan: &TemplatePlan, meta: &TemplateMeta) -> Result<TemplateKernel
         .map(|&i| system.unknowns[template_unknowns[i]].as_str());
     let reduction = reduction_tokens(plan, meta.name);
     let (reduction_fn, reduction_entry) = (reduction.function, reduction.entry);
+    let conics = conics_tokens(plan, meta.name, &template_terms, &template_first)?;
+    let (conics_fn, conics_entry) = (conics.function, conics.entry);
     let np = index(meta.inputs.len());
     let nc = index(coefficients.len());
     let fn_ident = ident(meta.name);
@@ -275,6 +277,8 @@ pub fn kernel(plan: &TemplatePlan, meta: &TemplateMeta) -> Result<TemplateKernel
 
         #reduction_fn
 
+        #conics_fn
+
         /// The coefficients in the non-dimensional unknowns (`s`: the unknowns' scales), each
         /// equation normalised by its largest; `None` if an equation's terms all vanish.
         fn #scaled_ident(
@@ -299,6 +303,7 @@ pub fn kernel(plan: &TemplatePlan, meta: &TemplateMeta) -> Result<TemplateKernel
             multiplication: &[#(#multiplication),*],
             readout: &[#(#readout),*],
             reduction: #reduction_entry,
+            conics: #conics_entry,
             length_inputs: &[#(#lengths),*],
             stiffness_inputs: &[#(#stiffness),*],
             inertia_inputs: &[#(#inertia),*],
@@ -461,6 +466,62 @@ fn reduction_tokens(plan: &TemplatePlan, name: &str) -> ReductionTokens {
             })
         },
     }
+}
+
+/// The conic fast path's code: the template's coefficients gathered into the rows
+/// [1, x, y, λ, x², x y, y²] of its three equations (straight-line, generic over `Lane`; the
+/// terms in products of λ are left out, their coefficients vanish) and the `TemplateConics`
+/// entry of the tables (`None` for a kernel without the conic form).
+fn conics_tokens(
+    plan: &TemplatePlan,
+    name: &str,
+    template_terms: &[Vec<Monomial>],
+    template_first: &[usize],
+) -> Result<ReductionTokens, String> {
+    use crate::template::conics::{SLOTS, Slot};
+    let Some(conics) = &plan.conics else {
+        return Ok(ReductionTokens {
+            function: TokenStream::new(),
+            entry: quote!(None),
+        });
+    };
+    let (mut rows, mut n_filled) = (Vec::new(), 0usize);
+    for (terms, &first) in template_terms.iter().zip(template_first) {
+        let mut slots: Vec<TokenStream> = vec![quote!(zero); SLOTS];
+        for (k, m) in terms.iter().enumerate() {
+            match conics.slot(m) {
+                Some(Slot::At(slot)) => {
+                    let k = index(first + k);
+                    slots[slot] = quote!(ct[#k]);
+                    n_filled += 1;
+                }
+                Some(Slot::Vanishes) => {}
+                None => return Err(format!("{name}: monomial {m:?} has no conic slot")),
+            }
+        }
+        rows.push(quote!([#(#slots),*]));
+    }
+    // A slot no equation fills (none in the shipped kernels) reads a zero of the lane type.
+    let zero = (n_filled < SLOTS * template_terms.len()).then(|| quote!(let zero = V::splat(0.0);));
+    let rows_ident = ident(&format!("{name}_conic_rows"));
+    let (x, y, w) = (index(conics.x), index(conics.y), index(conics.w));
+    Ok(ReductionTokens {
+        function: quote! {
+            /// The template's three equations as rows [1, x, y, λ, x², x y, y²].
+            fn #rows_ident<V: Lane>(ct: &[V; MAX_TEMPLATE_COEFFICIENTS]) -> ConicRows<V> {
+                #zero
+                [#(#rows),*]
+            }
+        },
+        entry: quote! {
+            Some(TemplateConics {
+                rows: #rows_ident::<f64>,
+                x: #x,
+                y: #y,
+                w: #w,
+            })
+        },
+    })
 }
 
 /// The position of each (row, column) of the template in the compact storage.

@@ -2,9 +2,11 @@
 //! (the linear+quadratic shape of [`crate::closed_form`]): the generic solution count and a
 //! quotient basis from Gröbner bases over Z_p ([`ideal`]), the unknowns solved from the
 //! equations linear in every unknown before the template ([`linear`]), the template
-//! ([`build`]), and the refusals of selections without a finite answer.
+//! ([`build`]), the quartic that replaces the template where λ and one more unknown can be
+//! eliminated too ([`conics`]), and the refusals of selections without a finite answer.
 
 pub mod build;
+pub mod conics;
 pub mod field;
 pub mod fixed_order;
 pub mod ideal;
@@ -33,6 +35,9 @@ pub struct TemplatePlan {
     /// A second fixed order whose pivot row differs from `order`'s in every column that has
     /// another candidate: the kernel tries it when a pivot of `order` is too small for a design.
     pub alternative: fixed_order::FixedOrder,
+    /// The reduced equations as two conics after λ (the kernel's fast path: a quartic instead
+    /// of the template's eigen step), when their structure allows it.
+    pub conics: Option<conics::Conics>,
 }
 
 impl TemplatePlan {
@@ -161,12 +166,16 @@ pub fn plan(equations: &[Equation], solved: &[String]) -> Result<TemplatePlan, N
             let alternative = fixed_order::fixed_order(eqs.as_ref(), &template, SEED, Some(&order))
                 .map_err(NoTemplate::Failed)?;
             drop(eqs);
+            let conics = reduction
+                .as_ref()
+                .and_then(|r| conics::conics(&system, r, template.basis.len(), SEED));
             Ok(TemplatePlan {
                 system,
                 reduction,
                 template,
                 order,
                 alternative,
+                conics,
             })
         }
         Shape::PositiveDimensional { dimension, free } => {
