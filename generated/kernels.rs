@@ -52,7 +52,9 @@
 //!   fixed pivot orders as straight-line code, LU with partial pivoting when their
 //!   pivots are too small, action matrix, its real eigenpairs, one or two Newton steps
 //!   per real root).
-//!   `eval` returns a `TemplateSolution` with every real root (solved names, then λ).
+//!   `eval` returns a `TemplateSolution` with every real root (solved names, then λ);
+//!   `eval_batch` takes input columns and gives each design `eval`'s result bit for
+//!   bit (the coefficients a block of designs at a time, the rest per design).
 #![allow(
     clippy::excessive_precision,
     clippy::unreadable_literal,
@@ -593,6 +595,8 @@ pub static TEMPLATE_KERNELS: &[TemplateInfo] = &[
         actions: &["ry_m4", "rz_m4"],
         eval: cond_i_general_plane_n4,
         eval_pivoted: cond_i_general_plane_n4_pivoted,
+        eval_batch: cond_i_general_plane_n4_batch,
+        eval_batch_on: cond_i_general_plane_n4_batch_on,
     },
     TemplateInfo {
         name: "cond_i_general_plane_n3",
@@ -630,6 +634,8 @@ pub static TEMPLATE_KERNELS: &[TemplateInfo] = &[
         actions: &["ry_m3", "rz_m3"],
         eval: cond_i_general_plane_n3,
         eval_pivoted: cond_i_general_plane_n3_pivoted,
+        eval_batch: cond_i_general_plane_n3_batch,
+        eval_batch_on: cond_i_general_plane_n3_batch_on,
     },
     TemplateInfo {
         name: "cond_i_stiffness_m2_m4_n4",
@@ -691,6 +697,8 @@ pub static TEMPLATE_KERNELS: &[TemplateInfo] = &[
         actions: &["ky_m2", "kz_m2"],
         eval: cond_i_stiffness_m2_m4_n4,
         eval_pivoted: cond_i_stiffness_m2_m4_n4_pivoted,
+        eval_batch: cond_i_stiffness_m2_m4_n4_batch,
+        eval_batch_on: cond_i_stiffness_m2_m4_n4_batch_on,
     },
     TemplateInfo {
         name: "cond_i_general_plane_stiffness_m2_m4_n4",
@@ -775,6 +783,8 @@ pub static TEMPLATE_KERNELS: &[TemplateInfo] = &[
         actions: &["kx_m2", "ky_m2"],
         eval: cond_i_general_plane_stiffness_m2_m4_n4,
         eval_pivoted: cond_i_general_plane_stiffness_m2_m4_n4_pivoted,
+        eval_batch: cond_i_general_plane_stiffness_m2_m4_n4_batch,
+        eval_batch_on: cond_i_general_plane_stiffness_m2_m4_n4_batch_on,
     },
     TemplateInfo {
         name: "cond_i_mixed_stiffness_location_n4",
@@ -829,6 +839,8 @@ pub static TEMPLATE_KERNELS: &[TemplateInfo] = &[
         actions: &["ry_m2", "rz_m2"],
         eval: cond_i_mixed_stiffness_location_n4,
         eval_pivoted: cond_i_mixed_stiffness_location_n4_pivoted,
+        eval_batch: cond_i_mixed_stiffness_location_n4_batch,
+        eval_batch_on: cond_i_mixed_stiffness_location_n4_batch_on,
     },
     TemplateInfo {
         name: "cond_i_same_mount_x_and_y_n4",
@@ -867,6 +879,8 @@ pub static TEMPLATE_KERNELS: &[TemplateInfo] = &[
         actions: &["rx_m2", "ry_m4"],
         eval: cond_i_same_mount_x_and_y_n4,
         eval_pivoted: cond_i_same_mount_x_and_y_n4_pivoted,
+        eval_batch: cond_i_same_mount_x_and_y_n4_batch,
+        eval_batch_on: cond_i_same_mount_x_and_y_n4_batch_on,
     },
     TemplateInfo {
         name: "cond_i_general_plane_n5",
@@ -931,6 +945,8 @@ pub static TEMPLATE_KERNELS: &[TemplateInfo] = &[
         actions: &["ry_m4", "rz_m4"],
         eval: cond_i_general_plane_n5,
         eval_pivoted: cond_i_general_plane_n5_pivoted,
+        eval_batch: cond_i_general_plane_n5_batch,
+        eval_batch_on: cond_i_general_plane_n5_batch_on,
     },
     TemplateInfo {
         name: "frame_general_plane_n4",
@@ -981,6 +997,8 @@ pub static TEMPLATE_KERNELS: &[TemplateInfo] = &[
         actions: &["ry_b4", "rz_b4"],
         eval: frame_general_plane_n4,
         eval_pivoted: frame_general_plane_n4_pivoted,
+        eval_batch: frame_general_plane_n4_batch,
+        eval_batch_on: frame_general_plane_n4_batch_on,
     },
 ];
 /// The linearisation of every closed-form, least-squares and template kernel's own
@@ -6342,6 +6360,34 @@ fn cond_i_general_plane_n4_pivoted(
     let raw = cond_i_general_plane_n4_coefficients(&p);
     Ok(solve_template(&COND_I_GENERAL_PLANE_N4_TABLES, &p, &raw, true))
 }
+fn cond_i_general_plane_n4_batch(
+    columns: &[&[f64]],
+    out: &mut [TemplateBatchResult],
+) -> Result<(), KernelError> {
+    dispatch_template_batch::<
+        30,
+        51,
+        CondIGeneralPlaneN4Lanes,
+    >(columns, out, InstructionSet::best())
+}
+fn cond_i_general_plane_n4_batch_on(
+    columns: &[&[f64]],
+    out: &mut [TemplateBatchResult],
+    isa: InstructionSet,
+) -> Result<(), KernelError> {
+    dispatch_template_batch::<30, 51, CondIGeneralPlaneN4Lanes>(columns, out, isa)
+}
+struct CondIGeneralPlaneN4Lanes;
+impl TemplateLanes<30, 51> for CondIGeneralPlaneN4Lanes {
+    #[inline(always)]
+    fn coefficients<V: Lane>(p: &[V; 30]) -> [V; 51] {
+        cond_i_general_plane_n4_coefficients(p)
+    }
+    fn tables() -> &'static TemplateTables {
+        &COND_I_GENERAL_PLANE_N4_TABLES
+    }
+}
+#[inline(always)]
 fn cond_i_general_plane_n4_coefficients<V: Lane>(p: &[V; 30]) -> [V; 51] {
     let mut o = [V::splat(0.0); 51];
     let mut t = [V::splat(0.0); 31];
@@ -7834,6 +7880,34 @@ fn cond_i_general_plane_n3_pivoted(
     let raw = cond_i_general_plane_n3_coefficients(&p);
     Ok(solve_template(&COND_I_GENERAL_PLANE_N3_TABLES, &p, &raw, true))
 }
+fn cond_i_general_plane_n3_batch(
+    columns: &[&[f64]],
+    out: &mut [TemplateBatchResult],
+) -> Result<(), KernelError> {
+    dispatch_template_batch::<
+        22,
+        51,
+        CondIGeneralPlaneN3Lanes,
+    >(columns, out, InstructionSet::best())
+}
+fn cond_i_general_plane_n3_batch_on(
+    columns: &[&[f64]],
+    out: &mut [TemplateBatchResult],
+    isa: InstructionSet,
+) -> Result<(), KernelError> {
+    dispatch_template_batch::<22, 51, CondIGeneralPlaneN3Lanes>(columns, out, isa)
+}
+struct CondIGeneralPlaneN3Lanes;
+impl TemplateLanes<22, 51> for CondIGeneralPlaneN3Lanes {
+    #[inline(always)]
+    fn coefficients<V: Lane>(p: &[V; 22]) -> [V; 51] {
+        cond_i_general_plane_n3_coefficients(p)
+    }
+    fn tables() -> &'static TemplateTables {
+        &COND_I_GENERAL_PLANE_N3_TABLES
+    }
+}
+#[inline(always)]
 fn cond_i_general_plane_n3_coefficients<V: Lane>(p: &[V; 22]) -> [V; 51] {
     let mut o = [V::splat(0.0); 51];
     o[12] = -(p[16]);
@@ -9289,6 +9363,34 @@ fn cond_i_stiffness_m2_m4_n4_pivoted(
     let raw = cond_i_stiffness_m2_m4_n4_coefficients(&p);
     Ok(solve_template(&COND_I_STIFFNESS_M2_M4_N4_TABLES, &p, &raw, true))
 }
+fn cond_i_stiffness_m2_m4_n4_batch(
+    columns: &[&[f64]],
+    out: &mut [TemplateBatchResult],
+) -> Result<(), KernelError> {
+    dispatch_template_batch::<
+        33,
+        28,
+        CondIStiffnessM2M4N4Lanes,
+    >(columns, out, InstructionSet::best())
+}
+fn cond_i_stiffness_m2_m4_n4_batch_on(
+    columns: &[&[f64]],
+    out: &mut [TemplateBatchResult],
+    isa: InstructionSet,
+) -> Result<(), KernelError> {
+    dispatch_template_batch::<33, 28, CondIStiffnessM2M4N4Lanes>(columns, out, isa)
+}
+struct CondIStiffnessM2M4N4Lanes;
+impl TemplateLanes<33, 28> for CondIStiffnessM2M4N4Lanes {
+    #[inline(always)]
+    fn coefficients<V: Lane>(p: &[V; 33]) -> [V; 28] {
+        cond_i_stiffness_m2_m4_n4_coefficients(p)
+    }
+    fn tables() -> &'static TemplateTables {
+        &COND_I_STIFFNESS_M2_M4_N4_TABLES
+    }
+}
+#[inline(always)]
 fn cond_i_stiffness_m2_m4_n4_coefficients<V: Lane>(p: &[V; 33]) -> [V; 28] {
     let mut o = [V::splat(0.0); 28];
     let mut t = [V::splat(0.0); 31];
@@ -10010,6 +10112,38 @@ fn cond_i_general_plane_stiffness_m2_m4_n4_pivoted(
     let raw = cond_i_general_plane_stiffness_m2_m4_n4_coefficients(&p);
     Ok(solve_template(&COND_I_GENERAL_PLANE_STIFFNESS_M2_M4_N4_TABLES, &p, &raw, true))
 }
+fn cond_i_general_plane_stiffness_m2_m4_n4_batch(
+    columns: &[&[f64]],
+    out: &mut [TemplateBatchResult],
+) -> Result<(), KernelError> {
+    dispatch_template_batch::<
+        56,
+        39,
+        CondIGeneralPlaneStiffnessM2M4N4Lanes,
+    >(columns, out, InstructionSet::best())
+}
+fn cond_i_general_plane_stiffness_m2_m4_n4_batch_on(
+    columns: &[&[f64]],
+    out: &mut [TemplateBatchResult],
+    isa: InstructionSet,
+) -> Result<(), KernelError> {
+    dispatch_template_batch::<
+        56,
+        39,
+        CondIGeneralPlaneStiffnessM2M4N4Lanes,
+    >(columns, out, isa)
+}
+struct CondIGeneralPlaneStiffnessM2M4N4Lanes;
+impl TemplateLanes<56, 39> for CondIGeneralPlaneStiffnessM2M4N4Lanes {
+    #[inline(always)]
+    fn coefficients<V: Lane>(p: &[V; 56]) -> [V; 39] {
+        cond_i_general_plane_stiffness_m2_m4_n4_coefficients(p)
+    }
+    fn tables() -> &'static TemplateTables {
+        &COND_I_GENERAL_PLANE_STIFFNESS_M2_M4_N4_TABLES
+    }
+}
+#[inline(always)]
 fn cond_i_general_plane_stiffness_m2_m4_n4_coefficients<V: Lane>(
     p: &[V; 56],
 ) -> [V; 39] {
@@ -11053,6 +11187,38 @@ fn cond_i_mixed_stiffness_location_n4_pivoted(
     let raw = cond_i_mixed_stiffness_location_n4_coefficients(&p);
     Ok(solve_template(&COND_I_MIXED_STIFFNESS_LOCATION_N4_TABLES, &p, &raw, true))
 }
+fn cond_i_mixed_stiffness_location_n4_batch(
+    columns: &[&[f64]],
+    out: &mut [TemplateBatchResult],
+) -> Result<(), KernelError> {
+    dispatch_template_batch::<
+        28,
+        29,
+        CondIMixedStiffnessLocationN4Lanes,
+    >(columns, out, InstructionSet::best())
+}
+fn cond_i_mixed_stiffness_location_n4_batch_on(
+    columns: &[&[f64]],
+    out: &mut [TemplateBatchResult],
+    isa: InstructionSet,
+) -> Result<(), KernelError> {
+    dispatch_template_batch::<
+        28,
+        29,
+        CondIMixedStiffnessLocationN4Lanes,
+    >(columns, out, isa)
+}
+struct CondIMixedStiffnessLocationN4Lanes;
+impl TemplateLanes<28, 29> for CondIMixedStiffnessLocationN4Lanes {
+    #[inline(always)]
+    fn coefficients<V: Lane>(p: &[V; 28]) -> [V; 29] {
+        cond_i_mixed_stiffness_location_n4_coefficients(p)
+    }
+    fn tables() -> &'static TemplateTables {
+        &COND_I_MIXED_STIFFNESS_LOCATION_N4_TABLES
+    }
+}
+#[inline(always)]
 fn cond_i_mixed_stiffness_location_n4_coefficients<V: Lane>(p: &[V; 28]) -> [V; 29] {
     let mut o = [V::splat(0.0); 29];
     let mut t = [V::splat(0.0); 25];
@@ -12780,6 +12946,34 @@ fn cond_i_same_mount_x_and_y_n4_pivoted(
     let raw = cond_i_same_mount_x_and_y_n4_coefficients(&p);
     Ok(solve_template(&COND_I_SAME_MOUNT_X_AND_Y_N4_TABLES, &p, &raw, true))
 }
+fn cond_i_same_mount_x_and_y_n4_batch(
+    columns: &[&[f64]],
+    out: &mut [TemplateBatchResult],
+) -> Result<(), KernelError> {
+    dispatch_template_batch::<
+        23,
+        27,
+        CondISameMountXAndYN4Lanes,
+    >(columns, out, InstructionSet::best())
+}
+fn cond_i_same_mount_x_and_y_n4_batch_on(
+    columns: &[&[f64]],
+    out: &mut [TemplateBatchResult],
+    isa: InstructionSet,
+) -> Result<(), KernelError> {
+    dispatch_template_batch::<23, 27, CondISameMountXAndYN4Lanes>(columns, out, isa)
+}
+struct CondISameMountXAndYN4Lanes;
+impl TemplateLanes<23, 27> for CondISameMountXAndYN4Lanes {
+    #[inline(always)]
+    fn coefficients<V: Lane>(p: &[V; 23]) -> [V; 27] {
+        cond_i_same_mount_x_and_y_n4_coefficients(p)
+    }
+    fn tables() -> &'static TemplateTables {
+        &COND_I_SAME_MOUNT_X_AND_Y_N4_TABLES
+    }
+}
+#[inline(always)]
 fn cond_i_same_mount_x_and_y_n4_coefficients<V: Lane>(p: &[V; 23]) -> [V; 27] {
     let mut o = [V::splat(0.0); 27];
     let mut t = [V::splat(0.0); 20];
@@ -13571,6 +13765,34 @@ fn cond_i_general_plane_n5_pivoted(
     let raw = cond_i_general_plane_n5_coefficients(&p);
     Ok(solve_template(&COND_I_GENERAL_PLANE_N5_TABLES, &p, &raw, true))
 }
+fn cond_i_general_plane_n5_batch(
+    columns: &[&[f64]],
+    out: &mut [TemplateBatchResult],
+) -> Result<(), KernelError> {
+    dispatch_template_batch::<
+        38,
+        51,
+        CondIGeneralPlaneN5Lanes,
+    >(columns, out, InstructionSet::best())
+}
+fn cond_i_general_plane_n5_batch_on(
+    columns: &[&[f64]],
+    out: &mut [TemplateBatchResult],
+    isa: InstructionSet,
+) -> Result<(), KernelError> {
+    dispatch_template_batch::<38, 51, CondIGeneralPlaneN5Lanes>(columns, out, isa)
+}
+struct CondIGeneralPlaneN5Lanes;
+impl TemplateLanes<38, 51> for CondIGeneralPlaneN5Lanes {
+    #[inline(always)]
+    fn coefficients<V: Lane>(p: &[V; 38]) -> [V; 51] {
+        cond_i_general_plane_n5_coefficients(p)
+    }
+    fn tables() -> &'static TemplateTables {
+        &COND_I_GENERAL_PLANE_N5_TABLES
+    }
+}
+#[inline(always)]
 fn cond_i_general_plane_n5_coefficients<V: Lane>(p: &[V; 38]) -> [V; 51] {
     let mut o = [V::splat(0.0); 51];
     let mut t = [V::splat(0.0); 35];
@@ -15086,6 +15308,34 @@ fn frame_general_plane_n4_pivoted(
     let raw = frame_general_plane_n4_coefficients(&p);
     Ok(solve_template(&FRAME_GENERAL_PLANE_N4_TABLES, &p, &raw, true))
 }
+fn frame_general_plane_n4_batch(
+    columns: &[&[f64]],
+    out: &mut [TemplateBatchResult],
+) -> Result<(), KernelError> {
+    dispatch_template_batch::<
+        35,
+        51,
+        FrameGeneralPlaneN4Lanes,
+    >(columns, out, InstructionSet::best())
+}
+fn frame_general_plane_n4_batch_on(
+    columns: &[&[f64]],
+    out: &mut [TemplateBatchResult],
+    isa: InstructionSet,
+) -> Result<(), KernelError> {
+    dispatch_template_batch::<35, 51, FrameGeneralPlaneN4Lanes>(columns, out, isa)
+}
+struct FrameGeneralPlaneN4Lanes;
+impl TemplateLanes<35, 51> for FrameGeneralPlaneN4Lanes {
+    #[inline(always)]
+    fn coefficients<V: Lane>(p: &[V; 35]) -> [V; 51] {
+        frame_general_plane_n4_coefficients(p)
+    }
+    fn tables() -> &'static TemplateTables {
+        &FRAME_GENERAL_PLANE_N4_TABLES
+    }
+}
+#[inline(always)]
 fn frame_general_plane_n4_coefficients<V: Lane>(p: &[V; 35]) -> [V; 51] {
     let mut o = [V::splat(0.0); 51];
     let mut t = [V::splat(0.0); 31];
@@ -18337,6 +18587,11 @@ pub struct TemplateInfo {
     /// The same kernel with the partially pivoted elimination for every design (the path a
     /// design whose fixed-order pivot is too small takes), for cross-checks.
     pub eval_pivoted: fn(&[f64]) -> Result<TemplateSolution, KernelError>,
+    /// Batched: the coefficients of a block of designs (4 on AVX2) at a time, the rest per
+    /// design; bit for bit [`TemplateInfo::eval`]'s results, on the best instruction set.
+    pub eval_batch: TemplateBatchFn,
+    /// [`TemplateInfo::eval_batch`] on a chosen instruction set.
+    pub eval_batch_on: TemplateBatchOnFn,
 }
 
 /// The template kernel called `name`.
@@ -19273,6 +19528,150 @@ fn solve_conics(
         }
     }
     out.n_complex = (t.n_cols - t.n_elim) - n_real;
+    Ok(())
+}
+
+/// One result per design of a batched template call: what [`TemplateInfo::eval`] returns for it.
+pub type TemplateBatchResult = Result<TemplateSolution, KernelError>;
+
+/// Batched template entry point: one input column per name in [`TemplateInfo::inputs`], each
+/// holding one value per design, and one result per design (`out.len()` designs), equal to
+/// [`TemplateInfo::eval`]'s design by design, bit for bit, on every instruction set.
+pub type TemplateBatchFn = fn(&[&[f64]], &mut [TemplateBatchResult]) -> Result<(), KernelError>;
+
+/// [`TemplateBatchFn`] on a chosen instruction set (an error if this CPU does not have it).
+pub type TemplateBatchOnFn =
+    fn(&[&[f64]], &mut [TemplateBatchResult], InstructionSet) -> Result<(), KernelError>;
+
+/// A template kernel with NP inputs and NC coefficients for the batched driver: its
+/// coefficients as one lane-generic function (a trait, as for `AffineLanes`, so that they are
+/// inlined into the AVX2 copy of the driver) and its tables.
+trait TemplateLanes<const NP: usize, const NC: usize> {
+    fn coefficients<V: Lane>(p: &[V; NP]) -> [V; NC];
+    fn tables() -> &'static TemplateTables;
+}
+
+/// The widest block of any instruction set (AVX-512's 8 lanes).
+const MAX_BLOCK_LANES: usize = 8;
+
+/// The rest of one design after its coefficients `raw`: what the scalar kernel does with them,
+/// the same function on the same values (its inputs' finiteness checked as `check_inputs` does).
+#[inline(always)]
+fn template_design(tables: &TemplateTables, p: &[f64], raw: &[f64]) -> TemplateBatchResult {
+    match p.iter().position(|v| !v.is_finite()) {
+        Some(index) => Err(KernelError::NonFiniteInput { index }),
+        None => Ok(solve_template(tables, p, raw, false)),
+    }
+}
+
+/// Runs template kernel `K` over the designs: the coefficients of `B::LANES` designs at a time
+/// in one block, then per design the rest of the scalar kernel (the normalisation, the linear
+/// rows, the conic fast path or the template, the polish: its branches differ by design); the
+/// designs after the last full block one by one with the `f64` coefficients.
+#[inline(always)]
+fn template_blocks<const NP: usize, const NC: usize, K: TemplateLanes<NP, NC>, B: Block>(
+    columns: &[&[f64]; NP],
+    out: &mut [TemplateBatchResult],
+) {
+    let n = out.len();
+    let full = n - n % B::LANES;
+    // Per lane its inputs and coefficients, zeroed once: every block overwrites its lanes.
+    let mut lane = [0.0_f64; MAX_BLOCK_LANES];
+    let mut p_lanes = [[0.0_f64; NP]; MAX_BLOCK_LANES];
+    let mut raw_lanes = [[0.0_f64; NC]; MAX_BLOCK_LANES];
+    for d0 in (0..full).step_by(B::LANES) {
+        let mut p = [B::splat(0.0); NP];
+        for (v, column) in p.iter_mut().zip(columns) {
+            *v = B::load(column, d0);
+        }
+        let raw = K::coefficients::<B>(&p);
+        for (i, v) in p.iter().enumerate() {
+            v.store(&mut lane, 0);
+            for (design, x) in p_lanes.iter_mut().zip(lane).take(B::LANES) {
+                design[i] = x;
+            }
+        }
+        for (k, v) in raw.iter().enumerate() {
+            v.store(&mut lane, 0);
+            for (design, x) in raw_lanes.iter_mut().zip(lane).take(B::LANES) {
+                design[k] = x;
+            }
+        }
+        for (l, result) in out[d0..d0 + B::LANES].iter_mut().enumerate() {
+            *result = template_design(K::tables(), &p_lanes[l], &raw_lanes[l]);
+        }
+    }
+    for (d, result) in out.iter_mut().enumerate().skip(full) {
+        let mut p = [0.0; NP];
+        for (v, column) in p.iter_mut().zip(columns) {
+            *v = column[d];
+        }
+        let raw = K::coefficients::<f64>(&p);
+        *result = template_design(K::tables(), &p, &raw);
+    }
+}
+
+/// [`template_blocks`] compiled for AVX2 and FMA, the coefficients of 4 designs at a time.
+///
+/// # Safety
+/// The CPU must support AVX2 and FMA. Nothing else is required: the body is safe code.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn template_blocks_avx2<const NP: usize, const NC: usize, K: TemplateLanes<NP, NC>>(
+    columns: &[&[f64]; NP],
+    out: &mut [TemplateBatchResult],
+) {
+    template_blocks::<NP, NC, K, F64x4>(columns, out);
+}
+
+/// [`template_blocks`] compiled for AVX-512, the coefficients of 8 designs at a time.
+///
+/// # Safety
+/// The CPU must support AVX-512F. Nothing else is required: the body is safe code.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+unsafe fn template_blocks_avx512<const NP: usize, const NC: usize, K: TemplateLanes<NP, NC>>(
+    columns: &[&[f64]; NP],
+    out: &mut [TemplateBatchResult],
+) {
+    template_blocks::<NP, NC, K, F64x8>(columns, out);
+}
+
+/// Checks the shapes, then runs the blocks of template kernel `K` on instruction set `isa` if
+/// this CPU has it.
+#[inline(always)]
+fn dispatch_template_batch<const NP: usize, const NC: usize, K: TemplateLanes<NP, NC>>(
+    columns: &[&[f64]],
+    out: &mut [TemplateBatchResult],
+    isa: InstructionSet,
+) -> Result<(), KernelError> {
+    let columns: &[&[f64]; NP] = columns.try_into().map_err(|_| KernelError::InputLength {
+        expected: NP,
+        got: columns.len(),
+    })?;
+    if let Some(column) = columns.iter().find(|c| c.len() != out.len()) {
+        return Err(KernelError::BatchLength {
+            slice: "input column",
+            expected: out.len(),
+            got: column.len(),
+        });
+    }
+    if !isa.is_available() {
+        return Err(KernelError::UnavailableInstructionSet(isa));
+    }
+    match isa {
+        InstructionSet::Baseline => template_blocks::<NP, NC, K, F64x2>(columns, out),
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: `template_blocks_avx2` requires only that the CPU supports AVX2 and FMA, and
+        // `is_available` has just detected both on the CPU this code runs on.
+        InstructionSet::Avx2Fma => unsafe { template_blocks_avx2::<NP, NC, K>(columns, out) },
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: `template_blocks_avx512` requires only that the CPU supports AVX-512F, and
+        // `is_available` has just detected it on the CPU this code runs on.
+        InstructionSet::Avx512F => unsafe { template_blocks_avx512::<NP, NC, K>(columns, out) },
+        #[cfg(not(target_arch = "x86_64"))]
+        _ => return Err(KernelError::UnavailableInstructionSet(isa)),
+    }
     Ok(())
 }
 

@@ -11,6 +11,7 @@ mod alignment_kernels;
 mod alignment_sensitivity;
 mod assembly;
 mod batched_kernels;
+mod batched_template_kernels;
 mod cli_bad_input;
 mod cli_coupling;
 mod cli_example;

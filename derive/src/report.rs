@@ -618,7 +618,10 @@ fn section_templates(out: &mut String, templates: &[TemplateSelection]) {
          has the Gröbner count of distinct roots (degree 4, coprime to its derivative), so each \
          root is the x of one solution. A design whose quartic has a leading coefficient ~0 (a \
          solution at infinity), close roots, E ~0 at a root (two solutions sharing x), or a root \
-         that fails the polish takes the template instead. Selections without a finite answer \
+         that fails the polish takes the template instead. Every template kernel also has a batched \
+         entry point (`eval_batch`: input columns, the coefficients of a block of designs — four \
+         on AVX2 — at a time, then each design's scalar path; the results are the scalar \
+         kernel's bit for bit). Selections without a finite answer \
          are refused in Section 3 with the dimension and free unknowns, or with the count of \
          independent equations. Numerical stability: `generated/STABILITY.md` \
          (`cargo xtask stability`).\n\n",

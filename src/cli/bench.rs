@@ -66,6 +66,12 @@ pub fn render(r: &BenchReport) -> String {
         r.template_speedup_over_numeric,
     ) {
         t.row([format!("template kernel {name} [ns/design]"), ns(ns_t)]);
+        if let Some(ns_b) = r.template_batched_ns_per_design {
+            t.row([
+                format!("template kernel {name} batched [ns/design]"),
+                ns(ns_b),
+            ]);
+        }
         t.row([
             "template speed-up over numeric (same designs)".to_string(),
             format!("{speedup:.0}×"),

@@ -16,7 +16,9 @@ use crate::design::parameters::{
     GammaDesign, GammaParameter, MountSet, PrincipalStiffness, Unknown,
 };
 use crate::design::printed_frame::{self, PrintedFrameError};
-use crate::kernels::{self, KernelInfo, MAX_NULLITY, MAX_SOLVED, Problem, TemplateInfo};
+use crate::kernels::{
+    self, KernelError, KernelInfo, MAX_NULLITY, MAX_SOLVED, Problem, TemplateInfo, TemplateSolution,
+};
 use crate::model::Axis;
 
 /// Why a kernel cannot be applied to a design.
@@ -472,7 +474,17 @@ pub fn template_roots(
     info: &'static TemplateInfo,
 ) -> Result<Roots, KernelApplyError> {
     let inputs = template_inputs_for(design, info)?;
-    let out = (info.eval)(&inputs).map_err(|e| KernelApplyError::Kernel {
+    template_roots_of(design, info, (info.eval)(&inputs))
+}
+
+/// [`template_roots`] from the kernel's result `out` for `design`'s inputs (one design of a
+/// batched call, say).
+pub fn template_roots_of(
+    design: &GammaDesign,
+    info: &'static TemplateInfo,
+    out: Result<TemplateSolution, KernelError>,
+) -> Result<Roots, KernelApplyError> {
+    let out = out.map_err(|e| KernelApplyError::Kernel {
         kernel: info.name,
         reason: e.to_string(),
     })?;

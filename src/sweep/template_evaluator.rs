@@ -1,14 +1,33 @@
 //! An elimination-template kernel (`TEMPLATE_KERNELS`) as a sweep evaluator: the selection's own
 //! generated solver per design, and the numeric solver for a design the template cannot take (a
-//! degenerate template, or a mount outside the mounting plane it assumes), as `solve` does.
+//! degenerate template, or a mount outside the mounting plane it assumes), as `solve` does. A
+//! sweep's designs go to the batched kernel in blocks; each design's result is the scalar
+//! kernel's, bit for bit, so the rows are those of one call per design.
+
+use std::ops::Range;
 
 use crate::design::kernel::{self, KernelApplyError};
-use crate::design::parameters::Unknown;
-use crate::kernels::TemplateInfo;
-use crate::sweep::evaluator::{DesignEvaluator, Root, Status, check_swept};
+use crate::design::numeric::Roots;
+use crate::design::parameters::{GammaDesign, Unknown};
+use crate::kernels::{KernelError, TemplateBatchResult, TemplateInfo};
+use crate::sweep::evaluator::{DesignEvaluator, Record, Root, Status, check_swept};
 use crate::sweep::numeric_evaluator::{NumericEvaluator, NumericSetupError, root_of};
 use crate::sweep::parameter::SweepParameter;
+use crate::sweep::space::DesignSpace;
 use crate::sweep::variation::Variation;
+
+/// Designs per batched call: enough to fill the blocks, few enough to stay in the cache.
+const DESIGNS_PER_CALL: usize = 64;
+
+/// One design of a block on its way through the batched kernel.
+enum Pending {
+    /// The swept values do not make a design: its status.
+    Refused(Status),
+    /// The design has no inputs for the kernel: why.
+    NoInputs(KernelApplyError),
+    /// The design and its inputs, solved at this position of the batched call.
+    Solved(Box<GammaDesign>, usize),
+}
 
 pub struct TemplateEvaluator {
     info: &'static TemplateInfo,
@@ -57,7 +76,84 @@ impl DesignEvaluator for TemplateEvaluator {
             Ok(design) => design,
             Err(status) => return status,
         };
-        match kernel::template_roots(&design, self.info) {
+        self.status_of(
+            swept_values,
+            kernel::template_roots(&design, self.info),
+            out,
+        )
+    }
+
+    fn evaluate_designs(&self, space: &DesignSpace, designs: Range<u64>, record: &mut Record<'_>) {
+        let (info, n_swept) = (self.info, self.swept().len());
+        let mut swept = vec![0.0; n_swept * DESIGNS_PER_CALL];
+        let mut columns = vec![Vec::with_capacity(DESIGNS_PER_CALL); info.inputs.len()];
+        let mut results: Vec<TemplateBatchResult> = Vec::with_capacity(DESIGNS_PER_CALL);
+        let mut pending = Vec::with_capacity(DESIGNS_PER_CALL);
+        let mut roots = Vec::new();
+        let mut first = designs.start;
+        while first < designs.end {
+            let last = designs.end.min(first + DESIGNS_PER_CALL as u64);
+            pending.clear();
+            columns.iter_mut().for_each(Vec::clear);
+            let mut n_solved = 0;
+            for (k, index) in (first..last).enumerate() {
+                let values = &mut swept[k * n_swept..(k + 1) * n_swept];
+                space.values(index, values);
+                pending.push(match self.variation.design(values) {
+                    Err(status) => Pending::Refused(status),
+                    Ok(design) => match kernel::template_inputs_for(&design, info) {
+                        Err(e) => Pending::NoInputs(e),
+                        Ok(inputs) => {
+                            for (column, v) in columns.iter_mut().zip(inputs) {
+                                column.push(v);
+                            }
+                            n_solved += 1;
+                            Pending::Solved(Box::new(design), n_solved - 1)
+                        }
+                    },
+                });
+            }
+            let slices: Vec<&[f64]> = columns.iter().map(Vec::as_slice).collect();
+            results.clear();
+            results.resize(
+                n_solved,
+                Err(KernelError::InputLength {
+                    expected: 0,
+                    got: 0,
+                }),
+            );
+            if let Err(e) = (info.eval_batch)(&slices, &mut results) {
+                // The columns are the kernel's own shape: no design of this block has a result.
+                results.iter_mut().for_each(|r| *r = Err(e));
+            }
+            for (k, (index, design)) in (first..last).zip(pending.drain(..)).enumerate() {
+                let values = &swept[k * n_swept..(k + 1) * n_swept];
+                roots.clear();
+                let status = match design {
+                    Pending::Refused(status) => status,
+                    Pending::NoInputs(e) => self.status_of(values, Err(e), &mut roots),
+                    Pending::Solved(design, at) => {
+                        let r = kernel::template_roots_of(&design, info, results[at]);
+                        self.status_of(values, r, &mut roots)
+                    }
+                };
+                record(index, values, status, &roots);
+            }
+            first = last;
+        }
+    }
+}
+
+impl TemplateEvaluator {
+    /// The status and roots of a design from the template's answer, the numeric solver's
+    /// where the template cannot answer it (as [`DesignEvaluator::evaluate`] reports them).
+    fn status_of(
+        &self,
+        swept_values: &[f64],
+        roots: Result<Roots, KernelApplyError>,
+        out: &mut Vec<Root>,
+    ) -> Status {
+        match roots {
             Ok(roots) => {
                 out.extend(roots.solutions.iter().map(root_of));
                 Status::Roots

@@ -143,7 +143,9 @@ pub fn kernels_file(
         //!   fixed pivot orders as straight-line code, LU with partial pivoting when their
         //!   pivots are too small, action matrix, its real eigenpairs, one or two Newton steps
         //!   per real root).
-        //!   `eval` returns a `TemplateSolution` with every real root (solved names, then λ).
+        //!   `eval` returns a `TemplateSolution` with every real root (solved names, then λ);
+        //!   `eval_batch` takes input columns and gives each design `eval`'s result bit for
+        //!   bit (the coefficients a block of designs at a time, the rest per design).
         #![allow(
             clippy::excessive_precision,
             clippy::unreadable_literal,

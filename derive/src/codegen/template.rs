@@ -196,6 +196,9 @@ pub fn kernel(plan: &TemplatePlan, meta: &TemplateMeta) -> Result<TemplateKernel
     let coeff_ident = ident(&format!("{}_coefficients", meta.name));
     let pivoted_ident = ident(&format!("{}_pivoted", meta.name));
     let tables_ident = ident(&format!("{}_TABLES", meta.name.to_uppercase()));
+    let batch_ident = ident(&format!("{}_batch", meta.name));
+    let batch_on_ident = ident(&format!("{}_batch_on", meta.name));
+    let lanes_ident = ident(&format!("{}Lanes", camel(meta.name)));
     let elim_ident = ident(&format!("{}_eliminate", meta.name));
     let alternative_ident = ident(&format!("{}_eliminate_alternative", meta.name));
     let residuals_ident = ident(&format!("{}_residuals", meta.name));
@@ -231,6 +234,37 @@ pub fn kernel(plan: &TemplatePlan, meta: &TemplateMeta) -> Result<TemplateKernel
             Ok(solve_template(&#tables_ident, &p, &raw, true))
         }
 
+        fn #batch_ident(
+            columns: &[&[f64]],
+            out: &mut [TemplateBatchResult],
+        ) -> Result<(), KernelError> {
+            dispatch_template_batch::<#np, #nc, #lanes_ident>(columns, out, InstructionSet::best())
+        }
+
+        fn #batch_on_ident(
+            columns: &[&[f64]],
+            out: &mut [TemplateBatchResult],
+            isa: InstructionSet,
+        ) -> Result<(), KernelError> {
+            dispatch_template_batch::<#np, #nc, #lanes_ident>(columns, out, isa)
+        }
+
+        struct #lanes_ident;
+
+        impl TemplateLanes<#np, #nc> for #lanes_ident {
+            #[inline(always)]
+            fn coefficients<V: Lane>(p: &[V; #np]) -> [V; #nc] {
+                #coeff_ident(p)
+            }
+
+            fn tables() -> &'static TemplateTables {
+                &#tables_ident
+            }
+        }
+
+        // Inlined into the batched driver, so that a block's coefficients are compiled with
+        // its instruction set.
+        #[inline(always)]
         fn #coeff_ident<V: Lane>(p: &[V; #np]) -> [V; #nc] {
             #statements
             o
@@ -331,6 +365,8 @@ pub fn kernel(plan: &TemplatePlan, meta: &TemplateMeta) -> Result<TemplateKernel
             actions: &[#(#action_names),*],
             eval: #fn_ident,
             eval_pivoted: #pivoted_ident,
+            eval_batch: #batch_ident,
+            eval_batch_on: #batch_on_ident,
         }
     };
     Ok(TemplateKernel {
@@ -338,6 +374,18 @@ pub fn kernel(plan: &TemplatePlan, meta: &TemplateMeta) -> Result<TemplateKernel
         registry_entry,
         n_inputs: meta.inputs.len(),
     })
+}
+
+/// `snake_case` as `CamelCase`, for a type's name.
+fn camel(name: &str) -> String {
+    name.split('_')
+        .map(|w| {
+            let mut c = w.chars();
+            c.next()
+                .map(|f| f.to_ascii_uppercase().to_string() + c.as_str())
+                .unwrap_or_default()
+        })
+        .collect()
 }
 
 /// One equation's coefficients `array[range]` divided by their largest magnitude; `None` from

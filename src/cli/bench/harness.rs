@@ -72,6 +72,8 @@ pub struct BenchReport {
     /// (`cond_i_general_plane_n4`), timed on its own random designs; `None` if not generated.
     pub template_kernel: Option<String>,
     pub template_ns_per_design: Option<f64>,
+    /// Its batched variant (`TemplateInfo::eval_batch`) on the same designs in one call.
+    pub template_batched_ns_per_design: Option<f64>,
     /// numeric / template on the same designs, both measured in this run.
     pub template_speedup_over_numeric: Option<f64>,
     /// The `lhs_top` case of `sweep_cases`: its designs and median rate.
@@ -471,8 +473,16 @@ fn process_cpu_ns() -> f64 {
 }
 
 /// The tilted-mount Example II template kernel and the numeric solver on the same random designs
-/// of its structure: (name, template ns/design, numeric ns/design), medians.
-fn template_timing(settings: &BenchSettings) -> Result<Option<(String, f64, f64)>, BenchError> {
+/// of its structure, the template kernel also batched.
+struct TemplateTiming {
+    name: String,
+    scalar_ns: f64,
+    batched_ns: f64,
+    numeric_ns: f64,
+}
+
+/// [`TemplateTiming`], medians.
+fn template_timing(settings: &BenchSettings) -> Result<Option<TemplateTiming>, BenchError> {
     use rollaxis::design::kernel::{template_inputs_for, template_selection_of};
     use rollaxis::design::template_check::{Degeneracy, Lcg, random_design};
     let Some(info) = rollaxis::kernels::find_template("cond_i_general_plane_n4") else {
@@ -492,6 +502,21 @@ fn template_timing(settings: &BenchSettings) -> Result<Option<(String, f64, f64)
             let _ = black_box((info.eval)(black_box(i)));
         }
     });
+    let columns: Vec<Vec<f64>> = (0..info.inputs.len())
+        .map(|k| inputs.iter().map(|i| i[k]).collect())
+        .collect();
+    let columns: Vec<&[f64]> = columns.iter().map(Vec::as_slice).collect();
+    let mut results = vec![
+        Err(KernelError::InputLength {
+            expected: 0,
+            got: 0
+        });
+        inputs.len()
+    ];
+    (info.eval_batch)(&columns, &mut results).map_err(setup_error)?;
+    let batched_ns = per_item_ns(settings.repetitions, inputs.len(), || {
+        let _ = black_box((info.eval_batch)(black_box(&columns), &mut results));
+    });
     let selection = template_selection_of(info);
     let count = settings.numeric_designs.clamp(1, designs.len());
     let numeric_times: Vec<f64> = designs[..count]
@@ -502,11 +527,12 @@ fn template_timing(settings: &BenchSettings) -> Result<Option<(String, f64, f64)
             start.elapsed().as_nanos() as f64
         })
         .collect();
-    Ok(Some((
-        info.name.to_string(),
-        template_ns,
-        median(numeric_times),
-    )))
+    Ok(Some(TemplateTiming {
+        name: info.name.to_string(),
+        scalar_ns: template_ns,
+        batched_ns,
+        numeric_ns: median(numeric_times),
+    }))
 }
 
 pub fn run(settings: &BenchSettings) -> Result<BenchReport, BenchError> {
@@ -574,9 +600,10 @@ pub fn run(settings: &BenchSettings) -> Result<BenchReport, BenchError> {
         batched_speedup_over_scalar: batched_ns.map(|b| kernel_ns / b),
         numeric_ns_per_design: numeric_ns,
         kernel_speedup_over_numeric: numeric_ns / kernel_ns,
-        template_kernel: template.as_ref().map(|t| t.0.clone()),
-        template_ns_per_design: template.as_ref().map(|t| t.1),
-        template_speedup_over_numeric: template.as_ref().map(|t| t.2 / t.1),
+        template_kernel: template.as_ref().map(|t| t.name.clone()),
+        template_ns_per_design: template.as_ref().map(|t| t.scalar_ns),
+        template_batched_ns_per_design: template.as_ref().map(|t| t.batched_ns),
+        template_speedup_over_numeric: template.as_ref().map(|t| t.numeric_ns / t.scalar_ns),
         sweep_designs: lhs_top.designs,
         sweep_designs_per_s,
         sweep_efficiency: lhs_top.efficiency,
