@@ -393,7 +393,7 @@ fn section_kernels(out: &mut String, affine: &[AffineKernel], ls: &[LeastSquares
          (`eval_batch`: structure of arrays, SSE2 / AVX2+FMA / AVX-512F chosen at run time): \
          the same operations in the same order, hence bitwise the same results. Decisions are \
          selects, not branches (pivoting, complex roots via √max(disc, 0) and a flag, \
-         singular systems), and comparisons and selects are not counted above. The \
+         singular systems), and comparisons and selects are not counted above (the bound below counts them). The \
          least-squares kernels' two 4×4 solves keep the arithmetic of a textbook elimination \
          (a division by the pivot per multiplier and per back-substituted entry, the first row \
          of largest |entry| swapped in whole into the pivot position), with the swaps as \
@@ -411,6 +411,95 @@ fn section_kernels(out: &mut String, affine: &[AffineKernel], ls: &[LeastSquares
             meta.name, meta.ops_breakdown
         );
     }
+    if let Some(meta) = affine.first().map(|k| &k.meta) {
+        batched_bound(out, meta);
+    }
+}
+
+/// The machine the batched kernels' lower bound is stated for: AMD Zen 3 (EPYC), AVX2 + FMA,
+/// one 4-lane f64 register per value, no AVX-512. Pipe assignment of multiplications and
+/// additions from AMD's Software Optimization Guide for Family 19h; the pipes of blends and
+/// comparisons, the divider's rates and the clock measured on the machine (DEVELOPERS.md, "The
+/// Example II kernel at this CPU's bound").
+mod zen3 {
+    pub const LANES: usize = 4;
+    pub const CLOCK_GHZ: f64 = 3.09;
+    /// vmulpd, vfmadd…pd and vblendvpd (the selects) on FP pipes 0 and 1.
+    pub const MULTIPLY_PIPES: f64 = 2.0;
+    /// vaddpd, vsubpd and vcmppd (the comparisons) on FP pipes 2 and 3.
+    pub const ADD_PIPES: f64 = 2.0;
+    /// vdivpd ymm and vsqrtpd ymm, cycles per instruction in the (unpipelined) divider.
+    pub const DIVISION_CYCLES: f64 = 4.36;
+    pub const SQUARE_ROOT_CYCLES: f64 = 8.3;
+}
+
+/// The per-design lower bound of the batched exact-condition kernel `meta` on [`zen3`]: every
+/// counted operation, select and comparison of the lane-generic code is one vector instruction
+/// per block of [`zen3::LANES`] designs, and the busiest pipe group bounds the time.
+fn batched_bound(out: &mut String, meta: &crate::codegen::meta::KernelMeta) {
+    use crate::codegen::lu;
+    use crate::codegen::ops::Decisions;
+    let Some(n) = meta.lu else {
+        return;
+    };
+    let ops = meta.ops;
+    let decisions = lu::factor_decisions(n)
+        + lu::solve_decisions(n)
+        + lu::solve_decisions(n)
+        + lu::solve_decisions(n)
+        + lu::solve_decisions(n)
+        + Decisions::quadratic_roots()
+        + Decisions::refine_roots(n)
+        + Decisions::batch_driver(meta.inputs.len(), n);
+    let multiply = (ops.multiplications + decisions.selects) as f64 / zen3::MULTIPLY_PIPES;
+    let add = (ops.additions + decisions.comparisons) as f64 / zen3::ADD_PIPES;
+    let divide = ops.divisions as f64 * zen3::DIVISION_CYCLES
+        + ops.square_roots as f64 * zen3::SQUARE_ROOT_CYCLES;
+    let block = multiply.max(add).max(divide);
+    let lanes = zen3::LANES as f64;
+    let dominant = if block == multiply {
+        "the multiplications and selects on pipes 0 and 1"
+    } else if block == add {
+        "the additions and comparisons on pipes 2 and 3"
+    } else {
+        "the divider"
+    };
+    let _ = writeln!(
+        out,
+        "Lower bound of the batched `{name}` on the CPU it is measured on: AMD Zen 3 (EPYC) with \
+         AVX2 + FMA, four f64 lanes per register and no AVX-512 (the 8-lane AVX-512F path is \
+         compiled but not taken there). In a block of {l} designs every operation, select and \
+         comparison of the lane-generic code is one vector instruction. Zen 3 has four 256-bit \
+         FP pipes: multiplications and fused multiply-adds on pipes 0 and 1, additions on pipes \
+         2 and 3 (AMD's Software Optimization Guide for Family 19h); measured on the machine \
+         with independent instruction streams (DEVELOPERS.md, \"The Example II kernel at this \
+         CPU's bound\"): two vmulpd, vaddpd or vfmadd231pd per cycle, four per cycle for \
+         vmulpd and vaddpd together, vblendvpd (a select) sharing pipes 0 and 1 with vmulpd, \
+         vcmppd (a comparison) sharing pipes 2 and 3 with vaddpd, the bitwise operations (|x|, \
+         masks) on every pipe, vdivpd in {div} cycles and vsqrtpd in {sqrt} cycles in the \
+         divider, at {ghz} GHz. With the batched driver's input checks and output selects, a \
+         block takes {mul} multiplications and {sel} selects ({multiply:.1} cycles on pipes 0 \
+         and 1), {add_n} additions and {cmp} comparisons ({add:.1} cycles on pipes 2 and 3), \
+         {div_n} divisions and {sqrt_n} square root ({divide:.1} cycles in the divider): at \
+         least {block:.1} cycles per block, {per:.1} cycles or {ns:.1} ns per design, set by \
+         {dominant}. Fused multiply-adds would not lower it: an FMA takes pipe 0 or 1 as a \
+         multiplication does and only frees pipes 2 and 3; and the scalar kernel would have \
+         to fuse the same products to stay bitwise equal to the batched one, which without the \
+         FMA target feature is a library call per `f64::mul_add`.\n",
+        name = meta.name,
+        l = zen3::LANES,
+        div = zen3::DIVISION_CYCLES,
+        sqrt = zen3::SQUARE_ROOT_CYCLES,
+        ghz = zen3::CLOCK_GHZ,
+        mul = ops.multiplications,
+        sel = decisions.selects,
+        add_n = ops.additions,
+        cmp = decisions.comparisons,
+        div_n = ops.divisions,
+        sqrt_n = ops.square_roots,
+        per = block / lanes,
+        ns = block / lanes / zen3::CLOCK_GHZ,
+    );
 }
 
 fn section_alignment(out: &mut String, kernels: &[AlignmentKernel]) {

@@ -12,7 +12,7 @@ use quote::quote;
 
 use super::evaluator::index;
 use super::meta::ident;
-use super::ops::Ops;
+use super::ops::{Decisions, Ops};
 
 pub fn factor_ident(n: usize) -> Ident {
     ident(&format!("lu_factor_{n}"))
@@ -219,6 +219,30 @@ pub fn solve_ops(n: usize) -> Ops {
     }
 }
 
+/// Selects and comparisons of `lu_factor_<n>`: the running maximum of each of the 2n lines
+/// (a comparison and a select per entry after the first, one of each for the zero test), the
+/// compare-and-swap of every row below each pivot over columns k.. and the pivot test.
+pub fn factor_decisions(n: usize) -> Decisions {
+    let mut d = Decisions {
+        selects: 2 * n * n + n,
+        comparisons: 2 * n * n + n,
+    };
+    for k in 0..n {
+        let below = n - k - 1;
+        d.comparisons += below;
+        d.selects += 2 * below * (n - k);
+    }
+    d
+}
+
+/// Selects of `lu_solve_<n>`: the factorisation's interchanges replayed on the right-hand side.
+pub fn solve_decisions(n: usize) -> Decisions {
+    Decisions {
+        selects: n * (n - 1),
+        comparisons: 0,
+    }
+}
+
 pub fn pivoted_solve_ident(n: usize, m: usize) -> Ident {
     ident(&format!("pivoted_solve_{n}_{m}"))
 }
@@ -370,6 +394,29 @@ pub fn pivoted_solve(n: usize, m: usize) -> TokenStream {
             let mut pivots = [one; #nl];
             #body
             regular
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The emitted factorisation and solve are straight-line code, so each select and
+    /// comparison in their text runs once per call: the counts the bound of DERIVATION.md §7
+    /// uses must be those of the text.
+    #[test]
+    fn decision_counts_are_those_of_the_emitted_lu() {
+        for n in 2..=6 {
+            let text = functions(n).to_string();
+            let solve = format!("fn {}", solve_ident(n));
+            let (factor, solve) = text.split_once(&solve).expect("the solve follows the factor");
+            let selects = |t: &str| t.matches("V :: select").count();
+            let comparisons = |t: &str| t.matches(". gt (").count();
+            assert_eq!(selects(factor), factor_decisions(n).selects, "n = {n}");
+            assert_eq!(comparisons(factor), factor_decisions(n).comparisons, "n = {n}");
+            assert_eq!(selects(solve), solve_decisions(n).selects, "n = {n}");
+            assert_eq!(comparisons(solve), solve_decisions(n).comparisons, "n = {n}");
         }
     }
 }

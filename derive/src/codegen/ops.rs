@@ -96,3 +96,54 @@ impl AddAssign for Ops {
         *self = *self + o;
     }
 }
+
+/// The selects (bitwise blends) and comparisons of the lane-generic code, which [`Ops`] does
+/// not count: pivoting, root classification and the finiteness checks. On a vector unit they
+/// are instructions like the arithmetic (`vblendvpd`, `vcmppd`), so a bound on the batched
+/// kernels' time counts them (`DERIVATION.md` §7).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Decisions {
+    pub selects: usize,
+    /// Comparisons, `is_finite` included (|x| < ∞).
+    pub comparisons: usize,
+}
+
+impl Decisions {
+    /// `quadratic_roots`: √max(disc, 0), the guarded divisors and the linear root; the complex,
+    /// q ≠ 0, a ≠ 0 tests and the finiteness of q/a.
+    pub fn quadratic_roots() -> Decisions {
+        Decisions {
+            selects: 4,
+            comparisons: 4,
+        }
+    }
+
+    /// `refine_roots` for n locations: per root the step's finiteness and size and the kept
+    /// update (λ and x); the ascending order; per root the finiteness of λ and x and the zeroed
+    /// invalid root.
+    pub fn refine_roots(n: usize) -> Decisions {
+        Decisions {
+            selects: 2 * (n + 1) + 2 * (n + 1) + 2 * (n + 1),
+            comparisons: 2 * 2 + 1 + 2 * (n + 1),
+        }
+    }
+
+    /// `batch_blocks` around an affine kernel with `inputs` inputs and n locations: the
+    /// finiteness of every input and the zeroed outputs of both roots.
+    pub fn batch_driver(inputs: usize, n: usize) -> Decisions {
+        Decisions {
+            selects: 2 * (n + 1),
+            comparisons: inputs,
+        }
+    }
+}
+
+impl Add for Decisions {
+    type Output = Decisions;
+    fn add(self, o: Decisions) -> Decisions {
+        Decisions {
+            selects: self.selects + o.selects,
+            comparisons: self.comparisons + o.comparisons,
+        }
+    }
+}
