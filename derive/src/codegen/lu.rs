@@ -410,13 +410,23 @@ mod tests {
         for n in 2..=6 {
             let text = functions(n).to_string();
             let solve = format!("fn {}", solve_ident(n));
-            let (factor, solve) = text.split_once(&solve).expect("the solve follows the factor");
+            let (factor, solve) = text
+                .split_once(&solve)
+                .expect("the solve follows the factor");
             let selects = |t: &str| t.matches("V :: select").count();
             let comparisons = |t: &str| t.matches(". gt (").count();
             assert_eq!(selects(factor), factor_decisions(n).selects, "n = {n}");
-            assert_eq!(comparisons(factor), factor_decisions(n).comparisons, "n = {n}");
+            assert_eq!(
+                comparisons(factor),
+                factor_decisions(n).comparisons,
+                "n = {n}"
+            );
             assert_eq!(selects(solve), solve_decisions(n).selects, "n = {n}");
-            assert_eq!(comparisons(solve), solve_decisions(n).comparisons, "n = {n}");
+            assert_eq!(
+                comparisons(solve),
+                solve_decisions(n).comparisons,
+                "n = {n}"
+            );
         }
     }
 }
