@@ -180,6 +180,60 @@ fn batched_kernels_reproduce_the_scalar_kernels_bit_for_bit() {
     }
 }
 
+/// A least-squares kernel's batched blocks take the previous block's first solve when their
+/// reduced normal equations (L^T L from the powertrain inertia and r_g1,g2) have its bits, as
+/// in a sweep over locations and stiffnesses; that must not change a bit of any design, also
+/// where the system changes at a block boundary, inside a block, or back to an earlier one.
+#[test]
+fn least_squares_blocks_sharing_their_first_solve_reproduce_the_scalar_kernel() {
+    let held = |name: &str| name.starts_with("ix") || name.ends_with("_g1g2");
+    let paths: Vec<InstructionSet> = InstructionSet::ALL
+        .into_iter()
+        .filter(|isa| isa.is_available())
+        .collect();
+    let mut least_squares = 0;
+    for info in kernels::KERNELS
+        .iter()
+        .filter(|k| k.problem == Problem::LeastSquares)
+    {
+        least_squares += 1;
+        assert!(
+            info.inputs.iter().filter(|n| held(n)).count() == 6,
+            "{}: I_x1, I_xy1, I_xz1 and r_g1,g2 are inputs",
+            info.name
+        );
+        let mut rows = designs(info, 203, 0x5a4e ^ info.inputs.len() as u64);
+        // Runs of designs with one system each (the run starts are design indices: 96 and
+        // 160 at block boundaries of every width, 101 and 163 inside blocks, 184 back to the
+        // system of design 0), every input that is not held as drawn. The designs `designs`
+        // scales whole (complex pairs, every 11th + 3 and + 7) and the non-finite inputs keep
+        // their own values, so that runs are broken inside and every outcome stays covered.
+        let starts = [0, 96, 101, 160, 163];
+        let source = |d: usize| match starts.iter().rposition(|s| *s <= d) {
+            Some(i) if d < 184 => starts[i],
+            _ => 0,
+        };
+        let systems = rows.clone();
+        for (d, row) in rows.iter_mut().enumerate() {
+            if d % 11 == 3 || d % 11 == 7 {
+                continue;
+            }
+            for (k, name) in info.inputs.iter().enumerate() {
+                if held(name) && row[k].is_finite() {
+                    row[k] = systems[source(d)][k];
+                }
+            }
+        }
+        for isa in &paths {
+            compare_with_scalar(info, &rows, &run_batch(info, &rows, Some(*isa)));
+        }
+    }
+    assert!(
+        least_squares > 0,
+        "the least-squares kernels are among them"
+    );
+}
+
 /// Every design of `batch` against the scalar kernel on the same inputs.
 fn compare_with_scalar(info: &KernelInfo, rows: &[Vec<f64>], batch: &Batch) {
     let count = rows.len();

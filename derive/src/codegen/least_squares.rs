@@ -145,14 +145,31 @@ pub fn core(name: &str, ls: &LeastSquares, inputs: &[Input]) -> Result<Core, Str
     let final_row = ident(&format!("{name}_final_row"));
     let jacobian = ident(&super::sensitivity::jacobian_name(name));
     let solve = lu::pivoted_solve_ident(m, 2);
+    let system = ident(&format!("{name}_system"));
+    let minimum_norm = ident(&format!("{name}_minimum_norm"));
+    let roots = ident(&format!("{name}_roots"));
+    let block_lanes = ident(&format!("{name}_block_lanes"));
+    let ml = index(m);
     let tokens = quote! {
-        /// The entries and the minimum-norm locations x0 + λ x1 of the normal equations at λ.
+        /// The entries and the reduced normal equations L^T L p = −L^T (c0 + λ c1): the matrix
+        /// and the two right-hand sides.
         #[inline(always)]
-        fn #affine<V: Lane>(p: &[V; #np]) -> MinimumNorm<V, #no, #n_lit> {
+        fn #system<V: Lane>(p: &[V; #np]) -> ([V; #no], [[V; #ml]; #ml], [[V; 2]; #ml]) {
             #statements
-            let mut g = [#(#g_rows),*];
-            let mut h = [#(#h_rows),*];
-            let reduced = #solve(&mut g, &mut h);
+            let g = [#(#g_rows),*];
+            let h = [#(#h_rows),*];
+            (o, g, h)
+        }
+
+        /// The minimum-norm locations x0 + λ x1 from the entries and the solution `h` of the
+        /// reduced normal equations (`reduced`: that solve was regular).
+        #[inline(always)]
+        fn #minimum_norm<V: Lane>(
+            p: &[V; #np],
+            o: [V; #no],
+            h: [[V; 2]; #ml],
+            reduced: V::Mask,
+        ) -> MinimumNorm<V, #no, #n_lit> {
             let dg = [#(#dg_rows),*];
             let mut m = gram(&dg);
             let mut w = [#(#w_rows),*];
@@ -165,12 +182,48 @@ pub fn core(name: &str, ls: &LeastSquares, inputs: &[Input]) -> Result<Core, Str
             }
         }
 
+        /// The entries and the minimum-norm locations x0 + λ x1 of the normal equations at λ.
+        #[inline(always)]
+        fn #affine<V: Lane>(p: &[V; #np]) -> MinimumNorm<V, #no, #n_lit> {
+            let (o, mut g, mut h) = #system(p);
+            let reduced = #solve(&mut g, &mut h);
+            #minimum_norm(p, o, h, reduced)
+        }
+
+        /// (17d) along the minimum-norm locations: its real roots.
+        #[inline(always)]
+        fn #roots<V: Lane>(minimum_norm: MinimumNorm<V, #no, #n_lit>) -> AffineRoots<V, #n_lit> {
+            let MinimumNorm { o, x0, x1, regular } = minimum_norm;
+            #quadratic
+            least_squares_roots(regular, [qa, qb, qc], &x0, &x1)
+        }
+
         /// The kernel for one design (`V = f64`) or a block of designs (`V = F64x2` …).
         #[inline(always)]
         fn #lanes<V: Lane>(p: &[V; #np]) -> AffineRoots<V, #n_lit> {
-            let MinimumNorm { o, x0, x1, regular } = #affine(p);
-            #quadratic
-            least_squares_roots(regular, [qa, qb, qc], &x0, &x1)
+            #roots(#affine(p))
+        }
+
+        /// The kernel on a block, taking the previous block's solution of the reduced normal
+        /// equations where this block's system has its bits (the same operations on the same
+        /// values: bitwise the same result).
+        #[inline(always)]
+        fn #block_lanes<B: Block>(
+            p: &[B; #np],
+            memo: &mut Option<ReducedSolve<B, #ml>>,
+        ) -> AffineRoots<B, #n_lit> {
+            let (o, g, h) = #system(p);
+            let solved = match memo.take() {
+                Some(previous) if previous.solves(&g, &h) => previous,
+                _ => {
+                    let (mut matrix, mut solution) = (g, h);
+                    let regular = #solve(&mut matrix, &mut solution);
+                    ReducedSolve { g, h, solution, regular }
+                }
+            };
+            let (solution, regular) = (solved.solution, solved.regular);
+            *memo = Some(solved);
+            #roots(#minimum_norm(p, o, solution, regular))
         }
 
         fn #scalar(p: &[f64; #np]) -> Solution {

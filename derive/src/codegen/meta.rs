@@ -166,6 +166,27 @@ impl KernelMeta {
         let flat_doc =
             format!(" [`{fn_ident}`] over input columns in the order of `KernelInfo::inputs`.");
         let on_doc = format!(" [`{flat}`] on instruction set `isa`.");
+        // A least-squares kernel's blocks reuse the previous block's first solve where its
+        // system is bitwise the same (`ReducedSolve`); the exact-condition kernels reuse nothing.
+        let reuse = match (self.problem, self.pivoted_solves.first()) {
+            ("LeastSquares", Some(&(m, _))) => {
+                let m = index(m);
+                let block_lanes = ident(&format!("{}_block_lanes", self.name));
+                quote! {
+                    type Memo<B: Block> = Option<ReducedSolve<B, #m>>;
+                    #[inline(always)]
+                    fn block_lanes<B: Block>(
+                        p: &[B; #np],
+                        memo: &mut Self::Memo<B>,
+                    ) -> AffineRoots<B, #n> {
+                        #block_lanes(p, memo)
+                    }
+                }
+            }
+            _ => quote!(
+                type Memo<B: Block> = ();
+            ),
+        };
         quote! {
             #[doc = #struct_doc]
             #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -209,6 +230,7 @@ impl KernelMeta {
                 fn lanes<V: Lane>(p: &[V; #np]) -> AffineRoots<V, #n> {
                     #lanes(p)
                 }
+                #reuse
             }
         }
     }
