@@ -397,7 +397,10 @@ fn section_kernels(out: &mut String, affine: &[AffineKernel], ls: &[LeastSquares
          least-squares kernels' two 4×4 solves keep the arithmetic of a textbook elimination \
          (a division by the pivot per multiplier and per back-substituted entry, the first row \
          of largest |entry| swapped in whole into the pivot position), with the swaps as \
-         selects; their Gram matrix D_γ D_γ^T is summed on and above the diagonal only.\n\n",
+         selects; their Gram matrix D_γ D_γ^T is summed on and above the diagonal only. In a \
+         batched call a least-squares block takes the previous block's solution of the reduced \
+         normal equations L^T L p = −L^T c(λ) (I_x1, I_xy1, I_xz1 and r_g1,g2 only) where its \
+         system has that block's bits: the same operations on the same values.\n\n",
     );
     for meta in affine
         .first()
