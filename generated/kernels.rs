@@ -1544,6 +1544,7 @@ impl AffineLanes<23, 4> for CondIExampleIiN4Lanes {
     fn lanes<V: Lane>(p: &[V; 23]) -> AffineRoots<V, 4> {
         cond_i_example_ii_n4_lanes(p)
     }
+    type Memo<B: Block> = ();
 }
 /// Inputs of [`cond_i_odd_mounts_n4`], SI units.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -1902,6 +1903,7 @@ impl AffineLanes<23, 4> for CondIOddMountsN4Lanes {
     fn lanes<V: Lane>(p: &[V; 23]) -> AffineRoots<V, 4> {
         cond_i_odd_mounts_n4_lanes(p)
     }
+    type Memo<B: Block> = ();
 }
 /// Inputs of [`cond_i_front_y_rear_z_n4`], SI units.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -2255,6 +2257,7 @@ impl AffineLanes<23, 4> for CondIFrontYRearZN4Lanes {
     fn lanes<V: Lane>(p: &[V; 23]) -> AffineRoots<V, 4> {
         cond_i_front_y_rear_z_n4_lanes(p)
     }
+    type Memo<B: Block> = ();
 }
 /// Inputs of [`cond_i_example_ii_n3`], SI units.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -2553,6 +2556,7 @@ impl AffineLanes<17, 4> for CondIExampleIiN3Lanes {
     fn lanes<V: Lane>(p: &[V; 17]) -> AffineRoots<V, 4> {
         cond_i_example_ii_n3_lanes(p)
     }
+    type Memo<B: Block> = ();
 }
 /// Inputs of [`cond_i_example_ii_n5`], SI units.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -2962,6 +2966,7 @@ impl AffineLanes<29, 4> for CondIExampleIiN5Lanes {
     fn lanes<V: Lane>(p: &[V; 29]) -> AffineRoots<V, 4> {
         cond_i_example_ii_n5_lanes(p)
     }
+    type Memo<B: Block> = ();
 }
 /// Inputs of [`frame_example_iv_n4`], SI units.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -3350,6 +3355,7 @@ impl AffineLanes<28, 4> for FrameExampleIvN4Lanes {
     fn lanes<V: Lane>(p: &[V; 28]) -> AffineRoots<V, 4> {
         frame_example_iv_n4_lanes(p)
     }
+    type Memo<B: Block> = ();
 }
 /// Inputs of [`frame_example_iv_printed_n4`], SI units.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -3740,6 +3746,7 @@ impl AffineLanes<28, 4> for FrameExampleIvPrintedN4Lanes {
     fn lanes<V: Lane>(p: &[V; 28]) -> AffineRoots<V, 4> {
         frame_example_iv_printed_n4_lanes(p)
     }
+    type Memo<B: Block> = ();
 }
 /// Inputs of [`frame_example_iv_n3`], SI units.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -4076,6 +4083,7 @@ impl AffineLanes<22, 4> for FrameExampleIvN3Lanes {
     fn lanes<V: Lane>(p: &[V; 22]) -> AffineRoots<V, 4> {
         frame_example_iv_n3_lanes(p)
     }
+    type Memo<B: Block> = ();
 }
 /// Inputs of [`least_squares_example_iii_n4`], SI units.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -4200,9 +4208,12 @@ pub fn least_squares_example_iii_n4_flat(
 ) -> Result<Solution, KernelError> {
     Ok(least_squares_example_iii_n4_core(&check_inputs::<30>(inputs)?))
 }
-/// The entries and the minimum-norm locations x0 + λ x1 of the normal equations at λ.
+/// The entries and the reduced normal equations L^T L p = −L^T (c0 + λ c1): the matrix
+/// and the two right-hand sides.
 #[inline(always)]
-fn least_squares_example_iii_n4_affine<V: Lane>(p: &[V; 30]) -> MinimumNorm<V, 59, 7> {
+fn least_squares_example_iii_n4_system<V: Lane>(
+    p: &[V; 30],
+) -> ([V; 59], [[V; 4]; 4], [[V; 2]; 4]) {
     let mut o = [V::splat(0.0); 59];
     o[4] = p[20] * p[20];
     o[0] = p[22] * p[22];
@@ -4277,19 +4288,29 @@ fn least_squares_example_iii_n4_affine<V: Lane>(p: &[V; 30]) -> MinimumNorm<V, 5
     o[55] = p[3];
     o[56] = p[6];
     o[57] = p[9];
-    let mut g = [
+    let g = [
         [o[0], o[1], V::splat(0.0), o[2]],
         [o[3], o[4], o[5], V::splat(0.0)],
         [V::splat(0.0), o[6], o[7], V::splat(0.0)],
         [o[8], V::splat(0.0), V::splat(0.0), o[9]],
     ];
-    let mut h = [
+    let h = [
         [V::splat(0.0), o[10]],
         [V::splat(0.0), o[11]],
         [V::splat(0.0), o[12]],
         [V::splat(0.0), o[13]],
     ];
-    let reduced = pivoted_solve_4_2(&mut g, &mut h);
+    (o, g, h)
+}
+/// The minimum-norm locations x0 + λ x1 from the entries and the solution `h` of the
+/// reduced normal equations (`reduced`: that solve was regular).
+#[inline(always)]
+fn least_squares_example_iii_n4_minimum_norm<V: Lane>(
+    p: &[V; 30],
+    o: [V; 59],
+    h: [[V; 2]; 4],
+    reduced: V::Mask,
+) -> MinimumNorm<V, 59, 7> {
     let dg = [
         [o[14], o[15], o[16], o[17], o[18], o[19], o[20]],
         [o[21], o[22], o[23], o[24], o[25], o[26], o[27]],
@@ -4355,10 +4376,19 @@ fn least_squares_example_iii_n4_affine<V: Lane>(p: &[V; 30]) -> MinimumNorm<V, 5
         regular: reduced & minimum_norm,
     }
 }
-/// The kernel for one design (`V = f64`) or a block of designs (`V = F64x2` …).
+/// The entries and the minimum-norm locations x0 + λ x1 of the normal equations at λ.
 #[inline(always)]
-fn least_squares_example_iii_n4_lanes<V: Lane>(p: &[V; 30]) -> AffineRoots<V, 7> {
-    let MinimumNorm { o, x0, x1, regular } = least_squares_example_iii_n4_affine(p);
+fn least_squares_example_iii_n4_affine<V: Lane>(p: &[V; 30]) -> MinimumNorm<V, 59, 7> {
+    let (o, mut g, mut h) = least_squares_example_iii_n4_system(p);
+    let reduced = pivoted_solve_4_2(&mut g, &mut h);
+    least_squares_example_iii_n4_minimum_norm(p, o, h, reduced)
+}
+/// (17d) along the minimum-norm locations: its real roots.
+#[inline(always)]
+fn least_squares_example_iii_n4_roots<V: Lane>(
+    minimum_norm: MinimumNorm<V, 59, 7>,
+) -> AffineRoots<V, 7> {
+    let MinimumNorm { o, x0, x1, regular } = minimum_norm;
     let qa = o[48] * x1[0] * x1[0] + o[49] * x1[1] * x1[1] + o[50] * x1[1] * x1[4]
         + o[51] * x1[2] * x1[2] + o[52] * x1[2] * x1[5] + o[53] * x1[3] * x1[3]
         + o[54] * x1[3] * x1[6] + o[55] * x1[4] * x1[4] + o[56] * x1[5] * x1[5]
@@ -4375,6 +4405,39 @@ fn least_squares_example_iii_n4_lanes<V: Lane>(p: &[V; 30]) -> AffineRoots<V, 7>
         + o[53] * x0[3] * x0[3] + o[54] * x0[3] * x0[6] + o[55] * x0[4] * x0[4]
         + o[56] * x0[5] * x0[5] + o[57] * x0[6] * x0[6];
     least_squares_roots(regular, [qa, qb, qc], &x0, &x1)
+}
+/// The kernel for one design (`V = f64`) or a block of designs (`V = F64x2` …).
+#[inline(always)]
+fn least_squares_example_iii_n4_lanes<V: Lane>(p: &[V; 30]) -> AffineRoots<V, 7> {
+    least_squares_example_iii_n4_roots(least_squares_example_iii_n4_affine(p))
+}
+/// The kernel on a block, taking the previous block's solution of the reduced normal
+/// equations where this block's system has its bits (the same operations on the same
+/// values: bitwise the same result).
+#[inline(always)]
+fn least_squares_example_iii_n4_block_lanes<B: Block>(
+    p: &[B; 30],
+    memo: &mut Option<ReducedSolve<B, 4>>,
+) -> AffineRoots<B, 7> {
+    let (o, g, h) = least_squares_example_iii_n4_system(p);
+    let solved = match memo.take() {
+        Some(previous) if previous.solves(&g, &h) => previous,
+        _ => {
+            let (mut matrix, mut solution) = (g, h);
+            let regular = pivoted_solve_4_2(&mut matrix, &mut solution);
+            ReducedSolve {
+                g,
+                h,
+                solution,
+                regular,
+            }
+        }
+    };
+    let (solution, regular) = (solved.solution, solved.regular);
+    *memo = Some(solved);
+    least_squares_example_iii_n4_roots(
+        least_squares_example_iii_n4_minimum_norm(p, o, solution, regular),
+    )
 }
 fn least_squares_example_iii_n4_core(p: &[f64; 30]) -> Solution {
     least_squares_example_iii_n4_lanes::<f64>(p).to_solution()
@@ -4528,6 +4591,14 @@ impl AffineLanes<30, 7> for LeastSquaresExampleIiiN4Lanes {
     #[inline(always)]
     fn lanes<V: Lane>(p: &[V; 30]) -> AffineRoots<V, 7> {
         least_squares_example_iii_n4_lanes(p)
+    }
+    type Memo<B: Block> = Option<ReducedSolve<B, 4>>;
+    #[inline(always)]
+    fn block_lanes<B: Block>(
+        p: &[B; 30],
+        memo: &mut Self::Memo<B>,
+    ) -> AffineRoots<B, 7> {
+        least_squares_example_iii_n4_block_lanes(p, memo)
     }
 }
 /// Null-space basis of the normal equations of [`least_squares_example_iii_n4`] in the solved locations.
@@ -4703,9 +4774,12 @@ pub fn least_squares_example_iii_n3_flat(
 ) -> Result<Solution, KernelError> {
     Ok(least_squares_example_iii_n3_core(&check_inputs::<24>(inputs)?))
 }
-/// The entries and the minimum-norm locations x0 + λ x1 of the normal equations at λ.
+/// The entries and the reduced normal equations L^T L p = −L^T (c0 + λ c1): the matrix
+/// and the two right-hand sides.
 #[inline(always)]
-fn least_squares_example_iii_n3_affine<V: Lane>(p: &[V; 24]) -> MinimumNorm<V, 48, 5> {
+fn least_squares_example_iii_n3_system<V: Lane>(
+    p: &[V; 24],
+) -> ([V; 48], [[V; 4]; 4], [[V; 2]; 4]) {
     let mut o = [V::splat(0.0); 48];
     o[4] = p[16] * p[16];
     o[0] = p[18] * p[18];
@@ -4767,19 +4841,29 @@ fn least_squares_example_iii_n3_affine<V: Lane>(p: &[V; 24]) -> MinimumNorm<V, 4
     o[43] = p[7];
     o[45] = p[3];
     o[46] = p[6];
-    let mut g = [
+    let g = [
         [o[0], o[1], V::splat(0.0), o[2]],
         [o[3], o[4], o[5], V::splat(0.0)],
         [V::splat(0.0), o[6], o[7], V::splat(0.0)],
         [o[8], V::splat(0.0), V::splat(0.0), o[9]],
     ];
-    let mut h = [
+    let h = [
         [V::splat(0.0), o[10]],
         [V::splat(0.0), o[11]],
         [V::splat(0.0), o[12]],
         [V::splat(0.0), o[13]],
     ];
-    let reduced = pivoted_solve_4_2(&mut g, &mut h);
+    (o, g, h)
+}
+/// The minimum-norm locations x0 + λ x1 from the entries and the solution `h` of the
+/// reduced normal equations (`reduced`: that solve was regular).
+#[inline(always)]
+fn least_squares_example_iii_n3_minimum_norm<V: Lane>(
+    p: &[V; 24],
+    o: [V; 48],
+    h: [[V; 2]; 4],
+    reduced: V::Mask,
+) -> MinimumNorm<V, 48, 5> {
     let dg = [
         [o[14], o[15], o[16], o[17], o[18]],
         [o[19], o[20], o[21], o[22], o[23]],
@@ -4833,10 +4917,19 @@ fn least_squares_example_iii_n3_affine<V: Lane>(p: &[V; 24]) -> MinimumNorm<V, 4
         regular: reduced & minimum_norm,
     }
 }
-/// The kernel for one design (`V = f64`) or a block of designs (`V = F64x2` …).
+/// The entries and the minimum-norm locations x0 + λ x1 of the normal equations at λ.
 #[inline(always)]
-fn least_squares_example_iii_n3_lanes<V: Lane>(p: &[V; 24]) -> AffineRoots<V, 5> {
-    let MinimumNorm { o, x0, x1, regular } = least_squares_example_iii_n3_affine(p);
+fn least_squares_example_iii_n3_affine<V: Lane>(p: &[V; 24]) -> MinimumNorm<V, 48, 5> {
+    let (o, mut g, mut h) = least_squares_example_iii_n3_system(p);
+    let reduced = pivoted_solve_4_2(&mut g, &mut h);
+    least_squares_example_iii_n3_minimum_norm(p, o, h, reduced)
+}
+/// (17d) along the minimum-norm locations: its real roots.
+#[inline(always)]
+fn least_squares_example_iii_n3_roots<V: Lane>(
+    minimum_norm: MinimumNorm<V, 48, 5>,
+) -> AffineRoots<V, 5> {
+    let MinimumNorm { o, x0, x1, regular } = minimum_norm;
     let qa = o[40] * x1[0] * x1[0] + o[41] * x1[1] * x1[1] + o[42] * x1[1] * x1[3]
         + o[43] * x1[2] * x1[2] + o[44] * x1[2] * x1[4] + o[45] * x1[3] * x1[3]
         + o[46] * x1[4] * x1[4];
@@ -4849,6 +4942,39 @@ fn least_squares_example_iii_n3_lanes<V: Lane>(p: &[V; 24]) -> AffineRoots<V, 5>
         + o[42] * x0[1] * x0[3] + o[43] * x0[2] * x0[2] + o[44] * x0[2] * x0[4]
         + o[45] * x0[3] * x0[3] + o[46] * x0[4] * x0[4];
     least_squares_roots(regular, [qa, qb, qc], &x0, &x1)
+}
+/// The kernel for one design (`V = f64`) or a block of designs (`V = F64x2` …).
+#[inline(always)]
+fn least_squares_example_iii_n3_lanes<V: Lane>(p: &[V; 24]) -> AffineRoots<V, 5> {
+    least_squares_example_iii_n3_roots(least_squares_example_iii_n3_affine(p))
+}
+/// The kernel on a block, taking the previous block's solution of the reduced normal
+/// equations where this block's system has its bits (the same operations on the same
+/// values: bitwise the same result).
+#[inline(always)]
+fn least_squares_example_iii_n3_block_lanes<B: Block>(
+    p: &[B; 24],
+    memo: &mut Option<ReducedSolve<B, 4>>,
+) -> AffineRoots<B, 5> {
+    let (o, g, h) = least_squares_example_iii_n3_system(p);
+    let solved = match memo.take() {
+        Some(previous) if previous.solves(&g, &h) => previous,
+        _ => {
+            let (mut matrix, mut solution) = (g, h);
+            let regular = pivoted_solve_4_2(&mut matrix, &mut solution);
+            ReducedSolve {
+                g,
+                h,
+                solution,
+                regular,
+            }
+        }
+    };
+    let (solution, regular) = (solved.solution, solved.regular);
+    *memo = Some(solved);
+    least_squares_example_iii_n3_roots(
+        least_squares_example_iii_n3_minimum_norm(p, o, solution, regular),
+    )
 }
 fn least_squares_example_iii_n3_core(p: &[f64; 24]) -> Solution {
     least_squares_example_iii_n3_lanes::<f64>(p).to_solution()
@@ -4983,6 +5109,14 @@ impl AffineLanes<24, 5> for LeastSquaresExampleIiiN3Lanes {
     #[inline(always)]
     fn lanes<V: Lane>(p: &[V; 24]) -> AffineRoots<V, 5> {
         least_squares_example_iii_n3_lanes(p)
+    }
+    type Memo<B: Block> = Option<ReducedSolve<B, 4>>;
+    #[inline(always)]
+    fn block_lanes<B: Block>(
+        p: &[B; 24],
+        memo: &mut Self::Memo<B>,
+    ) -> AffineRoots<B, 5> {
+        least_squares_example_iii_n3_block_lanes(p, memo)
     }
 }
 /// Null-space basis of the normal equations of [`least_squares_example_iii_n3`] in the solved locations.
@@ -17667,6 +17801,9 @@ trait Block: Lane {
     fn store(self, slice: &mut [f64], start: usize);
     /// Whether `m` holds in lane `l`.
     fn lane(m: Self::Mask, l: usize) -> bool;
+    /// Whether every lane of `self` has the bits of the same lane of `other` (not `==`: NaN
+    /// equals itself here, and −0 differs from +0).
+    fn same_bits(self, other: Self) -> bool;
 }
 
 /// A block type of `$lanes` f64 and its mask type, all bits set where the flag holds (the
@@ -17803,6 +17940,14 @@ macro_rules! lane_block {
             fn lane(m: $mask, l: usize) -> bool {
                 m.0[l] != 0
             }
+            #[inline(always)]
+            fn same_bits(self, other: Self) -> bool {
+                let mut differ = 0;
+                for l in 0..$lanes {
+                    differ |= self.0[l].to_bits() ^ other.0[l].to_bits();
+                }
+                differ == 0
+            }
         }
     };
     (@op $ty:ident, $trait:ident, $method:ident, $op:tt, $lanes:literal) => {
@@ -17828,12 +17973,193 @@ macro_rules! lane_block {
     }};
 }
 
-// One SSE2 register (baseline x86-64), one AVX2 register, one AVX-512 register.
+// One SSE2 register (baseline x86-64) and one AVX-512 register; the AVX2 block is below.
 lane_block!(F64x2, M2, 2, 16);
 #[cfg(target_arch = "x86_64")]
-lane_block!(F64x4, M4, 4, 32);
-#[cfg(target_arch = "x86_64")]
 lane_block!(F64x8, M8, 8, 64);
+
+#[cfg(target_arch = "x86_64")]
+use avx2_block::F64x4;
+
+/// The AVX2 block as one `__m256d` per value, each lane operation one vector instruction.
+/// Written with `lane_block!` (four-element arrays), the optimiser splits every value into its
+/// four lanes and vectorises the kernel again with the SLP vectoriser, which packs lanes of
+/// different values together and adds shuffles and spills: 1.4× slower on Zen 3 for the
+/// Example II kernel (DEVELOPERS.md, "The Example II kernel at this CPU's bound"). Every
+/// operation is the IEEE operation of the scalar `f64` path, lane by lane (the same rounding,
+/// the same NaN and signed-zero rules), so results stay bitwise those of the scalar kernel.
+///
+/// Safety: the intrinsics below need AVX (a subset of AVX2), which the compiler cannot check
+/// inside these methods. `F64x4` and `M4` are used only by the AVX2 drivers
+/// (`batch_blocks_avx2`, `template_blocks_avx2`), which `dispatch_batch` and
+/// `dispatch_template_batch` enter after detecting AVX2 and FMA on the running CPU; no other
+/// code of this file names them.
+#[cfg(target_arch = "x86_64")]
+mod avx2_block {
+    use super::{Block, Lane};
+    use core::arch::x86_64::{
+        __m256d, _CMP_GT_OQ, _CMP_LT_OQ, _CMP_NEQ_UQ, _mm256_add_pd, _mm256_and_pd, _mm256_castpd_si256,
+        _mm256_andnot_pd, _mm256_blendv_pd, _mm256_castsi256_pd, _mm256_cmp_pd, _mm256_div_pd,
+        _mm256_loadu_pd, _mm256_movemask_pd, _mm256_mul_pd, _mm256_or_pd, _mm256_set1_epi64x,
+        _mm256_set1_pd, _mm256_sqrt_pd, _mm256_storeu_pd, _mm256_sub_pd, _mm256_testz_si256,
+        _mm256_xor_pd,
+    };
+
+    #[derive(Debug, Clone, Copy)]
+    pub(super) struct F64x4(__m256d);
+
+    /// All bits set in a lane where the flag holds (the layout of vector compare results).
+    #[derive(Debug, Clone, Copy)]
+    pub(super) struct M4(__m256d);
+
+    macro_rules! binary {
+        ($ty:ident, $trait:ident, $method:ident, $intrinsic:ident) => {
+            impl core::ops::$trait for $ty {
+                type Output = $ty;
+                #[inline(always)]
+                fn $method(self, other: $ty) -> $ty {
+                    // SAFETY: AVX is available wherever these types are used (module docs).
+                    $ty(unsafe { $intrinsic(self.0, other.0) })
+                }
+            }
+        };
+    }
+    binary!(F64x4, Add, add, _mm256_add_pd);
+    binary!(F64x4, Sub, sub, _mm256_sub_pd);
+    binary!(F64x4, Mul, mul, _mm256_mul_pd);
+    binary!(F64x4, Div, div, _mm256_div_pd);
+    binary!(M4, BitAnd, bitand, _mm256_and_pd);
+    binary!(M4, BitOr, bitor, _mm256_or_pd);
+
+    /// -0.0 in every lane: the sign bits.
+    #[inline(always)]
+    fn sign_bits() -> __m256d {
+        // SAFETY: AVX is available wherever these types are used (module docs).
+        unsafe { _mm256_set1_pd(-0.0) }
+    }
+
+    #[inline(always)]
+    fn all_bits(v: bool) -> __m256d {
+        // SAFETY: AVX is available wherever these types are used (module docs).
+        unsafe { _mm256_castsi256_pd(_mm256_set1_epi64x(if v { -1 } else { 0 })) }
+    }
+
+    impl core::ops::Neg for F64x4 {
+        type Output = F64x4;
+        /// The sign bit flipped, as `-x` on `f64`.
+        #[inline(always)]
+        fn neg(self) -> F64x4 {
+            // SAFETY: AVX is available wherever these types are used (module docs).
+            F64x4(unsafe { _mm256_xor_pd(self.0, sign_bits()) })
+        }
+    }
+
+    impl core::ops::Not for M4 {
+        type Output = M4;
+        #[inline(always)]
+        fn not(self) -> M4 {
+            // SAFETY: AVX is available wherever these types are used (module docs).
+            M4(unsafe { _mm256_xor_pd(self.0, all_bits(true)) })
+        }
+    }
+
+    impl Lane for F64x4 {
+        type Mask = M4;
+        #[inline(always)]
+        fn splat(v: f64) -> Self {
+            // SAFETY: AVX is available wherever these types are used (module docs).
+            F64x4(unsafe { _mm256_set1_pd(v) })
+        }
+        #[inline(always)]
+        fn mask(v: bool) -> M4 {
+            M4(all_bits(v))
+        }
+        #[inline(always)]
+        fn sqrt(self) -> Self {
+            // SAFETY: AVX is available wherever these types are used (module docs).
+            F64x4(unsafe { _mm256_sqrt_pd(self.0) })
+        }
+        /// The sign bit cleared, as `f64::abs`.
+        #[inline(always)]
+        fn abs(self) -> Self {
+            // SAFETY: AVX is available wherever these types are used (module docs).
+            F64x4(unsafe { _mm256_andnot_pd(sign_bits(), self.0) })
+        }
+        #[inline(always)]
+        fn copysign(self, sign: Self) -> Self {
+            let s = sign_bits();
+            // SAFETY: AVX is available wherever these types are used (module docs).
+            F64x4(unsafe { _mm256_or_pd(_mm256_andnot_pd(s, self.0), _mm256_and_pd(s, sign.0)) })
+        }
+        /// Ordered and quiet: false where either is NaN, as `>`.
+        #[inline(always)]
+        fn gt(self, other: Self) -> M4 {
+            // SAFETY: AVX is available wherever these types are used (module docs).
+            M4(unsafe { _mm256_cmp_pd::<_CMP_GT_OQ>(self.0, other.0) })
+        }
+        #[inline(always)]
+        fn lt(self, other: Self) -> M4 {
+            // SAFETY: AVX is available wherever these types are used (module docs).
+            M4(unsafe { _mm256_cmp_pd::<_CMP_LT_OQ>(self.0, other.0) })
+        }
+        /// Unordered: true where either is NaN, as `!=`.
+        #[inline(always)]
+        fn ne(self, other: Self) -> M4 {
+            // SAFETY: AVX is available wherever these types are used (module docs).
+            M4(unsafe { _mm256_cmp_pd::<_CMP_NEQ_UQ>(self.0, other.0) })
+        }
+        /// |x| < ∞ (false for NaN), as `f64::is_finite`.
+        #[inline(always)]
+        fn is_finite(self) -> M4 {
+            // SAFETY: AVX is available wherever these types are used (module docs).
+            M4(unsafe { _mm256_cmp_pd::<_CMP_LT_OQ>(self.abs().0, _mm256_set1_pd(f64::INFINITY)) })
+        }
+        /// `a` where the mask's lane is set: exactly `a` or `b`, as the scalar `if`.
+        #[inline(always)]
+        fn select(m: M4, a: Self, b: Self) -> Self {
+            // SAFETY: AVX is available wherever these types are used (module docs).
+            F64x4(unsafe { _mm256_blendv_pd(b.0, a.0, m.0) })
+        }
+    }
+
+    impl Block for F64x4 {
+        const LANES: usize = 4;
+        #[inline(always)]
+        fn load(slice: &[f64], start: usize) -> Self {
+            match slice.get(start..).and_then(|s| s.first_chunk::<4>()) {
+                // SAFETY: AVX is available wherever these types are used (module docs), and
+                // the pointer is that of four readable f64 (unaligned loads allowed).
+                Some(values) => F64x4(unsafe { _mm256_loadu_pd(values.as_ptr()) }),
+                None => Self::splat(0.0),
+            }
+        }
+        #[inline(always)]
+        fn store(self, slice: &mut [f64], start: usize) {
+            if let Some(block) = slice
+                .get_mut(start..)
+                .and_then(|s| s.first_chunk_mut::<4>())
+            {
+                // SAFETY: AVX is available wherever these types are used (module docs), and
+                // the pointer is that of four writable f64 (unaligned stores allowed).
+                unsafe { _mm256_storeu_pd(block.as_mut_ptr(), self.0) }
+            }
+        }
+        #[inline(always)]
+        fn lane(m: M4, l: usize) -> bool {
+            // SAFETY: AVX is available wherever these types are used (module docs).
+            let bits = unsafe { _mm256_movemask_pd(m.0) };
+            (bits >> l) & 1 != 0
+        }
+        #[inline(always)]
+        fn same_bits(self, other: Self) -> bool {
+            // SAFETY: AVX is available wherever these types are used (module docs).
+            unsafe {
+                let differ = _mm256_castpd_si256(_mm256_xor_pd(self.0, other.0));
+                _mm256_testz_si256(differ, differ) == 1
+            }
+        }
+    }
+}
 
 /// An LU factorisation of an equilibrated N×N matrix, one per lane, kept so that the Newton
 /// step can solve with the same matrix again. Computed and used by the straight-line
@@ -18138,6 +18464,46 @@ fn check_batch<'c, const NP: usize, const N: usize>(
 /// arithmetic is compiled with the driver's target features.
 trait AffineLanes<const NP: usize, const N: usize> {
     fn lanes<V: Lane>(p: &[V; NP]) -> AffineRoots<V, N>;
+
+    /// What a block may take over from the previous block of the same batched call.
+    type Memo<B: Block>: Default;
+
+    /// [`AffineLanes::lanes`] on a block, bitwise the same result, where the kernel can reuse
+    /// work of the previous block (`memo`). The default reuses nothing.
+    #[inline(always)]
+    fn block_lanes<B: Block>(p: &[B; NP], memo: &mut Self::Memo<B>) -> AffineRoots<B, N> {
+        let _ = memo;
+        Self::lanes(p)
+    }
+}
+
+/// A least-squares kernel's first solve (the reduced normal equations L^T L p = −L^T c(λ),
+/// Appendix A) for one block with its system: in a sweep over locations and stiffnesses the
+/// system (inertia of the powertrain and r_g1,g2 only) is the same in every block, and the
+/// same system gives the same solution bit for bit, so a block whose system has the previous
+/// block's bits takes its solution.
+struct ReducedSolve<B: Block, const M: usize> {
+    g: [[B; M]; M],
+    h: [[B; 2]; M],
+    solution: [[B; 2]; M],
+    regular: B::Mask,
+}
+
+impl<B: Block, const M: usize> ReducedSolve<B, M> {
+    /// Whether this solve's system has the bits of `g`, `h` in every entry and lane.
+    #[inline(always)]
+    fn solves(&self, g: &[[B; M]; M], h: &[[B; 2]; M]) -> bool {
+        let mut same = true;
+        for i in 0..M {
+            for j in 0..M {
+                same &= self.g[i][j].same_bits(g[i][j]);
+            }
+            for j in 0..2 {
+                same &= self.h[i][j].same_bits(h[i][j]);
+            }
+        }
+        same
+    }
 }
 
 /// Runs kernel `K` over the designs in blocks of `B::LANES` and one by one over the rest;
@@ -18151,6 +18517,7 @@ fn batch_blocks<const NP: usize, const N: usize, K: AffineLanes<NP, N>, B: Block
     let n = out.status.len();
     let full = n - n % B::LANES;
     let zero = B::splat(0.0);
+    let mut memo = K::Memo::<B>::default();
     for d0 in (0..full).step_by(B::LANES) {
         let mut p = [zero; NP];
         let mut finite = B::mask(true);
@@ -18158,7 +18525,7 @@ fn batch_blocks<const NP: usize, const N: usize, K: AffineLanes<NP, N>, B: Block
             *v = B::load(column, d0);
             finite = finite & v.is_finite();
         }
-        let roots = K::lanes::<B>(&p);
+        let roots = K::block_lanes::<B>(&p, &mut memo);
         for r in 0..2 {
             let keep = finite & roots.valid[r];
             B::select(keep, roots.lambda[r], zero).store(out.lambda_rad2_per_s2, r * n + d0);
