@@ -367,3 +367,81 @@ fn a_soft_mount_design_leaves_the_conic_fast_path_for_the_template_with_the_reas
         );
     }
 }
+
+/// A sweep of a template selection records for each design exactly the roots
+/// `kernel::template_roots` gives that design (λ and the solved values, bit for bit, on the
+/// batched path and one design at a time), though it skips putting each root back into the
+/// design and judging it on the assembled model: the test does that, on every kernel.
+#[test]
+fn a_template_sweep_records_the_template_roots_of_each_design() {
+    use rollaxis::kernels::Problem;
+    use rollaxis::sweep::evaluator::{Root, Status};
+    use rollaxis::sweep::parameter::SweepParameter;
+    use rollaxis::sweep::setup;
+    use rollaxis::sweep::space::{DesignSpace, Sampling, SweepAxis};
+
+    let mut rng = Lcg(41);
+    for info in kernels::TEMPLATE_KERNELS {
+        // A design with real positive roots: sweeps about it have some.
+        let plan = (0..50)
+            .map(|_| random_design(info, &mut rng, Degeneracy::Generic))
+            .map(|d| setup::template_on(info, d.system(), "test".into()).expect("plan"))
+            .find(|plan| kernel::template_roots(&plan.design, info).is_ok())
+            .expect("a design with roots");
+        let selection = kernel::template_selection_of(info);
+        let set = if matches!(info.problem, Problem::Frame | Problem::FramePrinted) {
+            'b'
+        } else {
+            'm'
+        };
+        // Two γ of the designed set that the kernel does not solve, ±3 % about the design's (a
+        // stiffness kernel's random design is near a decoupled one), in the plan's γ (relative to its own
+        // first mounts).
+        let axes: Vec<SweepAxis> = ["gy", "gz", "gx"]
+            .iter()
+            .flat_map(|a| [3, 1].map(|mount| format!("{a}_{set}{mount}")))
+            .filter_map(|name| {
+                let p = name.parse::<SweepParameter>().expect("a γ").gamma()?;
+                let own = plan.design.get(p).expect("the design's γ");
+                let (lo, hi) = (0.97 * own, 1.03 * own);
+                (!selection.solved.contains(&p.into())).then(|| {
+                    format!("{name}={}:{}", lo.min(hi), lo.max(hi))
+                        .parse()
+                        .expect("axis")
+                })
+            })
+            .take(2)
+            .collect();
+        assert_eq!(axes.len(), 2, "{}", info.name);
+        let swept: Vec<SweepParameter> = axes.iter().map(|a| a.parameter).collect();
+        let space = DesignSpace::new(axes, Sampling::Random { count: 40, seed: 7 }).expect("space");
+        let variation = plan.variation(swept).expect("variation");
+        let evaluator = plan.evaluator(false, &variation).expect("the template");
+        assert_eq!(evaluator.name(), info.name);
+        let mut recorded: Vec<(Vec<f64>, Status, Vec<Root>)> = Vec::new();
+        evaluator.evaluate_designs(&space, 0..space.len(), &mut |_, values, status, roots| {
+            recorded.push((values.to_vec(), status, roots.to_vec()));
+        });
+        assert_eq!(recorded.len() as u64, space.len());
+        let (mut one, mut compared) = (Vec::new(), 0);
+        for (values, status, roots) in &recorded {
+            assert_eq!(evaluator.evaluate(values, &mut one), *status, "{values:?}");
+            assert_eq!(&one, roots, "one design at a time: {values:?}");
+            let Ok(design) = variation.design(values) else {
+                continue;
+            };
+            let Ok(found) = kernel::template_roots(&design, info) else {
+                continue;
+            };
+            assert_eq!(*status, Status::Roots);
+            assert_eq!(roots.len(), found.solutions.len(), "{values:?}");
+            for (row, s) in roots.iter().zip(&found.solutions) {
+                assert_eq!(row.lambda_rad2_per_s2.to_bits(), s.lambda.to_bits());
+                assert_eq!(row.solved[..s.solved.len()], s.solved[..], "{values:?}");
+                assert!(s.max_residual <= 1e-6, "{}: {}", info.name, s.max_residual);
+                compared += 1;
+            }
+        }
+        assert!(compared >= 10, "{}: {compared} roots compared", info.name);
+    }
+}

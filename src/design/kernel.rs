@@ -484,6 +484,39 @@ pub fn template_roots_of(
     info: &'static TemplateInfo,
     out: Result<TemplateSolution, KernelError>,
 ) -> Result<Roots, KernelApplyError> {
+    let selection = template_selection_of(info);
+    let mut solutions = Vec::new();
+    let discarded = for_each_template_root(info, &selection, out, |lambda, values| {
+        let (candidate, gammas, a) = place(design, &selection, values);
+        solutions.push(Solution {
+            lambda,
+            solved: gammas,
+            max_residual: relative_residual(info.problem, &a, lambda),
+            // Isolated solutions of a square system: the Jacobian has full rank generically.
+            rank: info.solved.len(),
+            nullity: 0,
+            null_space: Vec::new(),
+            objective: None,
+            design: candidate,
+        });
+    })?;
+    Ok(Roots {
+        solutions,
+        discarded,
+    })
+}
+
+/// Calls `each(λ, values)` for every root of the template kernel's answer `out` that
+/// [`template_roots_of`] keeps (λ > 0, every solved stiffness > 0), in the kernel's order;
+/// `values` are the kernel's own (metres for a location, N/m for a stiffness, in the order of
+/// `selection.solved`). A sweep row needs only these, not the root put back into the design
+/// and judged on the assembled model, which costs several times the kernel.
+pub fn for_each_template_root(
+    info: &'static TemplateInfo,
+    selection: &Selection,
+    out: Result<TemplateSolution, KernelError>,
+    mut each: impl FnMut(f64, &[f64]),
+) -> Result<Discarded, KernelApplyError> {
     let out = out.map_err(|e| KernelApplyError::Kernel {
         kernel: info.name,
         reason: e.to_string(),
@@ -491,8 +524,7 @@ pub fn template_roots_of(
     if out.singular {
         return Err(KernelApplyError::TemplateSingular(info.name));
     }
-    let selection = template_selection_of(info);
-    let mut solutions = Vec::new();
+    let mut kept = 0;
     let mut non_positive = 0;
     let mut no_mounts = 0;
     for (lambda, values) in out.roots() {
@@ -510,20 +542,10 @@ pub fn template_roots_of(
             no_mounts += 1;
             continue;
         }
-        let (candidate, gammas, a) = place(design, &selection, values);
-        solutions.push(Solution {
-            lambda,
-            solved: gammas,
-            max_residual: relative_residual(info.problem, &a, lambda),
-            // Isolated solutions of a square system: the Jacobian has full rank generically.
-            rank: info.solved.len(),
-            nullity: 0,
-            null_space: Vec::new(),
-            objective: None,
-            design: candidate,
-        });
+        each(lambda, values);
+        kept += 1;
     }
-    if solutions.is_empty() {
+    if kept == 0 {
         if out.n_roots == 0 && out.n_complex > 0 {
             return Err(KernelApplyError::ComplexRoots(info.name));
         }
@@ -532,12 +554,9 @@ pub fn template_roots_of(
         }
         return Err(KernelApplyError::NoPositiveRoot(info.name));
     }
-    Ok(Roots {
-        solutions,
-        // `solve` reports both kinds as non-positive roots.
-        discarded: Discarded {
-            complex: out.n_complex,
-            non_positive: non_positive + no_mounts,
-        },
+    // `solve` reports both kinds as non-positive roots.
+    Ok(Discarded {
+        complex: out.n_complex,
+        non_positive: non_positive + no_mounts,
     })
 }

@@ -2,16 +2,20 @@
 //! generated solver per design, and the numeric solver for a design the template cannot take (a
 //! degenerate template, or a mount outside the mounting plane it assumes), as `solve` does. A
 //! sweep's designs go to the batched kernel in blocks; each design's result is the scalar
-//! kernel's, bit for bit, so the rows are those of one call per design.
+//! kernel's, bit for bit, so the rows are those of one call per design. A row carries λ and the
+//! solved values only, so a root is not put back into the design and judged on the assembled
+//! model as `solve` does (that cost several times the kernel per root).
 
 use std::ops::Range;
 
 use crate::design::kernel::{self, KernelApplyError};
-use crate::design::numeric::Roots;
+use crate::design::numeric::{Discarded, Selection};
 use crate::design::parameters::{GammaDesign, Unknown};
-use crate::kernels::{KernelError, TemplateBatchResult, TemplateInfo};
+use crate::kernels::{
+    KernelError, MAX_SOLVED, TemplateBatchResult, TemplateInfo, TemplateSolution,
+};
 use crate::sweep::evaluator::{DesignEvaluator, Record, Root, Status, check_swept};
-use crate::sweep::numeric_evaluator::{NumericEvaluator, NumericSetupError, root_of};
+use crate::sweep::numeric_evaluator::{NumericEvaluator, NumericSetupError};
 use crate::sweep::parameter::SweepParameter;
 use crate::sweep::space::DesignSpace;
 use crate::sweep::variation::Variation;
@@ -31,6 +35,8 @@ enum Pending {
 
 pub struct TemplateEvaluator {
     info: &'static TemplateInfo,
+    /// The kernel's unknowns, in the order of its roots' values.
+    selection: Selection,
     variation: Variation,
     /// Answers the designs the template refuses; also checks the selection as a sweep needs it
     /// (no solved parameter swept).
@@ -51,6 +57,7 @@ impl TemplateEvaluator {
         )?;
         Ok(Self {
             info,
+            selection: selection.clone(),
             variation: variation.clone(),
             fallback: NumericEvaluator::new(variation, selection)?,
         })
@@ -76,11 +83,9 @@ impl DesignEvaluator for TemplateEvaluator {
             Ok(design) => design,
             Err(status) => return status,
         };
-        self.status_of(
-            swept_values,
-            kernel::template_roots(&design, self.info),
-            out,
-        )
+        let answer = kernel::template_inputs_for(&design, self.info)
+            .and_then(|inputs| self.roots_of(&design, (self.info.eval)(&inputs), out));
+        self.status_of(swept_values, answer, out)
     }
 
     fn evaluate_designs(&self, space: &DesignSpace, designs: Range<u64>, record: &mut Record<'_>) {
@@ -133,8 +138,8 @@ impl DesignEvaluator for TemplateEvaluator {
                     Pending::Refused(status) => status,
                     Pending::NoInputs(e) => self.status_of(values, Err(e), &mut roots),
                     Pending::Solved(design, at) => {
-                        let r = kernel::template_roots_of(&design, info, results[at]);
-                        self.status_of(values, r, &mut roots)
+                        let answer = self.roots_of(&design, results[at], &mut roots);
+                        self.status_of(values, answer, &mut roots)
                     }
                 };
                 record(index, values, status, &roots);
@@ -145,19 +150,39 @@ impl DesignEvaluator for TemplateEvaluator {
 }
 
 impl TemplateEvaluator {
-    /// The status and roots of a design from the template's answer, the numeric solver's
-    /// where the template cannot answer it (as [`DesignEvaluator::evaluate`] reports them).
+    /// The roots `kernel::template_roots` keeps from the kernel's answer `out`, written into
+    /// `roots` as a row reads them (γ by the same division as the design's own placement),
+    /// without the assembled-model check a row does not carry.
+    fn roots_of(
+        &self,
+        design: &GammaDesign,
+        out: Result<TemplateSolution, KernelError>,
+        roots: &mut Vec<Root>,
+    ) -> Result<Discarded, KernelApplyError> {
+        let solved = &self.selection.solved;
+        kernel::for_each_template_root(self.info, &self.selection, out, |lambda, values| {
+            let mut gammas = [0.0; MAX_SOLVED];
+            for ((gamma, p), r) in gammas.iter_mut().zip(solved).zip(values) {
+                *gamma = r / design.metres_per_gamma(*p);
+            }
+            roots.push(Root {
+                lambda_rad2_per_s2: lambda,
+                solved: gammas,
+            });
+        })
+    }
+
+    /// The status of a design from the template's answer (its roots already in `out`), the
+    /// numeric solver's where the template cannot answer it (as [`DesignEvaluator::evaluate`]
+    /// reports them).
     fn status_of(
         &self,
         swept_values: &[f64],
-        roots: Result<Roots, KernelApplyError>,
+        answer: Result<Discarded, KernelApplyError>,
         out: &mut Vec<Root>,
     ) -> Status {
-        match roots {
-            Ok(roots) => {
-                out.extend(roots.solutions.iter().map(root_of));
-                Status::Roots
-            }
+        match answer {
+            Ok(_) => Status::Roots,
             Err(KernelApplyError::NoPositiveRoot(_)) => Status::NoPositiveRoot,
             Err(KernelApplyError::NoMount(_)) => Status::NonPositiveStiffness,
             Err(KernelApplyError::ComplexRoots(_)) => Status::ComplexRoots,
