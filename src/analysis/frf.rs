@@ -58,8 +58,8 @@ pub struct Spectrum {
     pub q_g1: Vec<Vector6<Complex64>>,
 }
 
-/// The components of q_g1 = {ε, θ} in Γ_TRA, in order: translations (m), then rotations (rad).
-pub const DOF_NAMES: [&str; 6] = ["eps_x", "eps_y", "eps_z", "theta_x", "theta_y", "theta_z"];
+/// The components of q_g1, as the spectrum's columns name them.
+pub use crate::assembly::DOF_NAMES;
 
 /// An amplitude of component `dof` of q_g1 (m or rad) in dB re 1 mm for ε, dB re 1 deg for θ,
 /// as plotted in the paper's Figs. 4, 5, 8. A zero amplitude gives −∞.

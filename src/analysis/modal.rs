@@ -3,23 +3,7 @@
 
 use nalgebra::{DMatrix, DVector, SymmetricEigen};
 
-use crate::assembly::Assembled;
-
-/// DOF labels of q = {q_g1, q_g2} in Γ_TRA (Section 3.1: ε then θ per body).
-pub const COUPLED_DOF_LABELS: [&str; 12] = [
-    "g1.eps_x",
-    "g1.eps_y",
-    "g1.eps_z",
-    "g1.theta_x",
-    "g1.theta_y",
-    "g1.theta_z",
-    "g2.eps_x",
-    "g2.eps_y",
-    "g2.eps_z",
-    "g2.theta_x",
-    "g2.theta_y",
-    "g2.theta_z",
-];
+use crate::assembly::{Assembled, COUPLED_DOF_LABELS};
 
 /// Index of θx (roll about the TRA) within one body's six DOF.
 const ROLL_DOF: usize = 3;

@@ -17,6 +17,20 @@ use crate::transform::TraFrame;
 
 pub type Matrix12 = SMatrix<f64, 12, 12>;
 
+/// Writes the DOF names of q from one list, so that one body's and the coupled system's cannot
+/// disagree.
+macro_rules! dof_names {
+    ($($name:literal),+) => {
+        /// The components of one body's q = {ε, θ} in Γ_TRA, in order (Section 3.1):
+        /// translations (m), then rotations (rad).
+        pub const DOF_NAMES: [&str; 6] = [$($name),+];
+        /// The components of q = {q_g1, q_g2}: the powertrain's (`g1.`), then the frame's (`g2.`).
+        pub const COUPLED_DOF_LABELS: [&str; 12] =
+            [$(concat!("g1.", $name)),+, $(concat!("g2.", $name)),+];
+    };
+}
+dof_names!("eps_x", "eps_y", "eps_z", "theta_x", "theta_y", "theta_z");
+
 /// A powertrain mount in Γ_TRA, located from both bodies.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ResolvedMount {
