@@ -388,7 +388,8 @@ fn suspension_designs_through_the_binary() {
 #[test]
 fn csv_and_plot_are_written_together_and_match_the_json() {
     let dir = tempfile::tempdir().expect("tempdir");
-    // Output directories are not created (issue 10): the files go into an existing one.
+    // A missing output directory is refused, not created (README): the files go into an
+    // existing one.
     std::fs::create_dir(dir.path().join("out")).expect("out dir");
     let v = json(
         dir.path(),

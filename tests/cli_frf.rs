@@ -89,7 +89,8 @@ fn csv_has_one_row_per_point_and_db_agrees_with_the_complex_response() {
 #[test]
 fn json_peaks_are_the_maxima_of_the_written_table_and_the_plot_is_a_png() {
     let dir = tempfile::tempdir().expect("tempdir");
-    // Output directories are not created (issue 10): the plot goes into an existing one.
+    // A missing output directory is refused, not created (README): the plot goes into an
+    // existing one.
     std::fs::create_dir(dir.path().join("sub")).expect("sub dir");
     let v = json(
         dir.path(),

@@ -1,4 +1,4 @@
-//! The failure contract under adversarial use (issue 10), through the binary: output paths that
+//! The failure contract under adversarial use, through the binary: output paths that
 //! are pipes, symlinks, inputs or missing directories; oversized and non-regular design files;
 //! implausible quantities; sweep size, resume integrity and exit codes; stdout write errors.
 

@@ -1,4 +1,4 @@
-//! A fuzzer for the design-file loader and the flag parsers (issue 10): byte- and token-level
+//! A fuzzer for the design-file loader and the flag parsers: byte- and token-level
 //! mutations of the embedded design file and of valid flag vectors. Through the library loader
 //! it asserts no panic and that every refusal names its field; through the binary, no panic, exit
 //! 0 or 2, a message naming a field or flag, and no file changed in the working directory other

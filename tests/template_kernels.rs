@@ -101,7 +101,8 @@ fn the_solver_picks_the_template_kernel_and_the_numeric_solver_confirms_it() {
     }
 }
 
-/// Issue 9's tilted design: (30°, 12°, 5°) on mounts 1 and 3, the mirrored angles on 2 and 4.
+/// The tilted design (the one `common::cli::tilted_design` writes as a file): (30°, 12°, 5°) on
+/// mounts 1 and 3, the mirrored angles on 2 and 4.
 fn tilted() -> GammaDesign {
     let mut system = common::table1_like();
     for (i, m) in system.powertrain_mounts.iter_mut().enumerate() {

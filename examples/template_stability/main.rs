@@ -25,7 +25,8 @@ use rollaxis::kernels::{TEMPLATE_KERNELS, TemplateInfo};
 
 use reference_cache::ReferenceCache;
 
-/// Targets of issue 9: median and 99th percentile of log10 relative error, failure rate.
+/// The targets generated/STABILITY.md states: median and 99th percentile of log10 relative
+/// error, failure rate.
 const MEDIAN_TARGET: f64 = -12.0;
 const P99_TARGET: f64 = -8.0;
 const FAILURE_TARGET: f64 = 1e-4;

@@ -194,7 +194,8 @@ const POLISH_AGREEMENT: f64 = 1e-8;
 /// sums of products that form K e4 − λ M e4.
 pub const POLISHED_RESIDUAL: f64 = 1e-13;
 
-/// The recovery tolerance of issue 9: relative difference in λ and the solved values.
+/// The recovery tolerance of a reference root (generated/STABILITY.md): relative difference in λ
+/// and the solved values.
 const RECOVERED: f64 = 1e-8;
 
 /// A real positive root of the reference (the numeric solver), as much of it as the comparison
