@@ -10,7 +10,7 @@ use rollaxis::design::presets;
 use rollaxis::model::Axis;
 use serde_json::Value;
 
-use crate::common::cli::{entries, f64s, json, ok, rollaxis, stderr};
+use crate::common::cli::{entries, f64s, json, ok, refused};
 
 #[test]
 fn example_1_reports_the_default_design_and_writes_into_out() {
@@ -46,10 +46,7 @@ fn example_1_reports_the_default_design_and_writes_into_out() {
 #[test]
 fn unknown_example_is_refused_with_the_available_ones() {
     let dir = tempfile::tempdir().expect("tempdir");
-    let o = rollaxis(dir.path(), &["example", "99"]);
-    assert_eq!(o.status.code(), Some(2));
-    assert!(stderr(&o).contains("available: 1"), "{}", stderr(&o));
-    assert!(entries(dir.path()).is_empty());
+    refused(dir.path(), &["example", "99"], &["99", "available: 1"]);
 }
 
 /// Example I with the powertrain mount γ (Γ_TRA) of a reported root.

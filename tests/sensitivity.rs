@@ -53,12 +53,7 @@ fn lowest_root(design: &GammaDesign, selection: &Selection) -> (f64, GammaDesign
 
 /// Example IV on the lowest Example II root, as `presets` builds it.
 fn example_iv() -> presets::Preset {
-    let ii = presets::example_ii();
-    let lowest = solver::solve(&ii.design, &ii.selection, false)
-        .unwrap()
-        .solutions[0]
-        .design
-        .clone();
+    let lowest = presets::example_iv_powertrain_on(&presets::example_i()).expect("Example II");
     presets::example_iv(&lowest)
 }
 

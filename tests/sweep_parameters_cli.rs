@@ -7,7 +7,7 @@ use std::path::Path;
 
 use rollaxis::design_file::DEFAULT_DESIGN_TOML;
 
-use crate::common::cli::{entries, json, ok, rollaxis, stderr};
+use crate::common::cli::{self, json, ok};
 use crate::common::tables::csv_records;
 
 fn number(row: &std::collections::HashMap<String, String>, name: &str) -> f64 {
@@ -211,13 +211,6 @@ fn bad_parameters_are_refused_naming_them() {
     ] {
         let dir = tempfile::tempdir().expect("tempdir");
         let args = ["sweep", "--preset", "2", "--vary", vary, "--out", "s.csv"];
-        let o = rollaxis(dir.path(), &args);
-        let err = stderr(&o);
-        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
-        assert!(!err.contains("panicked"), "{err}");
-        for name in expected {
-            assert!(err.contains(name), "{args:?}: `{name}` not in {err}");
-        }
-        assert!(entries(dir.path()).is_empty(), "{args:?} wrote files");
+        cli::refused(dir.path(), &args, expected);
     }
 }
