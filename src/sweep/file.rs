@@ -14,7 +14,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use arrow_array::RecordBatch;
-use arrow_schema::SchemaRef;
+use arrow_schema::{ArrowError, SchemaRef};
 use parquet::arrow::ArrowSchemaConverter;
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 use parquet::file::metadata::{FileMetaData, ParquetMetaData, ParquetMetaDataWriter};
@@ -87,12 +87,10 @@ impl Encoder {
         &self.schema
     }
 
-    pub fn encode(&self, rows: RowBuffer) -> Result<Encoded, String> {
+    pub fn encode(&self, rows: RowBuffer) -> Result<Encoded, ArrowError> {
         match self.format {
             Format::Csv => Ok(Encoded::Csv(csv_format::encode(&rows))),
-            Format::Parquet => parquet_format::encode(&self.schema, rows)
-                .map(Encoded::Parquet)
-                .map_err(|e| e.to_string()),
+            Format::Parquet => parquet_format::encode(&self.schema, rows).map(Encoded::Parquet),
         }
     }
 }

@@ -38,7 +38,7 @@ use crate::sweep::evaluator::{DesignEvaluator, Root};
 use crate::sweep::feasibility::Feasibility;
 use crate::sweep::objective_gradient::{self, NoGradient, ObjectiveGradient};
 use crate::sweep::score::roll_energy_fraction;
-use crate::sweep::space::{DesignSpace, Sampling, SweepAxis};
+use crate::sweep::space::{DesignSpace, Sampling, SpaceError, SweepAxis};
 use crate::sweep::variation::Variation;
 
 /// What is optimised.
@@ -559,7 +559,7 @@ pub enum OptimizeError {
     #[error("the gradient method is not available: {0}")]
     NoGradient(NoGradient),
     #[error("{0}")]
-    Space(String),
+    Space(SpaceError),
 }
 
 fn better(objective: Objective, a: &Candidate, b: &Candidate) -> bool {
@@ -640,7 +640,7 @@ pub fn optimize(problem: &Problem<'_>, settings: &Settings) -> Result<Outcome, O
             seed: settings.seed,
         },
     )
-    .map_err(|e| OptimizeError::Space(e.to_string()))?;
+    .map_err(OptimizeError::Space)?;
     let dims = problem.axes.len();
     let mut found: Vec<Candidate> = (0..settings.sweep_designs)
         .into_par_iter()

@@ -10,6 +10,7 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
+use arrow_schema::ArrowError;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressState, ProgressStyle};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -76,8 +77,8 @@ pub struct Outcome {
 pub enum RunError {
     #[error(transparent)]
     Output(#[from] OutputError),
-    #[error("encoding rows for {path}: {reason}")]
-    Encode { path: PathBuf, reason: String },
+    #[error("encoding rows for {path}: {source}")]
+    Encode { path: PathBuf, source: ArrowError },
 }
 
 /// What one design costs, measured on a few before a sweep starts.
@@ -116,7 +117,7 @@ impl Sweep<'_> {
         designs: Range<u64>,
         encoder: Option<&Encoder>,
         top: Option<&TopK>,
-    ) -> Result<ChunkOut, String> {
+    ) -> Result<ChunkOut, ArrowError> {
         let columns = self.columns();
         // Two roots per design at most for the closed-form kernels: no regrowth of the columns.
         let capacity = 2 * (designs.end - designs.start) as usize;
@@ -166,7 +167,7 @@ impl Sweep<'_> {
         &self,
         encoder: Option<&Encoder>,
         designs: u64,
-    ) -> Result<Calibration, String> {
+    ) -> Result<Calibration, ArrowError> {
         let designs = designs.clamp(1, (self.range.end - self.range.start).max(1));
         let start = Instant::now();
         let end = (self.range.start + designs).min(self.range.end);
@@ -228,7 +229,7 @@ impl Sweep<'_> {
         // of a Parquet sweep): the writing worker joins the computation when it is done.
         // `written` is where the file, the summary and a checkpoint stand.
         let mut written = next;
-        let mut pending: Option<(u64, Vec<Result<ChunkOut, String>>)> = None;
+        let mut pending: Option<(u64, Vec<Result<ChunkOut, ArrowError>>)> = None;
         let mut stop = false;
         loop {
             // Checked before each batch but the first, as an unpipelined sweep checks after it.
@@ -252,9 +253,9 @@ impl Sweep<'_> {
                         return Ok(None);
                     };
                     for out in outs {
-                        let out = out.map_err(|reason| RunError::Encode {
+                        let out = out.map_err(|source| RunError::Encode {
                             path: destination(),
-                            reason,
+                            source,
                         })?;
                         summary.tally.add(&out.tally);
                         if let (Some(all), Some(part)) = (summary.top.as_mut(), out.top) {
@@ -273,7 +274,7 @@ impl Sweep<'_> {
                             .step_by(CHUNK_DESIGNS as usize)
                             .map(|s| s..(s + CHUNK_DESIGNS).min(b.end))
                             .collect();
-                        let outs: Vec<Result<ChunkOut, String>> = chunks
+                        let outs: Vec<Result<ChunkOut, ArrowError>> = chunks
                             .into_par_iter()
                             .map(|c| self.chunk(c, encoder, so_far.as_ref()))
                             .collect();

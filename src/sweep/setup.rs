@@ -5,6 +5,7 @@ use crate::design;
 use crate::design::numeric::{self, Condition, FrameCondition, Selection};
 use crate::design::parameters::{GammaDesign, MountSet};
 use crate::design::presets;
+use crate::design::solver::SolveError;
 use crate::design_file;
 use crate::kernels::{KernelInfo, TemplateInfo};
 use crate::model::{Position, System};
@@ -40,7 +41,7 @@ pub enum PlanError {
     #[error("--preset {0}: sweeps run the paper's Examples 2, 3 and 4")]
     UnknownPreset(u8),
     #[error("--preset 4 needs the solved Example II design, and it has no solution: {0}")]
-    ExampleIi(String),
+    ExampleIi(SolveError),
     #[error("{0}")]
     Kernel(#[from] KernelSetupError),
     #[error("{0}")]
@@ -116,7 +117,7 @@ pub fn preset(number: u8) -> Result<Plan, PlanError> {
         4 => {
             // Presets continue from the lowest root, as the paper does.
             let ii = presets::example_iv_powertrain_on(&presets::example_i())
-                .map_err(|e| PlanError::ExampleIi(e.to_string()))?;
+                .map_err(PlanError::ExampleIi)?;
             (
                 located_in_vehicle(&ii),
                 example_iv_place,

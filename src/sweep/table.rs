@@ -19,7 +19,7 @@ use crate::sweep::top::{RankBy, TopK};
 pub enum TableError {
     /// A chunk's rows could not be encoded as an Arrow batch (the encoder's reason).
     #[error("{0}")]
-    Encode(String),
+    Encode(ArrowError),
     /// Arrow refused the batches (a schema with the metadata, or their concatenation).
     #[error("{0}")]
     Arrow(#[from] ArrowError),
