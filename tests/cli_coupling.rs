@@ -8,6 +8,16 @@ use crate::common::cli::{entries, f64s, json, ok, refused};
 use rollaxis::design_file::DEFAULT_DESIGN_TOML;
 use serde_json::Value;
 
+/// The JSON keys of a powertrain response, per DOF with its SI unit (README, `coupling`).
+const DOF_KEYS: [&str; 6] = [
+    "eps_x_m",
+    "eps_y_m",
+    "eps_z_m",
+    "theta_x_rad",
+    "theta_y_rad",
+    "theta_z_rad",
+];
+
 const FRAME_MOUNT_POINTS: [[f64; 3]; 4] = [
     [-0.283, -0.673, -0.100],
     [-0.283, 0.673, -0.100],
@@ -115,9 +125,10 @@ fn assert_contract(v: &Value, points: usize) {
         assert!(gap >= 1, "bands {w:?} touch: they should be one band");
     }
 
-    // Triangle inequality: |‖q_e‖ − ‖q0_e‖| ≤ ‖q_e − q0_e‖, with the magnitudes per DOF.
+    // Triangle inequality: |‖q_e‖ − ‖q0_e‖| ≤ ‖q_e − q0_e‖, with the magnitudes per DOF (SI,
+    // the unit in each key as in the CSV's columns).
     let norm = |model: &str, i: usize| -> f64 {
-        ["eps_x", "eps_y", "eps_z", "theta_x", "theta_y", "theta_z"]
+        DOF_KEYS
             .iter()
             .map(|dof| {
                 let x = optional(&v["powertrain_response"][model][*dof])[i].expect("defined");
@@ -259,10 +270,11 @@ fn engine_orders_agree_with_the_spectrum_at_the_firing_frequency() {
         };
         // Linear in the torque: the order response is the unit-torque spectrum scaled, by the
         // direct solve (coupled) and Z_ee (grounded) here, by D q0 in the spectrum.
-        for (model, json_model) in [("coupled", "coupled"), ("grounded", "grounded")] {
-            for (dof, magnitude) in order[model].as_object().expect("per DOF") {
-                let spectrum =
-                    optional(&v["powertrain_response"][json_model][dof])[i].expect("defined");
+        for model in ["coupled", "grounded"] {
+            let per_dof = order[model].as_object().expect("per DOF");
+            assert_eq!(per_dof.keys().collect::<Vec<_>>(), DOF_KEYS, "{model}");
+            for (dof, magnitude) in per_dof {
+                let spectrum = optional(&v["powertrain_response"][model][dof])[i].expect("defined");
                 let m = magnitude.as_f64().expect("magnitude");
                 assert!(
                     (m - torque * spectrum).abs() <= 1e-9 * m.max(1e-300),
@@ -422,7 +434,7 @@ fn csv_and_plot_are_written_together_and_match_the_json() {
     assert_eq!(rows.len(), 201);
     assert!(rows.iter().all(|r| r.len() == header.len()));
     let error = optional(&v["grounded_model_error"]);
-    let theta = optional(&v["powertrain_response"]["grounded"]["theta_x"]);
+    let theta = optional(&v["powertrain_response"]["grounded"]["theta_x_rad"]);
     let b = bands(&v);
     let f = f64s(&v["frequency_hz"]);
     for (i, row) in rows.iter().enumerate() {

@@ -121,13 +121,14 @@ fn the_offset_is_reported_zero_for_the_powertrain_and_nonzero_for_the_frame() {
             for p in offsets {
                 let f = |k: &str| p[k].as_f64().unwrap();
                 assert_eq!(p["derivative"], "exact");
-                let d_omega = f("d_lambda") / (4.0 * std::f64::consts::PI * lambda.sqrt());
+                let d_omega =
+                    f("d_lambda_rad2_per_s2") / (4.0 * std::f64::consts::PI * lambda.sqrt());
                 assert!((f("d_omega_hz") - d_omega).abs() <= 1e-12 * d_omega.abs());
-                let elasticity = f("value") * f("d_lambda") / (2.0 * lambda);
+                let elasticity = f("value") * f("d_lambda_rad2_per_s2") / (2.0 * lambda);
                 assert!((f("elasticity") - elasticity).abs() <= 1e-12 * elasticity.abs());
                 let d_solved = p["d_solved"].as_object().unwrap();
                 if !frame {
-                    assert_eq!(f("d_lambda"), 0.0, "{}", p["name"]);
+                    assert_eq!(f("d_lambda_rad2_per_s2"), 0.0, "{}", p["name"]);
                     assert!(d_solved.values().all(|d| d.as_f64() == Some(0.0)));
                 }
             }
@@ -142,7 +143,7 @@ fn the_offset_is_reported_zero_for_the_powertrain_and_nonzero_for_the_frame() {
         .unwrap()
         .iter()
         .filter(|p| p["name"].as_str().unwrap().ends_with("_g1g2_m"))
-        .filter(|p| p["d_lambda"].as_f64().unwrap() != 0.0)
+        .filter(|p| p["d_lambda_rad2_per_s2"].as_f64().unwrap() != 0.0)
         .count();
     assert!(moved > 0, "no offset moves the frame root");
 }

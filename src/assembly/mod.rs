@@ -31,6 +31,9 @@ macro_rules! dof_names {
 }
 dof_names!("eps_x", "eps_y", "eps_z", "theta_x", "theta_y", "theta_z");
 
+/// The SI unit of each of [`DOF_NAMES`], as output columns and JSON keys append it.
+pub const DOF_SI_UNITS: [&str; 6] = ["m", "m", "m", "rad", "rad", "rad"];
+
 /// A powertrain mount in Γ_TRA, located from both bodies.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ResolvedMount {

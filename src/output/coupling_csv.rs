@@ -3,7 +3,7 @@
 
 use std::io::{self, Write};
 
-use crate::analysis::frf::DOF_NAMES;
+use crate::assembly::{DOF_NAMES, DOF_SI_UNITS};
 
 /// The measure columns, in the order of [`CsvRow::measures`]; all dimensionless.
 pub const MEASURES: [&str; 5] = [
@@ -32,8 +32,7 @@ pub fn header() -> String {
     columns.extend(MEASURES.iter().map(|m| m.to_string()));
     columns.push("valid".to_string());
     for model in ["coupled", "grounded"] {
-        for (i, dof) in DOF_NAMES.iter().enumerate() {
-            let unit = if i < 3 { "m" } else { "rad" };
+        for (dof, unit) in DOF_NAMES.iter().zip(DOF_SI_UNITS) {
             columns.push(format!("{dof}_{model}_{unit}"));
         }
     }

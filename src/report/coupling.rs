@@ -9,7 +9,7 @@ use serde::Serialize;
 
 use crate::analysis::coupling;
 use crate::analysis::coupling_bands::{self, BandStatistics, Measures};
-use crate::analysis::frf::DOF_NAMES;
+use crate::assembly::{DOF_NAMES, DOF_SI_UNITS};
 
 use super::ReportError;
 use super::coupling_engine::{self, EngineInputs, EngineReport};
@@ -62,7 +62,8 @@ pub struct CouplingReport {
     pub written: Vec<PathBuf>,
 }
 
-/// |q_e| of the coupled model and |q0_e| of the grounded one per DOF (Γ_TRA; m and rad).
+/// |q_e| of the coupled model and |q0_e| of the grounded one per DOF (Γ_TRA), keyed by the DOF
+/// and its unit: `eps_x_m` … `theta_z_rad`.
 #[derive(Debug, Serialize)]
 pub struct ResponseReport {
     pub coupled: OrderedMap<Vec<Option<f64>>>,
@@ -87,10 +88,11 @@ pub fn run(loaded: &Loaded, args: &CouplingRequest) -> Result<CouplingReport, Re
         OrderedMap(
             DOF_NAMES
                 .iter()
+                .zip(DOF_SI_UNITS)
                 .enumerate()
-                .map(|(j, name)| {
+                .map(|(j, (name, unit))| {
                     let values = measures.iter().map(|m| get(m).map(|q| q[j])).collect();
-                    (name.to_string(), values)
+                    (format!("{name}_{unit}"), values)
                 })
                 .collect(),
         )

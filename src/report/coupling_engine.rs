@@ -8,7 +8,8 @@ use serde::Serialize;
 use crate::analysis::engine_orders::{
     self, Engine, EngineError, OrderHarmonic, OrderResponse, RunUpPoint,
 };
-use crate::analysis::frf::{Complex64, DOF_NAMES};
+use crate::analysis::frf::Complex64;
+use crate::assembly::{DOF_NAMES, DOF_SI_UNITS};
 
 use super::ReportError;
 use super::finite;
@@ -131,7 +132,8 @@ pub struct OrderReport {
     pub engine_order: f64,
     pub frequency_hz: f64,
     pub torque_n_m: f64,
-    /// |q_g1| of the coupled model per DOF (Γ_TRA; m and rad).
+    /// |q_g1| of the coupled model per DOF (Γ_TRA), keyed as the spectrum's: `eps_x_m` …
+    /// `theta_z_rad`.
     pub coupled: OrderedMap<f64>,
     /// |q0_e| of the grounded powertrain model per DOF.
     pub grounded: OrderedMap<f64>,
@@ -203,11 +205,12 @@ fn order_report(
         |q: &Vector6<Complex64>, model: &str| -> Result<OrderedMap<f64>, ReportError> {
             let values = DOF_NAMES
                 .iter()
+                .zip(DOF_SI_UNITS)
                 .enumerate()
-                .map(|(j, name)| {
+                .map(|(j, (name, unit))| {
                     let quantity = format!("{model} response {name}");
                     finite::check(&loaded.origin, what(quantity), q[j].norm())
-                        .map(|v| (name.to_string(), v))
+                        .map(|v| (format!("{name}_{unit}"), v))
                 })
                 .collect::<Result<_, _>>()?;
             Ok(OrderedMap(values))

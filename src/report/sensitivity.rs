@@ -73,7 +73,7 @@ pub struct ParameterReport {
     /// p/Ω ∂Ω/∂p.
     pub elasticity: f64,
     /// ∂λ_TRA/∂p in rad²/s² per unit of p.
-    pub d_lambda: f64,
+    pub d_lambda_rad2_per_s2: f64,
     /// ∂u/∂p of each solved value, per unit of p.
     pub d_solved: OrderedMap<f64>,
 }
@@ -101,7 +101,7 @@ fn root_report(selection: &Selection, k: usize, s: &RootSensitivity) -> RootRepo
                 derivative: p.method.name(),
                 d_omega_hz: p.d_omega_hz(lambda),
                 elasticity: p.elasticity(lambda),
-                d_lambda: p.d_lambda,
+                d_lambda_rad2_per_s2: p.d_lambda,
                 d_solved: OrderedMap(
                     selection
                         .solved
