@@ -8,6 +8,7 @@ use crate::design_file::DesignError;
 use crate::output::atomic::OutputError;
 use crate::sweep::feasibility::FeasibilityError;
 use crate::sweep::kernel_evaluator::KernelSetupError;
+use crate::sweep::merge::MergeError;
 use crate::sweep::run::RunError;
 use crate::sweep::setup::PlanError;
 use crate::sweep::shard::ShardError;
@@ -52,9 +53,9 @@ pub enum ReportError {
     /// The rows of a sweep in memory, or their heat map, could not be built.
     #[error(transparent)]
     SweepTable(#[from] TableError),
-    /// Parts of a sweep that cannot be merged into one file.
-    #[error("sweep merge: {reason}")]
-    SweepMerge { reason: String },
+    /// Parts of a sweep that cannot be merged into one file, or the merged file not written.
+    #[error(transparent)]
+    SweepMerge(#[from] MergeError),
     #[error(transparent)]
     SweepRun(#[from] RunError),
     /// A failure of `rollaxis bench`, whose harness lives with the command above the library.

@@ -8,6 +8,7 @@ pub mod feasibility;
 pub mod file;
 pub mod fingerprint;
 pub mod kernel_evaluator;
+pub mod merge;
 pub mod numeric_evaluator;
 pub mod objective_gradient;
 pub mod optimize;

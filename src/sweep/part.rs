@@ -13,6 +13,31 @@ use crate::output::atomic::{OutputError, Staged};
 use crate::sweep::file::Format;
 use crate::sweep::run::Summary;
 
+/// Why a sweep file has no record that can be trusted.
+#[derive(Debug, thiserror::Error)]
+pub enum RecordError {
+    #[error(
+        "{} has no readable sweep record {} ({source}): not a finished `rollaxis sweep --out` file",
+        output.display(),
+        record.display()
+    )]
+    Missing {
+        output: PathBuf,
+        record: PathBuf,
+        source: std::io::Error,
+    },
+    #[error(
+        "the sweep record {} of {} is unreadable: {source}",
+        record.display(),
+        output.display()
+    )]
+    Malformed {
+        output: PathBuf,
+        record: PathBuf,
+        source: serde_json::Error,
+    },
+}
+
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PartRecord {
     /// Identifies the whole sweep (inputs, solver, sampling, bounds, score), the same for every
@@ -59,21 +84,17 @@ impl PartRecord {
     }
 
     /// The record of `output`, or why there is none that can be trusted.
-    pub fn read(output: &Path) -> Result<Self, String> {
-        let path = record_path(output);
-        let text = fs::read_to_string(&path).map_err(|e| {
-            format!(
-                "{} has no readable sweep record {} ({e}): not a finished `rollaxis sweep --out` file",
-                output.display(),
-                path.display()
-            )
+    pub fn read(output: &Path) -> Result<Self, RecordError> {
+        let record = record_path(output);
+        let text = fs::read_to_string(&record).map_err(|source| RecordError::Missing {
+            output: output.to_path_buf(),
+            record: record.clone(),
+            source,
         })?;
-        serde_json::from_str(&text).map_err(|e| {
-            format!(
-                "the sweep record {} of {} is unreadable: {e}",
-                path.display(),
-                output.display()
-            )
+        serde_json::from_str(&text).map_err(|source| RecordError::Malformed {
+            output: output.to_path_buf(),
+            record,
+            source,
         })
     }
 }

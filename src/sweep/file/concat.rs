@@ -4,10 +4,12 @@
 //! vouches for.
 
 use std::fs::File;
-use std::io::{BufRead, BufReader, Read, Write};
-use std::path::Path;
+use std::io::{self, BufRead, BufReader, Read, Write};
+use std::path::{Path, PathBuf};
 
+use arrow_schema::ArrowError;
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
+use parquet::errors::ParquetError;
 
 use crate::sweep::file::parquet_writer::ColumnParallelWriter;
 use crate::sweep::file::{Format, parquet_format};
@@ -23,6 +25,39 @@ pub struct Part<'a> {
     pub rows: u64,
 }
 
+/// Why the parts could not be joined: a part that cannot be read, or does not hold what its
+/// record says, or the merged file that cannot be written.
+#[derive(Debug, thiserror::Error)]
+pub enum ConcatError {
+    #[error("cannot read {}: {source}", path.display())]
+    Open { path: PathBuf, source: io::Error },
+    #[error("reading {}: {source}", path.display())]
+    Read { path: PathBuf, source: io::Error },
+    #[error("reading {}: {source}", path.display())]
+    ReadParquet { path: PathBuf, source: ParquetError },
+    #[error("reading {}: {source}", path.display())]
+    ReadBatch { path: PathBuf, source: ArrowError },
+    #[error("{} has other columns than the first part", path.display())]
+    OtherColumns { path: PathBuf },
+    #[error("{} has other columns than its sweep record names", path.display())]
+    NotRecordedColumns { path: PathBuf },
+    #[error(
+        "{} has {found} rows, its sweep record {recorded}: the file changed after its sweep finished",
+        path.display()
+    )]
+    RowCount {
+        path: PathBuf,
+        found: u64,
+        recorded: u64,
+    },
+    /// Writing the merged CSV file.
+    #[error("{0}")]
+    Write(#[from] io::Error),
+    /// Writing the merged Parquet file.
+    #[error("{0}")]
+    WriteParquet(#[from] ParquetError),
+}
+
 /// Appends `parts` in order to `out` as one file of `format`; a Parquet file's metadata records
 /// `command_line` (the merge's, as the caller quotes it) in place of the first part's.
 pub fn concatenate(
@@ -31,46 +66,50 @@ pub fn concatenate(
     columns: &Columns,
     command_line: &str,
     out: &mut File,
-) -> Result<(), String> {
+) -> Result<(), ConcatError> {
     match format {
         Format::Csv => csv(parts, out),
         Format::Parquet => parquet(parts, columns, command_line, out),
     }
 }
 
-fn open(part: &Part<'_>) -> Result<File, String> {
-    File::open(part.path).map_err(|e| format!("cannot read {}: {e}", part.path.display()))
+fn open(part: &Part<'_>) -> Result<File, ConcatError> {
+    File::open(part.path).map_err(|source| ConcatError::Open {
+        path: part.path.to_path_buf(),
+        source,
+    })
 }
 
-fn count_mismatch(part: &Part<'_>, found: u64) -> String {
-    format!(
-        "{} has {found} rows, its sweep record {}: the file changed after its sweep finished",
-        part.path.display(),
-        part.rows
-    )
+fn count_mismatch(part: &Part<'_>, found: u64) -> ConcatError {
+    ConcatError::RowCount {
+        path: part.path.to_path_buf(),
+        found,
+        recorded: part.rows,
+    }
 }
 
-fn csv(parts: &[Part<'_>], out: &mut File) -> Result<(), String> {
+fn csv(parts: &[Part<'_>], out: &mut File) -> Result<(), ConcatError> {
     let mut out = std::io::BufWriter::with_capacity(1 << 20, out);
     let mut first_header: Option<String> = None;
     let mut block = vec![0u8; 1 << 20];
     for part in parts {
         let mut reader = BufReader::with_capacity(1 << 20, open(part)?);
-        let fail = |e: std::io::Error| format!("reading {}: {e}", part.path.display());
+        let fail = |source| ConcatError::Read {
+            path: part.path.to_path_buf(),
+            source,
+        };
         let mut header = String::new();
         reader.read_line(&mut header).map_err(fail)?;
         match &first_header {
             None => {
-                out.write_all(header.as_bytes())
-                    .map_err(|e| e.to_string())?;
+                out.write_all(header.as_bytes())?;
                 first_header = Some(header);
             }
             Some(h) if *h == header => {}
             Some(_) => {
-                return Err(format!(
-                    "{} has other columns than the first part",
-                    part.path.display()
-                ));
+                return Err(ConcatError::OtherColumns {
+                    path: part.path.to_path_buf(),
+                });
             }
         }
         let mut lines = 0u64;
@@ -80,13 +119,13 @@ fn csv(parts: &[Part<'_>], out: &mut File) -> Result<(), String> {
                 break;
             }
             lines += block[..n].iter().filter(|&&b| b == b'\n').count() as u64;
-            out.write_all(&block[..n]).map_err(|e| e.to_string())?;
+            out.write_all(&block[..n])?;
         }
         if lines != part.rows {
             return Err(count_mismatch(part, lines));
         }
     }
-    out.flush().map_err(|e| e.to_string())
+    Ok(out.flush()?)
 }
 
 /// The first part's key-value metadata (the parts are shards of one sweep, so they agree but
@@ -94,12 +133,16 @@ fn csv(parts: &[Part<'_>], out: &mut File) -> Result<(), String> {
 fn merged_metadata(
     first: Option<&Part<'_>>,
     command_line: &str,
-) -> Result<Vec<(String, String)>, String> {
+) -> Result<Vec<(String, String)>, ConcatError> {
     let Some(part) = first else {
         return Ok(Vec::new());
     };
-    let builder = ParquetRecordBatchReaderBuilder::try_new(open(part)?)
-        .map_err(|e| format!("reading {}: {e}", part.path.display()))?;
+    let builder = ParquetRecordBatchReaderBuilder::try_new(open(part)?).map_err(|source| {
+        ConcatError::ReadParquet {
+            path: part.path.to_path_buf(),
+            source,
+        }
+    })?;
     Ok(builder
         .metadata()
         .file_metadata()
@@ -118,39 +161,38 @@ fn parquet(
     columns: &Columns,
     command_line: &str,
     out: &mut File,
-) -> Result<(), String> {
+) -> Result<(), ConcatError> {
     let schema = parquet_format::schema(columns);
     let metadata = merged_metadata(parts.first(), command_line)?;
     let mut writer = ColumnParallelWriter::try_new(
         out,
         schema.clone(),
         parquet_format::properties(columns, &metadata),
-    )
-    .map_err(|e| e.to_string())?;
+    )?;
     for part in parts {
-        let fail = |e: &dyn std::fmt::Display| format!("reading {}: {e}", part.path.display());
-        let builder =
-            ParquetRecordBatchReaderBuilder::try_new(open(part)?).map_err(|e| fail(&e))?;
+        let path = || part.path.to_path_buf();
+        let fail = |source| ConcatError::ReadParquet {
+            path: path(),
+            source,
+        };
+        let builder = ParquetRecordBatchReaderBuilder::try_new(open(part)?).map_err(fail)?;
         if builder.schema().fields() != schema.fields() {
-            return Err(format!(
-                "{} has other columns than its sweep record names",
-                part.path.display()
-            ));
+            return Err(ConcatError::NotRecordedColumns { path: path() });
         }
-        let reader = builder
-            .with_batch_size(BATCH_ROWS)
-            .build()
-            .map_err(|e| fail(&e))?;
+        let reader = builder.with_batch_size(BATCH_ROWS).build().map_err(fail)?;
         let mut rows = 0u64;
         for batch in reader {
-            let batch = batch.map_err(|e| fail(&e))?;
+            let batch = batch.map_err(|source| ConcatError::ReadBatch {
+                path: path(),
+                source,
+            })?;
             rows += batch.num_rows() as u64;
-            writer.write(&batch).map_err(|e| e.to_string())?;
+            writer.write(&batch)?;
         }
         if rows != part.rows {
             return Err(count_mismatch(part, rows));
         }
     }
-    writer.into_inner().map_err(|e| e.to_string())?;
+    writer.into_inner()?;
     Ok(())
 }
