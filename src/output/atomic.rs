@@ -10,25 +10,8 @@ use std::path::{Path, PathBuf};
 use tempfile::NamedTempFile;
 
 use super::destination::{self, Destination};
-
-/// Why an output file could not be written; names the flag that gave the path when known.
-#[derive(Debug, thiserror::Error)]
-#[error("{}cannot write {}: {reason}", flag.map(|f| format!("{f}: ")).unwrap_or_default(), path.display())]
-pub struct OutputError {
-    pub path: PathBuf,
-    pub flag: Option<&'static str>,
-    pub reason: String,
-}
-
-impl OutputError {
-    pub fn new(path: &Path, reason: impl ToString) -> Self {
-        Self {
-            path: path.to_path_buf(),
-            flag: destination::flag_of(path),
-            reason: reason.to_string(),
-        }
-    }
-}
+// Where the error of every output lives: beside the flag registry that names its path.
+pub use super::destination::OutputError;
 
 /// A file being written: it exists only as a temporary file until [`Staged::commit`].
 /// Dropping it without committing deletes the temporary file.

@@ -11,7 +11,24 @@ use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use super::atomic::OutputError;
+/// Why an output file could not be written; names the flag that gave the path when known.
+#[derive(Debug, thiserror::Error)]
+#[error("{}cannot write {}: {reason}", flag.map(|f| format!("{f}: ")).unwrap_or_default(), path.display())]
+pub struct OutputError {
+    pub path: PathBuf,
+    pub flag: Option<&'static str>,
+    pub reason: String,
+}
+
+impl OutputError {
+    pub fn new(path: &Path, reason: impl ToString) -> Self {
+        Self {
+            path: path.to_path_buf(),
+            flag: flag_of(path),
+            reason: reason.to_string(),
+        }
+    }
+}
 
 /// What a destination path turned out to be.
 #[derive(Debug, Clone, PartialEq, Eq)]
