@@ -308,7 +308,7 @@ fn report(cli: &Cli, code: &mut u8) -> Result<String, CliError> {
             output(json, &r, solve::render)
         }
         Some(Command::Tolerance(args)) => {
-            let r = tolerance::run(&loaded::load(design)?, args)?;
+            let r = tolerance::run(&loaded::load(design)?, &args.request())?;
             output(json, &r, tolerance::render)
         }
         Some(Command::Optimize(args)) => {

@@ -23,5 +23,6 @@ pub mod solution;
 pub mod solve;
 pub mod sweep;
 pub mod table;
+pub mod tolerance;
 
 pub use error::ReportError;
