@@ -28,7 +28,7 @@ use serde::Serialize;
 use rollaxis::output::destination;
 // The reports the commands print, as the library computes them; the submodules name them as
 // `super::loaded`, `super::modes`, ….
-use rollaxis::report::{check, loaded, modes, ordered, saved_design, table};
+use rollaxis::report::{check, loaded, modes, ordered, table};
 
 /// Every failure of a command is one of the library's report errors; all exit with code 2.
 use rollaxis::report::ReportError as CliError;
@@ -313,7 +313,7 @@ fn report(cli: &Cli, code: &mut u8) -> Result<String, CliError> {
         }
         Some(Command::Optimize(args)) => {
             let loaded = design.map(|p| loaded::load(Some(p))).transpose()?;
-            let r = optimize::run(args, loaded.as_ref())?;
+            let r = optimize::run(&args.request(), loaded.as_ref())?;
             output(json, &r, optimize::render)
         }
         Some(Command::Align(args)) => {

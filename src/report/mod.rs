@@ -16,6 +16,7 @@ pub mod finite;
 pub mod frf;
 pub mod loaded;
 pub mod modes;
+pub mod optimize;
 pub mod ordered;
 pub mod saved_design;
 pub mod sensitivity;
