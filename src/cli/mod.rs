@@ -317,7 +317,7 @@ fn report(cli: &Cli, code: &mut u8) -> Result<String, CliError> {
             output(json, &r, optimize::render)
         }
         Some(Command::Align(args)) => {
-            let r = align::run(&loaded::load(design)?, args)?;
+            let r = align::run(&loaded::load(design)?, &args.request())?;
             output(json, &r, align::render)
         }
         Some(Command::Coupling(args)) => {

@@ -5,13 +5,110 @@
 use serde::Serialize;
 
 use crate::design::alignment::{AlignedFrame, Alignment, AlignmentUnknown, Inertia};
+use crate::design_file::plausible::short;
 
 use super::ReportError;
 use super::align_sensitivity::{self, AlignmentSensitivityReport};
 use super::finite;
+use super::loaded::Loaded;
 use super::ordered::OrderedMap;
 use super::solution::{SolutionReport, SolvedBy};
 use super::table::{Table, fixed};
+
+/// What `rollaxis align` asks for, each entry named as its flag.
+#[derive(Debug, Clone)]
+pub struct AlignRequest {
+    /// The three unknowns (`--solve`).
+    pub solve: Vec<AlignmentUnknown>,
+    /// The values that are not solved (`--fix`): the frame inertia entries default to the
+    /// design's, τ has none.
+    pub fix: Vec<(AlignmentUnknown, f64)>,
+    /// Per solution, ∂(solved)/∂p for every fixed inertia entry (`--sensitivity`).
+    pub sensitivity: bool,
+}
+
+/// Solves the alignment `args` asks for on `loaded`'s design, each input checked first.
+pub fn run(loaded: &Loaded, args: &AlignRequest) -> Result<AlignmentReport, ReportError> {
+    let flag = |reason: String| ReportError::Flag {
+        flag: "--solve",
+        reason,
+    };
+    let [a, b, c] = args.solve[..] else {
+        return Err(flag(format!(
+            "give exactly three unknowns (B7–B9 are three equations), got {}",
+            args.solve.len()
+        )));
+    };
+    let system = &loaded.design.system;
+    let mut alignment = Alignment {
+        powertrain_inertia_kg_m2: system.powertrain.inertia_kg_m2,
+        frame: Inertia::from_matrix(&system.frame.inertia_kg_m2),
+        tau: None,
+        unknowns: [a, b, c],
+    };
+    for (u, v) in &args.fix {
+        let fix_error = |reason: String| ReportError::Flag {
+            flag: "--fix",
+            reason,
+        };
+        if args.solve.contains(u) {
+            return Err(fix_error(format!(
+                "`{u}` is also in --solve: an unknown is either solved or fixed"
+            )));
+        }
+        let moment = matches!(
+            u,
+            AlignmentUnknown::Ix2 | AlignmentUnknown::Iy2 | AlignmentUnknown::Iz2
+        );
+        if moment && *v <= 0.0 {
+            return Err(fix_error(format!(
+                "{u} = {} is out of range: a moment of inertia must be positive (kg·m²)",
+                short(*v)
+            )));
+        }
+        // The design file's plausible range: beyond it (1e308) the (B7)–(B9) coefficients
+        // overflow and the solver's diagnosis would be meaningless.
+        let range = &crate::design_file::plausible::INERTIA_KG_M2;
+        let plausible = match u {
+            AlignmentUnknown::Tau => Ok(*v),
+            _ if moment => range.check(*v),
+            _ => range.check_magnitude(*v),
+        };
+        plausible.map_err(|reason| fix_error(format!("{u}: {reason}")))?;
+        match u {
+            AlignmentUnknown::Tau if *v == 0.0 => {
+                return Err(fix_error(
+                    "tau = 0 is out of range: τ must be non-zero".into(),
+                ));
+            }
+            AlignmentUnknown::Tau => alignment.tau = Some(*v),
+            AlignmentUnknown::Ix2 => alignment.frame.ix = *v,
+            AlignmentUnknown::Iy2 => alignment.frame.iy = *v,
+            AlignmentUnknown::Iz2 => alignment.frame.iz = *v,
+            AlignmentUnknown::Ixy2 => alignment.frame.ixy = *v,
+            AlignmentUnknown::Ixz2 => alignment.frame.ixz = *v,
+            AlignmentUnknown::Iyz2 => alignment.frame.iyz = *v,
+        }
+    }
+    if args.sensitivity {
+        // Refused before solving: whether there are sensitivities depends on the unknowns only.
+        crate::design::alignment_sensitivity::linearised_kernel(&alignment.unknowns).map_err(
+            |e| ReportError::Flag {
+                flag: "--sensitivity",
+                reason: e.to_string(),
+            },
+        )?;
+    }
+    let solutions = alignment.solve().map_err(|source| ReportError::Align {
+        what: loaded.origin.clone(),
+        source,
+    })?;
+    if args.sensitivity {
+        report_with_sensitivity(&loaded.origin, &alignment, &solutions)
+    } else {
+        report(&loaded.origin, &alignment, &solutions)
+    }
+}
 
 /// The `align --json` contract: `solutions`, each with every unknown's value.
 #[derive(Debug, Clone, Serialize)]
