@@ -10,6 +10,7 @@ pub mod check;
 pub mod coupling;
 pub mod coupling_engine;
 pub mod coupling_files;
+pub mod design;
 pub mod error;
 pub mod example;
 pub mod finite;
