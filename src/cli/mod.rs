@@ -27,8 +27,8 @@ use serde::Serialize;
 
 use rollaxis::output::destination;
 // The reports the commands print, as the library computes them; the submodules name them as
-// `super::loaded`, `super::modes`, ….
-use rollaxis::report::{check, loaded, modes, ordered, table};
+// `super::loaded`, `super::table`.
+use rollaxis::report::{check, loaded, modes, table};
 
 /// Every failure of a command is one of the library's report errors; all exit with code 2.
 use rollaxis::report::ReportError as CliError;
