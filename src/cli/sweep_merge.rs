@@ -1,19 +1,16 @@
-//! `rollaxis sweep merge PART… --out FILE`: the flags and the report of `sweep::merge`, which
-//! checks the shards of one sweep and joins them into the file the unsharded sweep writes.
+//! `rollaxis sweep merge PART… --out FILE`: the flags of a merge (`report::sweep_merge` checks
+//! the shards of one sweep, joins them into the file the unsharded sweep writes and reports it).
 
-use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-use std::time::Instant;
 
 use clap::{Args, Subcommand};
-use serde::Serialize;
 
-use rollaxis::sweep::merge::{self as sweep_merge, Merged};
 use rollaxis::sweep::provenance;
-use rollaxis::sweep::top::RankBy;
+
+pub use rollaxis::report::sweep_merge::*;
 
 use super::CliError;
-use super::sweep::{SweepArgs, TopRow, by_status, render_counts, render_top, top_rows};
+use super::sweep::SweepArgs;
 
 /// `rollaxis sweep`: a sweep, or `merge` of the parts of one.
 #[derive(Debug, Args)]
@@ -41,67 +38,7 @@ pub struct MergeArgs {
     pub out: PathBuf,
 }
 
-#[derive(Debug, Serialize)]
-pub struct MergeReport {
-    pub solver: String,
-    pub design: String,
-    pub sampling: String,
-    pub parts: u64,
-    pub designs: u64,
-    pub rows: u64,
-    pub roots: u64,
-    pub feasible_roots: u64,
-    pub designs_by_status: BTreeMap<&'static str, u64>,
-    pub top_by: Option<RankBy>,
-    pub top: Option<Vec<TopRow>>,
-    pub written: PathBuf,
-    pub elapsed_s: f64,
-}
-
 pub fn merge(args: &MergeArgs, design: Option<&Path>) -> Result<MergeReport, CliError> {
-    let start = Instant::now();
-    if design.is_some() {
-        return Err(CliError::Flag {
-            flag: "--design",
-            reason: "sweep merge takes the design from its parts; leave out --design".into(),
-        });
-    }
     let command_line = provenance::command_line(std::env::args());
-    let Merged {
-        record,
-        parts,
-        summary,
-    } = sweep_merge::merge(&args.parts, &args.out, &command_line)?;
-    let tally = &summary.tally;
-    Ok(MergeReport {
-        solver: record.solver,
-        design: record.design,
-        sampling: record.sampling,
-        parts: parts as u64,
-        designs: record.designs_total,
-        rows: tally.rows,
-        roots: tally.roots,
-        feasible_roots: tally.feasible_roots,
-        designs_by_status: by_status(tally),
-        top_by: summary.top.as_ref().map(|t| t.by),
-        top: summary
-            .top
-            .as_ref()
-            .map(|t| top_rows(t, &record.swept, &record.solved)),
-        written: args.out.clone(),
-        elapsed_s: start.elapsed().as_secs_f64(),
-    })
-}
-
-pub fn render(r: &MergeReport) -> String {
-    let mut text = format!(
-        "Merged {} parts of the sweep of {} with {} ({}): {} designs\n",
-        r.parts, r.design, r.solver, r.sampling, r.designs
-    );
-    text += &render_counts(r.rows, r.roots, r.feasible_roots, &r.designs_by_status);
-    if let (Some(top), Some(by)) = (&r.top, r.top_by) {
-        text += &render_top(top, by);
-    }
-    text += &format!("wrote {} in {:.3} s\n", r.written.display(), r.elapsed_s);
-    text
+    run(&args.parts, &args.out, &command_line, design)
 }

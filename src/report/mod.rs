@@ -24,6 +24,7 @@ pub mod sensitivity;
 pub mod solution;
 pub mod solve;
 pub mod sweep;
+pub mod sweep_merge;
 pub mod sweep_run;
 pub mod table;
 pub mod tolerance;
