@@ -358,7 +358,7 @@ impl BodyField {
             mass_kg,
             inertia_kg_m2: inertia,
         };
-        if crate::sweep::feasibility::prism_lengths_m(&body).is_none() {
+        if body.prism_lengths_m().is_none() {
             return Err(refuse(
                 name,
                 "the moments of inertia break the triangle inequality of Eq. (19): each of \

@@ -34,6 +34,21 @@ impl RigidBody {
             inertia_kg_m2,
         }
     }
+
+    /// The edges of the homogeneous rectangular prism with this mass and these moments, Eq. (19):
+    /// (ℓx², ℓy², ℓz²) = (6/m) [[−1, 1, 1], [1, −1, 1], [1, 1, −1]] (Ix, Iy, Iz), with the
+    /// moments about the body's inertial axes Γ'. `None` when the moments fit no prism (a moment
+    /// larger than the sum of the other two).
+    pub fn prism_lengths_m(&self) -> Option<Vector3<f64>> {
+        let i = self.inertia_kg_m2;
+        let (ix, iy, iz) = (i[(0, 0)], i[(1, 1)], i[(2, 2)]);
+        let scale = 6.0 / self.mass_kg;
+        let squares = Vector3::new(-ix + iy + iz, ix - iy + iz, ix + iy - iz) * scale;
+        squares
+            .iter()
+            .all(|s| *s > 0.0 && s.is_finite())
+            .then(|| squares.map(f64::sqrt))
+    }
 }
 
 /// The coordinate system a vector is written in. Both bodies share the powertrain's Γ_TRA.

@@ -25,7 +25,6 @@ use crate::design::parameters::GammaDesign;
 use crate::design::perturb;
 use crate::design::sensitivity::{Method, difference};
 use crate::design_file::plausible::{self, short};
-use crate::sweep::feasibility::prism_lengths_m;
 use crate::sweep::parameter::SweepParameter;
 use crate::sweep::random;
 use crate::sweep::score::roll_energy_fraction;
@@ -484,7 +483,7 @@ pub fn study(
 fn physical(design: &GammaDesign) -> bool {
     [&design.base.powertrain, &design.base.frame]
         .iter()
-        .all(|b| b.inertia_kg_m2.cholesky().is_some() && prism_lengths_m(b).is_some())
+        .all(|b| b.inertia_kg_m2.cholesky().is_some() && b.prism_lengths_m().is_some())
 }
 
 #[cfg(test)]

@@ -10,25 +10,10 @@ use nalgebra::{Matrix3, Vector3};
 use crate::design::layout::sign_pattern;
 use crate::design::parameters::{GammaDesign, GammaParameter, MountSet, Unknown};
 use crate::design_file::plausible::short;
-use crate::model::RigidBody;
 use crate::sweep::evaluator::MAX_SOLVED;
 use crate::sweep::parameter::SweepParameter;
 use crate::sweep::wide::{Wide, wide};
 use crate::transform::TraFrame;
-
-/// Eq. (19): (ℓx², ℓy², ℓz²) = (6/m) [[−1, 1, 1], [1, −1, 1], [1, 1, −1]] (Ix, Iy, Iz), with the
-/// moments of inertia about the body's inertial axes Γ'. `None` when the moments fit no prism
-/// (a moment larger than the sum of the other two).
-pub fn prism_lengths_m(body: &RigidBody) -> Option<Vector3<f64>> {
-    let i = body.inertia_kg_m2;
-    let (ix, iy, iz) = (i[(0, 0)], i[(1, 1)], i[(2, 2)]);
-    let scale = 6.0 / body.mass_kg;
-    let squares = Vector3::new(-ix + iy + iz, ix - iy + iz, ix + iy - iz) * scale;
-    squares
-        .iter()
-        .all(|s| *s > 0.0 && s.is_finite())
-        .then(|| squares.map(f64::sqrt))
-}
 
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum FeasibilityError {
@@ -193,7 +178,9 @@ impl Geometry {
             ),
             MountSet::Frame => (&design.base.frame, "frame", design.frame_reference_tra_m),
         };
-        let lengths = prism_lengths_m(body).ok_or(FeasibilityError::NoPrism { body: body_name })?;
+        let lengths = body
+            .prism_lengths_m()
+            .ok_or(FeasibilityError::NoPrism { body: body_name })?;
         let gammas = design.gammas(set);
         let count = gammas.len();
         let scale_tra_m = (0..count)
@@ -568,7 +555,13 @@ mod tests {
             Bounds::gamma(bounds),
         )
         .expect("feasibility");
-        let half = prism_lengths_m(&plan.design.base.powertrain).expect("prism") / 2.0;
+        let half = plan
+            .design
+            .base
+            .powertrain
+            .prism_lengths_m()
+            .expect("prism")
+            / 2.0;
         let tra = TraFrame::from_inertia(
             &plan.design.base.powertrain.inertia_kg_m2,
             plan.design.base.y_axis,

@@ -8,7 +8,6 @@ use crate::design::parameters::{GammaDesign, MountSet, PrincipalStiffness};
 use crate::design::perturb;
 use crate::model::{MountElement, MountOrientation, RigidBody, System};
 use crate::sweep::evaluator::Status;
-use crate::sweep::feasibility::prism_lengths_m;
 use crate::sweep::parameter::{Body, InertiaEntry, SweepParameter};
 
 /// Puts a preset's fixed γ (and frame-mount angles) in place on a design described in γ; the
@@ -87,7 +86,7 @@ fn set_inertia(system: &mut System, e: InertiaEntry, value: f64) {
 
 /// Positive definite, with moments that some rigid body has (Eq. 19 fits a prism).
 fn physical(body: &RigidBody) -> bool {
-    body.inertia_kg_m2.cholesky().is_some() && prism_lengths_m(body).is_some()
+    body.inertia_kg_m2.cholesky().is_some() && body.prism_lengths_m().is_some()
 }
 
 impl Variation {
