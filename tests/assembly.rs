@@ -8,7 +8,7 @@ use proptest::prelude::*;
 use rollaxis::assembly::{
     Assembled, AssemblyError, assemble, mount_stiffness_tra, skew, try_assemble,
 };
-use rollaxis::model::{MountElement, MountOrientation, Position, System, YAxisChoice};
+use rollaxis::model::{MountElement, MountOrientation, System, YAxisChoice};
 use rollaxis::transform::TraFrame;
 
 fn eigenvalues_12(a: &SMatrix<f64, 12, 12>) -> Vec<f64> {
@@ -197,10 +197,7 @@ fn free_system_has_six_zero_modes_that_are_rigid_motions() {
 fn mount_located_from_both_bodies_consistently_changes_nothing() {
     let system = common::table1_like();
     let a = assemble(&system);
-    let mut both = system.clone();
-    for (mount, resolved) in both.powertrain_mounts.iter_mut().zip(&a.mounts) {
-        mount.from_frame = Some(Position::tra(resolved.r_g2_m));
-    }
+    let both = common::located_from_both_bodies(&system);
     let mut from_frame_only = both.clone();
     for mount in &mut from_frame_only.powertrain_mounts {
         mount.from_powertrain = None;

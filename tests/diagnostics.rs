@@ -95,10 +95,7 @@ fn table1_like_identities() {
 fn design_from_one_body_has_zero_spread_and_fig2_like_design_does_not() {
     let system = common::table1_like();
     let a = assemble(&system);
-    let mut both = system.clone();
-    for (mount, resolved) in both.powertrain_mounts.iter_mut().zip(&a.mounts) {
-        mount.from_frame = Some(Position::tra(resolved.r_g2_m));
-    }
+    let both = common::located_from_both_bodies(&system);
     let Some(c) = diagnose(&both, &assemble(&both)).compatibility else {
         panic!("mounts located from both bodies must be checked");
     };

@@ -24,6 +24,17 @@ pub fn n_per_mm(x: f64, y: f64, z: f64) -> Vector3<f64> {
     Vector3::new(x, y, z) * 1e3
 }
 
+/// `system` with every powertrain mount also located from the frame, where its assembly puts it
+/// (r_g2,mi of Eq. 20 in Γ_TRA): the two locations agree.
+pub fn located_from_both_bodies(system: &System) -> System {
+    let a = rollaxis::assembly::assemble(system);
+    let mut both = system.clone();
+    for (mount, resolved) in both.powertrain_mounts.iter_mut().zip(&a.mounts) {
+        mount.from_frame = Some(Position::tra(resolved.r_g2_m));
+    }
+    both
+}
+
 /// Table 1(a) bodies with the Example I layout of Table 1(b): powertrain mounts in the mounting
 /// plane at ±30°, frame mounts aligned with the inertial axes, all positions inertial.
 pub fn table1_like() -> System {
