@@ -27,8 +27,8 @@ use serde::Serialize;
 
 use rollaxis::output::destination;
 // The reports the commands print, as the library computes them; the submodules name them as
-// `super::loaded`, `super::modes`, ….
-use rollaxis::report::{check, loaded, modes, ordered, saved_design, table};
+// `super::loaded`, `super::table`.
+use rollaxis::report::{check, loaded, modes, table};
 
 /// Every failure of a command is one of the library's report errors; all exit with code 2.
 use rollaxis::report::ReportError as CliError;
@@ -308,16 +308,16 @@ fn report(cli: &Cli, code: &mut u8) -> Result<String, CliError> {
             output(json, &r, solve::render)
         }
         Some(Command::Tolerance(args)) => {
-            let r = tolerance::run(&loaded::load(design)?, args)?;
+            let r = tolerance::run(&loaded::load(design)?, &args.request())?;
             output(json, &r, tolerance::render)
         }
         Some(Command::Optimize(args)) => {
             let loaded = design.map(|p| loaded::load(Some(p))).transpose()?;
-            let r = optimize::run(args, loaded.as_ref())?;
+            let r = optimize::run(&args.request(), loaded.as_ref())?;
             output(json, &r, optimize::render)
         }
         Some(Command::Align(args)) => {
-            let r = align::run(&loaded::load(design)?, args)?;
+            let r = align::run(&loaded::load(design)?, &args.request())?;
             output(json, &r, align::render)
         }
         Some(Command::Coupling(args)) => {
