@@ -5,7 +5,7 @@ use proc_macro2::TokenStream;
 use crate::artefact::{AffineKernel, LeastSquaresKernel, RefusedSelection, TemplateSelection};
 use crate::closed_form::Refusal;
 use crate::codegen::template::TemplateMeta;
-use crate::codegen::{affine, kernels_file, meta::KernelMeta};
+use crate::codegen::{affine, kernel_crate, meta::KernelMeta};
 use crate::problem::Plane;
 use crate::selection::{Selection, plan_expressions};
 use crate::spec::{KernelSpec, ProblemKind, SpecFile};
@@ -350,14 +350,13 @@ pub fn generate(spec_text: &str) -> Result<Vec<GeneratedFile>, String> {
         example_iii,
         &alignment,
     );
-    Ok(vec![
-        GeneratedFile {
-            path: "generated/kernels.rs",
-            contents: kernels_file(&kernels, &templates, &alignment)?,
-        },
-        GeneratedFile {
-            path: "generated/DERIVATION.md",
-            contents: report,
-        },
-    ])
+    let mut files: Vec<GeneratedFile> = kernel_crate(&kernels, &templates, &alignment)?
+        .into_iter()
+        .map(|(path, contents)| GeneratedFile { path, contents })
+        .collect();
+    files.push(GeneratedFile {
+        path: "generated/DERIVATION.md",
+        contents: report,
+    });
+    Ok(files)
 }

@@ -14,3 +14,8 @@ pub fn rust() -> String {
 pub fn markdown() -> String {
     format!("<!-- {GENERATED} -->")
 }
+
+/// First line of a generated TOML file (the generated crate's manifest), as a comment.
+pub fn toml() -> String {
+    format!("# {GENERATED}")
+}

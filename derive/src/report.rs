@@ -349,7 +349,7 @@ fn section_frame_printed(out: &mut String) {
 }
 
 fn section_kernels(out: &mut String, affine: &[AffineKernel], ls: &[LeastSquaresKernel]) {
-    out.push_str("## 7. Generated kernels (`generated/kernels.rs`)\n\n");
+    out.push_str("## 7. Generated kernels (`generated/src/`)\n\n");
     out.push_str("| kernel | problem | N | solved | rank | nullity | operations (+, ×, ÷, √) |\n|---|---|---|---|---|---|---|\n");
     let metas = affine
         .iter()

@@ -78,8 +78,8 @@ fn snapshot_generated_example_ii_kernel() {
     let files = rollaxis_derive::generate::generate(&spec).expect("generation");
     let kernels = files
         .iter()
-        .find(|f| f.path == "generated/kernels.rs")
-        .expect("kernels.rs");
+        .find(|f| f.path == "generated/src/condition_i.rs")
+        .expect("condition_i.rs");
     let source: String = [
         "cond_i_example_ii_n4_entries",
         "cond_i_example_ii_n4_lanes",

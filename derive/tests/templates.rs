@@ -131,7 +131,12 @@ note = "test""#;
             .unwrap_or_else(|| panic!("{path} not generated"))
     };
     let derivation = file("generated/DERIVATION.md");
-    let kernels = file("generated/kernels.rs");
+    // Every Rust file of the generated crate.
+    let kernels: String = files
+        .iter()
+        .filter(|f| f.path.ends_with(".rs"))
+        .map(|f| f.contents.as_str())
+        .collect();
     let (s, solved) = selection(Plane::Mounting, 4, &["rx_m2", "ry_m2", "rz_m4", "ry_m4"]);
     let solutions = template::plan(&s.system.equations, &solved)
         .expect("finite selection")

@@ -1,5 +1,6 @@
 //! `cargo xtask gen`: regenerate `generated/` from `xtask/kernels.toml` (derivation, kernels,
-//! report). `cargo xtask gen --check`: regenerate in memory and fail if `generated/` is stale.
+//! report; removes files of `generated/` it no longer writes). `cargo xtask gen --check`:
+//! regenerate in memory and fail if a file of `generated/` is stale, missing or extra.
 //! `cargo xtask test`: every test (cargo tests single-threaded, then the Python package; see `test`).
 //! `cargo xtask slurm-test`: a sharded sweep on a one-node Slurm cluster (see `slurm_test`).
 //! `cargo xtask stability [designs] [--kernel NAME]… [--fresh-reference]`: the template kernels
@@ -39,6 +40,42 @@ fn is_stale(on_disk: &str, generated: &str) -> bool {
     on_disk.replace("\r\n", "\n") != generated.replace("\r\n", "\n")
 }
 
+/// Files `cargo xtask stability` writes into `generated/`: not `gen`'s, never extra.
+const OTHER_GENERATORS: [&str; 1] = ["generated/STABILITY.md"];
+
+/// The files below `generated/` (paths relative to `root`, `/`-separated, sorted) that `gen`
+/// does not write (`written`) and no other generator owns: a kernel family since removed, or a
+/// file edited in by hand.
+fn extra_files(root: &Path, written: &[&str]) -> Result<Vec<String>, String> {
+    fn walk(dir: &Path, root: &Path, out: &mut Vec<String>) -> Result<(), String> {
+        let entries =
+            std::fs::read_dir(dir).map_err(|e| format!("cannot list {}: {e}", dir.display()))?;
+        for entry in entries {
+            let path = entry
+                .map_err(|e| format!("cannot list {}: {e}", dir.display()))?
+                .path();
+            if path.is_dir() {
+                walk(&path, root, out)?;
+            } else if let Ok(relative) = path.strip_prefix(root) {
+                let parts: Vec<String> = relative
+                    .components()
+                    .map(|c| c.as_os_str().to_string_lossy().into_owned())
+                    .collect();
+                out.push(parts.join("/"));
+            }
+        }
+        Ok(())
+    }
+    let mut found = Vec::new();
+    let dir = root.join("generated");
+    if dir.is_dir() {
+        walk(&dir, root, &mut found)?;
+    }
+    found.retain(|f| !written.contains(&f.as_str()) && !OTHER_GENERATORS.contains(&f.as_str()));
+    found.sort();
+    Ok(found)
+}
+
 fn run(check: bool) -> Result<bool, String> {
     let root = workspace_root();
     let spec_path = root.join("xtask/kernels.toml");
@@ -47,6 +84,8 @@ fn run(check: bool) -> Result<bool, String> {
     let start = Instant::now();
     let files = rollaxis_derive::generate::generate(&spec)?;
     let elapsed = start.elapsed();
+    let written: Vec<&str> = files.iter().map(|f| f.path).collect();
+    let extra = extra_files(&root, &written)?;
     let mut stale = Vec::new();
     for f in &files {
         let path = root.join(f.path);
@@ -68,10 +107,19 @@ fn run(check: bool) -> Result<bool, String> {
         for s in &stale {
             eprintln!("stale: {s} (run `cargo xtask gen`)");
         }
-        return Ok(stale.is_empty());
+        for e in &extra {
+            eprintln!("extra: {e} (not written by `cargo xtask gen`; it removes the file)");
+        }
+        return Ok(stale.is_empty() && extra.is_empty());
     }
     for s in &stale {
         eprintln!("wrote {s}");
+    }
+    for e in &extra {
+        let path = root.join(e);
+        std::fs::remove_file(&path)
+            .map_err(|err| format!("cannot remove {}: {err}", path.display()))?;
+        eprintln!("removed {e}");
     }
     Ok(true)
 }
@@ -155,7 +203,32 @@ fn main() -> ExitCode {
 
 #[cfg(test)]
 mod tests {
-    use super::is_stale;
+    use super::{extra_files, is_stale};
+
+    #[test]
+    fn files_gen_does_not_write_are_extra_but_stability_is_not() {
+        let root = tempfile::tempdir().expect("temporary directory");
+        let generated = root.path().join("generated");
+        std::fs::create_dir_all(generated.join("src")).expect("generated/src");
+        for f in [
+            "Cargo.toml",
+            "src/lib.rs",
+            "src/old.rs",
+            "STABILITY.md",
+            "kernels.rs",
+        ] {
+            std::fs::write(generated.join(f), "").expect("write");
+        }
+        let written = [
+            "generated/Cargo.toml",
+            "generated/src/lib.rs",
+            "generated/src/new.rs",
+        ];
+        assert_eq!(
+            extra_files(root.path(), &written).expect("listing"),
+            ["generated/kernels.rs", "generated/src/old.rs"]
+        );
+    }
 
     #[test]
     fn crlf_endings_are_not_stale_but_changed_text_is() {

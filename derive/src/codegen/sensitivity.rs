@@ -1,7 +1,7 @@
 //! The linearisation entry points of the kernels' own equations (`<name>_equation_jacobian`,
 //! listed in `EQUATION_JACOBIANS`): ∂F/∂(u, λ) and ∂F/∂p at a point, for the sensitivities of
 //! a root. The per-kernel code is a call of a generic function of the support code
-//! (`sensitivity.rs.in`) that runs the kernel's own straight-line entry code in forward mode.
+//! (`kernel-support/src/sensitivity.rs`) that runs the kernel's own straight-line entry code in forward mode.
 
 use proc_macro2::TokenStream;
 use quote::quote;

@@ -1,3 +1,8 @@
+//! The exact-condition kernels' registry types, solutions and errors, and the input check of
+//! every flat entry point.
+
+use crate::*;
+
 /// Capacity of [`Solution::positions_m`]: no kernel solves more locations than this.
 pub const MAX_SOLVED: usize = 8;
 
@@ -5,7 +10,7 @@ pub const MAX_SOLVED: usize = 8;
 pub const MAX_NULLITY: usize = 6;
 
 /// A pivot below this, after row and column equilibration, marks the linear system singular.
-const PIVOT_TOLERANCE: f64 = 1e-12;
+pub const PIVOT_TOLERANCE: f64 = 1e-12;
 
 /// Which design problem a kernel solves.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -100,7 +105,7 @@ pub struct Solution {
 }
 
 impl Solution {
-    const fn empty(n_solved: usize) -> Self {
+    pub const fn empty(n_solved: usize) -> Self {
         Self {
             lambda_rad2_per_s2: [0.0; 2],
             positions_m: [[0.0; MAX_SOLVED]; 2],
@@ -160,12 +165,7 @@ pub struct KernelInfo {
     pub null_space: Option<NullSpaceFn>,
 }
 
-/// The kernel called `name`.
-pub fn find(name: &str) -> Option<&'static KernelInfo> {
-    KERNELS.iter().find(|k| k.name == name)
-}
-
-fn check_inputs<const N: usize>(inputs: &[f64]) -> Result<[f64; N], KernelError> {
+pub fn check_inputs<const N: usize>(inputs: &[f64]) -> Result<[f64; N], KernelError> {
     if inputs.len() != N {
         return Err(KernelError::InputLength {
             expected: N,
@@ -180,131 +180,4 @@ fn check_inputs<const N: usize>(inputs: &[f64]) -> Result<[f64; N], KernelError>
         *slot = *value;
     }
     Ok(p)
-}
-
-/// D D^T for a fixed-size R×C matrix. Entry (j, i) is entry (i, j): the same products (a
-/// product does not depend on the order of its factors) summed in the same order.
-#[inline(always)]
-fn gram<V: Lane, const R: usize, const C: usize>(d: &[[V; C]; R]) -> [[V; R]; R] {
-    let mut g = [[V::splat(0.0); R]; R];
-    for i in 0..R {
-        for j in i..R {
-            let mut s = d[i][0] * d[j][0];
-            for k in 1..C {
-                s = s + d[i][k] * d[j][k];
-            }
-            g[i][j] = s;
-            g[j][i] = s;
-        }
-    }
-    g
-}
-
-/// A least-squares kernel's entries `o` and the minimum-norm locations x0 + λ x1 of its normal
-/// equations at λ, for one design or a block; where `regular` does not hold a solve was
-/// singular and the rest is not meaningful.
-struct MinimumNorm<V: Lane, const O: usize, const N: usize> {
-    o: [V; O],
-    x0: [V; N],
-    x1: [V; N],
-    regular: V::Mask,
-}
-
-/// The least-squares kernels' roots: every real root λ of qa λ² + qb λ + qc = 0 (ascending)
-/// with its locations x0 + λ x1, as the exact-condition kernels' [`AffineRoots`] and with the
-/// flags of [`Solution`]: singular where a solve was (`regular` false), the quadratic
-/// degenerates or a reported value is not finite; complex where the quadratic has no real root.
-#[inline(always)]
-fn least_squares_roots<V: Lane, const N: usize>(
-    regular: V::Mask,
-    quadratic: [V; 3],
-    x0: &[V; N],
-    x1: &[V; N],
-) -> AffineRoots<V, N> {
-    let zero = V::splat(0.0);
-    let q = quadratic_roots(quadratic[0], quadratic[1], quadratic[2]);
-    // A second root exists only with a first, so valid roots fill the slots in order.
-    let swap = q.valid[1] & q.lambda[1].lt(q.lambda[0]);
-    let mut lambda = [
-        V::select(swap, q.lambda[1], q.lambda[0]),
-        V::select(swap, q.lambda[0], q.lambda[1]),
-    ];
-    let mut x = [[zero; N]; 2];
-    let mut finite = regular & !q.degenerate;
-    for r in 0..2 {
-        let mut root_finite = lambda[r].is_finite();
-        for j in 0..N {
-            x[r][j] = x0[j] + lambda[r] * x1[j];
-            root_finite = root_finite & x[r][j].is_finite();
-        }
-        finite = finite & (!q.valid[r] | root_finite);
-    }
-    let mut valid = [V::mask(false); 2];
-    for r in 0..2 {
-        valid[r] = q.valid[r] & finite;
-        lambda[r] = V::select(valid[r], lambda[r], zero);
-        for j in 0..N {
-            x[r][j] = V::select(valid[r], x[r][j], zero);
-        }
-    }
-    AffineRoots {
-        lambda,
-        x,
-        valid,
-        complex: q.complex & finite,
-        singular: !finite,
-    }
-}
-
-/// Capacity of [`AlignmentSolution::values`].
-pub const MAX_ALIGNMENT_SOLUTIONS: usize = 4;
-
-/// Every finite real solution of the TRA alignment conditions (30a–c) for three unknowns.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct AlignmentSolution {
-    /// One row per solution, in the order of [`AlignmentInfo::unknowns`]; the first
-    /// `n_solutions` rows are meaningful.
-    pub values: [[f64; 3]; MAX_ALIGNMENT_SOLUTIONS],
-    pub n_solutions: usize,
-    /// A solution branch was not finite at these inputs (a vanishing denominator).
-    pub degenerate: bool,
-}
-
-impl AlignmentSolution {
-    const fn empty() -> Self {
-        Self {
-            values: [[0.0; 3]; MAX_ALIGNMENT_SOLUTIONS],
-            n_solutions: 0,
-            degenerate: false,
-        }
-    }
-
-    fn push(&mut self, v: [f64; 3]) {
-        if v.iter().all(|x| x.is_finite()) && self.n_solutions < MAX_ALIGNMENT_SOLUTIONS {
-            self.values[self.n_solutions] = v;
-            self.n_solutions += 1;
-        } else {
-            self.degenerate = true;
-        }
-    }
-
-    /// The solutions found.
-    pub fn solutions(&self) -> &[[f64; 3]] {
-        &self.values[..self.n_solutions]
-    }
-}
-
-/// One generated TRA alignment kernel.
-#[derive(Debug, Clone, Copy)]
-pub struct AlignmentInfo {
-    pub name: &'static str,
-    /// The three unknowns among `tau` and the frame inertia entries (inertial coordinates).
-    pub unknowns: &'static [&'static str],
-    /// Input names in the order of the flat entry point (inertial coordinates, kg·m²).
-    pub inputs: &'static [&'static str],
-    pub operation_count: OperationCount,
-    pub eval: fn(&[f64]) -> Result<AlignmentSolution, KernelError>,
-    /// (30a–c) linearised at a solution: (inputs, the unknowns in `unknowns` order) → F,
-    /// ∂F/∂u and ∂F/∂p (no λ column), for the sensitivities of the solution.
-    pub jacobian: AlignmentJacobianFn,
 }

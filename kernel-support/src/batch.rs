@@ -1,3 +1,8 @@
+//! The batched driver: input columns in, a block of designs at a time, on the widest
+//! instruction set of the running CPU.
+
+use crate::*;
+
 /// Outcome of one design of a batched call: its number of real roots and its flags, with the
 /// meaning of the fields of [`Solution`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -31,7 +36,7 @@ impl DesignStatus {
         self.0 & Self::NON_FINITE_INPUT != 0
     }
 
-    fn of(valid: [bool; 2], complex: bool, singular: bool, finite_input: bool) -> Self {
+    pub fn of(valid: [bool; 2], complex: bool, singular: bool, finite_input: bool) -> Self {
         if !finite_input {
             return Self(Self::NON_FINITE_INPUT);
         }
@@ -67,7 +72,7 @@ pub type BatchFn = fn(&[&[f64]], &mut BatchOutput<'_>) -> Result<(), KernelError
 pub type BatchOnFn = fn(&[&[f64]], &mut BatchOutput<'_>, InstructionSet) -> Result<(), KernelError>;
 
 /// The columns as an array once every slice has the length its layout asks for.
-fn check_batch<'c, const NP: usize, const N: usize>(
+pub(crate) fn check_batch<'c, const NP: usize, const N: usize>(
     columns: &'c [&'c [f64]],
     out: &BatchOutput<'_>,
 ) -> Result<&'c [&'c [f64]; NP], KernelError> {
@@ -99,7 +104,7 @@ fn check_batch<'c, const NP: usize, const N: usize>(
 /// lane-generic function, for the batched driver. A trait rather than a closure: a static call to an
 /// `#[inline(always)]` method is inlined into the AVX2 copy of the driver, so the kernel's
 /// arithmetic is compiled with the driver's target features.
-trait AffineLanes<const NP: usize, const N: usize> {
+pub trait AffineLanes<const NP: usize, const N: usize> {
     fn lanes<V: Lane>(p: &[V; NP]) -> AffineRoots<V, N>;
 
     /// What a block may take over from the previous block of the same batched call.
@@ -119,17 +124,17 @@ trait AffineLanes<const NP: usize, const N: usize> {
 /// system (inertia of the powertrain and r_g1,g2 only) is the same in every block, and the
 /// same system gives the same solution bit for bit, so a block whose system has the previous
 /// block's bits takes its solution.
-struct ReducedSolve<B: Block, const M: usize> {
-    g: [[B; M]; M],
-    h: [[B; 2]; M],
-    solution: [[B; 2]; M],
-    regular: B::Mask,
+pub struct ReducedSolve<B: Block, const M: usize> {
+    pub g: [[B; M]; M],
+    pub h: [[B; 2]; M],
+    pub solution: [[B; 2]; M],
+    pub regular: B::Mask,
 }
 
 impl<B: Block, const M: usize> ReducedSolve<B, M> {
     /// Whether this solve's system has the bits of `g`, `h` in every entry and lane.
     #[inline(always)]
-    fn solves(&self, g: &[[B; M]; M], h: &[[B; 2]; M]) -> bool {
+    pub fn solves(&self, g: &[[B; M]; M], h: &[[B; 2]; M]) -> bool {
         let mut same = true;
         for i in 0..M {
             for j in 0..M {
@@ -147,7 +152,7 @@ impl<B: Block, const M: usize> ReducedSolve<B, M> {
 /// both use the same lane-generic code, so every design gets the scalar kernel's result.
 /// Lanes whose inputs are not all finite are reported as such, with zero outputs.
 #[inline(always)]
-fn batch_blocks<const NP: usize, const N: usize, K: AffineLanes<NP, N>, B: Block>(
+pub(crate) fn batch_blocks<const NP: usize, const N: usize, K: AffineLanes<NP, N>, B: Block>(
     columns: &[&[f64]; NP],
     out: &mut BatchOutput<'_>,
 ) {
@@ -214,7 +219,7 @@ fn batch_blocks<const NP: usize, const N: usize, K: AffineLanes<NP, N>, B: Block
 /// The CPU must support AVX2 and FMA. Nothing else is required: the body is safe code.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-unsafe fn batch_blocks_avx2<const NP: usize, const N: usize, K: AffineLanes<NP, N>>(
+pub(crate) unsafe fn batch_blocks_avx2<const NP: usize, const N: usize, K: AffineLanes<NP, N>>(
     columns: &[&[f64]; NP],
     out: &mut BatchOutput<'_>,
 ) {
@@ -227,7 +232,7 @@ unsafe fn batch_blocks_avx2<const NP: usize, const N: usize, K: AffineLanes<NP, 
 /// The CPU must support AVX-512F. Nothing else is required: the body is safe code.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
-unsafe fn batch_blocks_avx512<const NP: usize, const N: usize, K: AffineLanes<NP, N>>(
+pub(crate) unsafe fn batch_blocks_avx512<const NP: usize, const N: usize, K: AffineLanes<NP, N>>(
     columns: &[&[f64]; NP],
     out: &mut BatchOutput<'_>,
 ) {
@@ -288,7 +293,7 @@ impl InstructionSet {
 
 /// Checks the shapes, then runs the blocks on instruction set `isa` if this CPU has it.
 #[inline(always)]
-fn dispatch_batch<const NP: usize, const N: usize, K: AffineLanes<NP, N>>(
+pub fn dispatch_batch<const NP: usize, const N: usize, K: AffineLanes<NP, N>>(
     columns: &[&[f64]],
     out: &mut BatchOutput<'_>,
     isa: InstructionSet,

@@ -1,3 +1,8 @@
+//! The elimination-template kernels' support: tables, fill, pivoting, the action matrix's
+//! real eigenpairs, Newton steps and the batched driver.
+
+use crate::*;
+
 /// Capacity of [`TemplateSolution`]: unknowns (solved names, then λ).
 pub const MAX_TEMPLATE_UNKNOWNS: usize = 8;
 
@@ -42,11 +47,13 @@ pub struct TemplateTables {
     pub eliminate: [TemplateElimination; 2],
     /// The coefficients in the non-dimensional unknowns (raw coefficients, the unknowns'
     /// scales), each equation normalised by its largest; `None` if an equation's terms vanish.
-    pub scaled: fn(&[f64], &[f64; MAX_TEMPLATE_UNKNOWNS]) -> Option<[f64; MAX_TEMPLATE_COEFFICIENTS]>,
+    pub scaled:
+        fn(&[f64], &[f64; MAX_TEMPLATE_UNKNOWNS]) -> Option<[f64; MAX_TEMPLATE_COEFFICIENTS]>,
     /// Residuals and Jacobian (row-major) of the (scaled) equations at `u`.
     pub residuals: TemplateResiduals,
     /// Largest residual of the (scaled) equations at `u`, each relative to the sum of its terms.
-    pub relative_residual: fn(&[f64; MAX_TEMPLATE_COEFFICIENTS], &[f64; MAX_TEMPLATE_UNKNOWNS]) -> f64,
+    pub relative_residual:
+        fn(&[f64; MAX_TEMPLATE_COEFFICIENTS], &[f64; MAX_TEMPLATE_UNKNOWNS]) -> f64,
     /// Action unknown k times basis monomial j at `k * basis + j`: the multiplication matrices.
     pub multiplication: &'static [Reduced],
     /// Every unknown of the template as one of its monomials.
@@ -77,7 +84,10 @@ pub struct TemplateReduction {
     pub linear_fill: &'static [(u8, u8, u16)],
     /// The template's coefficients from the equations' and the affine forms, each reduced
     /// equation normalised by its largest; `None` if one vanishes.
-    pub reduce: fn(&[f64; MAX_TEMPLATE_COEFFICIENTS], &AffineForms) -> Option<[f64; MAX_TEMPLATE_COEFFICIENTS]>,
+    pub reduce: fn(
+        &[f64; MAX_TEMPLATE_COEFFICIENTS],
+        &AffineForms,
+    ) -> Option<[f64; MAX_TEMPLATE_COEFFICIENTS]>,
 }
 
 /// Coefficient slots of a conic kernel's row: 1, x, y, λ, x², x y, y².
@@ -134,7 +144,7 @@ pub type AffineForms = [[f64; MAX_TEMPLATE_UNKNOWNS]; MAX_TEMPLATE_UNKNOWNS];
 /// The affine forms of the eliminated unknowns from the (scaled) linear equations, by LU with
 /// partial pivoting of their eliminated columns; `None` if a pivot is below the rank tolerance
 /// of the rows' largest entry (a design these rows do not determine: the numeric solver decides).
-fn affine_forms(
+pub(crate) fn affine_forms(
     r: &TemplateReduction,
     c: &[f64; MAX_TEMPLATE_COEFFICIENTS],
     forms: &mut AffineForms,
@@ -149,7 +159,7 @@ fn affine_forms(
 
 /// [`affine_forms`] for `e` eliminated and `nk` kept unknowns, into the first `e` rows of `a`.
 #[inline(always)]
-fn affine_forms_in(
+pub(crate) fn affine_forms_in(
     r: &TemplateReduction,
     c: &[f64; MAX_TEMPLATE_COEFFICIENTS],
     e: usize,
@@ -235,7 +245,7 @@ pub struct TemplateSolution {
 }
 
 impl TemplateSolution {
-    const fn empty(n_unknowns: usize) -> Self {
+    pub const fn empty(n_unknowns: usize) -> Self {
         Self {
             values: [[0.0; MAX_TEMPLATE_UNKNOWNS]; MAX_TEMPLATE_ROOTS],
             n_unknowns,
@@ -283,23 +293,18 @@ pub struct TemplateInfo {
     pub eval_batch_on: TemplateBatchOnFn,
 }
 
-/// The template kernel called `name`.
-pub fn find_template(name: &str) -> Option<&'static TemplateInfo> {
-    TEMPLATE_KERNELS.iter().find(|k| k.name == name)
-}
-
 /// Capacity of a template's equations (condition (i) has six rows). The capacities are sized
 /// to the shipped kernels with a margin: every array of them is zeroed per design.
-const MAX_TEMPLATE_EQUATIONS: usize = 8;
+pub const MAX_TEMPLATE_EQUATIONS: usize = 8;
 
 /// Capacity of a template's columns (the widest template is 20 columns).
-const MAX_TEMPLATE_COLUMNS: usize = 256;
+pub(crate) const MAX_TEMPLATE_COLUMNS: usize = 256;
 
 /// Capacity of a template's coefficients (the largest system has 51).
-const MAX_TEMPLATE_COEFFICIENTS: usize = 64;
+pub const MAX_TEMPLATE_COEFFICIENTS: usize = 64;
 
 /// Capacity of the reducible monomials in the basis, n_reducible × n_basis (at most 20 here).
-const MAX_TEMPLATE_REDUCED: usize = 32;
+pub const MAX_TEMPLATE_REDUCED: usize = 32;
 
 /// A pivot below this, relative to the largest entry of its column as filled, marks the template
 /// rank deficient (for the linear rows: relative to their largest entry). Relative to the column,
@@ -310,7 +315,7 @@ const MAX_TEMPLATE_REDUCED: usize = 32;
 /// "soft" designs of generated/STABILITY.md) the reduced equations of
 /// `cond_i_same_mount_x_and_y_n4` carry the soft mount's 1/k from its eliminated location
 /// next to its k, and the test against the template's largest entry refused nearly all of them.
-const TEMPLATE_PIVOT_TOLERANCE: f64 = 1e-11;
+pub(crate) const TEMPLATE_PIVOT_TOLERANCE: f64 = 1e-11;
 
 /// A fixed-order pivot below this fraction of the largest entry of its column sends the design
 /// to the partially pivoted elimination: each step then grows the entries by at most
@@ -324,27 +329,27 @@ const TEMPLATE_PIVOT_TOLERANCE: f64 = 1e-11;
 pub const FIXED_PIVOT_RATIO: f64 = 1e-6;
 
 /// QR sweeps allowed for the action matrix's Schur form (a few dozen suffice when it converges).
-const MAX_SCHUR_ITERATIONS: usize = 1000;
+pub(crate) const MAX_SCHUR_ITERATIONS: usize = 1000;
 
 /// Weights of the action form w₀ u_a + w₁ u_b over the two (non-dimensional) action unknowns: of
 /// order one, no small integer ratio, so that solutions that differ in u_a or u_b get distinct
 /// eigenvalues. One unknown alone is not enough: the mirrored tilted mounts of issue 9 give
 /// ry_m1 one value at all four solutions, a fourfold eigenvalue whose eigenvectors (and
 /// nalgebra's Schur iteration) say nothing.
-const ACTION_WEIGHTS: [f64; 2] = [0.754_877_666_2, -0.569_840_291_0];
+pub(crate) const ACTION_WEIGHTS: [f64; 2] = [0.754_877_666_2, -0.569_840_291_0];
 
 /// An eigenvalue with |Im| above this (relative, non-dimensional) is a complex solution.
-const IMAGINARY_TOLERANCE: f64 = 1e-6;
+pub(crate) const IMAGINARY_TOLERANCE: f64 = 1e-6;
 
 /// A polished root whose residual exceeds this fraction of its equation's terms (Σ |c m(u)|) is
 /// not a root. Relative to the terms, not to the normalised coefficients: a root far out (λ
 /// 1e9 times its scale, as some frame designs have) has terms of that size, and rounding alone
 /// leaves a residual far above any absolute tolerance there.
-const ROOT_RESIDUAL_TOLERANCE: f64 = 1e-10;
+pub(crate) const ROOT_RESIDUAL_TOLERANCE: f64 = 1e-10;
 
 /// |f| relative to the sum of its terms' magnitudes `s` (|f| itself when every term vanishes).
 #[inline(always)]
-fn relative_residual(f: f64, s: f64) -> f64 {
+pub fn relative_residual(f: f64, s: f64) -> f64 {
     if s > 0.0 { f.abs() / s } else { f.abs() }
 }
 
@@ -352,15 +357,19 @@ fn relative_residual(f: f64, s: f64) -> f64 {
 /// entry of its column (`column`), nor below the rank tolerance of the largest entry of its
 /// column as filled (`reference`); `smallest` tracks the ratio.
 #[inline(always)]
-fn fixed_pivot(pivot: f64, column: f64, reference: f64, smallest: &mut f64) -> bool {
-    let ratio = if column > 0.0 { (pivot.abs() / column).min(1.0) } else { 1.0 };
+pub fn fixed_pivot(pivot: f64, column: f64, reference: f64, smallest: &mut f64) -> bool {
+    let ratio = if column > 0.0 {
+        (pivot.abs() / column).min(1.0)
+    } else {
+        1.0
+    };
     *smallest = smallest.min(ratio);
     ratio >= FIXED_PIVOT_RATIO && pivot.abs() > TEMPLATE_PIVOT_TOLERANCE * reference
 }
 
 /// Solves the square system `a x = b` in place (`b` becomes x) by Gaussian elimination with
 /// partial pivoting; `false` if a pivot vanishes.
-fn solve_square(
+pub(crate) fn solve_square(
     a: &mut [[f64; MAX_TEMPLATE_UNKNOWNS]; MAX_TEMPLATE_EQUATIONS],
     b: &mut [f64; MAX_TEMPLATE_EQUATIONS],
     n: usize,
@@ -375,7 +384,7 @@ fn solve_square(
 
 /// [`solve_square`] for `n` unknowns.
 #[inline(always)]
-fn solve_square_in(
+pub(crate) fn solve_square_in(
     a: &mut [[f64; MAX_TEMPLATE_UNKNOWNS]; MAX_TEMPLATE_EQUATIONS],
     b: &mut [f64; MAX_TEMPLATE_EQUATIONS],
     n: usize,
@@ -406,16 +415,16 @@ fn solve_square_in(
 
 /// A Newton step no larger than this (relative, per non-dimensional unknown) leaves an error of
 /// its square: a second step would change nothing.
-const NEWTON_CONVERGED: f64 = 1e-9;
+pub(crate) const NEWTON_CONVERGED: f64 = 1e-9;
 
 /// A root whose largest residual is at most this fraction of its equation's terms (Σ |c m(u)|)
 /// is polished: rounding in the sums alone leaves residuals of a few units of 1e-16 there, so a
 /// Newton step would move it by rounding.
-const POLISHED_RESIDUAL: f64 = 4.0 * f64::EPSILON;
+pub(crate) const POLISHED_RESIDUAL: f64 = 4.0 * f64::EPSILON;
 
 /// One Newton step on the equations (least squares if there are more equations than unknowns);
 /// whether it was no larger than [`NEWTON_CONVERGED`].
-fn template_newton(
+pub(crate) fn template_newton(
     t: &TemplateTables,
     c: &[f64; MAX_TEMPLATE_COEFFICIENTS],
     u: &mut [f64; MAX_TEMPLATE_UNKNOWNS],
@@ -469,7 +478,12 @@ pub fn null_vector(a: &[f64], n: usize, shift: f64) -> Option<[f64; MAX_TEMPLATE
 
 /// [`null_vector`] on the work array `b` (at least n × n).
 #[inline(always)]
-fn null_vector_in(a: &[f64], n: usize, shift: f64, b: &mut [f64]) -> Option<[f64; MAX_TEMPLATE_ROOTS]> {
+pub(crate) fn null_vector_in(
+    a: &[f64],
+    n: usize,
+    shift: f64,
+    b: &mut [f64],
+) -> Option<[f64; MAX_TEMPLATE_ROOTS]> {
     for r in 0..n {
         for c in 0..n {
             b[r * n + c] = a[r * n + c] - if r == c { shift } else { 0.0 };
@@ -520,7 +534,7 @@ fn null_vector_in(a: &[f64], n: usize, shift: f64, b: &mut [f64]) -> Option<[f64
 
 /// The elimination with partial pivoting over the dense template: the reducible monomials in
 /// the basis into `tr`, or `false` if the template lost rank.
-fn pivoted_elimination(
+pub(crate) fn pivoted_elimination(
     t: &TemplateTables,
     c: &[f64; MAX_TEMPLATE_COEFFICIENTS],
     tr: &mut [f64; MAX_TEMPLATE_REDUCED],
@@ -591,7 +605,7 @@ fn pivoted_elimination(
 /// the stack for the sizes the shipped templates have; `None` if the Schur iteration does not
 /// converge. nalgebra's plain `complex_eigenvalues` iterates without bound; a Schur form that
 /// does not converge is a template this design degrades, answered by the numeric solver instead.
-fn action_eigenvalues(
+pub(crate) fn action_eigenvalues(
     a: &[f64],
     n: usize,
 ) -> Option<([nalgebra::Complex<f64>; MAX_TEMPLATE_ROOTS], usize)> {
@@ -623,11 +637,11 @@ pub const SMALL_EIGEN_MAX: usize = 4;
 /// there a near-double real root and a complex pair of small imaginary part look alike, and the
 /// Schur form with [`IMAGINARY_TOLERANCE`] tells them apart as it always has. Far above that
 /// tolerance, so that every pair whose reading could differ goes there.
-const CLUSTER_TOLERANCE: f64 = 1e-4;
+pub(crate) const CLUSTER_TOLERANCE: f64 = 1e-4;
 
 /// Iterations of the bracketed Newton–bisection on one monotone interval (bisection alone needs
 /// 64 at most: an f64 interval halves to a point in fewer).
-const MAX_BRACKET_ITERATIONS: usize = 100;
+pub(crate) const MAX_BRACKET_ITERATIONS: usize = 100;
 
 /// The real eigenvalues of a small matrix and the number of the others.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -641,7 +655,7 @@ pub struct RealEigenvalues {
 
 /// p(x) and p'(x) of the monic polynomial xᵈ + Σ_{k<d} c_k x^k (Horner).
 #[inline(always)]
-fn monic_value(c: &[f64], d: usize, x: f64) -> (f64, f64) {
+pub(crate) fn monic_value(c: &[f64], d: usize, x: f64) -> (f64, f64) {
     let (mut p, mut dp) = (1.0, 0.0);
     for k in (0..d).rev() {
         dp = dp * x + p;
@@ -656,7 +670,7 @@ fn monic_value(c: &[f64], d: usize, x: f64) -> (f64, f64) {
 /// is at most `tolerance` of the larger of |x| and `unit` (roots near zero are determined to that
 /// absolute precision).
 #[inline(always)]
-fn bracketed_root(
+pub(crate) fn bracketed_root(
     c: &[f64],
     d: usize,
     (mut lo, mut hi): (f64, f64),
@@ -686,7 +700,11 @@ fn bracketed_root(
             return x - step;
         }
         let newton = x - step;
-        x = if newton > lo && newton < hi { newton } else { 0.5 * (lo + hi) };
+        x = if newton > lo && newton < hi {
+            newton
+        } else {
+            0.5 * (lo + hi)
+        };
         if x <= lo || x >= hi {
             return x;
         }
@@ -699,7 +717,7 @@ fn bracketed_root(
 /// monotone, and each interval over which it changes sign holds one root (a quadratic's roots in
 /// closed form). With `clusters`, `None` when two roots lie within [`CLUSTER_TOLERANCE`] of an
 /// extremum (estimated from p and p'' there: p ≈ p(x₀) + p''(x₀) (x − x₀)²/2).
-fn monic_real_roots(
+pub(crate) fn monic_real_roots(
     c: &[f64],
     d: usize,
     bound: f64,
@@ -746,7 +764,11 @@ fn monic_real_roots(
     // Half the gap between the roots next to the extremum at lo (none at −bound).
     let mut gap_lo = f64::INFINITY;
     for j in 0..=n_critical {
-        let hi = if j < n_critical { critical[j].clamp(lo, bound) } else { bound };
+        let hi = if j < n_critical {
+            critical[j].clamp(lo, bound)
+        } else {
+            bound
+        };
         let (p_hi, _) = monic_value(c, d, hi);
         let mut gap_hi = f64::INFINITY;
         if j < n_critical {
@@ -763,7 +785,11 @@ fn monic_real_roots(
         } else if (p_lo < 0.0) != (p_hi < 0.0) && p_lo != 0.0 {
             // Newton from the root of the parabola p(x₀) + p''(x₀) (x − x₀)²/2 at the nearer
             // extremum: a few steps fewer than from the secant, whose end at ±bound may be far.
-            let start = if gap_lo <= gap_hi { lo + gap_lo } else { hi - gap_hi };
+            let start = if gap_lo <= gap_hi {
+                lo + gap_lo
+            } else {
+                hi - gap_hi
+            };
             // The degree a constant, so that Horner's loops unroll (d ≥ 3 here).
             let (bracket, ends) = ((lo, hi), (p_lo, p_hi));
             roots[n] = match d {
@@ -782,7 +808,7 @@ fn monic_real_roots(
 /// Faddeev–LeVerrier: M₁ = I; c_{D−k} = −tr(B M_k)/k; M_{k+1} = B M_k + c_{D−k} I. The last
 /// product only for its trace (its diagonal).
 #[inline(always)]
-fn characteristic_polynomial<const D: usize>(
+pub(crate) fn characteristic_polynomial<const D: usize>(
     b: &[[f64; SMALL_EIGEN_MAX]; SMALL_EIGEN_MAX],
 ) -> [f64; SMALL_EIGEN_MAX] {
     let mut c = [0.0_f64; SMALL_EIGEN_MAX];
@@ -827,7 +853,11 @@ pub fn small_real_eigenvalues(a: &[f64], n: usize) -> Option<RealEigenvalues> {
     let mut values = [0.0_f64; MAX_TEMPLATE_ROOTS];
     if n == 1 {
         values[0] = a[0];
-        return Some(RealEigenvalues { values, n_real: 1, n_complex: 0 });
+        return Some(RealEigenvalues {
+            values,
+            n_real: 1,
+            n_complex: 0,
+        });
     }
     const N: usize = SMALL_EIGEN_MAX;
     let mut b = [[0.0_f64; N]; N];
@@ -850,7 +880,11 @@ pub fn small_real_eigenvalues(a: &[f64], n: usize) -> Option<RealEigenvalues> {
     for (v, r) in values.iter_mut().zip(&roots[..n_real]) {
         *v = r * s;
     }
-    Some(RealEigenvalues { values, n_real, n_complex: n - n_real })
+    Some(RealEigenvalues {
+        values,
+        n_real,
+        n_complex: n - n_real,
+    })
 }
 
 /// The real eigenvalues of the action matrix: from its characteristic polynomial up to
@@ -864,7 +898,11 @@ pub fn action_real_eigenvalues(a: &[f64], n: usize) -> Option<RealEigenvalues> {
     let (eigenvalues, n_eigenvalues) = action_eigenvalues(a, n)?;
     let eigenvalues = &eigenvalues[..n_eigenvalues];
     let spread = eigenvalues.iter().fold(1.0_f64, |s, e| s.max(e.norm()));
-    let mut out = RealEigenvalues { values: [0.0; MAX_TEMPLATE_ROOTS], n_real: 0, n_complex: 0 };
+    let mut out = RealEigenvalues {
+        values: [0.0; MAX_TEMPLATE_ROOTS],
+        n_real: 0,
+        n_complex: 0,
+    };
     for e in eigenvalues {
         if e.im.abs() > IMAGINARY_TOLERANCE * spread {
             out.n_complex += 1;
@@ -881,13 +919,28 @@ pub fn action_real_eigenvalues(a: &[f64], n: usize) -> Option<RealEigenvalues> {
 /// partial pivoting when a fixed pivot is too small or `pivoted` asks for it), build the action
 /// matrix, take its real eigenvalues and eigenvectors, read the unknowns, polish each root by
 /// one or two Newton steps on the equations, check the residuals, sort by λ.
-fn solve_template(t: &TemplateTables, p: &[f64], raw: &[f64], pivoted: bool) -> TemplateSolution {
+pub fn solve_template(
+    t: &TemplateTables,
+    p: &[f64],
+    raw: &[f64],
+    pivoted: bool,
+) -> TemplateSolution {
     let n = t.unknowns.len();
     let mut out = TemplateSolution::empty(n);
-    let largest = |idx: &[u16]| idx.iter().map(|&i| p[usize::from(i)].abs()).fold(0.0, f64::max);
-    let length = Some(largest(t.length_inputs)).filter(|l| *l > 0.0).unwrap_or(1.0);
+    let largest = |idx: &[u16]| {
+        idx.iter()
+            .map(|&i| p[usize::from(i)].abs())
+            .fold(0.0, f64::max)
+    };
+    let length = Some(largest(t.length_inputs))
+        .filter(|l| *l > 0.0)
+        .unwrap_or(1.0);
     let (k, i) = (largest(t.stiffness_inputs), largest(t.inertia_inputs));
-    let lambda = if k > 0.0 && i > 0.0 { k * length * length / i } else { 1.0 };
+    let lambda = if k > 0.0 && i > 0.0 {
+        k * length * length / i
+    } else {
+        1.0
+    };
     let mut scales = [1.0_f64; MAX_TEMPLATE_UNKNOWNS];
     for (s, u) in scales.iter_mut().zip(t.unknowns) {
         *s = match u {
@@ -1035,7 +1088,7 @@ fn solve_template(t: &TemplateTables, p: &[f64], raw: &[f64], pivoted: bool) -> 
 }
 
 /// The first `n_found` roots of `out` sorted by λ and in their units.
-fn finish(
+pub(crate) fn finish(
     mut out: TemplateSolution,
     n_found: usize,
     scales: &[f64; MAX_TEMPLATE_UNKNOWNS],
@@ -1056,7 +1109,7 @@ fn finish(
 /// ones in their order otherwise): the eliminated unknowns from their affine forms, then no, one
 /// or two Newton steps on the (scaled) equations and the residual check; `None` if it fails them.
 #[inline(always)]
-fn polished_root(
+pub(crate) fn polished_root(
     t: &TemplateTables,
     c: &[f64; MAX_TEMPLATE_COEFFICIENTS],
     forms: &AffineForms,
@@ -1069,8 +1122,10 @@ fn polished_root(
             u[usize::from(k)] = kept[j];
         }
         for (form, &e) in forms.iter().zip(r.eliminated) {
-            u[usize::from(e)] =
-                form[0] + (0..r.kept.len()).map(|j| form[1 + j] * kept[j]).sum::<f64>();
+            u[usize::from(e)] = form[0]
+                + (0..r.kept.len())
+                    .map(|j| form[1 + j] * kept[j])
+                    .sum::<f64>();
         }
     }
     // No step where the root already solves the equations to rounding (a step there only
@@ -1091,7 +1146,7 @@ fn polished_root(
 
 /// Adds the root `u` (non-dimensional) to the first `n_found` of `out` unless it is one of them
 /// to 1e-9 (relative) or `out` is full; whether it was a duplicate.
-fn push_root(out: &mut TemplateSolution, n_found: &mut usize, u: &[f64]) -> bool {
+pub(crate) fn push_root(out: &mut TemplateSolution, n_found: &mut usize, u: &[f64]) -> bool {
     let duplicate = out.values[..*n_found].iter().any(|g| {
         g.iter()
             .zip(u.iter())
@@ -1107,23 +1162,27 @@ fn push_root(out: &mut TemplateSolution, n_found: &mut usize, u: &[f64]) -> bool
 /// The quartic's leading coefficient below this fraction of its largest marks a solution at
 /// infinity in x (or one so far out, beyond ~1e9 of the length scale, that the template's
 /// eigen step is the better judge): the template answers.
-const CONIC_LEADING_TOLERANCE: f64 = 1e-9;
+pub(crate) const CONIC_LEADING_TOLERANCE: f64 = 1e-9;
 
 /// E(x), the coefficient of y in the combination of the conics without y², below this fraction
 /// of its terms' magnitudes at a root marks two solutions that share x (D(x) vanishes there
 /// too, so y = −D/E is not determined): the template answers.
-const CONIC_SHARED_X_TOLERANCE: f64 = 1e-8;
+pub(crate) const CONIC_SHARED_X_TOLERANCE: f64 = 1e-8;
 
 /// The resultant in y of two conics [1, x, y, x², x y, y²]: the quartic D² − E F (coefficient
 /// of x^k at k), D (x⁰…x²) and E (x⁰, x¹), with D = a₁c₂ − a₂c₁, E = a₁b₂ − a₂b₁,
 /// F = b₁c₂ − b₂c₁ for Cᵢ = aᵢ y² + bᵢ(x) y + cᵢ(x); a₂C₁ − a₁C₂ = −(E y + D). Straight-line,
 /// generic over `Lane`.
 #[inline(always)]
-fn conic_resultant<V: Lane>(c1: &[V; 6], c2: &[V; 6]) -> ([V; 5], [V; 3], [V; 2]) {
+pub(crate) fn conic_resultant<V: Lane>(c1: &[V; 6], c2: &[V; 6]) -> ([V; 5], [V; 3], [V; 2]) {
     let (a1, a2) = (c1[5], c2[5]);
     let (b1, b2) = ([c1[2], c1[4]], [c2[2], c2[4]]);
     let (k1, k2) = ([c1[0], c1[1], c1[3]], [c2[0], c2[1], c2[3]]);
-    let d = [a1 * k2[0] - a2 * k1[0], a1 * k2[1] - a2 * k1[1], a1 * k2[2] - a2 * k1[2]];
+    let d = [
+        a1 * k2[0] - a2 * k1[0],
+        a1 * k2[1] - a2 * k1[1],
+        a1 * k2[2] - a2 * k1[2],
+    ];
     let e = [a1 * b2[0] - a2 * b1[0], a1 * b2[1] - a2 * b1[1]];
     let f = [
         b1[0] * k2[0] - b2[0] * k1[0],
@@ -1147,7 +1206,7 @@ fn conic_resultant<V: Lane>(c1: &[V; 6], c2: &[V; 6]) -> ([V; 5], [V; 3], [V; 2]
 /// the eliminated unknowns from their affine forms and the template's polish on the equations.
 /// The roots (non-dimensional, unsorted) into `out`, or why the template must answer (then
 /// `out`'s roots are to be discarded).
-fn solve_conics(
+pub(crate) fn solve_conics(
     t: &TemplateTables,
     conics: &TemplateConics,
     c: &[f64; MAX_TEMPLATE_COEFFICIENTS],
@@ -1235,18 +1294,22 @@ pub type TemplateBatchOnFn =
 /// A template kernel with NP inputs and NC coefficients for the batched driver: its
 /// coefficients as one lane-generic function (a trait, as for `AffineLanes`, so that they are
 /// inlined into the AVX2 copy of the driver) and its tables.
-trait TemplateLanes<const NP: usize, const NC: usize> {
+pub trait TemplateLanes<const NP: usize, const NC: usize> {
     fn coefficients<V: Lane>(p: &[V; NP]) -> [V; NC];
     fn tables() -> &'static TemplateTables;
 }
 
 /// The widest block of any instruction set (AVX-512's 8 lanes).
-const MAX_BLOCK_LANES: usize = 8;
+pub(crate) const MAX_BLOCK_LANES: usize = 8;
 
 /// The rest of one design after its coefficients `raw`: what the scalar kernel does with them,
 /// the same function on the same values (its inputs' finiteness checked as `check_inputs` does).
 #[inline(always)]
-fn template_design(tables: &TemplateTables, p: &[f64], raw: &[f64]) -> TemplateBatchResult {
+pub(crate) fn template_design(
+    tables: &TemplateTables,
+    p: &[f64],
+    raw: &[f64],
+) -> TemplateBatchResult {
     match p.iter().position(|v| !v.is_finite()) {
         Some(index) => Err(KernelError::NonFiniteInput { index }),
         None => Ok(solve_template(tables, p, raw, false)),
@@ -1258,7 +1321,12 @@ fn template_design(tables: &TemplateTables, p: &[f64], raw: &[f64]) -> TemplateB
 /// rows, the conic fast path or the template, the polish: its branches differ by design); the
 /// designs after the last full block one by one with the `f64` coefficients.
 #[inline(always)]
-fn template_blocks<const NP: usize, const NC: usize, K: TemplateLanes<NP, NC>, B: Block>(
+pub(crate) fn template_blocks<
+    const NP: usize,
+    const NC: usize,
+    K: TemplateLanes<NP, NC>,
+    B: Block,
+>(
     columns: &[&[f64]; NP],
     out: &mut [TemplateBatchResult],
 ) {
@@ -1306,7 +1374,11 @@ fn template_blocks<const NP: usize, const NC: usize, K: TemplateLanes<NP, NC>, B
 /// The CPU must support AVX2 and FMA. Nothing else is required: the body is safe code.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-unsafe fn template_blocks_avx2<const NP: usize, const NC: usize, K: TemplateLanes<NP, NC>>(
+pub(crate) unsafe fn template_blocks_avx2<
+    const NP: usize,
+    const NC: usize,
+    K: TemplateLanes<NP, NC>,
+>(
     columns: &[&[f64]; NP],
     out: &mut [TemplateBatchResult],
 ) {
@@ -1319,7 +1391,11 @@ unsafe fn template_blocks_avx2<const NP: usize, const NC: usize, K: TemplateLane
 /// The CPU must support AVX-512F. Nothing else is required: the body is safe code.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
-unsafe fn template_blocks_avx512<const NP: usize, const NC: usize, K: TemplateLanes<NP, NC>>(
+pub(crate) unsafe fn template_blocks_avx512<
+    const NP: usize,
+    const NC: usize,
+    K: TemplateLanes<NP, NC>,
+>(
     columns: &[&[f64]; NP],
     out: &mut [TemplateBatchResult],
 ) {
@@ -1329,7 +1405,7 @@ unsafe fn template_blocks_avx512<const NP: usize, const NC: usize, K: TemplateLa
 /// Checks the shapes, then runs the blocks of template kernel `K` on instruction set `isa` if
 /// this CPU has it.
 #[inline(always)]
-fn dispatch_template_batch<const NP: usize, const NC: usize, K: TemplateLanes<NP, NC>>(
+pub fn dispatch_template_batch<const NP: usize, const NC: usize, K: TemplateLanes<NP, NC>>(
     columns: &[&[f64]],
     out: &mut [TemplateBatchResult],
     isa: InstructionSet,

@@ -1,9 +1,11 @@
+//! Lane arithmetic: one design (`f64`) or a block of designs (SSE2, AVX2, AVX-512 registers).
+
 /// The arithmetic of the kernels of `KERNELS`, written once for one design (`f64`) and for
 /// a block of designs (`F64x2`, `F64x4`, `F64x8`: one design per lane). The scalar and the batched kernel run
 /// the same operations in the same order, so their results are bitwise identical (Rust never
 /// contracts a·b + c into a fused multiply-add). Decisions are masks and selects, never
 /// branches, so that the block code stays straight-line and vectorises.
-trait Lane:
+pub trait Lane:
     Copy
     + core::ops::Add<Output = Self>
     + core::ops::Sub<Output = Self>
@@ -77,12 +79,12 @@ impl Lane for f64 {
 }
 
 #[inline(always)]
-fn flag(v: bool) -> u64 {
+pub(crate) fn flag(v: bool) -> u64 {
     if v { u64::MAX } else { 0 }
 }
 
 /// A block of designs as the batched driver loads and stores it: one design per lane.
-trait Block: Lane {
+pub trait Block: Lane {
     const LANES: usize;
     /// `slice[start..start + LANES]`, zeros where the slice is shorter.
     fn load(slice: &[f64], start: usize) -> Self;
@@ -104,11 +106,11 @@ macro_rules! lane_block {
     ($ty:ident, $mask:ident, $lanes:literal, $align:literal) => {
         #[derive(Debug, Clone, Copy, PartialEq)]
         #[repr(align($align))]
-        struct $ty([f64; $lanes]);
+        pub(crate) struct $ty([f64; $lanes]);
 
         #[derive(Debug, Clone, Copy, PartialEq)]
         #[repr(align($align))]
-        struct $mask([u64; $lanes]);
+        pub(crate) struct $mask([u64; $lanes]);
 
         lane_block!(@op $ty, Add, add, +, $lanes);
         lane_block!(@op $ty, Sub, sub, -, $lanes);
@@ -268,7 +270,7 @@ lane_block!(F64x2, M2, 2, 16);
 lane_block!(F64x8, M8, 8, 64);
 
 #[cfg(target_arch = "x86_64")]
-use avx2_block::F64x4;
+pub(crate) use avx2_block::F64x4;
 
 /// The AVX2 block as one `__m256d` per value, each lane operation one vector instruction.
 /// Written with `lane_block!` (four-element arrays), the optimiser splits every value into its
@@ -284,22 +286,22 @@ use avx2_block::F64x4;
 /// `dispatch_template_batch` enter after detecting AVX2 and FMA on the running CPU; no other
 /// code of this file names them.
 #[cfg(target_arch = "x86_64")]
-mod avx2_block {
+pub(crate) mod avx2_block {
     use super::{Block, Lane};
     use core::arch::x86_64::{
-        __m256d, _CMP_GT_OQ, _CMP_LT_OQ, _CMP_NEQ_UQ, _mm256_add_pd, _mm256_and_pd, _mm256_castpd_si256,
-        _mm256_andnot_pd, _mm256_blendv_pd, _mm256_castsi256_pd, _mm256_cmp_pd, _mm256_div_pd,
-        _mm256_loadu_pd, _mm256_movemask_pd, _mm256_mul_pd, _mm256_or_pd, _mm256_set1_epi64x,
-        _mm256_set1_pd, _mm256_sqrt_pd, _mm256_storeu_pd, _mm256_sub_pd, _mm256_testz_si256,
-        _mm256_xor_pd,
+        __m256d, _CMP_GT_OQ, _CMP_LT_OQ, _CMP_NEQ_UQ, _mm256_add_pd, _mm256_and_pd,
+        _mm256_andnot_pd, _mm256_blendv_pd, _mm256_castpd_si256, _mm256_castsi256_pd,
+        _mm256_cmp_pd, _mm256_div_pd, _mm256_loadu_pd, _mm256_movemask_pd, _mm256_mul_pd,
+        _mm256_or_pd, _mm256_set1_epi64x, _mm256_set1_pd, _mm256_sqrt_pd, _mm256_storeu_pd,
+        _mm256_sub_pd, _mm256_testz_si256, _mm256_xor_pd,
     };
 
     #[derive(Debug, Clone, Copy)]
-    pub(super) struct F64x4(__m256d);
+    pub(crate) struct F64x4(__m256d);
 
     /// All bits set in a lane where the flag holds (the layout of vector compare results).
     #[derive(Debug, Clone, Copy)]
-    pub(super) struct M4(__m256d);
+    pub(crate) struct M4(__m256d);
 
     macro_rules! binary {
         ($ty:ident, $trait:ident, $method:ident, $intrinsic:ident) => {

@@ -1,21 +1,25 @@
+//! Every kernel's own equations linearised in forward mode (dual numbers).
+
+use crate::*;
+
 /// A number with its derivative in one direction: forward-mode differentiation of the kernels'
 /// straight-line entry code. Run on it, the code that evaluates a kernel's entries from its
 /// inputs gives the entries and their exact derivatives (to rounding) with respect to the
 /// seeded input, in the same operations; comparisons and selects act on the value.
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct Dual {
-    v: f64,
-    d: f64,
+pub struct Dual {
+    pub v: f64,
+    pub d: f64,
 }
 
 impl Dual {
     #[inline(always)]
-    const fn constant(v: f64) -> Self {
+    pub const fn constant(v: f64) -> Self {
         Self { v, d: 0.0 }
     }
 
     #[inline(always)]
-    const fn seed(v: f64) -> Self {
+    pub const fn seed(v: f64) -> Self {
         Self { v, d: 1.0 }
     }
 }
@@ -148,11 +152,11 @@ pub struct EquationJacobian {
 }
 
 impl EquationJacobian {
-    fn zeros(rows: usize, n_solved: usize, n_inputs: usize) -> Self {
+    pub fn zeros(rows: usize, n_solved: usize, n_inputs: usize) -> Self {
         Self::with_columns(rows, n_solved, n_solved + 1, n_inputs)
     }
 
-    fn with_columns(rows: usize, n_solved: usize, columns: usize, n_inputs: usize) -> Self {
+    pub fn with_columns(rows: usize, n_solved: usize, columns: usize, n_inputs: usize) -> Self {
         Self {
             rows,
             n_solved,
@@ -180,7 +184,10 @@ impl EquationJacobian {
 pub enum JacobianError {
     Input(KernelError),
     /// The point does not have one value per name in the kernel's `solved`.
-    SolvedLength { expected: usize, got: usize },
+    SolvedLength {
+        expected: usize,
+        got: usize,
+    },
     /// A solved value or λ is NaN or infinite.
     NonFinitePoint,
     /// The kernel's own linear system is singular at these inputs (least squares: its
@@ -210,20 +217,18 @@ pub type JacobianFn = fn(&[f64], &[f64], f64) -> Result<EquationJacobian, Jacobi
 /// The equations of one generated kernel (closed-form, least-squares or template), linearised.
 #[derive(Debug, Clone, Copy)]
 pub struct JacobianInfo {
-    /// The kernel's name in [`KERNELS`] or [`TEMPLATE_KERNELS`].
+    /// The kernel's name in `KERNELS` or `TEMPLATE_KERNELS`.
     pub kernel: &'static str,
     /// What F is, for reports.
     pub equations: &'static str,
     pub jacobian: JacobianFn,
 }
 
-/// The linearisation of the kernel called `name`.
-pub fn find_jacobian(name: &str) -> Option<&'static JacobianInfo> {
-    EQUATION_JACOBIANS.iter().find(|k| k.kernel == name)
-}
-
 /// The checked point (u, λ) of a linearisation.
-fn check_point<const N: usize>(solved: &[f64], lambda: f64) -> Result<[f64; N], JacobianError> {
+pub(crate) fn check_point<const N: usize>(
+    solved: &[f64],
+    lambda: f64,
+) -> Result<[f64; N], JacobianError> {
     if solved.len() != N {
         return Err(JacobianError::SolvedLength {
             expected: N,
@@ -237,21 +242,41 @@ fn check_point<const N: usize>(solved: &[f64], lambda: f64) -> Result<[f64; N], 
 }
 
 /// The inputs as constants, input `k` seeded (none for `k = P`).
-fn seeded<const P: usize>(p: &[f64; P], k: usize) -> [Dual; P] {
-    core::array::from_fn(|i| if i == k { Dual::seed(p[i]) } else { Dual::constant(p[i]) })
+pub(crate) fn seeded<const P: usize>(p: &[f64; P], k: usize) -> [Dual; P] {
+    core::array::from_fn(|i| {
+        if i == k {
+            Dual::seed(p[i])
+        } else {
+            Dual::constant(p[i])
+        }
+    })
 }
 
 /// The point as constants, unknown `j` seeded (λ for `j = N`, none for `j > N`).
-fn seeded_point<const N: usize>(x: &[f64; N], lambda: f64, j: usize) -> ([Dual; N], Dual) {
-    let u = core::array::from_fn(|i| if i == j { Dual::seed(x[i]) } else { Dual::constant(x[i]) });
-    let l = if j == N { Dual::seed(lambda) } else { Dual::constant(lambda) };
+pub(crate) fn seeded_point<const N: usize>(
+    x: &[f64; N],
+    lambda: f64,
+    j: usize,
+) -> ([Dual; N], Dual) {
+    let u = core::array::from_fn(|i| {
+        if i == j {
+            Dual::seed(x[i])
+        } else {
+            Dual::constant(x[i])
+        }
+    });
+    let l = if j == N {
+        Dual::seed(lambda)
+    } else {
+        Dual::constant(lambda)
+    };
     (u, l)
 }
 
 /// The closed-form kernels' equations F = (A x − b0 − λ b1, final row), linearised: the
 /// entries (`entries`, the kernel's own straight-line code) and the equations at the point
 /// (`residuals`, the Newton step's) in forward mode, once per unknown and once per input.
-fn affine_jacobian<const P: usize, const N: usize, const O: usize>(
+pub fn affine_jacobian<const P: usize, const N: usize, const O: usize>(
     inputs: &[f64],
     solved: &[f64],
     lambda: f64,
@@ -286,7 +311,7 @@ fn affine_jacobian<const P: usize, const N: usize, const O: usize>(
 /// minimum-norm solution of the normal equations at λ as the kernel computes it (`affine`: the
 /// entries, the reduced normal equations and the minimum-norm solve, straight-line code and
 /// pivoted solves run in forward mode), and the final row (17d) at (x, λ) (`final_row`).
-fn least_squares_jacobian<const P: usize, const N: usize, const O: usize>(
+pub fn least_squares_jacobian<const P: usize, const N: usize, const O: usize>(
     inputs: &[f64],
     solved: &[f64],
     lambda: f64,
@@ -328,7 +353,7 @@ fn least_squares_jacobian<const P: usize, const N: usize, const O: usize>(
 /// The template kernels' equations (the selection's polynomial system, linear in its
 /// coefficients c(p)): ∂F/∂(u, λ) from the kernel's own Jacobian code, ∂F/∂p_k as F with the
 /// coefficients replaced by ∂c/∂p_k (the coefficient code in forward mode).
-fn template_jacobian<const P: usize, const C: usize>(
+pub fn template_jacobian<const P: usize, const C: usize>(
     inputs: &[f64],
     solved: &[f64],
     lambda: f64,
@@ -383,7 +408,7 @@ pub type AlignmentJacobianFn = fn(&[f64], &[f64]) -> Result<EquationJacobian, Ja
 /// The alignment kernels' equations (30a–c) F(u; p) = ρ'_n1,g1 det M'_g1 − τ ρ'_n1,g2 det M'_g2,
 /// linearised: their straight-line code over (p, u) in forward mode, once per input and once per
 /// unknown seeded. `Q` is `P + N`.
-fn alignment_jacobian<const P: usize, const N: usize, const Q: usize>(
+pub fn alignment_jacobian<const P: usize, const N: usize, const Q: usize>(
     inputs: &[f64],
     solved: &[f64],
     equations: fn(&[Dual; Q]) -> [Dual; N],

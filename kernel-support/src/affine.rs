@@ -1,30 +1,34 @@
+//! The lane-generic LU, roots and Newton step of the exact-condition kernels.
+
+use crate::*;
+
 /// An LU factorisation of an equilibrated N×N matrix, one per lane, kept so that the Newton
 /// step can solve with the same matrix again. Computed and used by the straight-line
 /// `lu_factor_<N>` and `lu_solve_<N>` emitted for each size in use.
-struct Lu<V: Lane, const N: usize> {
+pub struct Lu<V: Lane, const N: usize> {
     /// U on and above the diagonal (diagonal inverted), the multipliers of L below it.
-    lu: [[V; N]; N],
+    pub lu: [[V; N]; N],
     /// `swaps[k][i]`: rows k and i were interchanged while pivoting column k.
-    swaps: [[V::Mask; N]; N],
-    row_inv: [V; N],
-    col_inv: [V; N],
+    pub swaps: [[V::Mask; N]; N],
+    pub row_inv: [V; N],
+    pub col_inv: [V; N],
     /// The matrix is regular to working precision.
-    regular: V::Mask,
+    pub regular: V::Mask,
 }
 
 /// Real roots of a λ² + b λ + c = 0 by the cancellation-free formula
 /// q = −(b + sign(b) √(b² − 4ac))/2, λ = c/q and q/a; `valid[r]` marks the roots that exist.
 /// A vanishing a leaves the linear root c/q; b = 0 and b² = 4ac with a ≠ 0 the double root 0.
-struct QuadraticRoots<V: Lane> {
-    lambda: [V; 2],
-    valid: [V::Mask; 2],
-    complex: V::Mask,
+pub struct QuadraticRoots<V: Lane> {
+    pub lambda: [V; 2],
+    pub valid: [V::Mask; 2],
+    pub complex: V::Mask,
     /// a = b = 0: no λ is determined.
-    degenerate: V::Mask,
+    pub degenerate: V::Mask,
 }
 
 #[inline(always)]
-fn quadratic_roots<V: Lane>(a: V, b: V, c: V) -> QuadraticRoots<V> {
+pub(crate) fn quadratic_roots<V: Lane>(a: V, b: V, c: V) -> QuadraticRoots<V> {
     let zero = V::splat(0.0);
     let one = V::splat(1.0);
     let disc = b * b - V::splat(4.0) * a * c;
@@ -48,29 +52,29 @@ fn quadratic_roots<V: Lane>(a: V, b: V, c: V) -> QuadraticRoots<V> {
 }
 
 /// The affine kernels' output for one design (`f64`) or one block of designs.
-struct AffineRoots<V: Lane, const N: usize> {
+pub struct AffineRoots<V: Lane, const N: usize> {
     /// λ of each root, ascending among the valid ones; 0 where not valid.
-    lambda: [V; 2],
+    pub lambda: [V; 2],
     /// Locations x at each root; 0 where not valid.
-    x: [[V; N]; 2],
-    valid: [V::Mask; 2],
-    complex: V::Mask,
+    pub x: [[V; N]; 2],
+    pub valid: [V::Mask; 2],
+    pub complex: V::Mask,
     /// Singular linear system, degenerate quadratic, or a non-finite result.
-    singular: V::Mask,
+    pub singular: V::Mask,
 }
 
 /// Residuals of one root (x, λ) on the kernel's own equations, each evaluated directly from
 /// the derived entries: the linear rows A x − b0 − λ b1, the final row F(x, λ), its gradient
 /// in x and its coefficient of λ.
-struct Residuals<V: Lane, const N: usize> {
-    linear: [V; N],
-    f: V,
-    gradient: [V; N],
-    d_lambda: V,
+pub struct Residuals<V: Lane, const N: usize> {
+    pub linear: [V; N],
+    pub f: V,
+    pub gradient: [V; N],
+    pub d_lambda: V,
 }
 
 #[inline(always)]
-fn dot<V: Lane, const N: usize>(a: &[V; N], b: &[V; N]) -> V {
+pub(crate) fn dot<V: Lane, const N: usize>(a: &[V; N], b: &[V; N]) -> V {
     let mut s = a[0] * b[0];
     for j in 1..N {
         s = s + a[j] * b[j];
@@ -80,13 +84,13 @@ fn dot<V: Lane, const N: usize>(a: &[V; N], b: &[V; N]) -> V {
 
 /// The closed-form roots: every real root λ of the final quadratic qa λ² + qb λ + qc (from
 /// x = x0 + λ x1) and its locations, before refinement.
-struct ClosedFormRoots<V: Lane, const N: usize> {
-    q: QuadraticRoots<V>,
-    x: [[V; N]; 2],
+pub struct ClosedFormRoots<V: Lane, const N: usize> {
+    pub q: QuadraticRoots<V>,
+    pub x: [[V; N]; 2],
 }
 
 #[inline(always)]
-fn closed_form_roots<V: Lane, const N: usize>(
+pub fn closed_form_roots<V: Lane, const N: usize>(
     x0: &[V; N],
     x1: &[V; N],
     quadratic: [V; 3],
@@ -113,7 +117,7 @@ fn closed_form_roots<V: Lane, const N: usize>(
 /// level. A step is kept only where it is finite and stays within half the distance to the
 /// other root (near a double root Newton may jump).
 #[inline(always)]
-fn refine_roots<V: Lane, const N: usize>(
+pub fn refine_roots<V: Lane, const N: usize>(
     lu: &Lu<V, N>,
     x1: &[V; N],
     start: ClosedFormRoots<V, N>,
@@ -171,7 +175,7 @@ fn refine_roots<V: Lane, const N: usize>(
 }
 
 impl<const N: usize> AffineRoots<f64, N> {
-    fn to_solution(&self) -> Solution {
+    pub fn to_solution(&self) -> Solution {
         const {
             assert!(
                 N <= MAX_SOLVED,
