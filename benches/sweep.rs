@@ -21,11 +21,9 @@ fn benches(c: &mut Criterion) {
     group.throughput(Throughput::Elements(case.designs() as u64));
     group.bench_function("kernel_scalar", |b| b.iter(|| case.run_scalar()));
     let mut buffers = case.batch_buffers();
-    if case.kernel.eval_batch.is_some() {
-        group.bench_function("kernel_batched", |b| {
-            b.iter(|| case.run_batched(&mut buffers))
-        });
-    }
+    group.bench_function("kernel_batched", |b| {
+        b.iter(|| case.run_batched(&mut buffers))
+    });
     let mut roots = Vec::new();
     group.bench_function("kernel_evaluator", |b| {
         b.iter(|| case.run_evaluator(&mut roots))

@@ -140,25 +140,11 @@ fn run_batch(info: &KernelInfo, rows: &[Vec<f64>], isa: Option<InstructionSet>) 
         status: &mut batch.status,
     };
     match isa {
-        None => (info.eval_batch.expect("every kernel is batched"))(&columns, &mut out),
-        Some(isa) => (info.eval_batch_on.expect("batched"))(&columns, &mut out, isa),
+        None => (info.eval_batch)(&columns, &mut out),
+        Some(isa) => (info.eval_batch_on)(&columns, &mut out, isa),
     }
     .expect("well-shaped batch");
     batch
-}
-
-#[test]
-fn every_kernel_has_a_batched_variant() {
-    let mut least_squares = 0;
-    for k in kernels::KERNELS {
-        assert!(k.eval_batch.is_some(), "{}", k.name);
-        assert!(k.eval_batch_on.is_some(), "{}", k.name);
-        least_squares += usize::from(k.problem == Problem::LeastSquares);
-    }
-    assert!(
-        least_squares > 0,
-        "the least-squares kernels are among them"
-    );
 }
 
 #[test]
@@ -359,7 +345,7 @@ fn typed_batch_input_is_the_flat_columns() {
 #[test]
 fn misshapen_batches_are_errors_that_name_the_slice() {
     let info = kernels::find("cond_i_example_ii_n4").expect("Example II kernel");
-    let eval_batch = info.eval_batch.expect("batched");
+    let eval_batch = info.eval_batch;
     let n = 10;
     let column = vec![1.0; n];
     let short = vec![1.0; n - 1];

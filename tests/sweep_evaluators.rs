@@ -5,7 +5,7 @@ use rollaxis::assembly::assemble;
 use rollaxis::design::conditions::{condition_i, condition_i_scale};
 use rollaxis::design::kernel::{find, find_for as matching};
 use rollaxis::design::presets::example_ii;
-use rollaxis::kernels::KernelInfo;
+use rollaxis::kernels::{KernelError, KernelInfo};
 use rollaxis::sweep::evaluator::{DesignEvaluator, Root, Status};
 use rollaxis::sweep::kernel_evaluator::KernelEvaluator;
 use rollaxis::sweep::numeric_evaluator::NumericEvaluator;
@@ -321,11 +321,6 @@ fn an_unphysical_inertia_is_a_status_not_a_crash() {
 fn batched_sweep_designs_equal_scalar_evaluations() {
     let plan = setup::preset(2).expect("Example II");
     let kernel = plan.kernel.expect("kernel");
-    assert!(
-        kernel.eval_batch.is_some(),
-        "{} has no batched variant",
-        kernel.name
-    );
     // 961 designs: seven full blocks and a partial one; the wide longitudinal ranges reach
     // singular systems and complex roots as well as real ones.
     let axes: Vec<SweepAxis> = [
@@ -568,11 +563,6 @@ fn full_path_blocks_equal_scalar_evaluations() {
     for (preset, axes, reached) in cases {
         let plan = setup::preset(preset).expect("preset");
         let kernel = plan.kernel.expect("kernel");
-        assert!(
-            kernel.eval_batch.is_some(),
-            "{} is not batched",
-            kernel.name
-        );
         let axes: Vec<SweepAxis> = axes.iter().map(|s| s.parse().expect("axis")).collect();
         let swept = axes.iter().map(|a| a.parameter).collect();
         let space = DesignSpace::new(axes, Sampling::Grid).expect("space");
@@ -590,9 +580,9 @@ fn full_path_blocks_equal_scalar_evaluations() {
     }
 }
 
-/// Example III's least-squares kernel solves its blocks with its batched variant, and a kernel
-/// without one (the same kernel with its batched entry points taken away) with the scalar
-/// kernel on each lane of the block's columns: either way every design's status and roots, bit
+/// Example III's least-squares kernel solves its blocks with its batched variant, and where a
+/// batched call fails (the same kernel with batched entry points that always refuse) with the
+/// scalar kernel on each lane of the block's columns: either way every design's status and roots, bit
 /// for bit, are those of the scalar kernel on that design alone, on the direct path (fixed γ and
 /// a stiffness, wide enough to reach designs with complex roots) and on the full path (swept
 /// inertias, reaching unphysical ones). The direct path's rows and `--top` list recorded a
@@ -601,14 +591,16 @@ fn full_path_blocks_equal_scalar_evaluations() {
 fn least_squares_blocks_equal_scalar_evaluations() {
     let plan = setup::preset(3).expect("Example III");
     let batched = plan.kernel.expect("kernel");
-    assert!(
-        batched.eval_batch.is_some(),
-        "{} has no batched variant",
-        batched.name
-    );
+    fn refused(columns: &[&[f64]]) -> KernelError {
+        KernelError::BatchLength {
+            slice: "columns",
+            expected: 0,
+            got: columns.len(),
+        }
+    }
     let scalar_only: &'static KernelInfo = Box::leak(Box::new(KernelInfo {
-        eval_batch: None,
-        eval_batch_on: None,
+        eval_batch: |columns, _| Err(refused(columns)),
+        eval_batch_on: |columns, _, _| Err(refused(columns)),
         ..*batched
     }));
     let cases: [(&[&str], bool, Status); 2] = [
@@ -641,7 +633,7 @@ fn least_squares_blocks_equal_scalar_evaluations() {
         let variation = plan.variation(swept.clone()).expect("variation");
         let k = KernelEvaluator::new(kernel, &variation).expect("kernel evaluator");
         assert_eq!(k.is_direct(), direct);
-        let label = format!("{swept:?}, batched {}", kernel.eval_batch.is_some());
+        let label = format!("{swept:?}, batched {}", std::ptr::eq(kernel, batched));
         let (statuses, blocks) = blocks_against_scalar(&k, &space, &label);
         assert!(blocks, "{label}: the kernel runs in blocks");
         for status in [Status::Roots, reached] {

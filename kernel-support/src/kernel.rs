@@ -156,9 +156,9 @@ pub struct KernelInfo {
     /// Structure-of-arrays entry point for many designs per call: bitwise the results of
     /// `eval`, vectorised over blocks of designs on the widest instruction set of this CPU
     /// ([`InstructionSet::best`]).
-    pub eval_batch: Option<BatchFn>,
+    pub eval_batch: BatchFn,
     /// `eval_batch` on a chosen instruction set, to compare or time the paths.
-    pub eval_batch_on: Option<BatchOnFn>,
+    pub eval_batch_on: BatchOnFn,
     /// For rank-deficient problems: a basis of the null space in the solved locations, one
     /// row per basis vector (first `nullity` rows, first `solved.len()` entries). Returns
     /// `Ok(false)` when the basis is not finite at these inputs.

@@ -333,13 +333,7 @@ impl Kernel {
             )));
         }
         let info = self.info;
-        let Some(batch) = info.eval_batch else {
-            return Err(PyValueError::new_err(format!(
-                "kernel `{}` has no batched entry point (solve its designs one by one with \
-                 `rollaxis.solve(kernel=...)`)",
-                info.name
-            )));
-        };
+        let batch = info.eval_batch;
         let solved = info.solved.len();
         let outputs = match out {
             Some(given) => {

@@ -39,19 +39,13 @@ pub fn render(r: &BenchReport) -> String {
         ns(r.evaluator_ns_per_design),
     ]);
     t.row([
-        format!(
-            "batched kernel, {} [ns/design]",
-            r.batched_instruction_set.as_deref().unwrap_or("none")
-        ),
-        r.batched_ns_per_design
-            .map_or("not generated".to_string(), ns),
+        format!("batched kernel, {} [ns/design]", r.batched_instruction_set),
+        ns(r.batched_ns_per_design),
     ]);
-    if let Some(speedup) = r.batched_speedup_over_scalar {
-        t.row([
-            "batched speed-up over scalar".to_string(),
-            format!("{speedup:.1}×"),
-        ]);
-    }
+    t.row([
+        "batched speed-up over scalar".to_string(),
+        format!("{:.1}×", r.batched_speedup_over_scalar),
+    ]);
     t.row([
         "numeric solver [ns/design]".to_string(),
         ns(r.numeric_ns_per_design),
@@ -78,14 +72,11 @@ pub fn render(r: &BenchReport) -> String {
         ]);
     }
     for case in &r.sweep_cases {
-        let efficiency = match (case.efficiency, case.cpu_efficiency) {
-            (Some(e), Some(c)) => format!(
-                ", {:.0} % of threads × batched kernel; kernel {:.0} % of its CPU time",
-                100.0 * e,
-                100.0 * c
-            ),
-            _ => String::new(),
-        };
+        let efficiency = format!(
+            ", {:.0} % of threads × batched kernel; kernel {:.0} % of its CPU time",
+            100.0 * case.efficiency,
+            100.0 * case.cpu_efficiency
+        );
         t.row([
             format!(
                 "sweep {}, {} designs, {} threads [designs/s]",
@@ -98,12 +89,10 @@ pub fn render(r: &BenchReport) -> String {
         "least-squares kernel, Example III (scalar) [ns/design]".to_string(),
         ns(r.least_squares_ns_per_design),
     ]);
-    if let Some(b) = r.least_squares_batched_ns_per_design {
-        t.row([
-            "least-squares kernel, Example III (batched) [ns/design]".to_string(),
-            ns(b),
-        ]);
-    }
+    t.row([
+        "least-squares kernel, Example III (batched) [ns/design]".to_string(),
+        ns(r.least_squares_batched_ns_per_design),
+    ]);
     t.row([
         format!(
             "sweep Example III, lhs_top, {} threads [designs/s]",

@@ -368,8 +368,8 @@ impl KernelMeta {
                 nullity: #nullity,
                 eval: #flat,
                 null_space: #null_space,
-                eval_batch: Some(#eval_batch),
-                eval_batch_on: Some(#eval_batch_on),
+                eval_batch: #eval_batch,
+                eval_batch_on: #eval_batch_on,
             }
         }
     }

@@ -59,12 +59,12 @@ pub struct BenchReport {
     /// The kernel with the sweep's γ → r mapping and root unpacking around it.
     pub evaluator_ns_per_design: f64,
     /// The batched (structure-of-arrays) kernel on the same prepared inputs, one call for all
-    /// designs; `None` for a kernel without a batched variant.
-    pub batched_ns_per_design: Option<f64>,
+    /// designs.
+    pub batched_ns_per_design: f64,
     /// The instruction set the batched kernel ran on (the widest this CPU has).
-    pub batched_instruction_set: Option<String>,
+    pub batched_instruction_set: String,
     /// kernel / batched, both measured above.
-    pub batched_speedup_over_scalar: Option<f64>,
+    pub batched_speedup_over_scalar: f64,
     pub numeric_ns_per_design: f64,
     /// numeric / kernel, both measured above.
     pub kernel_speedup_over_numeric: f64,
@@ -80,8 +80,8 @@ pub struct BenchReport {
     pub sweep_designs: u64,
     pub sweep_designs_per_s: f64,
     /// sweep_designs_per_s / (threads × 1e9 / batched_ns_per_design): the share of the batched
-    /// kernel's throughput on every thread that the sweep keeps; `None` without a batched kernel.
-    pub sweep_efficiency: Option<f64>,
+    /// kernel's throughput on every thread that the sweep keeps.
+    pub sweep_efficiency: f64,
     /// The direct-path sweeps of the same designs, each the median of its repetitions:
     /// `lhs_top` (the sweep above), `random_top`, `grid_top`, `lhs_parquet` (rows zstd-encoded
     /// into a Parquet file) and `lhs_top_one_thread` (one thread against one kernel thread, the
@@ -91,8 +91,8 @@ pub struct BenchReport {
     /// point, on its own prepared designs ([`EXAMPLE_III_AXES`]).
     pub least_squares_ns_per_design: f64,
     /// Its batched kernel on the same prepared designs, one call for all of them (as
-    /// `batched_ns_per_design`); `None` for a kernel without a batched variant.
-    pub least_squares_batched_ns_per_design: Option<f64>,
+    /// `batched_ns_per_design`).
+    pub least_squares_batched_ns_per_design: f64,
     /// A Latin-hypercube sweep of those axes with `--top 100` on all threads, through the
     /// sweep's code path (median over consecutive parts, as `sweep_cases`).
     pub example_iii_sweep_designs_per_s: f64,
@@ -110,13 +110,13 @@ pub struct SweepCase {
     pub threads: usize,
     pub designs_per_s: f64,
     /// designs_per_s / (threads × 1e9 / batched_ns_per_design).
-    pub efficiency: Option<f64>,
+    pub efficiency: f64,
     /// CPU time of the process (every thread, user and system) per design.
     pub cpu_ns_per_design: f64,
     /// batched_ns_per_design / cpu_ns_per_design: the kernel's share of the CPU time the sweep
     /// takes, which other load on a shared machine does not move (it takes wall time, not CPU
     /// time, from the sweep's threads).
-    pub cpu_efficiency: Option<f64>,
+    pub cpu_efficiency: f64,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -299,10 +299,9 @@ impl BenchCase {
         }
     }
 
-    /// One batched call over every prepared design; `None` for a kernel without a batched
-    /// variant.
-    pub fn run_batched(&self, buffers: &mut BatchBuffers) -> Option<Result<(), KernelError>> {
-        let eval_batch: BatchFn = self.kernel.eval_batch?;
+    /// One batched call over every prepared design.
+    pub fn run_batched(&self, buffers: &mut BatchBuffers) -> Result<(), KernelError> {
+        let eval_batch: BatchFn = self.kernel.eval_batch;
         let columns: Vec<&[f64]> = self.columns.iter().map(Vec::as_slice).collect();
         let mut out = BatchOutput {
             lambda_rad2_per_s2: &mut buffers.lambda,
@@ -311,7 +310,7 @@ impl BenchCase {
         };
         let result = eval_batch(black_box(&columns), &mut out);
         black_box(&out.status);
-        Some(result)
+        result
     }
 
     /// The kernel evaluator (γ → r mapping, kernel, root unpacking) on every design.
@@ -416,7 +415,7 @@ impl BenchCase {
     fn sweep_cases(
         &self,
         settings: &BenchSettings,
-        batched_ns: Option<f64>,
+        batched_ns: f64,
     ) -> Result<Vec<SweepCase>, BenchError> {
         let count = settings.sweep_designs;
         let lhs = space(self.axes, count)?;
@@ -450,9 +449,9 @@ impl BenchCase {
                     designs: timing.designs,
                     threads,
                     designs_per_s: rate,
-                    efficiency: batched_ns.map(|b| rate / (threads as f64 * 1e9 / b)),
+                    efficiency: rate / (threads as f64 * 1e9 / batched_ns),
                     cpu_ns_per_design: timing.cpu_ns_per_design,
-                    cpu_efficiency: batched_ns.map(|b| b / timing.cpu_ns_per_design),
+                    cpu_efficiency: batched_ns / timing.cpu_ns_per_design,
                 })
             })
             .collect()
@@ -541,12 +540,10 @@ pub fn run(settings: &BenchSettings) -> Result<BenchReport, BenchError> {
     let kernel_ns = per_item_ns(settings.repetitions, n, || case.run_scalar());
     let mut buffers = case.batch_buffers();
     let mut failed = None;
-    let batched_ns = case.kernel.eval_batch.map(|_| {
-        per_item_ns(settings.repetitions, n, || {
-            if let Some(Err(e)) = case.run_batched(&mut buffers) {
-                failed = Some(e);
-            }
-        })
+    let batched_ns = per_item_ns(settings.repetitions, n, || {
+        if let Err(e) = case.run_batched(&mut buffers) {
+            failed = Some(e);
+        }
     });
     if let Some(e) = failed {
         return Err(BenchError::Setup(format!("batched kernel: {e}")));
@@ -573,12 +570,10 @@ pub fn run(settings: &BenchSettings) -> Result<BenchReport, BenchError> {
         example_iii.run_scalar()
     });
     let mut buffers = example_iii.batch_buffers();
-    let least_squares_batched_ns = example_iii.kernel.eval_batch.map(|_| {
-        per_item_ns(settings.repetitions, example_iii.designs(), || {
-            if let Some(Err(e)) = example_iii.run_batched(&mut buffers) {
-                failed = Some(e);
-            }
-        })
+    let least_squares_batched_ns = per_item_ns(settings.repetitions, example_iii.designs(), || {
+        if let Err(e) = example_iii.run_batched(&mut buffers) {
+            failed = Some(e);
+        }
     });
     if let Some(e) = failed {
         return Err(BenchError::Setup(format!(
@@ -596,8 +591,8 @@ pub fn run(settings: &BenchSettings) -> Result<BenchReport, BenchError> {
         kernel_ns_per_design: kernel_ns,
         evaluator_ns_per_design: evaluator_ns,
         batched_ns_per_design: batched_ns,
-        batched_instruction_set: batched_ns.map(|_| format!("{:?}", InstructionSet::best())),
-        batched_speedup_over_scalar: batched_ns.map(|b| kernel_ns / b),
+        batched_instruction_set: format!("{:?}", InstructionSet::best()),
+        batched_speedup_over_scalar: kernel_ns / batched_ns,
         numeric_ns_per_design: numeric_ns,
         kernel_speedup_over_numeric: numeric_ns / kernel_ns,
         template_kernel: template.as_ref().map(|t| t.name.clone()),

@@ -38,12 +38,12 @@ struct Block {
 
 impl KernelEvaluator {
     /// Every design of `designs` in blocks, one [`SolvedBlock`] per block, each solved by one
-    /// call of `eval_batch` or, without one, by the scalar kernel on each lane; `direct` is the
-    /// direct path, `None` the full one.
+    /// call of `eval_batch` (should that call fail, by the scalar kernel on each lane); `direct`
+    /// is the direct path, `None` the full one.
     pub(super) fn evaluate_blocks_of(
         &self,
         direct: Option<&Direct>,
-        eval_batch: Option<BatchFn>,
+        eval_batch: BatchFn,
         space: &DesignSpace,
         designs: Range<u64>,
         record: &mut RecordBlock<'_>,
@@ -93,9 +93,7 @@ impl KernelEvaluator {
             }
             // The columns have the kernel's count and the block's length, the only two ways a
             // batched call fails; should it fail anyway, the scalar kernel fills the block.
-            if !eval_batch
-                .is_some_and(|eval_batch| block.solve_batched(eval_batch, n_inputs, len, n_solved))
-            {
+            if !block.solve_batched(eval_batch, n_inputs, len, n_solved) {
                 block.solve_lanes(self, n_inputs, len, n_solved);
             }
             record(&SolvedBlock {
@@ -116,7 +114,7 @@ impl KernelEvaluator {
     pub(super) fn evaluate_designs_in_blocks(
         &self,
         direct: Option<&Direct>,
-        eval_batch: Option<BatchFn>,
+        eval_batch: BatchFn,
         space: &DesignSpace,
         designs: Range<u64>,
         record: &mut Record<'_>,
