@@ -446,11 +446,13 @@ fn batched_bound(out: &mut String, meta: &crate::codegen::meta::KernelMeta) {
         return;
     };
     let ops = meta.ops;
-    let decisions = lu::factor_decisions(n)
-        + lu::solve_decisions(n)
-        + lu::solve_decisions(n)
-        + lu::solve_decisions(n)
-        + lu::solve_decisions(n)
+    // The factor, the solves for x0 and x1 and one solve per root's Newton step.
+    let solve = lu::solve_counts(n).decisions;
+    let decisions = lu::factor_counts(n).decisions
+        + solve
+        + solve
+        + solve
+        + solve
         + Decisions::quadratic_roots()
         + Decisions::refine_roots(n)
         + Decisions::batch_driver(meta.inputs.len(), n);

@@ -13,6 +13,7 @@ mod classification;
 mod kernels;
 mod least_squares;
 mod least_squares_kernels;
+mod operation_counts;
 mod printed;
 mod singular_p;
 mod snapshots;

@@ -11,35 +11,48 @@ pub fn align_tau_ixy_ixz_flat(inputs: &[f64]) -> Result<AlignmentSolution, Kerne
     Ok(align_tau_ixy_ixz_core(&check_inputs::<8>(inputs)?))
 }
 pub(crate) fn align_tau_ixy_ixz_core(p: &[f64; 8]) -> AlignmentSolution {
-    let mut o = [0.0_f64; 6];
-    let mut t = [0.0_f64; 10];
-    o[0] = p[0] * p[1];
-    o[1] = p[4] * p[4];
-    o[1] = -(o[1]);
-    o[0] = o[0] + o[1];
-    o[1] = p[5] * p[6];
-    o[4] = p[7] * p[7];
-    o[4] = -(o[4]);
-    o[1] = o[1] + o[4];
-    o[4] = p[1] * p[2];
-    t[3] = p[5] * o[4];
-    t[4] = -(p[7]);
-    t[5] = p[0] * p[3];
-    t[6] = t[4] * t[5];
-    o[2] = p[2] * t[4];
-    t[8] = p[3] * p[5];
-    o[2] = o[2] + t[8];
-    t[8] = p[4] * o[2];
-    o[2] = t[3] + t[6] + t[8];
-    t[3] = o[4] * t[4];
-    t[6] = p[6] * t[5];
-    t[8] = p[2] * p[6];
-    o[4] = p[3] * t[4];
-    t[5] = t[8] + o[4];
-    t[4] = p[4] * t[5];
-    o[4] = t[3] + t[6] + t[4];
-    o[3] = o[0];
-    o[5] = o[0];
+    let iy_g1_inertial = p[0];
+    let iz_g1_inertial = p[1];
+    let ixy_g1_inertial = p[2];
+    let ixz_g1_inertial = p[3];
+    let iyz_g1_inertial = p[4];
+    let iy_g2_inertial = p[5];
+    let iz_g2_inertial = p[6];
+    let iyz_g2_inertial = p[7];
+    let t0 = iy_g1_inertial * iz_g1_inertial;
+    let t1 = iyz_g1_inertial * iyz_g1_inertial;
+    let t2 = -t1;
+    let num0_0 = t0 + t2;
+    let t3 = iy_g2_inertial * iz_g2_inertial;
+    let t4 = iyz_g2_inertial * iyz_g2_inertial;
+    let t5 = -t4;
+    let den0_0 = t3 + t5;
+    let t6 = iz_g1_inertial * ixy_g1_inertial;
+    let t7 = iy_g2_inertial * t6;
+    let t8 = -iyz_g2_inertial;
+    let t9 = iy_g1_inertial * ixz_g1_inertial;
+    let t10 = t8 * t9;
+    let t11 = ixy_g1_inertial * t8;
+    let t12 = ixz_g1_inertial * iy_g2_inertial;
+    let t13 = t11 + t12;
+    let t14 = iyz_g1_inertial * t13;
+    let num0_1 = t7 + t10 + t14;
+    let t15 = t6 * t8;
+    let t16 = iz_g2_inertial * t9;
+    let t17 = ixy_g1_inertial * iz_g2_inertial;
+    let t18 = ixz_g1_inertial * t8;
+    let t19 = t17 + t18;
+    let t20 = iyz_g1_inertial * t19;
+    let num0_2 = t15 + t16 + t20;
+    let o = [
+        // branch 1: numerator and denominator of tau, ixy_g2_inertial, ixz_g2_inertial
+        num0_0,
+        den0_0,
+        num0_1,
+        num0_0,
+        num0_2,
+        num0_0,
+    ];
     let mut s = AlignmentSolution::empty();
     s.push([o[0] / o[1], o[2] / o[3], o[4] / o[5]]);
     s
@@ -47,31 +60,46 @@ pub(crate) fn align_tau_ixy_ixz_core(p: &[f64; 8]) -> AlignmentSolution {
 /// (30a–c), ρ'_n1,g1 det M'_g1 − τ ρ'_n1,g2 det M'_g2, at (inputs, unknowns).
 #[inline(always)]
 pub(crate) fn align_tau_ixy_ixz_equations<V: Lane>(p: &[V; 11]) -> [V; 3] {
-    let mut o = [V::splat(0.0); 3];
-    let mut t = [V::splat(0.0); 8];
-    o[0] = p[0] * p[1];
-    o[1] = -(p[5] * p[6]);
-    t[2] = p[7] * p[7];
-    o[1] = o[1] + t[2];
-    t[2] = p[8] * o[1];
-    o[1] = p[4] * p[4];
-    o[1] = -(o[1]);
-    o[0] = o[0] + t[2] + o[1];
-    o[1] = p[1] * p[2];
-    t[2] = p[3] * p[4];
-    t[3] = p[6] * p[9];
-    o[2] = p[7] * p[10];
-    t[3] = t[3] + o[2];
-    o[2] = -(p[8]);
-    t[3] = t[3] * o[2];
-    o[1] = o[1] + t[2] + t[3];
-    t[2] = p[2] * p[4];
-    t[3] = p[0] * p[3];
-    t[5] = p[7] * p[9];
-    t[6] = p[5] * p[10];
-    t[5] = t[5] + t[6];
-    t[6] = o[2] * t[5];
-    o[2] = t[2] + t[3] + t[6];
+    let iy_g1_inertial = p[0];
+    let iz_g1_inertial = p[1];
+    let ixy_g1_inertial = p[2];
+    let ixz_g1_inertial = p[3];
+    let iyz_g1_inertial = p[4];
+    let iy_g2_inertial = p[5];
+    let iz_g2_inertial = p[6];
+    let iyz_g2_inertial = p[7];
+    let tau = p[8];
+    let ixy_g2_inertial = p[9];
+    let ixz_g2_inertial = p[10];
+    let t0 = iy_g1_inertial * iz_g1_inertial;
+    let t1 = -(iy_g2_inertial * iz_g2_inertial);
+    let t2 = iyz_g2_inertial * iyz_g2_inertial;
+    let t3 = t1 + t2;
+    let t4 = tau * t3;
+    let t5 = iyz_g1_inertial * iyz_g1_inertial;
+    let t6 = -t5;
+    let eq30a = t0 + t4 + t6;
+    let t7 = iz_g1_inertial * ixy_g1_inertial;
+    let t8 = ixz_g1_inertial * iyz_g1_inertial;
+    let t9 = iz_g2_inertial * ixy_g2_inertial;
+    let t10 = iyz_g2_inertial * ixz_g2_inertial;
+    let t11 = t9 + t10;
+    let t12 = -tau;
+    let t13 = t11 * t12;
+    let eq30b = t7 + t8 + t13;
+    let t14 = ixy_g1_inertial * iyz_g1_inertial;
+    let t15 = iy_g1_inertial * ixz_g1_inertial;
+    let t16 = iyz_g2_inertial * ixy_g2_inertial;
+    let t17 = iy_g2_inertial * ixz_g2_inertial;
+    let t18 = t16 + t17;
+    let t19 = t12 * t18;
+    let eq30c = t14 + t15 + t19;
+    let o = [
+        // (30a–c): ρ'_n1,g1 det M'_g1 − τ ρ'_n1,g2 det M'_g2
+        eq30a,
+        eq30b,
+        eq30c,
+    ];
     o
 }
 pub(crate) fn align_tau_ixy_ixz_equation_jacobian(
@@ -89,103 +117,118 @@ pub fn align_iyz_tau_ixz_flat(inputs: &[f64]) -> Result<AlignmentSolution, Kerne
     Ok(align_iyz_tau_ixz_core(&check_inputs::<8>(inputs)?))
 }
 pub(crate) fn align_iyz_tau_ixz_core(p: &[f64; 8]) -> AlignmentSolution {
-    let mut o = [0.0_f64; 6];
-    let mut t = [0.0_f64; 23];
-    t[0] = p[1] * p[5];
-    o[0] = p[2] * t[0];
-    t[2] = p[3] * p[4] * p[5];
-    t[3] = p[0] * p[1];
-    t[4] = p[7] * t[3];
-    o[1] = -(t[4]);
-    t[6] = p[4] * p[4];
-    t[7] = p[7] * t[6];
-    o[0] = o[0] + t[2] + o[1] + t[7];
-    t[2] = p[2] * p[4];
-    o[1] = p[0] * p[3];
-    o[1] = t[2] + o[1];
-    t[8] = p[0] * 2.0;
-    t[9] = t[6] * t[8];
-    o[3] = p[0] * p[0];
-    t[11] = p[1] * o[3];
-    t[12] = (-2.0) * t[11];
-    t[9] = t[9] + t[12];
-    t[12] = t[2] * t[9];
-    t[9] = t[6] * o[3];
-    o[2] = p[0] * o[3];
-    o[2] = -(p[1] * o[2]);
-    t[9] = t[9] + o[2];
-    o[2] = p[3] * t[9];
-    t[9] = t[12] + o[2];
-    t[12] = p[3] * t[9];
-    o[2] = p[2] * p[2];
-    t[9] = -(t[3]);
-    t[9] = t[6] + t[9];
-    t[9] = t[6] * o[2] * t[9];
-    o[2] = t[12] + t[9];
-    t[9] = -(t[6]);
-    t[12] = p[5] * t[9];
-    t[14] = p[6] * t[12];
-    t[15] = p[1] * p[1];
-    t[16] = p[5] * p[5];
-    t[17] = t[15] * t[16];
-    t[14] = t[14] + t[17];
-    t[17] = p[2] * t[14];
-    t[14] = p[0] * p[7];
-    t[18] = p[5] * (-2.0);
-    t[14] = t[15] * t[14];
-    o[4] = t[18] * t[14];
-    t[7] = 2.0 * t[7];
-    t[0] = t[0] * t[7];
-    t[0] = t[17] + o[4] + t[0];
-    t[17] = p[2] * t[0];
-    o[4] = p[0] * p[6] * t[18];
-    t[0] = p[1] * 2.0 * t[16];
-    t[0] = o[4] + t[0];
-    o[4] = t[2] * t[0];
-    t[0] = -(p[5]);
-    t[20] = p[6] * o[3];
-    o[5] = t[0] * t[20];
-    t[16] = t[6] * t[16];
-    t[16] = o[5] + t[16];
-    o[5] = p[3] * t[16];
-    t[16] = t[4] * t[18];
-    t[7] = p[5] * t[7];
-    t[7] = t[16] + t[7];
-    t[16] = p[4] * t[7];
-    t[7] = o[4] + o[5] + t[16];
-    t[16] = p[3] * t[7];
-    o[4] = p[7] * p[7];
-    o[5] = o[3] * t[15] * o[4];
-    t[7] = (-2.0) * t[3] * o[4];
-    o[3] = t[6] * o[4];
-    o[4] = t[7] + o[3];
-    t[7] = t[6] * o[4];
-    o[3] = t[17] + t[16] + o[5] + t[7];
-    o[4] = p[6] * t[6];
-    t[7] = t[15] * t[0];
-    t[16] = o[4] + t[7];
-    t[17] = p[2] * t[16];
-    o[5] = p[7] * t[9];
-    t[6] = p[1] * o[5];
-    t[0] = t[14] + t[17] + t[6];
-    t[15] = p[2] * t[0];
-    t[7] = p[6] * t[8];
-    o[4] = p[1] * t[18];
-    t[16] = t[7] + o[4];
-    t[6] = t[2] * t[16];
-    t[14] = t[12] + t[20];
-    t[17] = p[3] * t[14];
-    t[0] = t[4] + o[5];
-    t[8] = p[4] * t[0];
-    t[18] = t[6] + t[17] + t[8];
-    t[7] = p[3] * t[18];
-    o[4] = t[15] + t[7];
-    t[16] = t[3] + t[9];
-    t[12] = t[2] * t[16];
-    t[20] = p[0] * t[9];
-    t[14] = t[11] + t[20];
-    t[4] = p[3] * t[14];
-    o[5] = t[12] + t[4];
+    let iy_g1_inertial = p[0];
+    let iz_g1_inertial = p[1];
+    let ixy_g1_inertial = p[2];
+    let ixz_g1_inertial = p[3];
+    let iyz_g1_inertial = p[4];
+    let iy_g2_inertial = p[5];
+    let iz_g2_inertial = p[6];
+    let ixy_g2_inertial = p[7];
+    let t0 = iz_g1_inertial * iy_g2_inertial;
+    let t1 = ixy_g1_inertial * t0;
+    let t2 = ixz_g1_inertial * iyz_g1_inertial * iy_g2_inertial;
+    let t3 = iy_g1_inertial * iz_g1_inertial;
+    let t4 = ixy_g2_inertial * t3;
+    let t5 = -t4;
+    let t6 = iyz_g1_inertial * iyz_g1_inertial;
+    let t7 = ixy_g2_inertial * t6;
+    let num0_0 = t1 + t2 + t5 + t7;
+    let t8 = ixy_g1_inertial * iyz_g1_inertial;
+    let t9 = iy_g1_inertial * ixz_g1_inertial;
+    let den0_0 = t8 + t9;
+    let t10 = iy_g1_inertial * 2.0;
+    let t11 = t6 * t10;
+    let t12 = iy_g1_inertial * iy_g1_inertial;
+    let t13 = iz_g1_inertial * t12;
+    let t14 = (-2.0) * t13;
+    let t15 = t11 + t14;
+    let t16 = t8 * t15;
+    let t17 = t6 * t12;
+    let t18 = iy_g1_inertial * t12;
+    let t19 = -(iz_g1_inertial * t18);
+    let t20 = t17 + t19;
+    let t21 = ixz_g1_inertial * t20;
+    let t22 = t16 + t21;
+    let t23 = ixz_g1_inertial * t22;
+    let t24 = ixy_g1_inertial * ixy_g1_inertial;
+    let t25 = -t3;
+    let t26 = t6 + t25;
+    let t27 = t6 * t24 * t26;
+    let num0_1 = t23 + t27;
+    let t28 = -t6;
+    let t29 = iy_g2_inertial * t28;
+    let t30 = iz_g2_inertial * t29;
+    let t31 = iz_g1_inertial * iz_g1_inertial;
+    let t32 = iy_g2_inertial * iy_g2_inertial;
+    let t33 = t31 * t32;
+    let t34 = t30 + t33;
+    let t35 = ixy_g1_inertial * t34;
+    let t36 = iy_g1_inertial * ixy_g2_inertial;
+    let t37 = iy_g2_inertial * (-2.0);
+    let t38 = t31 * t36;
+    let t39 = t37 * t38;
+    let t40 = 2.0 * t7;
+    let t41 = t0 * t40;
+    let t42 = t35 + t39 + t41;
+    let t43 = ixy_g1_inertial * t42;
+    let t44 = iy_g1_inertial * iz_g2_inertial * t37;
+    let t45 = iz_g1_inertial * 2.0 * t32;
+    let t46 = t44 + t45;
+    let t47 = t8 * t46;
+    let t48 = -iy_g2_inertial;
+    let t49 = iz_g2_inertial * t12;
+    let t50 = t48 * t49;
+    let t51 = t6 * t32;
+    let t52 = t50 + t51;
+    let t53 = ixz_g1_inertial * t52;
+    let t54 = t4 * t37;
+    let t55 = iy_g2_inertial * t40;
+    let t56 = t54 + t55;
+    let t57 = iyz_g1_inertial * t56;
+    let t58 = t47 + t53 + t57;
+    let t59 = ixz_g1_inertial * t58;
+    let t60 = ixy_g2_inertial * ixy_g2_inertial;
+    let t61 = t12 * t31 * t60;
+    let t62 = (-2.0) * t3 * t60;
+    let t63 = t6 * t60;
+    let t64 = t62 + t63;
+    let t65 = t6 * t64;
+    let den0_1 = t43 + t59 + t61 + t65;
+    let t66 = iz_g2_inertial * t6;
+    let t67 = t31 * t48;
+    let t68 = t66 + t67;
+    let t69 = ixy_g1_inertial * t68;
+    let t70 = ixy_g2_inertial * t28;
+    let t71 = iz_g1_inertial * t70;
+    let t72 = t38 + t69 + t71;
+    let t73 = ixy_g1_inertial * t72;
+    let t74 = iz_g2_inertial * t10;
+    let t75 = iz_g1_inertial * t37;
+    let t76 = t74 + t75;
+    let t77 = t8 * t76;
+    let t78 = t29 + t49;
+    let t79 = ixz_g1_inertial * t78;
+    let t80 = t4 + t70;
+    let t81 = iyz_g1_inertial * t80;
+    let t82 = t77 + t79 + t81;
+    let t83 = ixz_g1_inertial * t82;
+    let num0_2 = t73 + t83;
+    let t84 = t3 + t28;
+    let t85 = t8 * t84;
+    let t86 = iy_g1_inertial * t28;
+    let t87 = t13 + t86;
+    let t88 = ixz_g1_inertial * t87;
+    let den0_2 = t85 + t88;
+    let o = [
+        // branch 1: numerator and denominator of iyz_g2_inertial, tau, ixz_g2_inertial
+        num0_0,
+        den0_0,
+        num0_1,
+        den0_1,
+        num0_2,
+        den0_2,
+    ];
     let mut s = AlignmentSolution::empty();
     s.push([o[0] / o[1], o[2] / o[3], o[4] / o[5]]);
     s
@@ -193,31 +236,46 @@ pub(crate) fn align_iyz_tau_ixz_core(p: &[f64; 8]) -> AlignmentSolution {
 /// (30a–c), ρ'_n1,g1 det M'_g1 − τ ρ'_n1,g2 det M'_g2, at (inputs, unknowns).
 #[inline(always)]
 pub(crate) fn align_iyz_tau_ixz_equations<V: Lane>(p: &[V; 11]) -> [V; 3] {
-    let mut o = [V::splat(0.0); 3];
-    let mut t = [V::splat(0.0); 8];
-    o[0] = p[0] * p[1];
-    o[1] = -(p[5] * p[6]);
-    t[2] = p[8] * p[8];
-    o[1] = o[1] + t[2];
-    t[2] = p[9] * o[1];
-    o[1] = p[4] * p[4];
-    o[1] = -(o[1]);
-    o[0] = o[0] + t[2] + o[1];
-    o[1] = p[1] * p[2];
-    t[2] = p[3] * p[4];
-    t[3] = p[6] * p[7];
-    o[2] = p[8] * p[10];
-    t[3] = t[3] + o[2];
-    o[2] = -(p[9]);
-    t[3] = t[3] * o[2];
-    o[1] = o[1] + t[2] + t[3];
-    t[2] = p[2] * p[4];
-    t[3] = p[0] * p[3];
-    t[5] = p[7] * p[8];
-    t[6] = p[5] * p[10];
-    t[5] = t[5] + t[6];
-    t[6] = o[2] * t[5];
-    o[2] = t[2] + t[3] + t[6];
+    let iy_g1_inertial = p[0];
+    let iz_g1_inertial = p[1];
+    let ixy_g1_inertial = p[2];
+    let ixz_g1_inertial = p[3];
+    let iyz_g1_inertial = p[4];
+    let iy_g2_inertial = p[5];
+    let iz_g2_inertial = p[6];
+    let ixy_g2_inertial = p[7];
+    let iyz_g2_inertial = p[8];
+    let tau = p[9];
+    let ixz_g2_inertial = p[10];
+    let t0 = iy_g1_inertial * iz_g1_inertial;
+    let t1 = -(iy_g2_inertial * iz_g2_inertial);
+    let t2 = iyz_g2_inertial * iyz_g2_inertial;
+    let t3 = t1 + t2;
+    let t4 = tau * t3;
+    let t5 = iyz_g1_inertial * iyz_g1_inertial;
+    let t6 = -t5;
+    let eq30a = t0 + t4 + t6;
+    let t7 = iz_g1_inertial * ixy_g1_inertial;
+    let t8 = ixz_g1_inertial * iyz_g1_inertial;
+    let t9 = iz_g2_inertial * ixy_g2_inertial;
+    let t10 = iyz_g2_inertial * ixz_g2_inertial;
+    let t11 = t9 + t10;
+    let t12 = -tau;
+    let t13 = t11 * t12;
+    let eq30b = t7 + t8 + t13;
+    let t14 = ixy_g1_inertial * iyz_g1_inertial;
+    let t15 = iy_g1_inertial * ixz_g1_inertial;
+    let t16 = ixy_g2_inertial * iyz_g2_inertial;
+    let t17 = iy_g2_inertial * ixz_g2_inertial;
+    let t18 = t16 + t17;
+    let t19 = t12 * t18;
+    let eq30c = t14 + t15 + t19;
+    let o = [
+        // (30a–c): ρ'_n1,g1 det M'_g1 − τ ρ'_n1,g2 det M'_g2
+        eq30a,
+        eq30b,
+        eq30c,
+    ];
     o
 }
 pub(crate) fn align_iyz_tau_ixz_equation_jacobian(
@@ -235,103 +293,118 @@ pub fn align_tau_iyz_ixz_flat(inputs: &[f64]) -> Result<AlignmentSolution, Kerne
     Ok(align_tau_iyz_ixz_core(&check_inputs::<8>(inputs)?))
 }
 pub(crate) fn align_tau_iyz_ixz_core(p: &[f64; 8]) -> AlignmentSolution {
-    let mut o = [0.0_f64; 6];
-    let mut t = [0.0_f64; 23];
-    t[0] = p[4] * p[4];
-    t[1] = p[0] * 2.0;
-    t[2] = t[0] * t[1];
-    t[3] = p[0] * p[0];
-    t[4] = p[1] * t[3];
-    t[5] = (-2.0) * t[4];
-    t[2] = t[2] + t[5];
-    t[5] = p[2] * p[4];
-    t[2] = t[2] * t[5];
-    t[6] = t[0] * t[3];
-    t[7] = p[0] * t[3];
-    t[7] = -(p[1] * t[7]);
-    t[6] = t[6] + t[7];
-    t[7] = p[3] * t[6];
-    t[6] = t[2] + t[7];
-    t[2] = p[3] * t[6];
-    t[7] = p[2] * p[2];
-    t[6] = p[0] * p[1];
-    o[0] = -(t[6]);
-    o[0] = t[0] + o[0];
-    t[7] = t[0] * t[7] * o[0];
-    o[0] = t[2] + t[7];
-    t[2] = -(t[0]);
-    t[7] = p[5] * t[2];
-    t[9] = p[6] * t[7];
-    t[10] = p[1] * p[1];
-    t[11] = p[5] * p[5];
-    t[12] = t[10] * t[11];
-    t[9] = t[9] + t[12];
-    t[12] = p[2] * t[9];
-    t[9] = p[0] * p[7];
-    t[13] = p[5] * (-2.0);
-    t[9] = t[10] * t[9];
-    o[4] = t[13] * t[9];
-    t[15] = p[7] * t[0];
-    o[3] = p[1] * p[5];
-    o[1] = 2.0 * t[15];
-    o[2] = o[3] * o[1];
-    t[12] = t[12] + o[4] + o[2];
-    o[4] = p[2] * t[12];
-    o[2] = p[0] * p[6] * t[13];
-    t[12] = p[1] * 2.0 * t[11];
-    t[12] = o[2] + t[12];
-    o[2] = t[5] * t[12];
-    t[12] = -(p[5]);
-    t[19] = p[6] * t[3];
-    t[20] = t[12] * t[19];
-    t[11] = t[0] * t[11];
-    t[11] = t[20] + t[11];
-    t[20] = p[3] * t[11];
-    t[11] = p[7] * t[6];
-    o[5] = t[13] * t[11];
-    o[1] = p[5] * o[1];
-    o[1] = o[5] + o[1];
-    o[5] = p[4] * o[1];
-    o[1] = o[2] + t[20] + o[5];
-    o[2] = p[3] * o[1];
-    t[20] = p[7] * p[7];
-    o[5] = t[3] * t[10] * t[20];
-    o[1] = (-2.0) * t[6] * t[20];
-    t[3] = t[0] * t[20];
-    t[20] = o[1] + t[3];
-    t[3] = t[0] * t[20];
-    o[1] = o[4] + o[2] + o[5] + t[3];
-    t[20] = p[2] * o[3];
-    t[3] = p[3] * p[4] * p[5];
-    o[4] = -(t[11]);
-    o[2] = t[15] + t[20] + t[3] + o[4];
-    o[5] = p[0] * p[3];
-    o[3] = t[5] + o[5];
-    t[3] = p[6] * t[0];
-    o[4] = t[10] * t[12];
-    t[15] = t[3] + o[4];
-    t[20] = p[2] * t[15];
-    o[5] = p[7] * t[2];
-    t[0] = p[1] * o[5];
-    t[10] = t[9] + t[20] + t[0];
-    t[12] = p[2] * t[10];
-    t[3] = p[6] * t[1];
-    o[4] = p[1] * t[13];
-    t[15] = t[3] + o[4];
-    t[0] = t[5] * t[15];
-    t[9] = t[7] + t[19];
-    t[20] = p[3] * t[9];
-    t[10] = t[11] + o[5];
-    t[1] = p[4] * t[10];
-    t[13] = t[0] + t[20] + t[1];
-    t[3] = p[3] * t[13];
-    o[4] = t[12] + t[3];
-    t[15] = t[6] + t[2];
-    t[7] = t[5] * t[15];
-    t[19] = p[0] * t[2];
-    t[9] = t[4] + t[19];
-    t[11] = p[3] * t[9];
-    o[5] = t[7] + t[11];
+    let iy_g1_inertial = p[0];
+    let iz_g1_inertial = p[1];
+    let ixy_g1_inertial = p[2];
+    let ixz_g1_inertial = p[3];
+    let iyz_g1_inertial = p[4];
+    let iy_g2_inertial = p[5];
+    let iz_g2_inertial = p[6];
+    let ixy_g2_inertial = p[7];
+    let t0 = iyz_g1_inertial * iyz_g1_inertial;
+    let t1 = iy_g1_inertial * 2.0;
+    let t2 = t0 * t1;
+    let t3 = iy_g1_inertial * iy_g1_inertial;
+    let t4 = iz_g1_inertial * t3;
+    let t5 = (-2.0) * t4;
+    let t6 = t2 + t5;
+    let t7 = ixy_g1_inertial * iyz_g1_inertial;
+    let t8 = t6 * t7;
+    let t9 = t0 * t3;
+    let t10 = iy_g1_inertial * t3;
+    let t11 = -(iz_g1_inertial * t10);
+    let t12 = t9 + t11;
+    let t13 = ixz_g1_inertial * t12;
+    let t14 = t8 + t13;
+    let t15 = ixz_g1_inertial * t14;
+    let t16 = ixy_g1_inertial * ixy_g1_inertial;
+    let t17 = iy_g1_inertial * iz_g1_inertial;
+    let t18 = -t17;
+    let t19 = t0 + t18;
+    let t20 = t0 * t16 * t19;
+    let num0_0 = t15 + t20;
+    let t21 = -t0;
+    let t22 = iy_g2_inertial * t21;
+    let t23 = iz_g2_inertial * t22;
+    let t24 = iz_g1_inertial * iz_g1_inertial;
+    let t25 = iy_g2_inertial * iy_g2_inertial;
+    let t26 = t24 * t25;
+    let t27 = t23 + t26;
+    let t28 = ixy_g1_inertial * t27;
+    let t29 = iy_g1_inertial * ixy_g2_inertial;
+    let t30 = iy_g2_inertial * (-2.0);
+    let t31 = t24 * t29;
+    let t32 = t30 * t31;
+    let t33 = ixy_g2_inertial * t0;
+    let t34 = iz_g1_inertial * iy_g2_inertial;
+    let t35 = 2.0 * t33;
+    let t36 = t34 * t35;
+    let t37 = t28 + t32 + t36;
+    let t38 = ixy_g1_inertial * t37;
+    let t39 = iy_g1_inertial * iz_g2_inertial * t30;
+    let t40 = iz_g1_inertial * 2.0 * t25;
+    let t41 = t39 + t40;
+    let t42 = t7 * t41;
+    let t43 = -iy_g2_inertial;
+    let t44 = iz_g2_inertial * t3;
+    let t45 = t43 * t44;
+    let t46 = t0 * t25;
+    let t47 = t45 + t46;
+    let t48 = ixz_g1_inertial * t47;
+    let t49 = ixy_g2_inertial * t17;
+    let t50 = t30 * t49;
+    let t51 = iy_g2_inertial * t35;
+    let t52 = t50 + t51;
+    let t53 = iyz_g1_inertial * t52;
+    let t54 = t42 + t48 + t53;
+    let t55 = ixz_g1_inertial * t54;
+    let t56 = ixy_g2_inertial * ixy_g2_inertial;
+    let t57 = t3 * t24 * t56;
+    let t58 = (-2.0) * t17 * t56;
+    let t59 = t0 * t56;
+    let t60 = t58 + t59;
+    let t61 = t0 * t60;
+    let den0_0 = t38 + t55 + t57 + t61;
+    let t62 = ixy_g1_inertial * t34;
+    let t63 = ixz_g1_inertial * iyz_g1_inertial * iy_g2_inertial;
+    let t64 = -t49;
+    let num0_1 = t33 + t62 + t63 + t64;
+    let t65 = iy_g1_inertial * ixz_g1_inertial;
+    let den0_1 = t7 + t65;
+    let t66 = iz_g2_inertial * t0;
+    let t67 = t24 * t43;
+    let t68 = t66 + t67;
+    let t69 = ixy_g1_inertial * t68;
+    let t70 = ixy_g2_inertial * t21;
+    let t71 = iz_g1_inertial * t70;
+    let t72 = t31 + t69 + t71;
+    let t73 = ixy_g1_inertial * t72;
+    let t74 = iz_g2_inertial * t1;
+    let t75 = iz_g1_inertial * t30;
+    let t76 = t74 + t75;
+    let t77 = t7 * t76;
+    let t78 = t22 + t44;
+    let t79 = ixz_g1_inertial * t78;
+    let t80 = t49 + t70;
+    let t81 = iyz_g1_inertial * t80;
+    let t82 = t77 + t79 + t81;
+    let t83 = ixz_g1_inertial * t82;
+    let num0_2 = t73 + t83;
+    let t84 = t17 + t21;
+    let t85 = t7 * t84;
+    let t86 = iy_g1_inertial * t21;
+    let t87 = t4 + t86;
+    let t88 = ixz_g1_inertial * t87;
+    let den0_2 = t85 + t88;
+    let o = [
+        // branch 1: numerator and denominator of tau, iyz_g2_inertial, ixz_g2_inertial
+        num0_0,
+        den0_0,
+        num0_1,
+        den0_1,
+        num0_2,
+        den0_2,
+    ];
     let mut s = AlignmentSolution::empty();
     s.push([o[0] / o[1], o[2] / o[3], o[4] / o[5]]);
     s
@@ -339,31 +412,46 @@ pub(crate) fn align_tau_iyz_ixz_core(p: &[f64; 8]) -> AlignmentSolution {
 /// (30a–c), ρ'_n1,g1 det M'_g1 − τ ρ'_n1,g2 det M'_g2, at (inputs, unknowns).
 #[inline(always)]
 pub(crate) fn align_tau_iyz_ixz_equations<V: Lane>(p: &[V; 11]) -> [V; 3] {
-    let mut o = [V::splat(0.0); 3];
-    let mut t = [V::splat(0.0); 8];
-    o[0] = p[0] * p[1];
-    o[1] = -(p[5] * p[6]);
-    t[2] = p[9] * p[9];
-    o[1] = o[1] + t[2];
-    t[2] = p[8] * o[1];
-    o[1] = p[4] * p[4];
-    o[1] = -(o[1]);
-    o[0] = o[0] + t[2] + o[1];
-    o[1] = p[1] * p[2];
-    t[2] = p[3] * p[4];
-    t[3] = p[6] * p[7];
-    o[2] = p[9] * p[10];
-    t[3] = t[3] + o[2];
-    o[2] = -(p[8]);
-    t[3] = t[3] * o[2];
-    o[1] = o[1] + t[2] + t[3];
-    t[2] = p[2] * p[4];
-    t[3] = p[0] * p[3];
-    t[5] = p[7] * p[9];
-    t[6] = p[5] * p[10];
-    t[5] = t[5] + t[6];
-    t[6] = o[2] * t[5];
-    o[2] = t[2] + t[3] + t[6];
+    let iy_g1_inertial = p[0];
+    let iz_g1_inertial = p[1];
+    let ixy_g1_inertial = p[2];
+    let ixz_g1_inertial = p[3];
+    let iyz_g1_inertial = p[4];
+    let iy_g2_inertial = p[5];
+    let iz_g2_inertial = p[6];
+    let ixy_g2_inertial = p[7];
+    let tau = p[8];
+    let iyz_g2_inertial = p[9];
+    let ixz_g2_inertial = p[10];
+    let t0 = iy_g1_inertial * iz_g1_inertial;
+    let t1 = -(iy_g2_inertial * iz_g2_inertial);
+    let t2 = iyz_g2_inertial * iyz_g2_inertial;
+    let t3 = t1 + t2;
+    let t4 = tau * t3;
+    let t5 = iyz_g1_inertial * iyz_g1_inertial;
+    let t6 = -t5;
+    let eq30a = t0 + t4 + t6;
+    let t7 = iz_g1_inertial * ixy_g1_inertial;
+    let t8 = ixz_g1_inertial * iyz_g1_inertial;
+    let t9 = iz_g2_inertial * ixy_g2_inertial;
+    let t10 = iyz_g2_inertial * ixz_g2_inertial;
+    let t11 = t9 + t10;
+    let t12 = -tau;
+    let t13 = t11 * t12;
+    let eq30b = t7 + t8 + t13;
+    let t14 = ixy_g1_inertial * iyz_g1_inertial;
+    let t15 = iy_g1_inertial * ixz_g1_inertial;
+    let t16 = ixy_g2_inertial * iyz_g2_inertial;
+    let t17 = iy_g2_inertial * ixz_g2_inertial;
+    let t18 = t16 + t17;
+    let t19 = t12 * t18;
+    let eq30c = t14 + t15 + t19;
+    let o = [
+        // (30a–c): ρ'_n1,g1 det M'_g1 − τ ρ'_n1,g2 det M'_g2
+        eq30a,
+        eq30b,
+        eq30c,
+    ];
     o
 }
 pub(crate) fn align_tau_iyz_ixz_equation_jacobian(
@@ -381,45 +469,60 @@ pub fn align_tau_iy_iz_flat(inputs: &[f64]) -> Result<AlignmentSolution, KernelE
     Ok(align_tau_iy_iz_core(&check_inputs::<8>(inputs)?))
 }
 pub(crate) fn align_tau_iy_iz_core(p: &[f64; 8]) -> AlignmentSolution {
-    let mut o = [0.0_f64; 6];
-    let mut t = [0.0_f64; 10];
-    o[3] = p[1] * p[2];
-    o[2] = p[3] * o[3];
-    t[2] = p[3] * p[3];
-    t[2] = p[4] * t[2];
-    o[2] = o[2] + t[2];
-    t[2] = p[0] * o[2];
-    o[2] = p[2] * p[4];
-    o[0] = p[3] * o[2];
-    t[4] = p[2] * p[2];
-    t[4] = p[1] * t[4];
-    o[0] = o[0] + t[4];
-    t[4] = p[4] * o[0];
-    o[0] = t[2] + t[4];
-    t[2] = p[0] * p[6];
-    t[4] = p[1] * t[2];
-    o[5] = p[4] * p[4];
-    o[5] = -(o[5]);
-    o[4] = p[6] * o[5];
-    t[4] = t[4] + o[4];
-    o[4] = p[5] * t[4];
-    t[7] = p[6] * o[2];
-    t[2] = p[3] * t[2];
-    o[1] = p[3] * p[4];
-    o[3] = o[3] + o[1];
-    o[1] = p[5] * o[3];
-    t[2] = t[7] + t[2] + o[1];
-    t[7] = p[7] * t[2];
-    o[1] = o[4] + t[7];
-    t[2] = p[0] * p[1];
-    o[4] = o[5] + t[2];
-    t[7] = p[5] * o[4];
-    t[2] = p[0] * p[3];
-    o[5] = o[2] + t[2];
-    o[4] = p[7] * o[5];
-    o[2] = t[7] + o[4];
-    t[2] = p[7] * o[3];
-    o[4] = t[4] + t[2];
+    let iy_g1_inertial = p[0];
+    let iz_g1_inertial = p[1];
+    let ixy_g1_inertial = p[2];
+    let ixz_g1_inertial = p[3];
+    let iyz_g1_inertial = p[4];
+    let ixy_g2_inertial = p[5];
+    let ixz_g2_inertial = p[6];
+    let iyz_g2_inertial = p[7];
+    let t0 = iz_g1_inertial * ixy_g1_inertial;
+    let t1 = ixz_g1_inertial * t0;
+    let t2 = ixz_g1_inertial * ixz_g1_inertial;
+    let t3 = iyz_g1_inertial * t2;
+    let t4 = t1 + t3;
+    let t5 = iy_g1_inertial * t4;
+    let t6 = ixy_g1_inertial * iyz_g1_inertial;
+    let t7 = ixz_g1_inertial * t6;
+    let t8 = ixy_g1_inertial * ixy_g1_inertial;
+    let t9 = iz_g1_inertial * t8;
+    let t10 = t7 + t9;
+    let t11 = iyz_g1_inertial * t10;
+    let num0_0 = t5 + t11;
+    let t12 = iy_g1_inertial * ixz_g2_inertial;
+    let t13 = iz_g1_inertial * t12;
+    let t14 = iyz_g1_inertial * iyz_g1_inertial;
+    let t15 = -t14;
+    let t16 = ixz_g2_inertial * t15;
+    let t17 = t13 + t16;
+    let t18 = ixy_g2_inertial * t17;
+    let t19 = ixz_g2_inertial * t6;
+    let t20 = ixz_g1_inertial * t12;
+    let t21 = ixz_g1_inertial * iyz_g1_inertial;
+    let den0_1 = t0 + t21;
+    let t22 = ixy_g2_inertial * den0_1;
+    let t23 = t19 + t20 + t22;
+    let t24 = iyz_g2_inertial * t23;
+    let den0_0 = t18 + t24;
+    let t25 = iy_g1_inertial * iz_g1_inertial;
+    let t26 = t15 + t25;
+    let t27 = ixy_g2_inertial * t26;
+    let t28 = iy_g1_inertial * ixz_g1_inertial;
+    let den0_2 = t6 + t28;
+    let t29 = iyz_g2_inertial * den0_2;
+    let num0_1 = t27 + t29;
+    let t30 = iyz_g2_inertial * den0_1;
+    let num0_2 = t17 + t30;
+    let o = [
+        // branch 1: numerator and denominator of tau, iy_g2_inertial, iz_g2_inertial
+        num0_0,
+        den0_0,
+        num0_1,
+        den0_1,
+        num0_2,
+        den0_2,
+    ];
     let mut s = AlignmentSolution::empty();
     s.push([o[0] / o[1], o[2] / o[3], o[4] / o[5]]);
     s
@@ -427,31 +530,46 @@ pub(crate) fn align_tau_iy_iz_core(p: &[f64; 8]) -> AlignmentSolution {
 /// (30a–c), ρ'_n1,g1 det M'_g1 − τ ρ'_n1,g2 det M'_g2, at (inputs, unknowns).
 #[inline(always)]
 pub(crate) fn align_tau_iy_iz_equations<V: Lane>(p: &[V; 11]) -> [V; 3] {
-    let mut o = [V::splat(0.0); 3];
-    let mut t = [V::splat(0.0); 8];
-    o[0] = p[0] * p[1];
-    o[1] = -(p[9] * p[10]);
-    t[2] = p[7] * p[7];
-    o[1] = o[1] + t[2];
-    t[2] = p[8] * o[1];
-    o[1] = p[4] * p[4];
-    o[1] = -(o[1]);
-    o[0] = o[0] + t[2] + o[1];
-    o[1] = p[1] * p[2];
-    t[2] = p[3] * p[4];
-    t[3] = p[5] * p[10];
-    o[2] = p[6] * p[7];
-    t[3] = t[3] + o[2];
-    o[2] = -(p[8]);
-    t[3] = t[3] * o[2];
-    o[1] = o[1] + t[2] + t[3];
-    t[2] = p[2] * p[4];
-    t[3] = p[0] * p[3];
-    t[5] = p[5] * p[7];
-    t[6] = p[6] * p[9];
-    t[5] = t[5] + t[6];
-    t[6] = o[2] * t[5];
-    o[2] = t[2] + t[3] + t[6];
+    let iy_g1_inertial = p[0];
+    let iz_g1_inertial = p[1];
+    let ixy_g1_inertial = p[2];
+    let ixz_g1_inertial = p[3];
+    let iyz_g1_inertial = p[4];
+    let ixy_g2_inertial = p[5];
+    let ixz_g2_inertial = p[6];
+    let iyz_g2_inertial = p[7];
+    let tau = p[8];
+    let iy_g2_inertial = p[9];
+    let iz_g2_inertial = p[10];
+    let t0 = iy_g1_inertial * iz_g1_inertial;
+    let t1 = -(iy_g2_inertial * iz_g2_inertial);
+    let t2 = iyz_g2_inertial * iyz_g2_inertial;
+    let t3 = t1 + t2;
+    let t4 = tau * t3;
+    let t5 = iyz_g1_inertial * iyz_g1_inertial;
+    let t6 = -t5;
+    let eq30a = t0 + t4 + t6;
+    let t7 = iz_g1_inertial * ixy_g1_inertial;
+    let t8 = ixz_g1_inertial * iyz_g1_inertial;
+    let t9 = ixy_g2_inertial * iz_g2_inertial;
+    let t10 = ixz_g2_inertial * iyz_g2_inertial;
+    let t11 = t9 + t10;
+    let t12 = -tau;
+    let t13 = t11 * t12;
+    let eq30b = t7 + t8 + t13;
+    let t14 = ixy_g1_inertial * iyz_g1_inertial;
+    let t15 = iy_g1_inertial * ixz_g1_inertial;
+    let t16 = ixy_g2_inertial * iyz_g2_inertial;
+    let t17 = ixz_g2_inertial * iy_g2_inertial;
+    let t18 = t16 + t17;
+    let t19 = t12 * t18;
+    let eq30c = t14 + t15 + t19;
+    let o = [
+        // (30a–c): ρ'_n1,g1 det M'_g1 − τ ρ'_n1,g2 det M'_g2
+        eq30a,
+        eq30b,
+        eq30c,
+    ];
     o
 }
 pub(crate) fn align_tau_iy_iz_equation_jacobian(

@@ -105,76 +105,126 @@ pub fn cond_i_example_ii_n4_flat(inputs: &[f64]) -> Result<Solution, KernelError
 /// The entries of A, b0, b1 and of the final row from the inputs.
 #[inline(always)]
 pub(crate) fn cond_i_example_ii_n4_entries<V: Lane>(p: &[V; 23]) -> [V; 30] {
-    let mut o = [V::splat(0.0); 30];
-    let mut t = [V::splat(0.0); 24];
-    o[2] = -(p[3]);
-    o[3] = -(p[9]);
-    o[6] = -(p[5]);
-    o[7] = -(p[11]);
-    o[14] = -(p[15]);
-    o[8] = p[4] * o[14];
-    o[15] = -(p[19]);
-    o[9] = p[10] * o[15];
-    o[10] = p[5] * p[15];
-    o[11] = p[11] * p[19];
-    o[14] = p[3] * o[14];
-    o[15] = p[9] * o[15];
-    o[19] = p[0] * p[14];
-    o[22] = p[6] * p[18];
-    o[16] = p[2] * p[13];
-    o[29] = p[8] * p[17];
-    o[16] = o[16] + o[29];
-    o[16] = -(o[16]);
-    o[16] = o[19] + o[22] + o[16];
-    t[14] = p[2] * p[14];
-    o[17] = p[8] * p[18];
-    o[26] = p[1] * p[13];
-    o[24] = p[7] * p[17];
-    t[18] = o[26] + o[24];
-    t[18] = -(t[18]);
-    o[17] = t[14] + o[17] + t[18];
-    t[18] = p[12] * p[13];
-    t[19] = p[1] * t[18];
-    o[24] = p[16] * o[24];
-    o[18] = p[12] * t[14];
-    o[21] = p[16] * p[18];
-    o[20] = p[8] * o[21];
-    o[18] = o[18] + o[20];
-    o[20] = -(o[18]);
-    o[18] = t[19] + o[24] + o[20];
-    o[24] = p[12] * o[19];
-    t[19] = p[6] * o[21];
-    o[20] = p[2] * t[18];
-    o[19] = p[16] * o[29];
-    o[21] = o[20] + o[19];
-    t[18] = -(o[21]);
-    o[19] = o[24] + t[19] + t[18];
-    o[20] = -(p[21]);
-    o[21] = -(p[22]);
-    o[24] = p[14] * p[14];
-    t[18] = p[0] * o[24];
-    t[19] = V::splat(-2.0) * t[14];
-    o[24] = o[26] + t[19];
-    t[14] = p[13] * o[24];
-    o[26] = p[17] * p[17];
-    t[19] = p[7] * o[26];
-    o[24] = V::splat(-2.0) * o[29];
-    o[26] = o[22] + o[24];
-    o[29] = p[18] * o[26];
-    o[22] = t[18] + t[14] + t[19] + o[29];
-    o[24] = p[5] * V::splat(-2.0);
-    o[26] = p[11] * V::splat(-2.0);
-    o[29] = -(p[20]);
-    o[0] = p[5];
-    o[1] = p[11];
-    o[4] = p[4];
-    o[5] = p[10];
-    o[12] = o[10];
-    o[13] = o[11];
-    o[23] = p[4];
-    o[25] = p[10];
-    o[27] = p[3];
-    o[28] = p[9];
+    let kyy_m1 = p[0];
+    let kzz_m1 = p[1];
+    let kyz_m1 = p[2];
+    let kyy_m2 = p[3];
+    let kzz_m2 = p[4];
+    let kyz_m2 = p[5];
+    let kyy_m3 = p[6];
+    let kzz_m3 = p[7];
+    let kyz_m3 = p[8];
+    let kyy_m4 = p[9];
+    let kzz_m4 = p[10];
+    let kyz_m4 = p[11];
+    let rx_m1 = p[12];
+    let ry_m1 = p[13];
+    let rz_m1 = p[14];
+    let rx_m2 = p[15];
+    let rx_m3 = p[16];
+    let ry_m3 = p[17];
+    let rz_m3 = p[18];
+    let rx_m4 = p[19];
+    let ix_g1 = p[20];
+    let ixy_g1 = p[21];
+    let ixz_g1 = p[22];
+    let a0_2 = -kyy_m2;
+    let a0_3 = -kyy_m4;
+    let a1_2 = -kyz_m2;
+    let a1_3 = -kyz_m4;
+    let t0 = -rx_m2;
+    let a2_0 = kzz_m2 * t0;
+    let t1 = -rx_m4;
+    let a2_1 = kzz_m4 * t1;
+    let a2_2 = kyz_m2 * rx_m2;
+    let a2_3 = kyz_m4 * rx_m4;
+    let a3_2 = kyy_m2 * t0;
+    let a3_3 = kyy_m4 * t1;
+    let t2 = kyy_m1 * rz_m1;
+    let t3 = kyy_m3 * rz_m3;
+    let t4 = kyz_m1 * ry_m1;
+    let t5 = kyz_m3 * ry_m3;
+    let t6 = t4 + t5;
+    let t7 = -t6;
+    let b0_0 = t2 + t3 + t7;
+    let t8 = kyz_m1 * rz_m1;
+    let t9 = kyz_m3 * rz_m3;
+    let t10 = kzz_m1 * ry_m1;
+    let t11 = kzz_m3 * ry_m3;
+    let t12 = t10 + t11;
+    let t13 = -t12;
+    let b0_1 = t8 + t9 + t13;
+    let t14 = rx_m1 * ry_m1;
+    let t15 = kzz_m1 * t14;
+    let t16 = rx_m3 * t11;
+    let t17 = rx_m1 * t8;
+    let t18 = rx_m3 * rz_m3;
+    let t19 = kyz_m3 * t18;
+    let t20 = t17 + t19;
+    let t21 = -t20;
+    let b0_2 = t15 + t16 + t21;
+    let t22 = rx_m1 * t2;
+    let t23 = kyy_m3 * t18;
+    let t24 = kyz_m1 * t14;
+    let t25 = rx_m3 * t5;
+    let t26 = t24 + t25;
+    let t27 = -t26;
+    let b0_3 = t22 + t23 + t27;
+    let b1_2 = -ixy_g1;
+    let b1_3 = -ixz_g1;
+    let t28 = rz_m1 * rz_m1;
+    let t29 = kyy_m1 * t28;
+    let t30 = V::splat(-2.0) * t8;
+    let t31 = t10 + t30;
+    let t32 = ry_m1 * t31;
+    let t33 = ry_m3 * ry_m3;
+    let t34 = kzz_m3 * t33;
+    let t35 = V::splat(-2.0) * t5;
+    let t36 = t3 + t35;
+    let t37 = rz_m3 * t36;
+    let f_c = t29 + t32 + t34 + t37;
+    let f_h0_2 = kyz_m2 * V::splat(-2.0);
+    let f_h1_3 = kyz_m4 * V::splat(-2.0);
+    let f_d = -ix_g1;
+    let o = [
+        // (17b): row 1 of A
+        kyz_m2,
+        kyz_m4,
+        a0_2,
+        a0_3,
+        // (17c): row 2 of A
+        kzz_m2,
+        kzz_m4,
+        a1_2,
+        a1_3,
+        // (17e): row 3 of A
+        a2_0,
+        a2_1,
+        a2_2,
+        a2_3,
+        // (17f): row 4 of A
+        a2_2,
+        a2_3,
+        a3_2,
+        a3_3,
+        // b0 of A x = b0 + λ b1, rows (17b), (17c), (17e), (17f)
+        b0_0,
+        b0_1,
+        b0_2,
+        b0_3,
+        // b1 of A x = b0 + λ b1, rows (17b), (17c), (17e), (17f)
+        b1_2,
+        b1_3,
+        // (17d): F = c + g·x + Σ h_jk x_j x_k + d λ, its coefficients
+        f_c,
+        kzz_m2,
+        f_h0_2,
+        kzz_m4,
+        f_h1_3,
+        kyy_m2,
+        kyy_m4,
+        f_d,
+    ];
     o
 }
 /// The kernel for one design (`V = f64`) or a block of designs (`V = F64x2` …).
@@ -464,76 +514,126 @@ pub fn cond_i_odd_mounts_n4_flat(inputs: &[f64]) -> Result<Solution, KernelError
 /// The entries of A, b0, b1 and of the final row from the inputs.
 #[inline(always)]
 pub(crate) fn cond_i_odd_mounts_n4_entries<V: Lane>(p: &[V; 23]) -> [V; 30] {
-    let mut o = [V::splat(0.0); 30];
-    let mut t = [V::splat(0.0); 25];
-    o[2] = -(p[0]);
-    o[3] = -(p[6]);
-    o[6] = -(p[2]);
-    o[7] = -(p[8]);
-    o[14] = -(p[12]);
-    o[8] = p[1] * o[14];
-    o[15] = -(p[16]);
-    o[9] = p[7] * o[15];
-    o[10] = p[2] * p[12];
-    o[11] = p[8] * p[16];
-    o[14] = p[0] * o[14];
-    o[15] = p[6] * o[15];
-    o[20] = p[3] * p[15];
-    t[11] = p[9] * p[19];
-    o[16] = p[5] * p[14];
-    t[13] = p[11] * p[18];
-    o[16] = o[16] + t[13];
-    t[13] = -(o[16]);
-    o[16] = o[20] + t[11] + t[13];
-    t[13] = p[5] * p[15];
-    o[22] = p[11] * p[19];
-    t[15] = p[4] * p[14];
-    o[24] = p[10] * p[18];
-    o[17] = t[15] + o[24];
-    o[17] = -(o[17]);
-    o[17] = t[13] + o[22] + o[17];
-    t[18] = p[13] * p[14];
-    o[26] = p[4] * t[18];
-    o[19] = p[17] * p[18];
-    o[29] = p[10] * o[19];
-    o[18] = p[13] * t[13];
-    o[21] = p[17] * o[22];
-    o[18] = o[18] + o[21];
-    o[21] = -(o[18]);
-    o[18] = o[26] + o[29] + o[21];
-    o[26] = p[13] * o[20];
-    o[29] = p[17] * t[11];
-    o[21] = p[5] * t[18];
-    o[20] = p[11] * o[19];
-    t[11] = o[21] + o[20];
-    t[18] = -(t[11]);
-    o[19] = o[26] + o[29] + t[18];
-    o[20] = -(p[21]);
-    o[21] = -(p[22]);
-    t[11] = p[15] * p[15];
-    t[18] = p[3] * t[11];
-    o[26] = V::splat(-2.0) * t[13];
-    o[29] = t[15] + o[26];
-    t[11] = p[14] * o[29];
-    t[13] = p[19] * p[19];
-    t[15] = p[9] * t[13];
-    o[26] = V::splat(-2.0) * o[22];
-    o[29] = o[24] + o[26];
-    t[13] = p[18] * o[29];
-    o[22] = t[18] + t[11] + t[15] + t[13];
-    o[24] = p[2] * V::splat(-2.0);
-    o[26] = p[8] * V::splat(-2.0);
-    o[29] = -(p[20]);
-    o[0] = p[2];
-    o[1] = p[8];
-    o[4] = p[1];
-    o[5] = p[7];
-    o[12] = o[10];
-    o[13] = o[11];
-    o[23] = p[1];
-    o[25] = p[7];
-    o[27] = p[0];
-    o[28] = p[6];
+    let kyy_m1 = p[0];
+    let kzz_m1 = p[1];
+    let kyz_m1 = p[2];
+    let kyy_m2 = p[3];
+    let kzz_m2 = p[4];
+    let kyz_m2 = p[5];
+    let kyy_m3 = p[6];
+    let kzz_m3 = p[7];
+    let kyz_m3 = p[8];
+    let kyy_m4 = p[9];
+    let kzz_m4 = p[10];
+    let kyz_m4 = p[11];
+    let rx_m1 = p[12];
+    let rx_m2 = p[13];
+    let ry_m2 = p[14];
+    let rz_m2 = p[15];
+    let rx_m3 = p[16];
+    let rx_m4 = p[17];
+    let ry_m4 = p[18];
+    let rz_m4 = p[19];
+    let ix_g1 = p[20];
+    let ixy_g1 = p[21];
+    let ixz_g1 = p[22];
+    let a0_2 = -kyy_m1;
+    let a0_3 = -kyy_m3;
+    let a1_2 = -kyz_m1;
+    let a1_3 = -kyz_m3;
+    let t0 = -rx_m1;
+    let a2_0 = kzz_m1 * t0;
+    let t1 = -rx_m3;
+    let a2_1 = kzz_m3 * t1;
+    let a2_2 = kyz_m1 * rx_m1;
+    let a2_3 = kyz_m3 * rx_m3;
+    let a3_2 = kyy_m1 * t0;
+    let a3_3 = kyy_m3 * t1;
+    let t2 = kyy_m2 * rz_m2;
+    let t3 = kyy_m4 * rz_m4;
+    let t4 = kyz_m2 * ry_m2;
+    let t5 = kyz_m4 * ry_m4;
+    let t6 = t4 + t5;
+    let t7 = -t6;
+    let b0_0 = t2 + t3 + t7;
+    let t8 = kyz_m2 * rz_m2;
+    let t9 = kyz_m4 * rz_m4;
+    let t10 = kzz_m2 * ry_m2;
+    let t11 = kzz_m4 * ry_m4;
+    let t12 = t10 + t11;
+    let t13 = -t12;
+    let b0_1 = t8 + t9 + t13;
+    let t14 = rx_m2 * ry_m2;
+    let t15 = kzz_m2 * t14;
+    let t16 = rx_m4 * ry_m4;
+    let t17 = kzz_m4 * t16;
+    let t18 = rx_m2 * t8;
+    let t19 = rx_m4 * t9;
+    let t20 = t18 + t19;
+    let t21 = -t20;
+    let b0_2 = t15 + t17 + t21;
+    let t22 = rx_m2 * t2;
+    let t23 = rx_m4 * t3;
+    let t24 = kyz_m2 * t14;
+    let t25 = kyz_m4 * t16;
+    let t26 = t24 + t25;
+    let t27 = -t26;
+    let b0_3 = t22 + t23 + t27;
+    let b1_2 = -ixy_g1;
+    let b1_3 = -ixz_g1;
+    let t28 = rz_m2 * rz_m2;
+    let t29 = kyy_m2 * t28;
+    let t30 = V::splat(-2.0) * t8;
+    let t31 = t10 + t30;
+    let t32 = ry_m2 * t31;
+    let t33 = rz_m4 * rz_m4;
+    let t34 = kyy_m4 * t33;
+    let t35 = V::splat(-2.0) * t9;
+    let t36 = t11 + t35;
+    let t37 = ry_m4 * t36;
+    let f_c = t29 + t32 + t34 + t37;
+    let f_h0_2 = kyz_m1 * V::splat(-2.0);
+    let f_h1_3 = kyz_m3 * V::splat(-2.0);
+    let f_d = -ix_g1;
+    let o = [
+        // (17b): row 1 of A
+        kyz_m1,
+        kyz_m3,
+        a0_2,
+        a0_3,
+        // (17c): row 2 of A
+        kzz_m1,
+        kzz_m3,
+        a1_2,
+        a1_3,
+        // (17e): row 3 of A
+        a2_0,
+        a2_1,
+        a2_2,
+        a2_3,
+        // (17f): row 4 of A
+        a2_2,
+        a2_3,
+        a3_2,
+        a3_3,
+        // b0 of A x = b0 + λ b1, rows (17b), (17c), (17e), (17f)
+        b0_0,
+        b0_1,
+        b0_2,
+        b0_3,
+        // b1 of A x = b0 + λ b1, rows (17b), (17c), (17e), (17f)
+        b1_2,
+        b1_3,
+        // (17d): F = c + g·x + Σ h_jk x_j x_k + d λ, its coefficients
+        f_c,
+        kzz_m1,
+        f_h0_2,
+        kzz_m3,
+        f_h1_3,
+        kyy_m1,
+        kyy_m3,
+        f_d,
+    ];
     o
 }
 /// The kernel for one design (`V = f64`) or a block of designs (`V = F64x2` …).
@@ -823,72 +923,126 @@ pub fn cond_i_front_y_rear_z_n4_flat(inputs: &[f64]) -> Result<Solution, KernelE
 /// The entries of A, b0, b1 and of the final row from the inputs.
 #[inline(always)]
 pub(crate) fn cond_i_front_y_rear_z_n4_entries<V: Lane>(p: &[V; 23]) -> [V; 32] {
-    let mut o = [V::splat(0.0); 32];
-    let mut t = [V::splat(0.0); 27];
-    o[2] = -(p[6]);
-    o[3] = -(p[9]);
-    o[6] = -(p[8]);
-    o[7] = -(p[11]);
-    o[8] = -(p[1] * p[12]);
-    o[9] = -(p[4] * p[14]);
-    o[10] = p[8] * p[16];
-    o[11] = p[11] * p[18];
-    o[12] = p[2] * p[12];
-    o[13] = p[5] * p[14];
-    o[14] = p[16] * o[2];
-    o[15] = p[18] * o[3];
-    o[21] = p[0] * p[13];
-    o[20] = p[3] * p[15];
-    t[14] = p[8] * p[17];
-    t[15] = p[11] * p[19];
-    o[16] = t[14] + t[15];
-    o[16] = -(o[16]);
-    o[16] = o[21] + o[20] + o[16];
-    o[26] = p[2] * p[13];
-    o[31] = p[5] * p[15];
-    o[22] = p[7] * p[17];
-    o[23] = p[10] * p[19];
-    o[17] = o[22] + o[23];
-    o[17] = -(o[17]);
-    o[17] = o[26] + o[31] + o[17];
-    o[22] = p[16] * o[22];
-    o[23] = p[18] * o[23];
-    o[18] = p[12] * o[26];
-    o[19] = p[14] * o[31];
-    o[18] = o[18] + o[19];
-    o[19] = -(o[18]);
-    o[18] = o[22] + o[23] + o[19];
-    o[22] = p[12] * o[21];
-    o[23] = p[14] * o[20];
-    o[19] = p[16] * t[14];
-    o[21] = p[18] * t[15];
-    o[20] = o[19] + o[21];
-    o[21] = -(o[20]);
-    o[19] = o[22] + o[23] + o[21];
-    o[20] = -(p[21]);
-    o[21] = -(p[22]);
-    o[22] = p[13] * p[13];
-    o[23] = p[0] * o[22];
-    o[22] = p[15] * p[15];
-    o[22] = p[3] * o[22];
-    o[24] = p[17] * p[17];
-    o[24] = p[7] * o[24];
-    o[25] = p[19] * p[19];
-    o[25] = p[10] * o[25];
-    o[22] = o[23] + o[22] + o[24] + o[25];
-    o[23] = V::splat(-2.0) * o[26];
-    o[24] = V::splat(-2.0) * o[31];
-    o[25] = V::splat(-2.0) * t[14];
-    o[26] = V::splat(-2.0) * t[15];
-    o[31] = -(p[20]);
-    o[0] = p[2];
-    o[1] = p[5];
-    o[4] = p[1];
-    o[5] = p[4];
-    o[27] = p[1];
-    o[28] = p[4];
-    o[29] = p[6];
-    o[30] = p[9];
+    let kyy_m1 = p[0];
+    let kzz_m1 = p[1];
+    let kyz_m1 = p[2];
+    let kyy_m2 = p[3];
+    let kzz_m2 = p[4];
+    let kyz_m2 = p[5];
+    let kyy_m3 = p[6];
+    let kzz_m3 = p[7];
+    let kyz_m3 = p[8];
+    let kyy_m4 = p[9];
+    let kzz_m4 = p[10];
+    let kyz_m4 = p[11];
+    let rx_m1 = p[12];
+    let rz_m1 = p[13];
+    let rx_m2 = p[14];
+    let rz_m2 = p[15];
+    let rx_m3 = p[16];
+    let ry_m3 = p[17];
+    let rx_m4 = p[18];
+    let ry_m4 = p[19];
+    let ix_g1 = p[20];
+    let ixy_g1 = p[21];
+    let ixz_g1 = p[22];
+    let a0_2 = -kyy_m3;
+    let a0_3 = -kyy_m4;
+    let a1_2 = -kyz_m3;
+    let a1_3 = -kyz_m4;
+    let a2_0 = -(kzz_m1 * rx_m1);
+    let a2_1 = -(kzz_m2 * rx_m2);
+    let a2_2 = kyz_m3 * rx_m3;
+    let a2_3 = kyz_m4 * rx_m4;
+    let a3_0 = kyz_m1 * rx_m1;
+    let a3_1 = kyz_m2 * rx_m2;
+    let a3_2 = rx_m3 * a0_2;
+    let a3_3 = rx_m4 * a0_3;
+    let t0 = kyy_m1 * rz_m1;
+    let t1 = kyy_m2 * rz_m2;
+    let t2 = kyz_m3 * ry_m3;
+    let t3 = kyz_m4 * ry_m4;
+    let t4 = t2 + t3;
+    let t5 = -t4;
+    let b0_0 = t0 + t1 + t5;
+    let t6 = kyz_m1 * rz_m1;
+    let t7 = kyz_m2 * rz_m2;
+    let t8 = kzz_m3 * ry_m3;
+    let t9 = kzz_m4 * ry_m4;
+    let t10 = t8 + t9;
+    let t11 = -t10;
+    let b0_1 = t6 + t7 + t11;
+    let t12 = rx_m3 * t8;
+    let t13 = rx_m4 * t9;
+    let t14 = rx_m1 * t6;
+    let t15 = rx_m2 * t7;
+    let t16 = t14 + t15;
+    let t17 = -t16;
+    let b0_2 = t12 + t13 + t17;
+    let t18 = rx_m1 * t0;
+    let t19 = rx_m2 * t1;
+    let t20 = rx_m3 * t2;
+    let t21 = rx_m4 * t3;
+    let t22 = t20 + t21;
+    let t23 = -t22;
+    let b0_3 = t18 + t19 + t23;
+    let b1_2 = -ixy_g1;
+    let b1_3 = -ixz_g1;
+    let t24 = rz_m1 * rz_m1;
+    let t25 = kyy_m1 * t24;
+    let t26 = rz_m2 * rz_m2;
+    let t27 = kyy_m2 * t26;
+    let t28 = ry_m3 * ry_m3;
+    let t29 = kzz_m3 * t28;
+    let t30 = ry_m4 * ry_m4;
+    let t31 = kzz_m4 * t30;
+    let f_c = t25 + t27 + t29 + t31;
+    let f_g0 = V::splat(-2.0) * t6;
+    let f_g1 = V::splat(-2.0) * t7;
+    let f_g2 = V::splat(-2.0) * t2;
+    let f_g3 = V::splat(-2.0) * t3;
+    let f_d = -ix_g1;
+    let o = [
+        // (17b): row 1 of A
+        kyz_m1,
+        kyz_m2,
+        a0_2,
+        a0_3,
+        // (17c): row 2 of A
+        kzz_m1,
+        kzz_m2,
+        a1_2,
+        a1_3,
+        // (17e): row 3 of A
+        a2_0,
+        a2_1,
+        a2_2,
+        a2_3,
+        // (17f): row 4 of A
+        a3_0,
+        a3_1,
+        a3_2,
+        a3_3,
+        // b0 of A x = b0 + λ b1, rows (17b), (17c), (17e), (17f)
+        b0_0,
+        b0_1,
+        b0_2,
+        b0_3,
+        // b1 of A x = b0 + λ b1, rows (17b), (17c), (17e), (17f)
+        b1_2,
+        b1_3,
+        // (17d): F = c + g·x + Σ h_jk x_j x_k + d λ, its coefficients
+        f_c,
+        f_g0,
+        f_g1,
+        f_g2,
+        f_g3,
+        kzz_m1,
+        kzz_m2,
+        kyy_m3,
+        kyy_m4,
+        f_d,
+    ];
     o
 }
 /// The kernel for one design (`V = f64`) or a block of designs (`V = F64x2` …).
@@ -1159,52 +1313,97 @@ pub fn cond_i_example_ii_n3_flat(inputs: &[f64]) -> Result<Solution, KernelError
 /// The entries of A, b0, b1 and of the final row from the inputs.
 #[inline(always)]
 pub(crate) fn cond_i_example_ii_n3_entries<V: Lane>(p: &[V; 17]) -> [V; 30] {
-    let mut o = [V::splat(0.0); 30];
-    o[2] = -(p[3]);
-    o[3] = -(p[6]);
-    o[6] = -(p[5]);
-    o[7] = -(p[8]);
-    o[14] = -(p[12]);
-    o[8] = p[4] * o[14];
-    o[15] = -(p[13]);
-    o[9] = p[7] * o[15];
-    o[10] = p[5] * p[12];
-    o[11] = p[8] * p[13];
-    o[14] = p[3] * o[14];
-    o[15] = p[6] * o[15];
-    o[16] = p[0] * p[11];
-    o[22] = -(p[10]);
-    o[17] = p[2] * o[22];
-    o[16] = o[16] + o[17];
-    o[17] = p[1] * o[22];
-    o[22] = p[2] * p[11];
-    o[17] = o[17] + o[22];
-    o[24] = p[1] * p[10];
-    o[18] = -(o[22]);
-    o[18] = o[24] + o[18];
-    o[18] = p[9] * o[18];
-    o[19] = p[9] * o[16];
-    o[20] = -(p[15]);
-    o[21] = -(p[16]);
-    o[26] = p[11] * p[11];
-    o[26] = p[0] * o[26];
-    o[22] = V::splat(-2.0) * o[22];
-    o[22] = o[24] + o[22];
-    o[24] = p[10] * o[22];
-    o[22] = o[26] + o[24];
-    o[24] = p[5] * V::splat(-2.0);
-    o[26] = p[8] * V::splat(-2.0);
-    o[29] = -(p[14]);
-    o[0] = p[5];
-    o[1] = p[8];
-    o[4] = p[4];
-    o[5] = p[7];
-    o[12] = o[10];
-    o[13] = o[11];
-    o[23] = p[4];
-    o[25] = p[7];
-    o[27] = p[3];
-    o[28] = p[6];
+    let kyy_m1 = p[0];
+    let kzz_m1 = p[1];
+    let kyz_m1 = p[2];
+    let kyy_m2 = p[3];
+    let kzz_m2 = p[4];
+    let kyz_m2 = p[5];
+    let kyy_m3 = p[6];
+    let kzz_m3 = p[7];
+    let kyz_m3 = p[8];
+    let rx_m1 = p[9];
+    let ry_m1 = p[10];
+    let rz_m1 = p[11];
+    let rx_m2 = p[12];
+    let rx_m3 = p[13];
+    let ix_g1 = p[14];
+    let ixy_g1 = p[15];
+    let ixz_g1 = p[16];
+    let a0_2 = -kyy_m2;
+    let a0_3 = -kyy_m3;
+    let a1_2 = -kyz_m2;
+    let a1_3 = -kyz_m3;
+    let t0 = -rx_m2;
+    let a2_0 = kzz_m2 * t0;
+    let t1 = -rx_m3;
+    let a2_1 = kzz_m3 * t1;
+    let a2_2 = kyz_m2 * rx_m2;
+    let a2_3 = kyz_m3 * rx_m3;
+    let a3_2 = kyy_m2 * t0;
+    let a3_3 = kyy_m3 * t1;
+    let t2 = kyy_m1 * rz_m1;
+    let t3 = -ry_m1;
+    let t4 = kyz_m1 * t3;
+    let b0_0 = t2 + t4;
+    let t5 = kzz_m1 * t3;
+    let t6 = kyz_m1 * rz_m1;
+    let b0_1 = t5 + t6;
+    let t7 = kzz_m1 * ry_m1;
+    let t8 = -t6;
+    let t9 = t7 + t8;
+    let b0_2 = rx_m1 * t9;
+    let b0_3 = rx_m1 * b0_0;
+    let b1_2 = -ixy_g1;
+    let b1_3 = -ixz_g1;
+    let t10 = rz_m1 * rz_m1;
+    let t11 = kyy_m1 * t10;
+    let t12 = V::splat(-2.0) * t6;
+    let t13 = t7 + t12;
+    let t14 = ry_m1 * t13;
+    let f_c = t11 + t14;
+    let f_h0_2 = kyz_m2 * V::splat(-2.0);
+    let f_h1_3 = kyz_m3 * V::splat(-2.0);
+    let f_d = -ix_g1;
+    let o = [
+        // (17b): row 1 of A
+        kyz_m2,
+        kyz_m3,
+        a0_2,
+        a0_3,
+        // (17c): row 2 of A
+        kzz_m2,
+        kzz_m3,
+        a1_2,
+        a1_3,
+        // (17e): row 3 of A
+        a2_0,
+        a2_1,
+        a2_2,
+        a2_3,
+        // (17f): row 4 of A
+        a2_2,
+        a2_3,
+        a3_2,
+        a3_3,
+        // b0 of A x = b0 + λ b1, rows (17b), (17c), (17e), (17f)
+        b0_0,
+        b0_1,
+        b0_2,
+        b0_3,
+        // b1 of A x = b0 + λ b1, rows (17b), (17c), (17e), (17f)
+        b1_2,
+        b1_3,
+        // (17d): F = c + g·x + Σ h_jk x_j x_k + d λ, its coefficients
+        f_c,
+        kzz_m2,
+        f_h0_2,
+        kzz_m3,
+        f_h1_3,
+        kyy_m2,
+        kyy_m3,
+        f_d,
+    ];
     o
 }
 /// The kernel for one design (`V = f64`) or a block of designs (`V = F64x2` …).
@@ -1494,91 +1693,147 @@ pub fn cond_i_example_ii_n5_flat(inputs: &[f64]) -> Result<Solution, KernelError
 /// The entries of A, b0, b1 and of the final row from the inputs.
 #[inline(always)]
 pub(crate) fn cond_i_example_ii_n5_entries<V: Lane>(p: &[V; 29]) -> [V; 30] {
-    let mut o = [V::splat(0.0); 30];
-    let mut t = [V::splat(0.0); 28];
-    o[2] = -(p[3]);
-    o[3] = -(p[9]);
-    o[6] = -(p[5]);
-    o[7] = -(p[11]);
-    o[14] = -(p[18]);
-    o[8] = p[4] * o[14];
-    o[15] = -(p[22]);
-    o[9] = p[10] * o[15];
-    o[10] = p[5] * p[18];
-    o[11] = p[11] * p[22];
-    o[14] = p[3] * o[14];
-    o[15] = p[9] * o[15];
-    t[10] = p[0] * p[17];
-    o[20] = p[6] * p[21];
-    o[26] = p[12] * p[25];
-    o[16] = p[2] * p[16];
-    t[14] = p[8] * p[20];
-    o[24] = p[14] * p[24];
-    o[16] = o[16] + t[14] + o[24];
-    t[14] = -(o[16]);
-    o[16] = t[10] + o[20] + o[26] + t[14];
-    t[14] = p[2] * p[17];
-    t[16] = p[8] * p[21];
-    o[18] = p[14] * p[25];
-    o[29] = p[1] * p[16];
-    t[19] = p[7] * p[20];
-    t[20] = p[13] * p[24];
-    o[17] = o[29] + t[19] + t[20];
-    o[17] = -(o[17]);
-    o[17] = t[14] + t[16] + o[18] + o[17];
-    t[22] = p[15] * p[16];
-    t[23] = p[1] * t[22];
-    o[19] = p[19] * p[20];
-    o[21] = p[7] * o[19];
-    o[18] = -(o[18]);
-    o[18] = t[20] + o[18];
-    t[20] = p[23] * o[18];
-    o[18] = p[15] * t[14];
-    o[22] = p[19] * t[16];
-    o[18] = o[18] + o[22];
-    o[22] = -(o[18]);
-    o[18] = t[23] + o[21] + t[20] + o[22];
-    t[20] = p[15] * t[10];
-    t[23] = p[19] * o[20];
-    o[21] = -(o[24]);
-    o[22] = o[26] + o[21];
-    t[10] = p[23] * o[22];
-    o[20] = p[2] * t[22];
-    o[21] = p[8] * o[19];
-    o[22] = o[20] + o[21];
-    t[22] = -(o[22]);
-    o[19] = t[20] + t[23] + t[10] + t[22];
-    o[20] = -(p[27]);
-    o[21] = -(p[28]);
-    o[22] = p[17] * p[17];
-    t[10] = p[0] * o[22];
-    t[20] = V::splat(-2.0) * t[14];
-    t[22] = o[29] + t[20];
-    t[23] = p[16] * t[22];
-    o[22] = p[21] * p[21];
-    t[14] = p[6] * o[22];
-    o[29] = V::splat(-2.0) * t[16];
-    t[20] = t[19] + o[29];
-    t[22] = p[20] * t[20];
-    o[22] = p[24] * p[24];
-    t[16] = p[13] * o[22];
-    o[29] = V::splat(-2.0) * o[24];
-    t[19] = o[26] + o[29];
-    t[20] = p[25] * t[19];
-    o[22] = t[10] + t[23] + t[14] + t[22] + t[16] + t[20];
-    o[24] = p[5] * V::splat(-2.0);
-    o[26] = p[11] * V::splat(-2.0);
-    o[29] = -(p[26]);
-    o[0] = p[5];
-    o[1] = p[11];
-    o[4] = p[4];
-    o[5] = p[10];
-    o[12] = o[10];
-    o[13] = o[11];
-    o[23] = p[4];
-    o[25] = p[10];
-    o[27] = p[3];
-    o[28] = p[9];
+    let kyy_m1 = p[0];
+    let kzz_m1 = p[1];
+    let kyz_m1 = p[2];
+    let kyy_m2 = p[3];
+    let kzz_m2 = p[4];
+    let kyz_m2 = p[5];
+    let kyy_m3 = p[6];
+    let kzz_m3 = p[7];
+    let kyz_m3 = p[8];
+    let kyy_m4 = p[9];
+    let kzz_m4 = p[10];
+    let kyz_m4 = p[11];
+    let kyy_m5 = p[12];
+    let kzz_m5 = p[13];
+    let kyz_m5 = p[14];
+    let rx_m1 = p[15];
+    let ry_m1 = p[16];
+    let rz_m1 = p[17];
+    let rx_m2 = p[18];
+    let rx_m3 = p[19];
+    let ry_m3 = p[20];
+    let rz_m3 = p[21];
+    let rx_m4 = p[22];
+    let rx_m5 = p[23];
+    let ry_m5 = p[24];
+    let rz_m5 = p[25];
+    let ix_g1 = p[26];
+    let ixy_g1 = p[27];
+    let ixz_g1 = p[28];
+    let a0_2 = -kyy_m2;
+    let a0_3 = -kyy_m4;
+    let a1_2 = -kyz_m2;
+    let a1_3 = -kyz_m4;
+    let t0 = -rx_m2;
+    let a2_0 = kzz_m2 * t0;
+    let t1 = -rx_m4;
+    let a2_1 = kzz_m4 * t1;
+    let a2_2 = kyz_m2 * rx_m2;
+    let a2_3 = kyz_m4 * rx_m4;
+    let a3_2 = kyy_m2 * t0;
+    let a3_3 = kyy_m4 * t1;
+    let t2 = kyy_m1 * rz_m1;
+    let t3 = kyy_m3 * rz_m3;
+    let t4 = kyy_m5 * rz_m5;
+    let t5 = kyz_m1 * ry_m1;
+    let t6 = kyz_m3 * ry_m3;
+    let t7 = kyz_m5 * ry_m5;
+    let t8 = t5 + t6 + t7;
+    let t9 = -t8;
+    let b0_0 = t2 + t3 + t4 + t9;
+    let t10 = kyz_m1 * rz_m1;
+    let t11 = kyz_m3 * rz_m3;
+    let t12 = kyz_m5 * rz_m5;
+    let t13 = kzz_m1 * ry_m1;
+    let t14 = kzz_m3 * ry_m3;
+    let t15 = kzz_m5 * ry_m5;
+    let t16 = t13 + t14 + t15;
+    let t17 = -t16;
+    let b0_1 = t10 + t11 + t12 + t17;
+    let t18 = rx_m1 * ry_m1;
+    let t19 = kzz_m1 * t18;
+    let t20 = rx_m3 * ry_m3;
+    let t21 = kzz_m3 * t20;
+    let t22 = -t12;
+    let t23 = t15 + t22;
+    let t24 = rx_m5 * t23;
+    let t25 = rx_m1 * t10;
+    let t26 = rx_m3 * t11;
+    let t27 = t25 + t26;
+    let t28 = -t27;
+    let b0_2 = t19 + t21 + t24 + t28;
+    let t29 = rx_m1 * t2;
+    let t30 = rx_m3 * t3;
+    let t31 = -t7;
+    let t32 = t4 + t31;
+    let t33 = rx_m5 * t32;
+    let t34 = kyz_m1 * t18;
+    let t35 = kyz_m3 * t20;
+    let t36 = t34 + t35;
+    let t37 = -t36;
+    let b0_3 = t29 + t30 + t33 + t37;
+    let b1_2 = -ixy_g1;
+    let b1_3 = -ixz_g1;
+    let t38 = rz_m1 * rz_m1;
+    let t39 = kyy_m1 * t38;
+    let t40 = V::splat(-2.0) * t10;
+    let t41 = t13 + t40;
+    let t42 = ry_m1 * t41;
+    let t43 = rz_m3 * rz_m3;
+    let t44 = kyy_m3 * t43;
+    let t45 = V::splat(-2.0) * t11;
+    let t46 = t14 + t45;
+    let t47 = ry_m3 * t46;
+    let t48 = ry_m5 * ry_m5;
+    let t49 = kzz_m5 * t48;
+    let t50 = V::splat(-2.0) * t7;
+    let t51 = t4 + t50;
+    let t52 = rz_m5 * t51;
+    let f_c = t39 + t42 + t44 + t47 + t49 + t52;
+    let f_h0_2 = kyz_m2 * V::splat(-2.0);
+    let f_h1_3 = kyz_m4 * V::splat(-2.0);
+    let f_d = -ix_g1;
+    let o = [
+        // (17b): row 1 of A
+        kyz_m2,
+        kyz_m4,
+        a0_2,
+        a0_3,
+        // (17c): row 2 of A
+        kzz_m2,
+        kzz_m4,
+        a1_2,
+        a1_3,
+        // (17e): row 3 of A
+        a2_0,
+        a2_1,
+        a2_2,
+        a2_3,
+        // (17f): row 4 of A
+        a2_2,
+        a2_3,
+        a3_2,
+        a3_3,
+        // b0 of A x = b0 + λ b1, rows (17b), (17c), (17e), (17f)
+        b0_0,
+        b0_1,
+        b0_2,
+        b0_3,
+        // b1 of A x = b0 + λ b1, rows (17b), (17c), (17e), (17f)
+        b1_2,
+        b1_3,
+        // (17d): F = c + g·x + Σ h_jk x_j x_k + d λ, its coefficients
+        f_c,
+        kzz_m2,
+        f_h0_2,
+        kzz_m4,
+        f_h1_3,
+        kyy_m2,
+        kyy_m4,
+        f_d,
+    ];
     o
 }
 /// The kernel for one design (`V = f64`) or a block of designs (`V = F64x2` …).

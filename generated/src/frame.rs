@@ -121,76 +121,131 @@ pub fn frame_example_iv_n4_flat(inputs: &[f64]) -> Result<Solution, KernelError>
 /// The entries of A, b0, b1 and of the final row from the inputs.
 #[inline(always)]
 pub(crate) fn frame_example_iv_n4_entries<V: Lane>(p: &[V; 28]) -> [V; 30] {
-    let mut o = [V::splat(0.0); 30];
-    let mut t = [V::splat(0.0); 24];
-    o[2] = -(p[3]);
-    o[3] = -(p[9]);
-    o[6] = -(p[5]);
-    o[7] = -(p[11]);
-    o[14] = -(p[15]);
-    o[8] = p[4] * o[14];
-    o[15] = -(p[19]);
-    o[9] = p[10] * o[15];
-    o[10] = p[5] * p[15];
-    o[11] = p[11] * p[19];
-    o[14] = p[3] * o[14];
-    o[15] = p[9] * o[15];
-    o[19] = p[0] * p[14];
-    o[22] = p[6] * p[18];
-    o[16] = p[2] * p[13];
-    o[29] = p[8] * p[17];
-    o[16] = p[23] + o[16] + o[29];
-    o[16] = -(o[16]);
-    o[16] = o[19] + o[22] + o[16];
-    t[14] = p[2] * p[14];
-    o[17] = p[8] * p[18];
-    o[26] = p[1] * p[13];
-    o[24] = p[7] * p[17];
-    t[18] = p[24] + o[26] + o[24];
-    t[18] = -(t[18]);
-    o[17] = t[14] + o[17] + t[18];
-    t[18] = p[12] * p[13];
-    t[19] = p[1] * t[18];
-    o[24] = p[16] * o[24];
-    o[18] = p[12] * t[14];
-    o[21] = p[16] * p[18];
-    o[20] = p[8] * o[21];
-    o[18] = p[26] + o[18] + o[20];
-    o[20] = -(o[18]);
-    o[18] = t[19] + o[24] + o[20];
-    o[24] = p[12] * o[19];
-    t[19] = p[6] * o[21];
-    o[20] = p[2] * t[18];
-    o[19] = p[16] * o[29];
-    o[21] = p[27] + o[20] + o[19];
-    t[18] = -(o[21]);
-    o[19] = o[24] + t[19] + t[18];
-    o[20] = -(p[21]);
-    o[21] = -(p[22]);
-    o[24] = p[14] * p[14];
-    t[18] = p[0] * o[24];
-    t[19] = V::splat(-2.0) * t[14];
-    o[24] = o[26] + t[19];
-    t[14] = p[13] * o[24];
-    o[26] = p[17] * p[17];
-    t[19] = p[7] * o[26];
-    o[24] = V::splat(-2.0) * o[29];
-    o[26] = o[22] + o[24];
-    o[29] = p[18] * o[26];
-    o[22] = p[25] + t[18] + t[14] + t[19] + o[29];
-    o[24] = p[5] * V::splat(-2.0);
-    o[26] = p[11] * V::splat(-2.0);
-    o[29] = -(p[20]);
-    o[0] = p[5];
-    o[1] = p[11];
-    o[4] = p[4];
-    o[5] = p[10];
-    o[12] = o[10];
-    o[13] = o[11];
-    o[23] = p[4];
-    o[25] = p[10];
-    o[27] = p[3];
-    o[28] = p[9];
+    let kyy_b1 = p[0];
+    let kzz_b1 = p[1];
+    let kyz_b1 = p[2];
+    let kyy_b2 = p[3];
+    let kzz_b2 = p[4];
+    let kyz_b2 = p[5];
+    let kyy_b3 = p[6];
+    let kzz_b3 = p[7];
+    let kyz_b3 = p[8];
+    let kyy_b4 = p[9];
+    let kzz_b4 = p[10];
+    let kyz_b4 = p[11];
+    let rx_b1 = p[12];
+    let ry_b1 = p[13];
+    let rz_b1 = p[14];
+    let rx_b2 = p[15];
+    let rx_b3 = p[16];
+    let ry_b3 = p[17];
+    let rz_b3 = p[18];
+    let rx_b4 = p[19];
+    let ix_g2 = p[20];
+    let ixy_g2 = p[21];
+    let ixz_g2 = p[22];
+    let k24_g2m = p[23];
+    let k34_g2m = p[24];
+    let k44_g2m = p[25];
+    let k54_g2m = p[26];
+    let k64_g2m = p[27];
+    let a0_2 = -kyy_b2;
+    let a0_3 = -kyy_b4;
+    let a1_2 = -kyz_b2;
+    let a1_3 = -kyz_b4;
+    let t0 = -rx_b2;
+    let a2_0 = kzz_b2 * t0;
+    let t1 = -rx_b4;
+    let a2_1 = kzz_b4 * t1;
+    let a2_2 = kyz_b2 * rx_b2;
+    let a2_3 = kyz_b4 * rx_b4;
+    let a3_2 = kyy_b2 * t0;
+    let a3_3 = kyy_b4 * t1;
+    let t2 = kyy_b1 * rz_b1;
+    let t3 = kyy_b3 * rz_b3;
+    let t4 = kyz_b1 * ry_b1;
+    let t5 = kyz_b3 * ry_b3;
+    let t6 = k24_g2m + t4 + t5;
+    let t7 = -t6;
+    let b0_0 = t2 + t3 + t7;
+    let t8 = kyz_b1 * rz_b1;
+    let t9 = kyz_b3 * rz_b3;
+    let t10 = kzz_b1 * ry_b1;
+    let t11 = kzz_b3 * ry_b3;
+    let t12 = k34_g2m + t10 + t11;
+    let t13 = -t12;
+    let b0_1 = t8 + t9 + t13;
+    let t14 = rx_b1 * ry_b1;
+    let t15 = kzz_b1 * t14;
+    let t16 = rx_b3 * t11;
+    let t17 = rx_b1 * t8;
+    let t18 = rx_b3 * rz_b3;
+    let t19 = kyz_b3 * t18;
+    let t20 = k54_g2m + t17 + t19;
+    let t21 = -t20;
+    let b0_2 = t15 + t16 + t21;
+    let t22 = rx_b1 * t2;
+    let t23 = kyy_b3 * t18;
+    let t24 = kyz_b1 * t14;
+    let t25 = rx_b3 * t5;
+    let t26 = k64_g2m + t24 + t25;
+    let t27 = -t26;
+    let b0_3 = t22 + t23 + t27;
+    let b1_2 = -ixy_g2;
+    let b1_3 = -ixz_g2;
+    let t28 = rz_b1 * rz_b1;
+    let t29 = kyy_b1 * t28;
+    let t30 = V::splat(-2.0) * t8;
+    let t31 = t10 + t30;
+    let t32 = ry_b1 * t31;
+    let t33 = ry_b3 * ry_b3;
+    let t34 = kzz_b3 * t33;
+    let t35 = V::splat(-2.0) * t5;
+    let t36 = t3 + t35;
+    let t37 = rz_b3 * t36;
+    let f_c = k44_g2m + t29 + t32 + t34 + t37;
+    let f_h0_2 = kyz_b2 * V::splat(-2.0);
+    let f_h1_3 = kyz_b4 * V::splat(-2.0);
+    let f_d = -ix_g2;
+    let o = [
+        // (31a): row 1 of A
+        kyz_b2,
+        kyz_b4,
+        a0_2,
+        a0_3,
+        // (31b): row 2 of A
+        kzz_b2,
+        kzz_b4,
+        a1_2,
+        a1_3,
+        // (31d): row 3 of A
+        a2_0,
+        a2_1,
+        a2_2,
+        a2_3,
+        // (31e): row 4 of A
+        a2_2,
+        a2_3,
+        a3_2,
+        a3_3,
+        // b0 of A x = b0 + λ b1, rows (31a), (31b), (31d), (31e)
+        b0_0,
+        b0_1,
+        b0_2,
+        b0_3,
+        // b1 of A x = b0 + λ b1, rows (31a), (31b), (31d), (31e)
+        b1_2,
+        b1_3,
+        // (31c): F = c + g·x + Σ h_jk x_j x_k + d λ, its coefficients
+        f_c,
+        kzz_b2,
+        f_h0_2,
+        kzz_b4,
+        f_h1_3,
+        kyy_b2,
+        kyy_b4,
+        f_d,
+    ];
     o
 }
 /// The kernel for one design (`V = f64`) or a block of designs (`V = F64x2` …).
@@ -512,76 +567,131 @@ pub fn frame_example_iv_printed_n4_flat(
 /// The entries of A, b0, b1 and of the final row from the inputs.
 #[inline(always)]
 pub(crate) fn frame_example_iv_printed_n4_entries<V: Lane>(p: &[V; 28]) -> [V; 30] {
-    let mut o = [V::splat(0.0); 30];
-    let mut t = [V::splat(0.0); 24];
-    o[2] = -(p[3]);
-    o[3] = -(p[9]);
-    o[6] = -(p[5]);
-    o[7] = -(p[11]);
-    o[14] = -(p[15]);
-    o[8] = p[4] * o[14];
-    o[15] = -(p[19]);
-    o[9] = p[10] * o[15];
-    o[10] = p[5] * p[15];
-    o[11] = p[11] * p[19];
-    o[14] = p[3] * o[14];
-    o[15] = p[9] * o[15];
-    o[19] = p[0] * p[14];
-    o[22] = p[6] * p[18];
-    o[16] = p[2] * p[13];
-    o[29] = p[8] * p[17];
-    o[16] = o[16] + o[29];
-    o[16] = -(o[16]);
-    o[16] = p[23] + o[19] + o[22] + o[16];
-    t[14] = p[2] * p[14];
-    o[17] = p[8] * p[18];
-    o[26] = p[1] * p[13];
-    o[24] = p[7] * p[17];
-    t[18] = o[26] + o[24];
-    t[18] = -(t[18]);
-    o[17] = p[24] + t[14] + o[17] + t[18];
-    t[18] = p[12] * p[13];
-    t[19] = p[1] * t[18];
-    o[24] = p[16] * o[24];
-    o[18] = p[12] * t[14];
-    o[21] = p[16] * p[18];
-    o[20] = p[8] * o[21];
-    o[18] = p[26] + o[18] + o[20];
-    o[20] = -(o[18]);
-    o[18] = t[19] + o[24] + o[20];
-    o[24] = p[12] * o[19];
-    t[19] = p[6] * o[21];
-    o[20] = p[2] * t[18];
-    o[19] = p[16] * o[29];
-    o[21] = p[27] + o[20] + o[19];
-    t[18] = -(o[21]);
-    o[19] = o[24] + t[19] + t[18];
-    o[20] = -(p[21]);
-    o[21] = -(p[22]);
-    o[24] = p[14] * p[14];
-    t[18] = p[0] * o[24];
-    t[19] = V::splat(-2.0) * t[14];
-    o[24] = o[26] + t[19];
-    t[14] = p[13] * o[24];
-    o[26] = p[17] * p[17];
-    t[19] = p[7] * o[26];
-    o[24] = V::splat(-2.0) * o[29];
-    o[26] = o[22] + o[24];
-    o[29] = p[18] * o[26];
-    o[22] = p[25] + t[18] + t[14] + t[19] + o[29];
-    o[24] = p[5] * V::splat(-2.0);
-    o[26] = p[11] * V::splat(-2.0);
-    o[29] = -(p[20]);
-    o[0] = p[5];
-    o[1] = p[11];
-    o[4] = p[4];
-    o[5] = p[10];
-    o[12] = o[10];
-    o[13] = o[11];
-    o[23] = p[4];
-    o[25] = p[10];
-    o[27] = p[3];
-    o[28] = p[9];
+    let kyy_b1 = p[0];
+    let kzz_b1 = p[1];
+    let kyz_b1 = p[2];
+    let kyy_b2 = p[3];
+    let kzz_b2 = p[4];
+    let kyz_b2 = p[5];
+    let kyy_b3 = p[6];
+    let kzz_b3 = p[7];
+    let kyz_b3 = p[8];
+    let kyy_b4 = p[9];
+    let kzz_b4 = p[10];
+    let kyz_b4 = p[11];
+    let rx_b1 = p[12];
+    let ry_b1 = p[13];
+    let rz_b1 = p[14];
+    let rx_b2 = p[15];
+    let rx_b3 = p[16];
+    let ry_b3 = p[17];
+    let rz_b3 = p[18];
+    let rx_b4 = p[19];
+    let ix_g2 = p[20];
+    let ixy_g2 = p[21];
+    let ixz_g2 = p[22];
+    let k24_g2m = p[23];
+    let k34_g2m = p[24];
+    let k44_g2m = p[25];
+    let k54_g2m = p[26];
+    let k64_g2m = p[27];
+    let a0_2 = -kyy_b2;
+    let a0_3 = -kyy_b4;
+    let a1_2 = -kyz_b2;
+    let a1_3 = -kyz_b4;
+    let t0 = -rx_b2;
+    let a2_0 = kzz_b2 * t0;
+    let t1 = -rx_b4;
+    let a2_1 = kzz_b4 * t1;
+    let a2_2 = kyz_b2 * rx_b2;
+    let a2_3 = kyz_b4 * rx_b4;
+    let a3_2 = kyy_b2 * t0;
+    let a3_3 = kyy_b4 * t1;
+    let t2 = kyy_b1 * rz_b1;
+    let t3 = kyy_b3 * rz_b3;
+    let t4 = kyz_b1 * ry_b1;
+    let t5 = kyz_b3 * ry_b3;
+    let t6 = t4 + t5;
+    let t7 = -t6;
+    let b0_0 = k24_g2m + t2 + t3 + t7;
+    let t8 = kyz_b1 * rz_b1;
+    let t9 = kyz_b3 * rz_b3;
+    let t10 = kzz_b1 * ry_b1;
+    let t11 = kzz_b3 * ry_b3;
+    let t12 = t10 + t11;
+    let t13 = -t12;
+    let b0_1 = k34_g2m + t8 + t9 + t13;
+    let t14 = rx_b1 * ry_b1;
+    let t15 = kzz_b1 * t14;
+    let t16 = rx_b3 * t11;
+    let t17 = rx_b1 * t8;
+    let t18 = rx_b3 * rz_b3;
+    let t19 = kyz_b3 * t18;
+    let t20 = k54_g2m + t17 + t19;
+    let t21 = -t20;
+    let b0_2 = t15 + t16 + t21;
+    let t22 = rx_b1 * t2;
+    let t23 = kyy_b3 * t18;
+    let t24 = kyz_b1 * t14;
+    let t25 = rx_b3 * t5;
+    let t26 = k64_g2m + t24 + t25;
+    let t27 = -t26;
+    let b0_3 = t22 + t23 + t27;
+    let b1_2 = -ixy_g2;
+    let b1_3 = -ixz_g2;
+    let t28 = rz_b1 * rz_b1;
+    let t29 = kyy_b1 * t28;
+    let t30 = V::splat(-2.0) * t8;
+    let t31 = t10 + t30;
+    let t32 = ry_b1 * t31;
+    let t33 = ry_b3 * ry_b3;
+    let t34 = kzz_b3 * t33;
+    let t35 = V::splat(-2.0) * t5;
+    let t36 = t3 + t35;
+    let t37 = rz_b3 * t36;
+    let f_c = k44_g2m + t29 + t32 + t34 + t37;
+    let f_h0_2 = kyz_b2 * V::splat(-2.0);
+    let f_h1_3 = kyz_b4 * V::splat(-2.0);
+    let f_d = -ix_g2;
+    let o = [
+        // (31a): row 1 of A
+        kyz_b2,
+        kyz_b4,
+        a0_2,
+        a0_3,
+        // (31b): row 2 of A
+        kzz_b2,
+        kzz_b4,
+        a1_2,
+        a1_3,
+        // (31d): row 3 of A
+        a2_0,
+        a2_1,
+        a2_2,
+        a2_3,
+        // (31e): row 4 of A
+        a2_2,
+        a2_3,
+        a3_2,
+        a3_3,
+        // b0 of A x = b0 + λ b1, rows (31a), (31b), (31d), (31e)
+        b0_0,
+        b0_1,
+        b0_2,
+        b0_3,
+        // b1 of A x = b0 + λ b1, rows (31a), (31b), (31d), (31e)
+        b1_2,
+        b1_3,
+        // (31c): F = c + g·x + Σ h_jk x_j x_k + d λ, its coefficients
+        f_c,
+        kzz_b2,
+        f_h0_2,
+        kzz_b4,
+        f_h1_3,
+        kyy_b2,
+        kyy_b4,
+        f_d,
+    ];
     o
 }
 /// The kernel for one design (`V = f64`) or a block of designs (`V = F64x2` …).
@@ -885,60 +995,110 @@ pub fn frame_example_iv_n3_flat(inputs: &[f64]) -> Result<Solution, KernelError>
 /// The entries of A, b0, b1 and of the final row from the inputs.
 #[inline(always)]
 pub(crate) fn frame_example_iv_n3_entries<V: Lane>(p: &[V; 22]) -> [V; 30] {
-    let mut o = [V::splat(0.0); 30];
-    o[2] = -(p[3]);
-    o[3] = -(p[6]);
-    o[6] = -(p[5]);
-    o[7] = -(p[8]);
-    o[14] = -(p[12]);
-    o[8] = p[4] * o[14];
-    o[15] = -(p[13]);
-    o[9] = p[7] * o[15];
-    o[10] = p[5] * p[12];
-    o[11] = p[8] * p[13];
-    o[14] = p[3] * o[14];
-    o[15] = p[6] * o[15];
-    o[19] = p[0] * p[11];
-    o[20] = p[2] * p[10];
-    o[16] = p[17] + o[20];
-    o[16] = -(o[16]);
-    o[16] = o[19] + o[16];
-    o[22] = p[2] * p[11];
-    o[24] = p[1] * p[10];
-    o[17] = p[18] + o[24];
-    o[17] = -(o[17]);
-    o[17] = o[22] + o[17];
-    o[18] = -(p[20]);
-    o[21] = -(o[22]);
-    o[21] = o[24] + o[21];
-    o[21] = p[9] * o[21];
-    o[18] = o[18] + o[21];
-    o[21] = -(p[21]);
-    o[20] = -(o[20]);
-    o[19] = o[19] + o[20];
-    o[20] = p[9] * o[19];
-    o[19] = o[21] + o[20];
-    o[20] = -(p[15]);
-    o[21] = -(p[16]);
-    o[26] = p[11] * p[11];
-    o[26] = p[0] * o[26];
-    o[22] = V::splat(-2.0) * o[22];
-    o[22] = o[24] + o[22];
-    o[24] = p[10] * o[22];
-    o[22] = p[19] + o[26] + o[24];
-    o[24] = p[5] * V::splat(-2.0);
-    o[26] = p[8] * V::splat(-2.0);
-    o[29] = -(p[14]);
-    o[0] = p[5];
-    o[1] = p[8];
-    o[4] = p[4];
-    o[5] = p[7];
-    o[12] = o[10];
-    o[13] = o[11];
-    o[23] = p[4];
-    o[25] = p[7];
-    o[27] = p[3];
-    o[28] = p[6];
+    let kyy_b1 = p[0];
+    let kzz_b1 = p[1];
+    let kyz_b1 = p[2];
+    let kyy_b2 = p[3];
+    let kzz_b2 = p[4];
+    let kyz_b2 = p[5];
+    let kyy_b3 = p[6];
+    let kzz_b3 = p[7];
+    let kyz_b3 = p[8];
+    let rx_b1 = p[9];
+    let ry_b1 = p[10];
+    let rz_b1 = p[11];
+    let rx_b2 = p[12];
+    let rx_b3 = p[13];
+    let ix_g2 = p[14];
+    let ixy_g2 = p[15];
+    let ixz_g2 = p[16];
+    let k24_g2m = p[17];
+    let k34_g2m = p[18];
+    let k44_g2m = p[19];
+    let k54_g2m = p[20];
+    let k64_g2m = p[21];
+    let a0_2 = -kyy_b2;
+    let a0_3 = -kyy_b3;
+    let a1_2 = -kyz_b2;
+    let a1_3 = -kyz_b3;
+    let t0 = -rx_b2;
+    let a2_0 = kzz_b2 * t0;
+    let t1 = -rx_b3;
+    let a2_1 = kzz_b3 * t1;
+    let a2_2 = kyz_b2 * rx_b2;
+    let a2_3 = kyz_b3 * rx_b3;
+    let a3_2 = kyy_b2 * t0;
+    let a3_3 = kyy_b3 * t1;
+    let t2 = kyy_b1 * rz_b1;
+    let t3 = kyz_b1 * ry_b1;
+    let t4 = k24_g2m + t3;
+    let t5 = -t4;
+    let b0_0 = t2 + t5;
+    let t6 = kyz_b1 * rz_b1;
+    let t7 = kzz_b1 * ry_b1;
+    let t8 = k34_g2m + t7;
+    let t9 = -t8;
+    let b0_1 = t6 + t9;
+    let t10 = -k54_g2m;
+    let t11 = -t6;
+    let t12 = t7 + t11;
+    let t13 = rx_b1 * t12;
+    let b0_2 = t10 + t13;
+    let t14 = -k64_g2m;
+    let t15 = -t3;
+    let t16 = t2 + t15;
+    let t17 = rx_b1 * t16;
+    let b0_3 = t14 + t17;
+    let b1_2 = -ixy_g2;
+    let b1_3 = -ixz_g2;
+    let t18 = rz_b1 * rz_b1;
+    let t19 = kyy_b1 * t18;
+    let t20 = V::splat(-2.0) * t6;
+    let t21 = t7 + t20;
+    let t22 = ry_b1 * t21;
+    let f_c = k44_g2m + t19 + t22;
+    let f_h0_2 = kyz_b2 * V::splat(-2.0);
+    let f_h1_3 = kyz_b3 * V::splat(-2.0);
+    let f_d = -ix_g2;
+    let o = [
+        // (31a): row 1 of A
+        kyz_b2,
+        kyz_b3,
+        a0_2,
+        a0_3,
+        // (31b): row 2 of A
+        kzz_b2,
+        kzz_b3,
+        a1_2,
+        a1_3,
+        // (31d): row 3 of A
+        a2_0,
+        a2_1,
+        a2_2,
+        a2_3,
+        // (31e): row 4 of A
+        a2_2,
+        a2_3,
+        a3_2,
+        a3_3,
+        // b0 of A x = b0 + λ b1, rows (31a), (31b), (31d), (31e)
+        b0_0,
+        b0_1,
+        b0_2,
+        b0_3,
+        // b1 of A x = b0 + λ b1, rows (31a), (31b), (31d), (31e)
+        b1_2,
+        b1_3,
+        // (31c): F = c + g·x + Σ h_jk x_j x_k + d λ, its coefficients
+        f_c,
+        kzz_b2,
+        f_h0_2,
+        kzz_b3,
+        f_h1_3,
+        kyy_b2,
+        kyy_b3,
+        f_d,
+    ];
     o
 }
 /// The kernel for one design (`V = f64`) or a block of designs (`V = F64x2` …).

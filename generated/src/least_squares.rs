@@ -131,80 +131,166 @@ pub fn least_squares_example_iii_n4_flat(
 pub(crate) fn least_squares_example_iii_n4_system<V: Lane>(
     p: &[V; 30],
 ) -> ([V; 59], [[V; 4]; 4], [[V; 2]; 4]) {
-    let mut o = [V::splat(0.0); 59];
-    o[4] = p[20] * p[20];
-    o[0] = p[22] * p[22];
-    o[4] = V::splat(1.0) + o[4];
-    o[0] = o[0] + o[4];
-    o[10] = -(p[22]);
-    o[1] = p[21] * o[10];
-    o[5] = p[21] * p[21];
-    o[4] = o[4] + o[5];
-    o[5] = -(p[20]);
-    o[10] = p[17] * o[10];
-    o[11] = p[17] * p[21];
-    o[14] = p[2] * p[23];
-    o[15] = p[5] * p[24];
-    o[16] = p[8] * p[25];
-    o[17] = p[11] * p[26];
-    o[25] = -(p[27]);
-    o[18] = p[3] * o[25];
-    o[26] = -(p[28]);
-    o[19] = p[6] * o[26];
-    o[27] = -(p[29]);
-    o[20] = p[9] * o[27];
-    o[21] = p[1] * p[23];
-    o[22] = p[4] * p[24];
-    o[23] = p[7] * p[25];
-    o[24] = p[10] * p[26];
-    o[25] = p[5] * o[25];
-    o[26] = p[8] * o[26];
-    o[27] = p[11] * o[27];
-    o[35] = p[12] * p[23];
-    o[28] = p[1] * o[35];
-    o[36] = p[14] * p[24];
-    o[29] = p[4] * o[36];
-    o[37] = p[15] * p[25];
-    o[30] = p[7] * o[37];
-    o[38] = p[16] * p[26];
-    o[31] = p[10] * o[38];
-    o[32] = p[14] * o[25];
-    o[33] = p[15] * o[26];
-    o[34] = p[16] * o[27];
-    o[35] = -(p[2] * o[35]);
-    o[36] = -(p[5] * o[36]);
-    o[37] = -(p[8] * o[37]);
-    o[38] = -(p[11] * o[38]);
-    o[39] = p[3] * p[14] * p[27];
-    o[40] = p[6] * p[15] * p[28];
-    o[41] = p[9] * p[16] * p[29];
-    o[43] = -(p[13]);
-    o[42] = p[0] * o[43];
-    o[43] = p[2] * o[43];
-    o[44] = p[12] * o[43];
-    o[45] = p[0] * p[12] * p[13];
-    o[46] = p[13] * p[13];
-    o[46] = p[0] * o[46];
-    o[47] = p[2] * p[13] * V::splat(-2.0);
-    o[50] = p[5] * V::splat(-2.0);
-    o[52] = p[8] * V::splat(-2.0);
-    o[54] = p[11] * V::splat(-2.0);
-    o[58] = -(p[17]);
-    o[2] = p[20];
-    o[3] = o[1];
-    o[6] = o[5];
-    o[7] = V::splat(2.0);
-    o[8] = p[20];
-    o[9] = V::splat(2.0);
-    o[12] = p[18];
-    o[13] = p[19];
-    o[48] = p[1];
-    o[49] = p[4];
-    o[51] = p[7];
-    o[53] = p[10];
-    o[55] = p[3];
-    o[56] = p[6];
-    o[57] = p[9];
+    let kyy_m1 = p[0];
+    let kzz_m1 = p[1];
+    let kyz_m1 = p[2];
+    let kyy_m2 = p[3];
+    let kzz_m2 = p[4];
+    let kyz_m2 = p[5];
+    let kyy_m3 = p[6];
+    let kzz_m3 = p[7];
+    let kyz_m3 = p[8];
+    let kyy_m4 = p[9];
+    let kzz_m4 = p[10];
+    let kyz_m4 = p[11];
+    let rx_m1 = p[12];
+    let rz_m1 = p[13];
+    let rx_m2 = p[14];
+    let rx_m3 = p[15];
+    let rx_m4 = p[16];
+    let ix_g1 = p[17];
+    let ixy_g1 = p[18];
+    let ixz_g1 = p[19];
+    let rx_g1g2 = p[20];
+    let ry_g1g2 = p[21];
+    let rz_g1g2 = p[22];
+    let s_ry_m1 = p[23];
+    let s_ry_m2 = p[24];
+    let s_ry_m3 = p[25];
+    let s_ry_m4 = p[26];
+    let s_rz_m2 = p[27];
+    let s_rz_m3 = p[28];
+    let s_rz_m4 = p[29];
+    let t0 = rx_g1g2 * rx_g1g2;
+    let t1 = rz_g1g2 * rz_g1g2;
+    let t2 = V::splat(1.0) + t0;
+    let g0_0 = t1 + t2;
+    let t3 = -rz_g1g2;
+    let g0_1 = ry_g1g2 * t3;
+    let t4 = ry_g1g2 * ry_g1g2;
+    let g1_1 = t2 + t4;
+    let g1_2 = -rx_g1g2;
+    let h1_0 = ix_g1 * t3;
+    let h1_1 = ix_g1 * ry_g1g2;
+    let dg0_0 = kyz_m1 * s_ry_m1;
+    let dg0_1 = kyz_m2 * s_ry_m2;
+    let dg0_2 = kyz_m3 * s_ry_m3;
+    let dg0_3 = kyz_m4 * s_ry_m4;
+    let t5 = -s_rz_m2;
+    let dg0_4 = kyy_m2 * t5;
+    let t6 = -s_rz_m3;
+    let dg0_5 = kyy_m3 * t6;
+    let t7 = -s_rz_m4;
+    let dg0_6 = kyy_m4 * t7;
+    let dg1_0 = kzz_m1 * s_ry_m1;
+    let dg1_1 = kzz_m2 * s_ry_m2;
+    let dg1_2 = kzz_m3 * s_ry_m3;
+    let dg1_3 = kzz_m4 * s_ry_m4;
+    let dg1_4 = kyz_m2 * t5;
+    let dg1_5 = kyz_m3 * t6;
+    let dg1_6 = kyz_m4 * t7;
+    let t8 = rx_m1 * s_ry_m1;
+    let dg2_0 = kzz_m1 * t8;
+    let t9 = rx_m2 * s_ry_m2;
+    let dg2_1 = kzz_m2 * t9;
+    let t10 = rx_m3 * s_ry_m3;
+    let dg2_2 = kzz_m3 * t10;
+    let t11 = rx_m4 * s_ry_m4;
+    let dg2_3 = kzz_m4 * t11;
+    let dg2_4 = rx_m2 * dg1_4;
+    let dg2_5 = rx_m3 * dg1_5;
+    let dg2_6 = rx_m4 * dg1_6;
+    let dg3_0 = -(kyz_m1 * t8);
+    let dg3_1 = -(kyz_m2 * t9);
+    let dg3_2 = -(kyz_m3 * t10);
+    let dg3_3 = -(kyz_m4 * t11);
+    let dg3_4 = kyy_m2 * rx_m2 * s_rz_m2;
+    let dg3_5 = kyy_m3 * rx_m3 * s_rz_m3;
+    let dg3_6 = kyy_m4 * rx_m4 * s_rz_m4;
+    let t12 = -rz_m1;
+    let p_fixed0 = kyy_m1 * t12;
+    let p_fixed1 = kyz_m1 * t12;
+    let p_fixed2 = rx_m1 * p_fixed1;
+    let p_fixed3 = kyy_m1 * rx_m1 * rz_m1;
+    let t13 = rz_m1 * rz_m1;
+    let f_c = kyy_m1 * t13;
+    let f_g0 = kyz_m1 * rz_m1 * V::splat(-2.0);
+    let f_h1_4 = kyz_m2 * V::splat(-2.0);
+    let f_h2_5 = kyz_m3 * V::splat(-2.0);
+    let f_h3_6 = kyz_m4 * V::splat(-2.0);
+    let f_d = -ix_g1;
+    let o = [
+        // L^T L p = −L^T (c0 + λ c1), the reduced normal equations: row 1 of L^T L
+        g0_0,
+        g0_1,
+        rx_g1g2,
+        // L^T L p = −L^T (c0 + λ c1), the reduced normal equations: row 2 of L^T L
+        g0_1,
+        g1_1,
+        g1_2,
+        // L^T L p = −L^T (c0 + λ c1), the reduced normal equations: row 3 of L^T L
+        g1_2,
+        V::splat(2.0),
+        // L^T L p = −L^T (c0 + λ c1), the reduced normal equations: row 4 of L^T L
+        rx_g1g2,
+        V::splat(2.0),
+        // h1 = −L^T c1
+        h1_0,
+        h1_1,
+        ixy_g1,
+        ixz_g1,
+        // D_γ = D S, row 1
+        dg0_0,
+        dg0_1,
+        dg0_2,
+        dg0_3,
+        dg0_4,
+        dg0_5,
+        dg0_6,
+        // D_γ = D S, row 2
+        dg1_0,
+        dg1_1,
+        dg1_2,
+        dg1_3,
+        dg1_4,
+        dg1_5,
+        dg1_6,
+        // D_γ = D S, row 3
+        dg2_0,
+        dg2_1,
+        dg2_2,
+        dg2_3,
+        dg2_4,
+        dg2_5,
+        dg2_6,
+        // D_γ = D S, row 4
+        dg3_0,
+        dg3_1,
+        dg3_2,
+        dg3_3,
+        dg3_4,
+        dg3_5,
+        dg3_6,
+        // p_fixed: (P2, P3, P5, P6) at x = 0
+        p_fixed0,
+        p_fixed1,
+        p_fixed2,
+        p_fixed3,
+        // (17d): F = c + g·x + Σ h_jk x_j x_k + d λ, its coefficients
+        f_c,
+        f_g0,
+        kzz_m1,
+        kzz_m2,
+        f_h1_4,
+        kzz_m3,
+        f_h2_5,
+        kzz_m4,
+        f_h3_6,
+        kyy_m2,
+        kyy_m3,
+        kyy_m4,
+        f_d,
+    ];
     let g = [
         [o[0], o[1], V::splat(0.0), o[2]],
         [o[3], o[4], o[5], V::splat(0.0)],
@@ -532,35 +618,72 @@ pub fn least_squares_example_iii_n4_null_space(
     basis: &mut [[f64; MAX_SOLVED]; MAX_NULLITY],
 ) -> Result<bool, KernelError> {
     let p = check_inputs::<30>(inputs)?;
-    let mut o = [0.0_f64; 28];
-    o[4] = -(p[3]);
-    o[5] = -(p[6]);
-    o[6] = -(p[9]);
-    o[11] = -(p[5]);
-    o[12] = -(p[8]);
-    o[13] = -(p[11]);
-    o[14] = p[1] * p[12];
-    o[15] = p[4] * p[14];
-    o[16] = p[7] * p[15];
-    o[17] = p[10] * p[16];
-    o[18] = p[14] * o[11];
-    o[19] = p[15] * o[12];
-    o[20] = p[16] * o[13];
-    o[21] = -(p[2] * p[12]);
-    o[25] = p[3] * p[14];
-    o[26] = p[6] * p[15];
-    o[27] = p[9] * p[16];
-    o[0] = p[2];
-    o[1] = p[5];
-    o[2] = p[8];
-    o[3] = p[11];
-    o[7] = p[1];
-    o[8] = p[4];
-    o[9] = p[7];
-    o[10] = p[10];
-    o[22] = o[18];
-    o[23] = o[19];
-    o[24] = o[20];
+    let kzz_m1 = p[1];
+    let kyz_m1 = p[2];
+    let kyy_m2 = p[3];
+    let kzz_m2 = p[4];
+    let kyz_m2 = p[5];
+    let kyy_m3 = p[6];
+    let kzz_m3 = p[7];
+    let kyz_m3 = p[8];
+    let kyy_m4 = p[9];
+    let kzz_m4 = p[10];
+    let kyz_m4 = p[11];
+    let rx_m1 = p[12];
+    let rx_m2 = p[14];
+    let rx_m3 = p[15];
+    let rx_m4 = p[16];
+    let d0_4 = -kyy_m2;
+    let d0_5 = -kyy_m3;
+    let d0_6 = -kyy_m4;
+    let d1_4 = -kyz_m2;
+    let d1_5 = -kyz_m3;
+    let d1_6 = -kyz_m4;
+    let d2_0 = kzz_m1 * rx_m1;
+    let d2_1 = kzz_m2 * rx_m2;
+    let d2_2 = kzz_m3 * rx_m3;
+    let d2_3 = kzz_m4 * rx_m4;
+    let d2_4 = rx_m2 * d1_4;
+    let d2_5 = rx_m3 * d1_5;
+    let d2_6 = rx_m4 * d1_6;
+    let d3_0 = -(kyz_m1 * rx_m1);
+    let d3_4 = kyy_m2 * rx_m2;
+    let d3_5 = kyy_m3 * rx_m3;
+    let d3_6 = kyy_m4 * rx_m4;
+    let o = [
+        // D, row 1
+        kyz_m1,
+        kyz_m2,
+        kyz_m3,
+        kyz_m4,
+        d0_4,
+        d0_5,
+        d0_6,
+        // D, row 2
+        kzz_m1,
+        kzz_m2,
+        kzz_m3,
+        kzz_m4,
+        d1_4,
+        d1_5,
+        d1_6,
+        // D, row 3
+        d2_0,
+        d2_1,
+        d2_2,
+        d2_3,
+        d2_4,
+        d2_5,
+        d2_6,
+        // D, row 4
+        d3_0,
+        d2_4,
+        d2_5,
+        d2_6,
+        d3_4,
+        d3_5,
+        d3_6,
+    ];
     *basis = [[0.0; MAX_SOLVED]; MAX_NULLITY];
     let mut a = [
         [o[0], o[1], o[2], o[3]],
@@ -705,67 +828,138 @@ pub fn least_squares_example_iii_n3_flat(
 pub(crate) fn least_squares_example_iii_n3_system<V: Lane>(
     p: &[V; 24],
 ) -> ([V; 48], [[V; 4]; 4], [[V; 2]; 4]) {
-    let mut o = [V::splat(0.0); 48];
-    o[4] = p[16] * p[16];
-    o[0] = p[18] * p[18];
-    o[4] = V::splat(1.0) + o[4];
-    o[0] = o[0] + o[4];
-    o[10] = -(p[18]);
-    o[1] = p[17] * o[10];
-    o[5] = p[17] * p[17];
-    o[4] = o[4] + o[5];
-    o[5] = -(p[16]);
-    o[10] = p[13] * o[10];
-    o[11] = p[13] * p[17];
-    o[14] = p[2] * p[19];
-    o[15] = p[5] * p[20];
-    o[16] = p[8] * p[21];
-    o[22] = -(p[22]);
-    o[17] = p[3] * o[22];
-    o[23] = -(p[23]);
-    o[18] = p[6] * o[23];
-    o[19] = p[1] * p[19];
-    o[20] = p[4] * p[20];
-    o[21] = p[7] * p[21];
-    o[22] = p[5] * o[22];
-    o[23] = p[8] * o[23];
-    o[29] = p[9] * p[19];
-    o[24] = p[1] * o[29];
-    o[30] = p[11] * p[20];
-    o[25] = p[4] * o[30];
-    o[31] = p[12] * p[21];
-    o[26] = p[7] * o[31];
-    o[27] = p[11] * o[22];
-    o[28] = p[12] * o[23];
-    o[29] = -(p[2] * o[29]);
-    o[30] = -(p[5] * o[30]);
-    o[31] = -(p[8] * o[31]);
-    o[32] = p[3] * p[11] * p[22];
-    o[33] = p[6] * p[12] * p[23];
-    o[35] = -(p[10]);
-    o[34] = p[0] * o[35];
-    o[35] = p[2] * o[35];
-    o[36] = p[9] * o[35];
-    o[37] = p[0] * p[9] * p[10];
-    o[38] = p[10] * p[10];
-    o[38] = p[0] * o[38];
-    o[39] = p[2] * p[10] * V::splat(-2.0);
-    o[42] = p[5] * V::splat(-2.0);
-    o[44] = p[8] * V::splat(-2.0);
-    o[47] = -(p[13]);
-    o[2] = p[16];
-    o[3] = o[1];
-    o[6] = o[5];
-    o[7] = V::splat(2.0);
-    o[8] = p[16];
-    o[9] = V::splat(2.0);
-    o[12] = p[14];
-    o[13] = p[15];
-    o[40] = p[1];
-    o[41] = p[4];
-    o[43] = p[7];
-    o[45] = p[3];
-    o[46] = p[6];
+    let kyy_m1 = p[0];
+    let kzz_m1 = p[1];
+    let kyz_m1 = p[2];
+    let kyy_m2 = p[3];
+    let kzz_m2 = p[4];
+    let kyz_m2 = p[5];
+    let kyy_m3 = p[6];
+    let kzz_m3 = p[7];
+    let kyz_m3 = p[8];
+    let rx_m1 = p[9];
+    let rz_m1 = p[10];
+    let rx_m2 = p[11];
+    let rx_m3 = p[12];
+    let ix_g1 = p[13];
+    let ixy_g1 = p[14];
+    let ixz_g1 = p[15];
+    let rx_g1g2 = p[16];
+    let ry_g1g2 = p[17];
+    let rz_g1g2 = p[18];
+    let s_ry_m1 = p[19];
+    let s_ry_m2 = p[20];
+    let s_ry_m3 = p[21];
+    let s_rz_m2 = p[22];
+    let s_rz_m3 = p[23];
+    let t0 = rx_g1g2 * rx_g1g2;
+    let t1 = rz_g1g2 * rz_g1g2;
+    let t2 = V::splat(1.0) + t0;
+    let g0_0 = t1 + t2;
+    let t3 = -rz_g1g2;
+    let g0_1 = ry_g1g2 * t3;
+    let t4 = ry_g1g2 * ry_g1g2;
+    let g1_1 = t2 + t4;
+    let g1_2 = -rx_g1g2;
+    let h1_0 = ix_g1 * t3;
+    let h1_1 = ix_g1 * ry_g1g2;
+    let dg0_0 = kyz_m1 * s_ry_m1;
+    let dg0_1 = kyz_m2 * s_ry_m2;
+    let dg0_2 = kyz_m3 * s_ry_m3;
+    let t5 = -s_rz_m2;
+    let dg0_3 = kyy_m2 * t5;
+    let t6 = -s_rz_m3;
+    let dg0_4 = kyy_m3 * t6;
+    let dg1_0 = kzz_m1 * s_ry_m1;
+    let dg1_1 = kzz_m2 * s_ry_m2;
+    let dg1_2 = kzz_m3 * s_ry_m3;
+    let dg1_3 = kyz_m2 * t5;
+    let dg1_4 = kyz_m3 * t6;
+    let t7 = rx_m1 * s_ry_m1;
+    let dg2_0 = kzz_m1 * t7;
+    let t8 = rx_m2 * s_ry_m2;
+    let dg2_1 = kzz_m2 * t8;
+    let t9 = rx_m3 * s_ry_m3;
+    let dg2_2 = kzz_m3 * t9;
+    let dg2_3 = rx_m2 * dg1_3;
+    let dg2_4 = rx_m3 * dg1_4;
+    let dg3_0 = -(kyz_m1 * t7);
+    let dg3_1 = -(kyz_m2 * t8);
+    let dg3_2 = -(kyz_m3 * t9);
+    let dg3_3 = kyy_m2 * rx_m2 * s_rz_m2;
+    let dg3_4 = kyy_m3 * rx_m3 * s_rz_m3;
+    let t10 = -rz_m1;
+    let p_fixed0 = kyy_m1 * t10;
+    let p_fixed1 = kyz_m1 * t10;
+    let p_fixed2 = rx_m1 * p_fixed1;
+    let p_fixed3 = kyy_m1 * rx_m1 * rz_m1;
+    let t11 = rz_m1 * rz_m1;
+    let f_c = kyy_m1 * t11;
+    let f_g0 = kyz_m1 * rz_m1 * V::splat(-2.0);
+    let f_h1_3 = kyz_m2 * V::splat(-2.0);
+    let f_h2_4 = kyz_m3 * V::splat(-2.0);
+    let f_d = -ix_g1;
+    let o = [
+        // L^T L p = −L^T (c0 + λ c1), the reduced normal equations: row 1 of L^T L
+        g0_0,
+        g0_1,
+        rx_g1g2,
+        // L^T L p = −L^T (c0 + λ c1), the reduced normal equations: row 2 of L^T L
+        g0_1,
+        g1_1,
+        g1_2,
+        // L^T L p = −L^T (c0 + λ c1), the reduced normal equations: row 3 of L^T L
+        g1_2,
+        V::splat(2.0),
+        // L^T L p = −L^T (c0 + λ c1), the reduced normal equations: row 4 of L^T L
+        rx_g1g2,
+        V::splat(2.0),
+        // h1 = −L^T c1
+        h1_0,
+        h1_1,
+        ixy_g1,
+        ixz_g1,
+        // D_γ = D S, row 1
+        dg0_0,
+        dg0_1,
+        dg0_2,
+        dg0_3,
+        dg0_4,
+        // D_γ = D S, row 2
+        dg1_0,
+        dg1_1,
+        dg1_2,
+        dg1_3,
+        dg1_4,
+        // D_γ = D S, row 3
+        dg2_0,
+        dg2_1,
+        dg2_2,
+        dg2_3,
+        dg2_4,
+        // D_γ = D S, row 4
+        dg3_0,
+        dg3_1,
+        dg3_2,
+        dg3_3,
+        dg3_4,
+        // p_fixed: (P2, P3, P5, P6) at x = 0
+        p_fixed0,
+        p_fixed1,
+        p_fixed2,
+        p_fixed3,
+        // (17d): F = c + g·x + Σ h_jk x_j x_k + d λ, its coefficients
+        f_c,
+        f_g0,
+        kzz_m1,
+        kzz_m2,
+        f_h1_3,
+        kzz_m3,
+        f_h2_4,
+        kyy_m2,
+        kyy_m3,
+        f_d,
+    ];
     let g = [
         [o[0], o[1], V::splat(0.0), o[2]],
         [o[3], o[4], o[5], V::splat(0.0)],
@@ -1058,27 +1252,55 @@ pub fn least_squares_example_iii_n3_null_space(
     basis: &mut [[f64; MAX_SOLVED]; MAX_NULLITY],
 ) -> Result<bool, KernelError> {
     let p = check_inputs::<24>(inputs)?;
-    let mut o = [0.0_f64; 20];
-    o[3] = -(p[3]);
-    o[4] = -(p[6]);
-    o[8] = -(p[5]);
-    o[9] = -(p[8]);
-    o[10] = p[1] * p[9];
-    o[11] = p[4] * p[11];
-    o[12] = p[7] * p[12];
-    o[13] = p[11] * o[8];
-    o[14] = p[12] * o[9];
-    o[15] = -(p[2] * p[9]);
-    o[18] = p[3] * p[11];
-    o[19] = p[6] * p[12];
-    o[0] = p[2];
-    o[1] = p[5];
-    o[2] = p[8];
-    o[5] = p[1];
-    o[6] = p[4];
-    o[7] = p[7];
-    o[16] = o[13];
-    o[17] = o[14];
+    let kzz_m1 = p[1];
+    let kyz_m1 = p[2];
+    let kyy_m2 = p[3];
+    let kzz_m2 = p[4];
+    let kyz_m2 = p[5];
+    let kyy_m3 = p[6];
+    let kzz_m3 = p[7];
+    let kyz_m3 = p[8];
+    let rx_m1 = p[9];
+    let rx_m2 = p[11];
+    let rx_m3 = p[12];
+    let d0_3 = -kyy_m2;
+    let d0_4 = -kyy_m3;
+    let d1_3 = -kyz_m2;
+    let d1_4 = -kyz_m3;
+    let d2_0 = kzz_m1 * rx_m1;
+    let d2_1 = kzz_m2 * rx_m2;
+    let d2_2 = kzz_m3 * rx_m3;
+    let d2_3 = rx_m2 * d1_3;
+    let d2_4 = rx_m3 * d1_4;
+    let d3_0 = -(kyz_m1 * rx_m1);
+    let d3_3 = kyy_m2 * rx_m2;
+    let d3_4 = kyy_m3 * rx_m3;
+    let o = [
+        // D, row 1
+        kyz_m1,
+        kyz_m2,
+        kyz_m3,
+        d0_3,
+        d0_4,
+        // D, row 2
+        kzz_m1,
+        kzz_m2,
+        kzz_m3,
+        d1_3,
+        d1_4,
+        // D, row 3
+        d2_0,
+        d2_1,
+        d2_2,
+        d2_3,
+        d2_4,
+        // D, row 4
+        d3_0,
+        d2_3,
+        d2_4,
+        d3_3,
+        d3_4,
+    ];
     *basis = [[0.0; MAX_SOLVED]; MAX_NULLITY];
     let mut a = [
         [o[0], o[1], o[2], o[3]],

@@ -68,6 +68,7 @@
     clippy::many_single_char_names,
     clippy::float_cmp,
     clippy::assign_op_pattern,
+    clippy::let_and_return,
     unused_mut
 )]
 

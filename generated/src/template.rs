@@ -54,104 +54,167 @@ impl TemplateLanes<30, 51> for CondIGeneralPlaneN4Lanes {
 }
 #[inline(always)]
 pub(crate) fn cond_i_general_plane_n4_coefficients<V: Lane>(p: &[V; 30]) -> [V; 51] {
-    let mut o = [V::splat(0.0); 51];
-    let mut t = [V::splat(0.0); 31];
-    o[45] = p[13] * p[24];
-    t[1] = p[2] * p[21];
-    o[48] = p[12] * p[25];
-    o[0] = t[1] + o[48];
-    o[0] = -(o[0]);
-    o[0] = o[45] + o[0];
-    o[1] = -(p[17]);
-    o[3] = -(p[7]);
-    o[6] = p[14] * p[24];
-    o[49] = p[0] * p[21];
-    o[39] = p[10] * p[25];
-    o[7] = o[49] + o[39];
-    o[7] = -(o[7]);
-    o[6] = o[6] + o[7];
-    o[7] = -(p[15]);
-    o[9] = -(p[5]);
-    o[18] = p[11] * p[24];
-    o[26] = p[4] * p[21];
-    o[19] = p[14] * p[25];
-    o[12] = o[26] + o[19];
-    o[12] = -(o[12]);
-    o[12] = o[18] + o[12];
-    o[13] = -(p[19]);
-    o[15] = -(p[9]);
-    o[21] = p[21] * p[21];
-    o[21] = p[0] * o[21];
-    o[24] = p[25] * p[25];
-    o[24] = p[10] * o[24];
-    o[19] = V::splat(-2.0) * o[19];
-    o[18] = o[18] + o[19];
-    o[19] = p[24] * o[18];
-    o[18] = o[21] + o[24] + o[19];
-    o[19] = -(p[27]);
-    o[21] = p[19] * V::splat(-2.0);
-    o[24] = p[9] * V::splat(-2.0);
-    o[26] = V::splat(-2.0) * o[26];
-    o[28] = -(t[1]);
-    t[20] = p[4] * p[20];
-    o[28] = o[28] + t[20];
-    o[28] = p[21] * o[28];
-    o[30] = -(p[11] * p[23]);
-    o[50] = p[13] * p[25];
-    o[30] = o[30] + o[50];
-    o[50] = p[24] * o[30];
-    o[30] = -(o[48]);
-    o[41] = p[14] * p[23];
-    o[30] = o[30] + o[41];
-    o[30] = p[25] * o[30];
-    o[28] = o[28] + o[50] + o[30];
-    o[30] = p[19] * p[26];
-    o[50] = -(p[26]);
-    o[32] = p[16] * o[50];
-    o[34] = p[9] * p[22];
-    t[26] = -(p[22]);
-    o[36] = p[6] * t[26];
-    o[38] = -(p[1] * p[20]);
-    o[44] = p[3] * p[21];
-    o[38] = o[38] + o[44];
-    o[44] = -(o[45]);
-    o[45] = o[48] + o[41] + o[44];
-    o[48] = p[24] * o[45];
-    o[41] = p[20] * o[49];
-    o[44] = p[23] * o[39];
-    o[45] = o[41] + o[44];
-    o[49] = -(o[45]);
-    o[39] = o[48] + o[49];
-    o[41] = p[15] * o[50];
-    o[44] = -(p[18]);
-    o[45] = p[5] * t[26];
-    o[48] = -(p[8]);
-    o[49] = t[1] + t[20];
-    o[50] = -(p[3]);
-    o[2] = p[18];
-    o[4] = p[8];
-    o[5] = p[3];
-    o[8] = p[19];
-    o[10] = p[9];
-    o[11] = p[4];
-    o[14] = p[16];
-    o[16] = p[6];
-    o[17] = p[1];
-    o[20] = p[15];
-    o[22] = p[16];
-    o[23] = p[5];
-    o[25] = p[6];
-    o[27] = p[1];
-    o[29] = p[28];
-    o[31] = o[1];
-    o[33] = p[18];
-    o[35] = o[3];
-    o[37] = p[8];
-    o[40] = p[29];
-    o[42] = o[30];
-    o[43] = p[17];
-    o[46] = o[34];
-    o[47] = p[7];
+    let kyy_m1 = p[0];
+    let kzz_m1 = p[1];
+    let kxy_m1 = p[2];
+    let kxz_m1 = p[3];
+    let kyz_m1 = p[4];
+    let kyy_m2 = p[5];
+    let kzz_m2 = p[6];
+    let kxy_m2 = p[7];
+    let kxz_m2 = p[8];
+    let kyz_m2 = p[9];
+    let kyy_m3 = p[10];
+    let kzz_m3 = p[11];
+    let kxy_m3 = p[12];
+    let kxz_m3 = p[13];
+    let kyz_m3 = p[14];
+    let kyy_m4 = p[15];
+    let kzz_m4 = p[16];
+    let kxy_m4 = p[17];
+    let kxz_m4 = p[18];
+    let kyz_m4 = p[19];
+    let rx_m1 = p[20];
+    let rz_m1 = p[21];
+    let rx_m2 = p[22];
+    let rx_m3 = p[23];
+    let ry_m3 = p[24];
+    let rz_m3 = p[25];
+    let rx_m4 = p[26];
+    let ix_g1 = p[27];
+    let ixy_g1 = p[28];
+    let ixz_g1 = p[29];
+    let t0 = kxz_m3 * ry_m3;
+    let t1 = kxy_m1 * rz_m1;
+    let t2 = kxy_m3 * rz_m3;
+    let t3 = t1 + t2;
+    let t4 = -t3;
+    let c0_0 = t0 + t4;
+    let c0_1 = -kxy_m4;
+    let c0_3 = -kxy_m2;
+    let t5 = kyz_m3 * ry_m3;
+    let t6 = kyy_m1 * rz_m1;
+    let t7 = kyy_m3 * rz_m3;
+    let t8 = t6 + t7;
+    let t9 = -t8;
+    let c1_0 = t5 + t9;
+    let c1_1 = -kyy_m4;
+    let c1_3 = -kyy_m2;
+    let t10 = kzz_m3 * ry_m3;
+    let t11 = kyz_m1 * rz_m1;
+    let t12 = kyz_m3 * rz_m3;
+    let t13 = t11 + t12;
+    let t14 = -t13;
+    let c2_0 = t10 + t14;
+    let c2_1 = -kyz_m4;
+    let c2_3 = -kyz_m2;
+    let t15 = rz_m1 * rz_m1;
+    let t16 = kyy_m1 * t15;
+    let t17 = rz_m3 * rz_m3;
+    let t18 = kyy_m3 * t17;
+    let t19 = V::splat(-2.0) * t12;
+    let t20 = t10 + t19;
+    let t21 = ry_m3 * t20;
+    let c3_0 = t16 + t18 + t21;
+    let c3_1 = -ix_g1;
+    let c3_3 = kyz_m4 * V::splat(-2.0);
+    let c3_6 = kyz_m2 * V::splat(-2.0);
+    let c3_8 = V::splat(-2.0) * t11;
+    let t22 = -t1;
+    let t23 = kyz_m1 * rx_m1;
+    let t24 = t22 + t23;
+    let t25 = rz_m1 * t24;
+    let t26 = -(kzz_m3 * rx_m3);
+    let t27 = kxz_m3 * rz_m3;
+    let t28 = t26 + t27;
+    let t29 = ry_m3 * t28;
+    let t30 = -t2;
+    let t31 = kyz_m3 * rx_m3;
+    let t32 = t30 + t31;
+    let t33 = rz_m3 * t32;
+    let c4_0 = t25 + t29 + t33;
+    let c4_2 = kyz_m4 * rx_m4;
+    let t34 = -rx_m4;
+    let c4_4 = kzz_m4 * t34;
+    let c4_6 = kyz_m2 * rx_m2;
+    let t35 = -rx_m2;
+    let c4_8 = kzz_m2 * t35;
+    let t36 = -(kzz_m1 * rx_m1);
+    let t37 = kxz_m1 * rz_m1;
+    let c4_10 = t36 + t37;
+    let t38 = -t0;
+    let t39 = t2 + t31 + t38;
+    let t40 = ry_m3 * t39;
+    let t41 = rx_m1 * t6;
+    let t42 = rx_m3 * t7;
+    let t43 = t41 + t42;
+    let t44 = -t43;
+    let c5_0 = t40 + t44;
+    let c5_2 = kyy_m4 * t34;
+    let c5_5 = -kxz_m4;
+    let c5_6 = kyy_m2 * t35;
+    let c5_9 = -kxz_m2;
+    let c5_10 = t1 + t23;
+    let c5_11 = -kxz_m1;
+    let o = [
+        // (17a): the coefficients of its 6 monomials
+        c0_0,
+        c0_1,
+        kxz_m4,
+        c0_3,
+        kxz_m2,
+        kxz_m1,
+        // (17b): the coefficients of its 6 monomials
+        c1_0,
+        c1_1,
+        kyz_m4,
+        c1_3,
+        kyz_m2,
+        kyz_m1,
+        // (17c): the coefficients of its 6 monomials
+        c2_0,
+        c2_1,
+        kzz_m4,
+        c2_3,
+        kzz_m2,
+        kzz_m1,
+        // (17d): the coefficients of its 10 monomials
+        c3_0,
+        c3_1,
+        kyy_m4,
+        c3_3,
+        kzz_m4,
+        kyy_m2,
+        c3_6,
+        kzz_m2,
+        c3_8,
+        kzz_m1,
+        // (17e): the coefficients of its 11 monomials
+        c4_0,
+        ixy_g1,
+        c4_2,
+        c0_1,
+        c4_4,
+        kxz_m4,
+        c4_6,
+        c0_3,
+        c4_8,
+        kxz_m2,
+        c4_10,
+        // (17f): the coefficients of its 12 monomials
+        c5_0,
+        ixz_g1,
+        c5_2,
+        c4_2,
+        kxy_m4,
+        c5_5,
+        c5_6,
+        c4_6,
+        kxy_m2,
+        c5_9,
+        c5_10,
+        c5_11,
+    ];
     o
 }
 pub(crate) fn cond_i_general_plane_n4_equation_jacobian(
@@ -1574,67 +1637,123 @@ impl TemplateLanes<22, 51> for CondIGeneralPlaneN3Lanes {
 }
 #[inline(always)]
 pub(crate) fn cond_i_general_plane_n3_coefficients<V: Lane>(p: &[V; 22]) -> [V; 51] {
-    let mut o = [V::splat(0.0); 51];
-    o[12] = -(p[16]);
-    o[0] = p[2] * o[12];
-    o[1] = -(p[12]);
-    o[3] = -(p[7]);
-    o[6] = p[0] * o[12];
-    o[7] = -(p[10]);
-    o[9] = -(p[5]);
-    o[12] = p[4] * o[12];
-    o[13] = -(p[14]);
-    o[15] = -(p[9]);
-    o[18] = p[16] * p[16];
-    o[18] = p[0] * o[18];
-    o[19] = -(p[19]);
-    o[21] = p[14] * V::splat(-2.0);
-    o[24] = p[9] * V::splat(-2.0);
-    o[26] = p[4] * p[16] * V::splat(-2.0);
-    o[49] = p[4] * p[15];
-    o[28] = o[0] + o[49];
-    o[28] = p[16] * o[28];
-    o[30] = p[14] * p[18];
-    o[41] = -(p[18]);
-    o[32] = p[11] * o[41];
-    o[34] = p[9] * p[17];
-    o[45] = -(p[17]);
-    o[36] = p[6] * o[45];
-    o[38] = -(p[1] * p[15]);
-    o[39] = p[3] * p[16];
-    o[38] = o[38] + o[39];
-    o[39] = p[15] * o[6];
-    o[41] = p[10] * o[41];
-    o[44] = -(p[13]);
-    o[45] = p[5] * o[45];
-    o[48] = -(p[8]);
-    o[50] = p[2] * p[16];
-    o[49] = o[49] + o[50];
-    o[50] = -(p[3]);
-    o[2] = p[13];
-    o[4] = p[8];
-    o[5] = p[3];
-    o[8] = p[14];
-    o[10] = p[9];
-    o[11] = p[4];
-    o[14] = p[11];
-    o[16] = p[6];
-    o[17] = p[1];
-    o[20] = p[10];
-    o[22] = p[11];
-    o[23] = p[5];
-    o[25] = p[6];
-    o[27] = p[1];
-    o[29] = p[20];
-    o[31] = o[1];
-    o[33] = p[13];
-    o[35] = o[3];
-    o[37] = p[8];
-    o[40] = p[21];
-    o[42] = o[30];
-    o[43] = p[12];
-    o[46] = o[34];
-    o[47] = p[7];
+    let kyy_m1 = p[0];
+    let kzz_m1 = p[1];
+    let kxy_m1 = p[2];
+    let kxz_m1 = p[3];
+    let kyz_m1 = p[4];
+    let kyy_m2 = p[5];
+    let kzz_m2 = p[6];
+    let kxy_m2 = p[7];
+    let kxz_m2 = p[8];
+    let kyz_m2 = p[9];
+    let kyy_m3 = p[10];
+    let kzz_m3 = p[11];
+    let kxy_m3 = p[12];
+    let kxz_m3 = p[13];
+    let kyz_m3 = p[14];
+    let rx_m1 = p[15];
+    let rz_m1 = p[16];
+    let rx_m2 = p[17];
+    let rx_m3 = p[18];
+    let ix_g1 = p[19];
+    let ixy_g1 = p[20];
+    let ixz_g1 = p[21];
+    let t0 = -rz_m1;
+    let c0_0 = kxy_m1 * t0;
+    let c0_1 = -kxy_m3;
+    let c0_3 = -kxy_m2;
+    let c1_0 = kyy_m1 * t0;
+    let c1_1 = -kyy_m3;
+    let c1_3 = -kyy_m2;
+    let c2_0 = kyz_m1 * t0;
+    let c2_1 = -kyz_m3;
+    let c2_3 = -kyz_m2;
+    let t1 = rz_m1 * rz_m1;
+    let c3_0 = kyy_m1 * t1;
+    let c3_1 = -ix_g1;
+    let c3_3 = kyz_m3 * V::splat(-2.0);
+    let c3_6 = kyz_m2 * V::splat(-2.0);
+    let c3_8 = kyz_m1 * rz_m1 * V::splat(-2.0);
+    let t2 = kyz_m1 * rx_m1;
+    let t3 = c0_0 + t2;
+    let c4_0 = rz_m1 * t3;
+    let c4_2 = kyz_m3 * rx_m3;
+    let t4 = -rx_m3;
+    let c4_4 = kzz_m3 * t4;
+    let c4_6 = kyz_m2 * rx_m2;
+    let t5 = -rx_m2;
+    let c4_8 = kzz_m2 * t5;
+    let t6 = -(kzz_m1 * rx_m1);
+    let t7 = kxz_m1 * rz_m1;
+    let c4_10 = t6 + t7;
+    let c5_0 = rx_m1 * c1_0;
+    let c5_2 = kyy_m3 * t4;
+    let c5_5 = -kxz_m3;
+    let c5_6 = kyy_m2 * t5;
+    let c5_9 = -kxz_m2;
+    let t8 = kxy_m1 * rz_m1;
+    let c5_10 = t2 + t8;
+    let c5_11 = -kxz_m1;
+    let o = [
+        // (17a): the coefficients of its 6 monomials
+        c0_0,
+        c0_1,
+        kxz_m3,
+        c0_3,
+        kxz_m2,
+        kxz_m1,
+        // (17b): the coefficients of its 6 monomials
+        c1_0,
+        c1_1,
+        kyz_m3,
+        c1_3,
+        kyz_m2,
+        kyz_m1,
+        // (17c): the coefficients of its 6 monomials
+        c2_0,
+        c2_1,
+        kzz_m3,
+        c2_3,
+        kzz_m2,
+        kzz_m1,
+        // (17d): the coefficients of its 10 monomials
+        c3_0,
+        c3_1,
+        kyy_m3,
+        c3_3,
+        kzz_m3,
+        kyy_m2,
+        c3_6,
+        kzz_m2,
+        c3_8,
+        kzz_m1,
+        // (17e): the coefficients of its 11 monomials
+        c4_0,
+        ixy_g1,
+        c4_2,
+        c0_1,
+        c4_4,
+        kxz_m3,
+        c4_6,
+        c0_3,
+        c4_8,
+        kxz_m2,
+        c4_10,
+        // (17f): the coefficients of its 12 monomials
+        c5_0,
+        ixz_g1,
+        c5_2,
+        c4_2,
+        kxy_m3,
+        c5_5,
+        c5_6,
+        c4_6,
+        kxy_m2,
+        c5_9,
+        c5_10,
+        c5_11,
+    ];
     o
 }
 pub(crate) fn cond_i_general_plane_n3_equation_jacobian(
@@ -3057,134 +3176,198 @@ impl TemplateLanes<33, 28> for CondIStiffnessM2M4N4Lanes {
 }
 #[inline(always)]
 pub(crate) fn cond_i_stiffness_m2_m4_n4_coefficients<V: Lane>(p: &[V; 33]) -> [V; 28] {
-    let mut o = [V::splat(0.0); 28];
-    let mut t = [V::splat(0.0); 31];
-    o[0] = p[2] * p[19];
-    t[1] = p[11] * p[25];
-    o[25] = p[0] * p[20];
-    o[10] = p[9] * p[26];
-    o[1] = o[25] + o[10];
-    o[1] = -(o[1]);
-    o[0] = o[0] + t[1] + o[1];
-    o[1] = p[17] * p[28];
-    t[5] = -(p[29]);
-    o[2] = p[15] * t[5];
-    o[1] = o[1] + o[2];
-    o[2] = p[14] * p[28];
-    o[3] = p[12] * t[5];
-    o[2] = o[2] + o[3];
-    o[3] = p[8] * p[22];
-    t[8] = -(p[23]);
-    o[4] = p[6] * t[8];
-    o[3] = o[3] + o[4];
-    o[4] = p[5] * p[22];
-    o[11] = p[3] * t[8];
-    o[4] = o[4] + o[11];
-    o[11] = p[1] * p[19];
-    o[16] = p[10] * p[25];
-    o[20] = p[2] * p[20];
-    o[5] = p[11] * p[26];
-    o[5] = o[20] + o[5];
-    o[5] = -(o[5]);
-    o[5] = o[11] + o[16] + o[5];
-    o[18] = p[16] * p[28];
-    o[6] = p[17] * t[5];
-    o[6] = o[18] + o[6];
-    o[19] = p[13] * p[28];
-    o[7] = p[14] * t[5];
-    o[7] = o[19] + o[7];
-    o[24] = p[7] * p[22];
-    o[8] = p[8] * t[8];
-    o[8] = o[24] + o[8];
-    o[27] = p[4] * p[22];
-    o[9] = p[5] * t[8];
-    o[9] = o[27] + o[9];
-    o[26] = p[20] * p[20];
-    o[26] = p[0] * o[26];
-    o[12] = V::splat(-2.0) * o[20];
-    o[11] = o[11] + o[12];
-    o[12] = p[19] * o[11];
-    o[11] = p[25] * p[25];
-    o[11] = p[10] * o[11];
-    o[13] = V::splat(-2.0) * t[1];
-    o[10] = o[10] + o[13];
-    o[13] = p[26] * o[10];
-    o[10] = o[26] + o[12] + o[11] + o[13];
-    o[11] = -(p[30]);
-    o[26] = p[29] * V::splat(-2.0);
-    o[12] = p[17] * o[26];
-    o[13] = o[18] + o[12];
-    o[12] = p[28] * o[13];
-    o[13] = p[29] * p[29];
-    o[14] = p[15] * o[13];
-    o[12] = o[12] + o[14];
-    o[14] = p[14] * o[26];
-    o[26] = o[19] + o[14];
-    o[14] = p[28] * o[26];
-    o[26] = p[12] * o[13];
-    o[13] = o[14] + o[26];
-    o[26] = p[23] * V::splat(-2.0);
-    o[14] = p[8] * o[26];
-    o[14] = o[24] + o[14];
-    o[14] = p[22] * o[14];
-    o[15] = p[23] * p[23];
-    o[22] = p[6] * o[15];
-    o[14] = o[14] + o[22];
-    o[22] = p[5] * o[26];
-    o[26] = o[27] + o[22];
-    o[22] = p[22] * o[26];
-    o[26] = p[3] * o[15];
-    o[15] = o[22] + o[26];
-    o[26] = p[18] * o[20];
-    o[22] = p[24] * p[26];
-    o[20] = p[11] * o[22];
-    t[28] = p[18] * p[19];
-    o[21] = p[1] * t[28];
-    o[16] = p[24] * o[16];
-    o[16] = o[21] + o[16];
-    o[21] = -(o[16]);
-    o[16] = o[26] + o[20] + o[21];
-    o[20] = -(p[27]);
-    o[26] = o[18] * o[20];
-    o[21] = p[27] * p[29];
-    o[18] = p[17] * o[21];
-    o[18] = o[26] + o[18];
-    o[26] = o[19] * o[20];
-    o[20] = p[14] * o[21];
-    o[19] = o[26] + o[20];
-    o[21] = -(p[21]);
-    o[20] = o[24] * o[21];
-    o[26] = p[21] * p[23];
-    o[24] = p[8] * o[26];
-    o[20] = o[20] + o[24];
-    o[24] = o[27] * o[21];
-    o[27] = p[5] * o[26];
-    o[21] = o[24] + o[27];
-    o[26] = p[2] * t[28];
-    o[24] = p[24] * t[1];
-    o[27] = p[18] * o[25];
-    t[28] = p[9] * o[22];
-    t[1] = o[27] + t[28];
-    o[25] = -(t[1]);
-    o[22] = o[26] + o[24] + o[25];
-    o[27] = p[27] * p[28];
-    t[28] = p[17] * o[27];
-    t[1] = p[27] * t[5];
-    o[25] = p[15] * t[1];
-    o[24] = t[28] + o[25];
-    o[26] = p[14] * o[27];
-    t[5] = p[12] * t[1];
-    o[25] = o[26] + t[5];
-    t[28] = p[21] * p[22];
-    o[27] = p[8] * t[28];
-    t[1] = p[21] * t[8];
-    t[5] = p[6] * t[1];
-    o[26] = o[27] + t[5];
-    t[8] = p[5] * t[28];
-    t[5] = p[3] * t[1];
-    o[27] = t[8] + t[5];
-    o[17] = p[31];
-    o[23] = p[32];
+    let kyy_m1 = p[0];
+    let kzz_m1 = p[1];
+    let kyz_m1 = p[2];
+    let dkyy_dky_m2 = p[3];
+    let dkzz_dky_m2 = p[4];
+    let dkyz_dky_m2 = p[5];
+    let dkyy_dkz_m2 = p[6];
+    let dkzz_dkz_m2 = p[7];
+    let dkyz_dkz_m2 = p[8];
+    let kyy_m3 = p[9];
+    let kzz_m3 = p[10];
+    let kyz_m3 = p[11];
+    let dkyy_dky_m4 = p[12];
+    let dkzz_dky_m4 = p[13];
+    let dkyz_dky_m4 = p[14];
+    let dkyy_dkz_m4 = p[15];
+    let dkzz_dkz_m4 = p[16];
+    let dkyz_dkz_m4 = p[17];
+    let rx_m1 = p[18];
+    let ry_m1 = p[19];
+    let rz_m1 = p[20];
+    let rx_m2 = p[21];
+    let ry_m2 = p[22];
+    let rz_m2 = p[23];
+    let rx_m3 = p[24];
+    let ry_m3 = p[25];
+    let rz_m3 = p[26];
+    let rx_m4 = p[27];
+    let ry_m4 = p[28];
+    let rz_m4 = p[29];
+    let ix_g1 = p[30];
+    let ixy_g1 = p[31];
+    let ixz_g1 = p[32];
+    let t0 = kyz_m1 * ry_m1;
+    let t1 = kyz_m3 * ry_m3;
+    let t2 = kyy_m1 * rz_m1;
+    let t3 = kyy_m3 * rz_m3;
+    let t4 = t2 + t3;
+    let t5 = -t4;
+    let c0_0 = t0 + t1 + t5;
+    let t6 = dkyz_dkz_m4 * ry_m4;
+    let t7 = -rz_m4;
+    let t8 = dkyy_dkz_m4 * t7;
+    let c0_1 = t6 + t8;
+    let t9 = dkyz_dky_m4 * ry_m4;
+    let t10 = dkyy_dky_m4 * t7;
+    let c0_2 = t9 + t10;
+    let t11 = dkyz_dkz_m2 * ry_m2;
+    let t12 = -rz_m2;
+    let t13 = dkyy_dkz_m2 * t12;
+    let c0_3 = t11 + t13;
+    let t14 = dkyz_dky_m2 * ry_m2;
+    let t15 = dkyy_dky_m2 * t12;
+    let c0_4 = t14 + t15;
+    let t16 = kzz_m1 * ry_m1;
+    let t17 = kzz_m3 * ry_m3;
+    let t18 = kyz_m1 * rz_m1;
+    let t19 = kyz_m3 * rz_m3;
+    let t20 = t18 + t19;
+    let t21 = -t20;
+    let c1_0 = t16 + t17 + t21;
+    let t22 = dkzz_dkz_m4 * ry_m4;
+    let t23 = dkyz_dkz_m4 * t7;
+    let c1_1 = t22 + t23;
+    let t24 = dkzz_dky_m4 * ry_m4;
+    let t25 = dkyz_dky_m4 * t7;
+    let c1_2 = t24 + t25;
+    let t26 = dkzz_dkz_m2 * ry_m2;
+    let t27 = dkyz_dkz_m2 * t12;
+    let c1_3 = t26 + t27;
+    let t28 = dkzz_dky_m2 * ry_m2;
+    let t29 = dkyz_dky_m2 * t12;
+    let c1_4 = t28 + t29;
+    let t30 = rz_m1 * rz_m1;
+    let t31 = kyy_m1 * t30;
+    let t32 = V::splat(-2.0) * t18;
+    let t33 = t16 + t32;
+    let t34 = ry_m1 * t33;
+    let t35 = ry_m3 * ry_m3;
+    let t36 = kzz_m3 * t35;
+    let t37 = V::splat(-2.0) * t1;
+    let t38 = t3 + t37;
+    let t39 = rz_m3 * t38;
+    let c2_0 = t31 + t34 + t36 + t39;
+    let c2_1 = -ix_g1;
+    let t40 = rz_m4 * V::splat(-2.0);
+    let t41 = dkyz_dkz_m4 * t40;
+    let t42 = t22 + t41;
+    let t43 = ry_m4 * t42;
+    let t44 = rz_m4 * rz_m4;
+    let t45 = dkyy_dkz_m4 * t44;
+    let c2_2 = t43 + t45;
+    let t46 = dkyz_dky_m4 * t40;
+    let t47 = t24 + t46;
+    let t48 = ry_m4 * t47;
+    let t49 = dkyy_dky_m4 * t44;
+    let c2_3 = t48 + t49;
+    let t50 = rz_m2 * V::splat(-2.0);
+    let t51 = dkyz_dkz_m2 * t50;
+    let t52 = t26 + t51;
+    let t53 = ry_m2 * t52;
+    let t54 = rz_m2 * rz_m2;
+    let t55 = dkyy_dkz_m2 * t54;
+    let c2_4 = t53 + t55;
+    let t56 = dkyz_dky_m2 * t50;
+    let t57 = t28 + t56;
+    let t58 = ry_m2 * t57;
+    let t59 = dkyy_dky_m2 * t54;
+    let c2_5 = t58 + t59;
+    let t60 = rx_m1 * t18;
+    let t61 = rx_m3 * rz_m3;
+    let t62 = kyz_m3 * t61;
+    let t63 = rx_m1 * ry_m1;
+    let t64 = kzz_m1 * t63;
+    let t65 = rx_m3 * t17;
+    let t66 = t64 + t65;
+    let t67 = -t66;
+    let c3_0 = t60 + t62 + t67;
+    let t68 = -rx_m4;
+    let t69 = t22 * t68;
+    let t70 = rx_m4 * rz_m4;
+    let t71 = dkyz_dkz_m4 * t70;
+    let c3_2 = t69 + t71;
+    let t72 = t24 * t68;
+    let t73 = dkyz_dky_m4 * t70;
+    let c3_3 = t72 + t73;
+    let t74 = -rx_m2;
+    let t75 = t26 * t74;
+    let t76 = rx_m2 * rz_m2;
+    let t77 = dkyz_dkz_m2 * t76;
+    let c3_4 = t75 + t77;
+    let t78 = t28 * t74;
+    let t79 = dkyz_dky_m2 * t76;
+    let c3_5 = t78 + t79;
+    let t80 = kyz_m1 * t63;
+    let t81 = rx_m3 * t1;
+    let t82 = rx_m1 * t2;
+    let t83 = kyy_m3 * t61;
+    let t84 = t82 + t83;
+    let t85 = -t84;
+    let c4_0 = t80 + t81 + t85;
+    let t86 = rx_m4 * ry_m4;
+    let t87 = dkyz_dkz_m4 * t86;
+    let t88 = rx_m4 * t7;
+    let t89 = dkyy_dkz_m4 * t88;
+    let c4_2 = t87 + t89;
+    let t90 = dkyz_dky_m4 * t86;
+    let t91 = dkyy_dky_m4 * t88;
+    let c4_3 = t90 + t91;
+    let t92 = rx_m2 * ry_m2;
+    let t93 = dkyz_dkz_m2 * t92;
+    let t94 = rx_m2 * t12;
+    let t95 = dkyy_dkz_m2 * t94;
+    let c4_4 = t93 + t95;
+    let t96 = dkyz_dky_m2 * t92;
+    let t97 = dkyy_dky_m2 * t94;
+    let c4_5 = t96 + t97;
+    let o = [
+        // (17b): the coefficients of its 5 monomials
+        c0_0,
+        c0_1,
+        c0_2,
+        c0_3,
+        c0_4,
+        // (17c): the coefficients of its 5 monomials
+        c1_0,
+        c1_1,
+        c1_2,
+        c1_3,
+        c1_4,
+        // (17d): the coefficients of its 6 monomials
+        c2_0,
+        c2_1,
+        c2_2,
+        c2_3,
+        c2_4,
+        c2_5,
+        // (17e): the coefficients of its 6 monomials
+        c3_0,
+        ixy_g1,
+        c3_2,
+        c3_3,
+        c3_4,
+        c3_5,
+        // (17f): the coefficients of its 6 monomials
+        c4_0,
+        ixz_g1,
+        c4_2,
+        c4_3,
+        c4_4,
+        c4_5,
+    ];
     o
 }
 pub(crate) fn cond_i_stiffness_m2_m4_n4_equation_jacobian(
@@ -3812,247 +3995,346 @@ impl TemplateLanes<56, 39> for CondIGeneralPlaneStiffnessM2M4N4Lanes {
 pub(crate) fn cond_i_general_plane_stiffness_m2_m4_n4_coefficients<V: Lane>(
     p: &[V; 56],
 ) -> [V; 39] {
-    let mut o = [V::splat(0.0); 39];
-    let mut t = [V::splat(0.0); 52];
-    t[0] = p[3] * p[42];
-    o[34] = p[23] * p[48];
-    o[18] = p[25] * p[51];
-    o[35] = p[29] * o[18];
-    o[36] = p[2] * p[43];
-    t[5] = p[22] * p[49];
-    t[6] = p[25] * p[52];
-    o[32] = p[28] * t[6];
-    o[0] = o[36] + t[5] + o[32];
-    o[0] = -(o[0]);
-    o[0] = t[0] + o[34] + o[35] + o[0];
-    o[1] = p[39] * p[51];
-    t[10] = -(p[52]);
-    t[11] = p[38] * t[10];
-    o[1] = o[1] + t[11];
-    o[2] = p[34] * p[51];
-    t[13] = p[33] * t[10];
-    o[2] = o[2] + t[13];
-    o[3] = p[18] * p[45];
-    o[37] = -(p[46]);
-    o[30] = p[17] * o[37];
-    o[3] = o[3] + o[30];
-    o[4] = p[13] * p[45];
-    o[31] = p[12] * o[37];
-    o[4] = o[4] + o[31];
-    o[5] = p[8] * p[45];
-    t[20] = p[7] * o[37];
-    o[5] = o[5] + t[20];
-    o[6] = p[4] * p[42];
-    o[8] = p[24] * p[48];
-    o[9] = p[30] * o[18];
-    t[24] = p[0] * p[43];
-    t[25] = p[20] * p[49];
-    t[26] = p[26] * t[6];
-    o[7] = t[24] + t[25] + t[26];
-    o[7] = -(o[7]);
-    o[6] = o[6] + o[8] + o[9] + o[7];
-    o[8] = p[40] * p[51];
-    o[9] = p[36] * t[10];
-    o[7] = o[8] + o[9];
-    o[8] = p[35] * p[51];
-    o[9] = p[31] * t[10];
-    o[8] = o[8] + o[9];
-    o[9] = p[19] * p[45];
-    o[10] = p[15] * o[37];
-    o[9] = o[9] + o[10];
-    o[10] = p[14] * p[45];
-    o[11] = p[10] * o[37];
-    o[10] = o[10] + o[11];
-    o[11] = p[9] * p[45];
-    o[19] = p[5] * o[37];
-    o[11] = o[11] + o[19];
-    o[19] = p[1] * p[42];
-    t[31] = p[21] * p[48];
-    o[18] = p[27] * o[18];
-    o[24] = p[4] * p[43];
-    o[25] = p[24] * p[49];
-    o[21] = p[30] * t[6];
-    o[12] = o[24] + o[25] + o[21];
-    o[12] = -(o[12]);
-    o[12] = o[19] + t[31] + o[18] + o[12];
-    o[20] = p[37] * p[51];
-    o[13] = p[40] * t[10];
-    o[13] = o[20] + o[13];
-    t[38] = p[32] * p[51];
-    o[14] = p[35] * t[10];
-    o[14] = t[38] + o[14];
-    o[22] = p[16] * p[45];
-    o[15] = p[19] * o[37];
-    o[15] = o[22] + o[15];
-    o[23] = p[11] * p[45];
-    o[16] = p[14] * o[37];
-    o[16] = o[23] + o[16];
-    o[28] = p[6] * p[45];
-    o[17] = p[9] * o[37];
-    o[17] = o[28] + o[17];
-    o[27] = p[43] * p[43];
-    o[27] = p[0] * o[27];
-    o[24] = V::splat(-2.0) * o[24];
-    o[19] = o[19] + o[24];
-    o[24] = p[42] * o[19];
-    o[19] = p[49] * p[49];
-    o[19] = p[20] * o[19];
-    o[25] = V::splat(-2.0) * o[25];
-    t[31] = t[31] + o[25];
-    o[25] = p[48] * t[31];
-    t[31] = V::splat(-2.0) * o[21];
-    o[21] = o[18] + t[31];
-    o[18] = p[51] * o[21];
-    t[31] = p[52] * p[52];
-    o[21] = p[25] * p[26] * t[31];
-    o[18] = o[27] + o[24] + o[19] + o[25] + o[18] + o[21];
-    o[19] = -(p[53]);
-    o[24] = p[52] * V::splat(-2.0);
-    o[25] = p[40] * o[24];
-    o[21] = o[20] + o[25];
-    o[27] = p[51] * o[21];
-    o[25] = p[36] * t[31];
-    o[20] = o[27] + o[25];
-    o[21] = p[35] * o[24];
-    o[25] = t[38] + o[21];
-    o[27] = p[51] * o[25];
-    o[24] = p[31] * t[31];
-    o[21] = o[27] + o[24];
-    t[38] = p[46] * V::splat(-2.0);
-    o[25] = p[19] * t[38];
-    t[31] = o[22] + o[25];
-    o[24] = p[45] * t[31];
-    o[27] = p[46] * p[46];
-    o[25] = p[15] * o[27];
-    o[22] = o[24] + o[25];
-    t[31] = p[14] * t[38];
-    o[24] = o[23] + t[31];
-    o[25] = p[45] * o[24];
-    t[31] = p[10] * o[27];
-    o[23] = o[25] + t[31];
-    o[24] = p[9] * t[38];
-    t[31] = o[28] + o[24];
-    o[25] = p[45] * t[31];
-    t[38] = p[5] * o[27];
-    o[24] = o[25] + t[38];
-    o[28] = -(p[1] * p[41]);
-    t[31] = p[3] * p[43];
-    o[27] = o[28] + t[31];
-    o[25] = p[42] * o[27];
-    t[38] = -(o[36]);
-    t[31] = p[4] * p[41];
-    o[28] = t[38] + t[31];
-    o[27] = p[43] * o[28];
-    t[38] = -(p[21] * p[47]);
-    o[28] = p[23] * p[49];
-    t[38] = t[38] + o[28];
-    o[28] = p[48] * t[38];
-    t[38] = -(t[5]);
-    t[47] = p[24] * p[47];
-    t[38] = t[38] + t[47];
-    t[38] = p[49] * t[38];
-    t[48] = -(p[50]);
-    o[29] = p[25] * p[27] * t[48];
-    t[6] = p[29] * t[6];
-    t[6] = o[29] + t[6];
-    o[29] = p[51] * t[6];
-    t[6] = p[25] * p[30] * p[50];
-    o[38] = p[25] * p[28] * t[10];
-    o[38] = t[6] + o[38];
-    o[38] = p[52] * o[38];
-    o[25] = o[25] + o[27] + o[28] + t[38] + o[29] + o[38];
-    t[38] = p[37] * t[48];
-    o[28] = p[39] * p[52];
-    o[27] = t[38] + o[28];
-    o[29] = p[51] * o[27];
-    o[38] = p[40] * p[50];
-    t[38] = t[11] + o[38];
-    o[28] = p[52] * t[38];
-    o[27] = o[29] + o[28];
-    t[11] = p[32] * t[48];
-    t[38] = p[34] * p[52];
-    o[28] = t[11] + t[38];
-    o[29] = p[51] * o[28];
-    t[48] = p[35] * p[50];
-    t[11] = t[13] + t[48];
-    t[38] = p[52] * t[11];
-    o[28] = o[29] + t[38];
-    t[13] = -(p[44]);
-    t[11] = p[16] * t[13];
-    t[38] = p[18] * p[46];
-    o[29] = t[11] + t[38];
-    t[11] = p[45] * o[29];
-    t[38] = p[19] * p[44];
-    o[29] = o[30] + t[38];
-    o[30] = p[46] * o[29];
-    o[29] = t[11] + o[30];
-    t[11] = p[11] * t[13];
-    o[30] = p[13] * p[46];
-    t[11] = t[11] + o[30];
-    o[30] = p[45] * t[11];
-    t[11] = p[14] * p[44];
-    o[31] = o[31] + t[11];
-    o[31] = p[46] * o[31];
-    o[30] = o[30] + o[31];
-    o[31] = p[6] * t[13];
-    t[13] = p[8] * p[46];
-    t[13] = o[31] + t[13];
-    o[31] = p[45] * t[13];
-    t[13] = p[9] * p[44];
-    t[20] = t[20] + t[13];
-    t[20] = p[46] * t[20];
-    o[31] = o[31] + t[20];
-    t[20] = -(t[0]);
-    t[0] = o[36] + t[31] + t[20];
-    o[36] = p[42] * t[0];
-    t[20] = -(o[34]);
-    t[31] = t[5] + t[47] + t[20];
-    t[0] = p[48] * t[31];
-    o[34] = -(o[35]);
-    t[5] = o[32] + t[6] + o[34];
-    t[20] = p[51] * t[5];
-    t[47] = p[41] * t[24];
-    t[31] = p[47] * t[25];
-    o[35] = p[50] * t[26];
-    o[34] = t[47] + t[31] + o[35];
-    t[6] = -(o[34]);
-    o[32] = o[36] + t[0] + t[20] + t[6];
-    t[5] = p[50] * t[10];
-    t[24] = p[36] * t[5];
-    t[25] = -(p[51]);
-    t[26] = p[39] * t[25];
-    o[35] = p[38] * p[52];
-    t[31] = o[38] + t[26] + o[35];
-    t[47] = p[51] * t[31];
-    o[34] = t[24] + t[47];
-    t[0] = p[31] * t[5];
-    o[36] = p[34] * t[25];
-    t[6] = p[33] * p[52];
-    t[20] = t[48] + o[36] + t[6];
-    t[10] = p[51] * t[20];
-    o[35] = t[0] + t[10];
-    t[26] = p[44] * o[37];
-    o[38] = p[15] * t[26];
-    t[31] = -(p[45]);
-    t[24] = p[18] * t[31];
-    t[47] = p[17] * p[46];
-    t[5] = t[38] + t[24] + t[47];
-    t[25] = p[45] * t[5];
-    o[36] = o[38] + t[25];
-    t[6] = p[10] * t[26];
-    t[48] = p[13] * t[31];
-    t[20] = p[12] * p[46];
-    t[0] = t[11] + t[48] + t[20];
-    t[10] = p[45] * t[0];
-    o[37] = t[6] + t[10];
-    t[24] = p[5] * t[26];
-    t[38] = p[8] * t[31];
-    t[47] = p[7] * p[46];
-    t[5] = t[13] + t[38] + t[47];
-    t[25] = p[45] * t[5];
-    o[38] = t[24] + t[25];
-    o[26] = p[54];
-    o[33] = p[55];
+    let kyy_m1 = p[0];
+    let kzz_m1 = p[1];
+    let kxy_m1 = p[2];
+    let kxz_m1 = p[3];
+    let kyz_m1 = p[4];
+    let dkyy_dkx_m2 = p[5];
+    let dkzz_dkx_m2 = p[6];
+    let dkxy_dkx_m2 = p[7];
+    let dkxz_dkx_m2 = p[8];
+    let dkyz_dkx_m2 = p[9];
+    let dkyy_dky_m2 = p[10];
+    let dkzz_dky_m2 = p[11];
+    let dkxy_dky_m2 = p[12];
+    let dkxz_dky_m2 = p[13];
+    let dkyz_dky_m2 = p[14];
+    let dkyy_dkz_m2 = p[15];
+    let dkzz_dkz_m2 = p[16];
+    let dkxy_dkz_m2 = p[17];
+    let dkxz_dkz_m2 = p[18];
+    let dkyz_dkz_m2 = p[19];
+    let kyy_m3 = p[20];
+    let kzz_m3 = p[21];
+    let kxy_m3 = p[22];
+    let kxz_m3 = p[23];
+    let kyz_m3 = p[24];
+    let kx_m4 = p[25];
+    let dkyy_dkx_m4 = p[26];
+    let dkzz_dkx_m4 = p[27];
+    let dkxy_dkx_m4 = p[28];
+    let dkxz_dkx_m4 = p[29];
+    let dkyz_dkx_m4 = p[30];
+    let dkyy_dky_m4 = p[31];
+    let dkzz_dky_m4 = p[32];
+    let dkxy_dky_m4 = p[33];
+    let dkxz_dky_m4 = p[34];
+    let dkyz_dky_m4 = p[35];
+    let dkyy_dkz_m4 = p[36];
+    let dkzz_dkz_m4 = p[37];
+    let dkxy_dkz_m4 = p[38];
+    let dkxz_dkz_m4 = p[39];
+    let dkyz_dkz_m4 = p[40];
+    let rx_m1 = p[41];
+    let ry_m1 = p[42];
+    let rz_m1 = p[43];
+    let rx_m2 = p[44];
+    let ry_m2 = p[45];
+    let rz_m2 = p[46];
+    let rx_m3 = p[47];
+    let ry_m3 = p[48];
+    let rz_m3 = p[49];
+    let rx_m4 = p[50];
+    let ry_m4 = p[51];
+    let rz_m4 = p[52];
+    let ix_g1 = p[53];
+    let ixy_g1 = p[54];
+    let ixz_g1 = p[55];
+    let t0 = kxz_m1 * ry_m1;
+    let t1 = kxz_m3 * ry_m3;
+    let t2 = kx_m4 * ry_m4;
+    let t3 = dkxz_dkx_m4 * t2;
+    let t4 = kxy_m1 * rz_m1;
+    let t5 = kxy_m3 * rz_m3;
+    let t6 = kx_m4 * rz_m4;
+    let t7 = dkxy_dkx_m4 * t6;
+    let t8 = t4 + t5 + t7;
+    let t9 = -t8;
+    let c0_0 = t0 + t1 + t3 + t9;
+    let t10 = dkxz_dkz_m4 * ry_m4;
+    let t11 = -rz_m4;
+    let t12 = dkxy_dkz_m4 * t11;
+    let c0_1 = t10 + t12;
+    let t13 = dkxz_dky_m4 * ry_m4;
+    let t14 = dkxy_dky_m4 * t11;
+    let c0_2 = t13 + t14;
+    let t15 = dkxz_dkz_m2 * ry_m2;
+    let t16 = -rz_m2;
+    let t17 = dkxy_dkz_m2 * t16;
+    let c0_3 = t15 + t17;
+    let t18 = dkxz_dky_m2 * ry_m2;
+    let t19 = dkxy_dky_m2 * t16;
+    let c0_4 = t18 + t19;
+    let t20 = dkxz_dkx_m2 * ry_m2;
+    let t21 = dkxy_dkx_m2 * t16;
+    let c0_5 = t20 + t21;
+    let t22 = kyz_m1 * ry_m1;
+    let t23 = kyz_m3 * ry_m3;
+    let t24 = dkyz_dkx_m4 * t2;
+    let t25 = kyy_m1 * rz_m1;
+    let t26 = kyy_m3 * rz_m3;
+    let t27 = dkyy_dkx_m4 * t6;
+    let t28 = t25 + t26 + t27;
+    let t29 = -t28;
+    let c1_0 = t22 + t23 + t24 + t29;
+    let t30 = dkyz_dkz_m4 * ry_m4;
+    let t31 = dkyy_dkz_m4 * t11;
+    let c1_1 = t30 + t31;
+    let t32 = dkyz_dky_m4 * ry_m4;
+    let t33 = dkyy_dky_m4 * t11;
+    let c1_2 = t32 + t33;
+    let t34 = dkyz_dkz_m2 * ry_m2;
+    let t35 = dkyy_dkz_m2 * t16;
+    let c1_3 = t34 + t35;
+    let t36 = dkyz_dky_m2 * ry_m2;
+    let t37 = dkyy_dky_m2 * t16;
+    let c1_4 = t36 + t37;
+    let t38 = dkyz_dkx_m2 * ry_m2;
+    let t39 = dkyy_dkx_m2 * t16;
+    let c1_5 = t38 + t39;
+    let t40 = kzz_m1 * ry_m1;
+    let t41 = kzz_m3 * ry_m3;
+    let t42 = dkzz_dkx_m4 * t2;
+    let t43 = kyz_m1 * rz_m1;
+    let t44 = kyz_m3 * rz_m3;
+    let t45 = dkyz_dkx_m4 * t6;
+    let t46 = t43 + t44 + t45;
+    let t47 = -t46;
+    let c2_0 = t40 + t41 + t42 + t47;
+    let t48 = dkzz_dkz_m4 * ry_m4;
+    let t49 = dkyz_dkz_m4 * t11;
+    let c2_1 = t48 + t49;
+    let t50 = dkzz_dky_m4 * ry_m4;
+    let t51 = dkyz_dky_m4 * t11;
+    let c2_2 = t50 + t51;
+    let t52 = dkzz_dkz_m2 * ry_m2;
+    let t53 = dkyz_dkz_m2 * t16;
+    let c2_3 = t52 + t53;
+    let t54 = dkzz_dky_m2 * ry_m2;
+    let t55 = dkyz_dky_m2 * t16;
+    let c2_4 = t54 + t55;
+    let t56 = dkzz_dkx_m2 * ry_m2;
+    let t57 = dkyz_dkx_m2 * t16;
+    let c2_5 = t56 + t57;
+    let t58 = rz_m1 * rz_m1;
+    let t59 = kyy_m1 * t58;
+    let t60 = V::splat(-2.0) * t43;
+    let t61 = t40 + t60;
+    let t62 = ry_m1 * t61;
+    let t63 = rz_m3 * rz_m3;
+    let t64 = kyy_m3 * t63;
+    let t65 = V::splat(-2.0) * t44;
+    let t66 = t41 + t65;
+    let t67 = ry_m3 * t66;
+    let t68 = V::splat(-2.0) * t45;
+    let t69 = t42 + t68;
+    let t70 = ry_m4 * t69;
+    let t71 = rz_m4 * rz_m4;
+    let t72 = kx_m4 * dkyy_dkx_m4 * t71;
+    let c3_0 = t59 + t62 + t64 + t67 + t70 + t72;
+    let c3_1 = -ix_g1;
+    let t73 = rz_m4 * V::splat(-2.0);
+    let t74 = dkyz_dkz_m4 * t73;
+    let t75 = t48 + t74;
+    let t76 = ry_m4 * t75;
+    let t77 = dkyy_dkz_m4 * t71;
+    let c3_2 = t76 + t77;
+    let t78 = dkyz_dky_m4 * t73;
+    let t79 = t50 + t78;
+    let t80 = ry_m4 * t79;
+    let t81 = dkyy_dky_m4 * t71;
+    let c3_3 = t80 + t81;
+    let t82 = rz_m2 * V::splat(-2.0);
+    let t83 = dkyz_dkz_m2 * t82;
+    let t84 = t52 + t83;
+    let t85 = ry_m2 * t84;
+    let t86 = rz_m2 * rz_m2;
+    let t87 = dkyy_dkz_m2 * t86;
+    let c3_4 = t85 + t87;
+    let t88 = dkyz_dky_m2 * t82;
+    let t89 = t54 + t88;
+    let t90 = ry_m2 * t89;
+    let t91 = dkyy_dky_m2 * t86;
+    let c3_5 = t90 + t91;
+    let t92 = dkyz_dkx_m2 * t82;
+    let t93 = t56 + t92;
+    let t94 = ry_m2 * t93;
+    let t95 = dkyy_dkx_m2 * t86;
+    let c3_6 = t94 + t95;
+    let t96 = -(kzz_m1 * rx_m1);
+    let t97 = kxz_m1 * rz_m1;
+    let t98 = t96 + t97;
+    let t99 = ry_m1 * t98;
+    let t100 = -t4;
+    let t101 = kyz_m1 * rx_m1;
+    let t102 = t100 + t101;
+    let t103 = rz_m1 * t102;
+    let t104 = -(kzz_m3 * rx_m3);
+    let t105 = kxz_m3 * rz_m3;
+    let t106 = t104 + t105;
+    let t107 = ry_m3 * t106;
+    let t108 = -t5;
+    let t109 = kyz_m3 * rx_m3;
+    let t110 = t108 + t109;
+    let t111 = rz_m3 * t110;
+    let t112 = -rx_m4;
+    let t113 = kx_m4 * dkzz_dkx_m4 * t112;
+    let t114 = dkxz_dkx_m4 * t6;
+    let t115 = t113 + t114;
+    let t116 = ry_m4 * t115;
+    let t117 = kx_m4 * dkyz_dkx_m4 * rx_m4;
+    let t118 = kx_m4 * dkxy_dkx_m4 * t11;
+    let t119 = t117 + t118;
+    let t120 = rz_m4 * t119;
+    let c4_0 = t99 + t103 + t107 + t111 + t116 + t120;
+    let t121 = dkzz_dkz_m4 * t112;
+    let t122 = dkxz_dkz_m4 * rz_m4;
+    let t123 = t121 + t122;
+    let t124 = ry_m4 * t123;
+    let t125 = dkyz_dkz_m4 * rx_m4;
+    let t126 = t12 + t125;
+    let t127 = rz_m4 * t126;
+    let c4_2 = t124 + t127;
+    let t128 = dkzz_dky_m4 * t112;
+    let t129 = dkxz_dky_m4 * rz_m4;
+    let t130 = t128 + t129;
+    let t131 = ry_m4 * t130;
+    let t132 = dkyz_dky_m4 * rx_m4;
+    let t133 = t14 + t132;
+    let t134 = rz_m4 * t133;
+    let c4_3 = t131 + t134;
+    let t135 = -rx_m2;
+    let t136 = dkzz_dkz_m2 * t135;
+    let t137 = dkxz_dkz_m2 * rz_m2;
+    let t138 = t136 + t137;
+    let t139 = ry_m2 * t138;
+    let t140 = dkyz_dkz_m2 * rx_m2;
+    let t141 = t17 + t140;
+    let t142 = rz_m2 * t141;
+    let c4_4 = t139 + t142;
+    let t143 = dkzz_dky_m2 * t135;
+    let t144 = dkxz_dky_m2 * rz_m2;
+    let t145 = t143 + t144;
+    let t146 = ry_m2 * t145;
+    let t147 = dkyz_dky_m2 * rx_m2;
+    let t148 = t19 + t147;
+    let t149 = rz_m2 * t148;
+    let c4_5 = t146 + t149;
+    let t150 = dkzz_dkx_m2 * t135;
+    let t151 = dkxz_dkx_m2 * rz_m2;
+    let t152 = t150 + t151;
+    let t153 = ry_m2 * t152;
+    let t154 = dkyz_dkx_m2 * rx_m2;
+    let t155 = t21 + t154;
+    let t156 = rz_m2 * t155;
+    let c4_6 = t153 + t156;
+    let t157 = -t0;
+    let t158 = t4 + t101 + t157;
+    let t159 = ry_m1 * t158;
+    let t160 = -t1;
+    let t161 = t5 + t109 + t160;
+    let t162 = ry_m3 * t161;
+    let t163 = -t3;
+    let t164 = t7 + t117 + t163;
+    let t165 = ry_m4 * t164;
+    let t166 = rx_m1 * t25;
+    let t167 = rx_m3 * t26;
+    let t168 = rx_m4 * t27;
+    let t169 = t166 + t167 + t168;
+    let t170 = -t169;
+    let c5_0 = t159 + t162 + t165 + t170;
+    let t171 = rx_m4 * t11;
+    let t172 = dkyy_dkz_m4 * t171;
+    let t173 = -ry_m4;
+    let t174 = dkxz_dkz_m4 * t173;
+    let t175 = dkxy_dkz_m4 * rz_m4;
+    let t176 = t125 + t174 + t175;
+    let t177 = ry_m4 * t176;
+    let c5_2 = t172 + t177;
+    let t178 = dkyy_dky_m4 * t171;
+    let t179 = dkxz_dky_m4 * t173;
+    let t180 = dkxy_dky_m4 * rz_m4;
+    let t181 = t132 + t179 + t180;
+    let t182 = ry_m4 * t181;
+    let c5_3 = t178 + t182;
+    let t183 = rx_m2 * t16;
+    let t184 = dkyy_dkz_m2 * t183;
+    let t185 = -ry_m2;
+    let t186 = dkxz_dkz_m2 * t185;
+    let t187 = dkxy_dkz_m2 * rz_m2;
+    let t188 = t140 + t186 + t187;
+    let t189 = ry_m2 * t188;
+    let c5_4 = t184 + t189;
+    let t190 = dkyy_dky_m2 * t183;
+    let t191 = dkxz_dky_m2 * t185;
+    let t192 = dkxy_dky_m2 * rz_m2;
+    let t193 = t147 + t191 + t192;
+    let t194 = ry_m2 * t193;
+    let c5_5 = t190 + t194;
+    let t195 = dkyy_dkx_m2 * t183;
+    let t196 = dkxz_dkx_m2 * t185;
+    let t197 = dkxy_dkx_m2 * rz_m2;
+    let t198 = t154 + t196 + t197;
+    let t199 = ry_m2 * t198;
+    let c5_6 = t195 + t199;
+    let o = [
+        // (17a): the coefficients of its 6 monomials
+        c0_0,
+        c0_1,
+        c0_2,
+        c0_3,
+        c0_4,
+        c0_5,
+        // (17b): the coefficients of its 6 monomials
+        c1_0,
+        c1_1,
+        c1_2,
+        c1_3,
+        c1_4,
+        c1_5,
+        // (17c): the coefficients of its 6 monomials
+        c2_0,
+        c2_1,
+        c2_2,
+        c2_3,
+        c2_4,
+        c2_5,
+        // (17d): the coefficients of its 7 monomials
+        c3_0,
+        c3_1,
+        c3_2,
+        c3_3,
+        c3_4,
+        c3_5,
+        c3_6,
+        // (17e): the coefficients of its 7 monomials
+        c4_0,
+        ixy_g1,
+        c4_2,
+        c4_3,
+        c4_4,
+        c4_5,
+        c4_6,
+        // (17f): the coefficients of its 7 monomials
+        c5_0,
+        ixz_g1,
+        c5_2,
+        c5_3,
+        c5_4,
+        c5_5,
+        c5_6,
+    ];
     o
 }
 pub(crate) fn cond_i_general_plane_stiffness_m2_m4_n4_equation_jacobian(
@@ -4887,105 +5169,160 @@ impl TemplateLanes<28, 29> for CondIMixedStiffnessLocationN4Lanes {
 pub(crate) fn cond_i_mixed_stiffness_location_n4_coefficients<V: Lane>(
     p: &[V; 28],
 ) -> [V; 29] {
-    let mut o = [V::splat(0.0); 29];
-    let mut t = [V::splat(0.0); 25];
-    o[0] = p[2] * p[16];
-    o[1] = p[8] * p[20];
-    o[23] = p[0] * p[17];
-    o[27] = p[6] * p[21];
-    o[25] = o[23] + o[27];
-    o[25] = -(o[25]);
-    o[0] = o[0] + o[1] + o[25];
-    o[1] = p[14] * p[23];
-    o[25] = -(p[24]);
-    o[2] = p[12] * o[25];
-    o[1] = o[1] + o[2];
-    o[2] = p[11] * p[23];
-    o[3] = p[9] * o[25];
-    o[2] = o[2] + o[3];
-    o[3] = -(p[3]);
-    o[11] = p[1] * p[16];
-    o[10] = p[7] * p[20];
-    t[9] = p[2] * p[17];
-    t[10] = p[8] * p[21];
-    o[5] = t[9] + t[10];
-    o[5] = -(o[5]);
-    o[5] = o[11] + o[10] + o[5];
-    o[19] = p[13] * p[23];
-    o[6] = p[14] * o[25];
-    o[6] = o[19] + o[6];
-    o[20] = p[10] * p[23];
-    o[7] = p[11] * o[25];
-    o[7] = o[20] + o[7];
-    o[8] = -(p[5]);
-    o[15] = p[17] * p[17];
-    o[15] = p[0] * o[15];
-    o[12] = V::splat(-2.0) * t[9];
-    o[11] = o[11] + o[12];
-    o[12] = p[16] * o[11];
-    o[11] = p[21] * p[21];
-    o[11] = p[6] * o[11];
-    o[13] = V::splat(-2.0) * t[10];
-    o[10] = o[10] + o[13];
-    o[13] = p[20] * o[10];
-    o[10] = o[15] + o[12] + o[11] + o[13];
-    o[11] = -(p[25]);
-    o[15] = p[24] * V::splat(-2.0);
-    o[12] = p[14] * o[15];
-    o[13] = o[19] + o[12];
-    o[12] = p[23] * o[13];
-    o[13] = p[24] * p[24];
-    o[22] = p[12] * o[13];
-    o[12] = o[12] + o[22];
-    o[22] = p[11] * o[15];
-    o[15] = o[20] + o[22];
-    o[22] = p[23] * o[15];
-    o[15] = p[9] * o[13];
-    o[13] = o[22] + o[15];
-    o[15] = p[5] * V::splat(-2.0);
-    o[22] = p[15] * t[9];
-    t[9] = p[19] * t[10];
-    t[10] = p[15] * p[16];
-    o[17] = p[1] * t[10];
-    o[26] = p[19] * p[20];
-    o[21] = p[7] * o[26];
-    o[17] = o[17] + o[21];
-    o[21] = -(o[17]);
-    o[17] = o[22] + t[9] + o[21];
-    t[9] = -(p[22]);
-    o[22] = o[19] * t[9];
-    o[21] = p[22] * p[24];
-    o[19] = p[14] * o[21];
-    o[19] = o[22] + o[19];
-    o[22] = o[20] * t[9];
-    t[9] = p[11] * o[21];
-    o[20] = o[22] + t[9];
-    o[21] = p[5] * p[18];
-    t[9] = -(p[18]);
-    o[22] = p[4] * t[9];
-    t[10] = p[2] * t[10];
-    o[26] = p[8] * o[26];
-    o[23] = p[15] * o[23];
-    o[27] = p[19] * o[27];
-    o[23] = o[23] + o[27];
-    o[27] = -(o[23]);
-    o[23] = t[10] + o[26] + o[27];
-    o[27] = p[22] * p[23];
-    t[10] = p[14] * o[27];
-    o[26] = p[22] * o[25];
-    o[25] = p[12] * o[26];
-    o[25] = t[10] + o[25];
-    t[10] = p[11] * o[27];
-    o[27] = p[9] * o[26];
-    o[26] = t[10] + o[27];
-    o[27] = p[3] * t[9];
-    o[4] = p[5];
-    o[9] = p[4];
-    o[14] = p[3];
-    o[16] = p[4];
-    o[18] = p[26];
-    o[24] = p[27];
-    o[28] = o[21];
+    let kyy_m1 = p[0];
+    let kzz_m1 = p[1];
+    let kyz_m1 = p[2];
+    let kyy_m2 = p[3];
+    let kzz_m2 = p[4];
+    let kyz_m2 = p[5];
+    let kyy_m3 = p[6];
+    let kzz_m3 = p[7];
+    let kyz_m3 = p[8];
+    let dkyy_dky_m4 = p[9];
+    let dkzz_dky_m4 = p[10];
+    let dkyz_dky_m4 = p[11];
+    let dkyy_dkz_m4 = p[12];
+    let dkzz_dkz_m4 = p[13];
+    let dkyz_dkz_m4 = p[14];
+    let rx_m1 = p[15];
+    let ry_m1 = p[16];
+    let rz_m1 = p[17];
+    let rx_m2 = p[18];
+    let rx_m3 = p[19];
+    let ry_m3 = p[20];
+    let rz_m3 = p[21];
+    let rx_m4 = p[22];
+    let ry_m4 = p[23];
+    let rz_m4 = p[24];
+    let ix_g1 = p[25];
+    let ixy_g1 = p[26];
+    let ixz_g1 = p[27];
+    let t0 = kyz_m1 * ry_m1;
+    let t1 = kyz_m3 * ry_m3;
+    let t2 = kyy_m1 * rz_m1;
+    let t3 = kyy_m3 * rz_m3;
+    let t4 = t2 + t3;
+    let t5 = -t4;
+    let c0_0 = t0 + t1 + t5;
+    let t6 = dkyz_dkz_m4 * ry_m4;
+    let t7 = -rz_m4;
+    let t8 = dkyy_dkz_m4 * t7;
+    let c0_1 = t6 + t8;
+    let t9 = dkyz_dky_m4 * ry_m4;
+    let t10 = dkyy_dky_m4 * t7;
+    let c0_2 = t9 + t10;
+    let c0_3 = -kyy_m2;
+    let t11 = kzz_m1 * ry_m1;
+    let t12 = kzz_m3 * ry_m3;
+    let t13 = kyz_m1 * rz_m1;
+    let t14 = kyz_m3 * rz_m3;
+    let t15 = t13 + t14;
+    let t16 = -t15;
+    let c1_0 = t11 + t12 + t16;
+    let t17 = dkzz_dkz_m4 * ry_m4;
+    let t18 = dkyz_dkz_m4 * t7;
+    let c1_1 = t17 + t18;
+    let t19 = dkzz_dky_m4 * ry_m4;
+    let t20 = dkyz_dky_m4 * t7;
+    let c1_2 = t19 + t20;
+    let c1_3 = -kyz_m2;
+    let t21 = rz_m1 * rz_m1;
+    let t22 = kyy_m1 * t21;
+    let t23 = V::splat(-2.0) * t13;
+    let t24 = t11 + t23;
+    let t25 = ry_m1 * t24;
+    let t26 = rz_m3 * rz_m3;
+    let t27 = kyy_m3 * t26;
+    let t28 = V::splat(-2.0) * t14;
+    let t29 = t12 + t28;
+    let t30 = ry_m3 * t29;
+    let c2_0 = t22 + t25 + t27 + t30;
+    let c2_1 = -ix_g1;
+    let t31 = rz_m4 * V::splat(-2.0);
+    let t32 = dkyz_dkz_m4 * t31;
+    let t33 = t17 + t32;
+    let t34 = ry_m4 * t33;
+    let t35 = rz_m4 * rz_m4;
+    let t36 = dkyy_dkz_m4 * t35;
+    let c2_2 = t34 + t36;
+    let t37 = dkyz_dky_m4 * t31;
+    let t38 = t19 + t37;
+    let t39 = ry_m4 * t38;
+    let t40 = dkyy_dky_m4 * t35;
+    let c2_3 = t39 + t40;
+    let c2_5 = kyz_m2 * V::splat(-2.0);
+    let t41 = rx_m1 * t13;
+    let t42 = rx_m3 * t14;
+    let t43 = rx_m1 * ry_m1;
+    let t44 = kzz_m1 * t43;
+    let t45 = rx_m3 * ry_m3;
+    let t46 = kzz_m3 * t45;
+    let t47 = t44 + t46;
+    let t48 = -t47;
+    let c3_0 = t41 + t42 + t48;
+    let t49 = -rx_m4;
+    let t50 = t17 * t49;
+    let t51 = rx_m4 * rz_m4;
+    let t52 = dkyz_dkz_m4 * t51;
+    let c3_2 = t50 + t52;
+    let t53 = t19 * t49;
+    let t54 = dkyz_dky_m4 * t51;
+    let c3_3 = t53 + t54;
+    let c3_4 = kyz_m2 * rx_m2;
+    let t55 = -rx_m2;
+    let c3_5 = kzz_m2 * t55;
+    let t56 = kyz_m1 * t43;
+    let t57 = kyz_m3 * t45;
+    let t58 = rx_m1 * t2;
+    let t59 = rx_m3 * t3;
+    let t60 = t58 + t59;
+    let t61 = -t60;
+    let c4_0 = t56 + t57 + t61;
+    let t62 = rx_m4 * ry_m4;
+    let t63 = dkyz_dkz_m4 * t62;
+    let t64 = rx_m4 * t7;
+    let t65 = dkyy_dkz_m4 * t64;
+    let c4_2 = t63 + t65;
+    let t66 = dkyz_dky_m4 * t62;
+    let t67 = dkyy_dky_m4 * t64;
+    let c4_3 = t66 + t67;
+    let c4_4 = kyy_m2 * t55;
+    let o = [
+        // (17b): the coefficients of its 5 monomials
+        c0_0,
+        c0_1,
+        c0_2,
+        c0_3,
+        kyz_m2,
+        // (17c): the coefficients of its 5 monomials
+        c1_0,
+        c1_1,
+        c1_2,
+        c1_3,
+        kzz_m2,
+        // (17d): the coefficients of its 7 monomials
+        c2_0,
+        c2_1,
+        c2_2,
+        c2_3,
+        kyy_m2,
+        c2_5,
+        kzz_m2,
+        // (17e): the coefficients of its 6 monomials
+        c3_0,
+        ixy_g1,
+        c3_2,
+        c3_3,
+        c3_4,
+        c3_5,
+        // (17f): the coefficients of its 6 monomials
+        c4_0,
+        ixz_g1,
+        c4_2,
+        c4_3,
+        c4_4,
+        c3_4,
+    ];
     o
 }
 pub(crate) fn cond_i_mixed_stiffness_location_n4_equation_jacobian(
@@ -6644,75 +6981,119 @@ impl TemplateLanes<23, 27> for CondISameMountXAndYN4Lanes {
 pub(crate) fn cond_i_same_mount_x_and_y_n4_coefficients<V: Lane>(
     p: &[V; 23],
 ) -> [V; 27] {
-    let mut o = [V::splat(0.0); 27];
-    let mut t = [V::splat(0.0); 20];
-    o[0] = p[2] * p[13];
-    o[24] = p[8] * p[17];
-    o[21] = p[0] * p[14];
-    t[3] = p[3] * p[15];
-    o[8] = p[6] * p[18];
-    o[2] = o[21] + t[3] + o[8];
-    o[2] = -(o[2]);
-    o[0] = o[0] + o[24] + o[2];
-    o[2] = -(p[9]);
-    o[9] = p[1] * p[13];
-    o[15] = p[7] * p[17];
-    t[8] = p[2] * p[14];
-    o[19] = p[5] * p[15];
-    o[4] = p[8] * p[18];
-    o[4] = t[8] + o[19] + o[4];
-    o[4] = -(o[4]);
-    o[4] = o[9] + o[15] + o[4];
-    o[6] = -(p[11]);
-    o[11] = p[14] * p[14];
-    o[11] = p[0] * o[11];
-    o[13] = V::splat(-2.0) * t[8];
-    o[9] = o[9] + o[13];
-    o[13] = p[13] * o[9];
-    o[9] = p[15] * p[15];
-    o[9] = p[3] * o[9];
-    o[17] = p[17] * p[17];
-    o[17] = p[7] * o[17];
-    o[25] = V::splat(-2.0) * o[24];
-    o[8] = o[8] + o[25];
-    o[25] = p[18] * o[8];
-    o[8] = o[11] + o[13] + o[9] + o[17] + o[25];
-    o[9] = -(p[20]);
-    o[11] = p[11] * V::splat(-2.0);
-    o[13] = V::splat(-2.0) * o[19];
-    o[17] = p[12] * t[8];
-    o[25] = p[16] * p[18];
-    t[8] = p[8] * o[25];
-    t[16] = p[12] * p[13];
-    o[18] = p[1] * t[16];
-    o[15] = p[16] * o[15];
-    o[15] = o[18] + o[15];
-    o[18] = -(o[15]);
-    o[15] = o[17] + t[8] + o[18];
-    t[8] = -(p[19]);
-    o[17] = p[10] * t[8];
-    o[18] = p[11] * p[19];
-    o[20] = -(p[4]);
-    t[16] = p[2] * t[16];
-    o[24] = p[16] * o[24];
-    o[21] = p[12] * o[21];
-    o[25] = p[6] * o[25];
-    o[21] = o[21] + o[25];
-    o[25] = -(o[21]);
-    o[21] = t[16] + o[24] + o[25];
-    o[24] = p[9] * t[8];
-    o[25] = -(t[3]);
-    o[1] = p[11];
-    o[3] = p[5];
-    o[5] = p[10];
-    o[7] = p[4];
-    o[10] = p[10];
-    o[12] = p[9];
-    o[14] = p[4];
-    o[16] = p[21];
-    o[22] = p[22];
-    o[23] = o[18];
-    o[26] = p[5];
+    let kyy_m1 = p[0];
+    let kzz_m1 = p[1];
+    let kyz_m1 = p[2];
+    let kyy_m2 = p[3];
+    let kzz_m2 = p[4];
+    let kyz_m2 = p[5];
+    let kyy_m3 = p[6];
+    let kzz_m3 = p[7];
+    let kyz_m3 = p[8];
+    let kyy_m4 = p[9];
+    let kzz_m4 = p[10];
+    let kyz_m4 = p[11];
+    let rx_m1 = p[12];
+    let ry_m1 = p[13];
+    let rz_m1 = p[14];
+    let rz_m2 = p[15];
+    let rx_m3 = p[16];
+    let ry_m3 = p[17];
+    let rz_m3 = p[18];
+    let rx_m4 = p[19];
+    let ix_g1 = p[20];
+    let ixy_g1 = p[21];
+    let ixz_g1 = p[22];
+    let t0 = kyz_m1 * ry_m1;
+    let t1 = kyz_m3 * ry_m3;
+    let t2 = kyy_m1 * rz_m1;
+    let t3 = kyy_m2 * rz_m2;
+    let t4 = kyy_m3 * rz_m3;
+    let t5 = t2 + t3 + t4;
+    let t6 = -t5;
+    let c0_0 = t0 + t1 + t6;
+    let c0_2 = -kyy_m4;
+    let t7 = kzz_m1 * ry_m1;
+    let t8 = kzz_m3 * ry_m3;
+    let t9 = kyz_m1 * rz_m1;
+    let c3_4 = kyz_m2 * rz_m2;
+    let t10 = kyz_m3 * rz_m3;
+    let t11 = t9 + c3_4 + t10;
+    let t12 = -t11;
+    let c1_0 = t7 + t8 + t12;
+    let c1_2 = -kyz_m4;
+    let t13 = rz_m1 * rz_m1;
+    let t14 = kyy_m1 * t13;
+    let t15 = V::splat(-2.0) * t9;
+    let t16 = t7 + t15;
+    let t17 = ry_m1 * t16;
+    let t18 = rz_m2 * rz_m2;
+    let t19 = kyy_m2 * t18;
+    let t20 = ry_m3 * ry_m3;
+    let t21 = kzz_m3 * t20;
+    let t22 = V::splat(-2.0) * t1;
+    let t23 = t4 + t22;
+    let t24 = rz_m3 * t23;
+    let c2_0 = t14 + t17 + t19 + t21 + t24;
+    let c2_1 = -ix_g1;
+    let c2_3 = kyz_m4 * V::splat(-2.0);
+    let c2_5 = V::splat(-2.0) * c3_4;
+    let t25 = rx_m1 * t9;
+    let t26 = rx_m3 * rz_m3;
+    let t27 = kyz_m3 * t26;
+    let t28 = rx_m1 * ry_m1;
+    let t29 = kzz_m1 * t28;
+    let t30 = rx_m3 * t8;
+    let t31 = t29 + t30;
+    let t32 = -t31;
+    let c3_0 = t25 + t27 + t32;
+    let t33 = -rx_m4;
+    let c3_2 = kzz_m4 * t33;
+    let c3_3 = kyz_m4 * rx_m4;
+    let c3_5 = -kzz_m2;
+    let t34 = kyz_m1 * t28;
+    let t35 = rx_m3 * t1;
+    let t36 = rx_m1 * t2;
+    let t37 = kyy_m3 * t26;
+    let t38 = t36 + t37;
+    let t39 = -t38;
+    let c4_0 = t34 + t35 + t39;
+    let c4_3 = kyy_m4 * t33;
+    let c4_4 = -t3;
+    let o = [
+        // (17b): the coefficients of its 4 monomials
+        c0_0,
+        kyz_m4,
+        c0_2,
+        kyz_m2,
+        // (17c): the coefficients of its 4 monomials
+        c1_0,
+        kzz_m4,
+        c1_2,
+        kzz_m2,
+        // (17d): the coefficients of its 7 monomials
+        c2_0,
+        c2_1,
+        kzz_m4,
+        c2_3,
+        kyy_m4,
+        c2_5,
+        kzz_m2,
+        // (17e): the coefficients of its 6 monomials
+        c3_0,
+        ixy_g1,
+        c3_2,
+        c3_3,
+        c3_4,
+        c3_5,
+        // (17f): the coefficients of its 6 monomials
+        c4_0,
+        ixz_g1,
+        c3_3,
+        c4_3,
+        c4_4,
+        kyz_m2,
+    ];
     o
 }
 pub(crate) fn cond_i_same_mount_x_and_y_n4_equation_jacobian(
@@ -7463,126 +7844,197 @@ impl TemplateLanes<38, 51> for CondIGeneralPlaneN5Lanes {
 }
 #[inline(always)]
 pub(crate) fn cond_i_general_plane_n5_coefficients<V: Lane>(p: &[V; 38]) -> [V; 51] {
-    let mut o = [V::splat(0.0); 51];
-    let mut t = [V::splat(0.0); 35];
-    o[49] = p[13] * p[29];
-    o[28] = p[23] * p[33];
-    t[2] = p[2] * p[26];
-    o[50] = p[12] * p[30];
-    t[4] = p[22] * p[34];
-    o[0] = t[2] + o[50] + t[4];
-    o[0] = -(o[0]);
-    o[0] = o[49] + o[28] + o[0];
-    o[1] = -(p[17]);
-    o[3] = -(p[7]);
-    o[6] = p[14] * p[29];
-    o[44] = p[24] * p[33];
-    t[10] = p[0] * p[26];
-    o[39] = p[10] * p[30];
-    o[45] = p[20] * p[34];
-    o[7] = t[10] + o[39] + o[45];
-    o[7] = -(o[7]);
-    o[6] = o[6] + o[44] + o[7];
-    o[7] = -(p[15]);
-    o[9] = -(p[5]);
-    o[41] = p[11] * p[29];
-    o[30] = p[21] * p[33];
-    t[17] = p[4] * p[26];
-    o[18] = p[14] * p[30];
-    o[32] = p[24] * p[34];
-    o[12] = t[17] + o[18] + o[32];
-    o[12] = -(o[12]);
-    o[12] = o[41] + o[30] + o[12];
-    o[13] = -(p[19]);
-    o[15] = -(p[9]);
-    o[19] = p[26] * p[26];
-    o[19] = p[0] * o[19];
-    o[21] = p[30] * p[30];
-    o[21] = p[10] * o[21];
-    o[18] = V::splat(-2.0) * o[18];
-    o[41] = o[41] + o[18];
-    o[18] = p[29] * o[41];
-    o[41] = p[33] * p[33];
-    o[24] = p[21] * o[41];
-    o[26] = V::splat(-2.0) * o[44];
-    o[26] = o[45] + o[26];
-    o[26] = p[34] * o[26];
-    o[18] = o[19] + o[21] + o[18] + o[24] + o[26];
-    o[19] = -(p[35]);
-    o[21] = p[19] * V::splat(-2.0);
-    o[24] = p[9] * V::splat(-2.0);
-    o[26] = V::splat(-2.0) * t[17];
-    t[17] = -(t[2]);
-    t[27] = p[4] * p[25];
-    t[17] = t[17] + t[27];
-    t[17] = p[26] * t[17];
-    o[34] = -(p[11] * p[28]);
-    t[29] = p[13] * p[30];
-    o[34] = o[34] + t[29];
-    t[29] = p[29] * o[34];
-    o[34] = -(o[50]);
-    t[30] = p[14] * p[28];
-    o[34] = o[34] + t[30];
-    o[34] = p[30] * o[34];
-    o[30] = -(o[30]);
-    o[30] = o[32] + o[30];
-    o[32] = p[32] * o[30];
-    o[30] = -(t[4]);
-    o[28] = o[28] + o[30];
-    o[30] = p[34] * o[28];
-    o[28] = t[17] + t[29] + o[34] + o[32] + o[30];
-    o[30] = p[19] * p[31];
-    t[17] = -(p[31]);
-    o[32] = p[16] * t[17];
-    o[34] = p[9] * p[27];
-    t[29] = -(p[27]);
-    o[36] = p[6] * t[29];
-    o[38] = -(p[1] * p[25]);
-    o[48] = p[3] * p[26];
-    o[38] = o[38] + o[48];
-    o[48] = -(o[49]);
-    o[49] = o[50] + t[30] + o[48];
-    o[50] = p[29] * o[49];
-    t[30] = p[33] * t[4];
-    o[48] = -(o[45]);
-    o[49] = o[44] + o[48];
-    t[4] = p[32] * o[49];
-    o[45] = p[25] * t[10];
-    o[44] = p[28] * o[39];
-    o[48] = p[23] * o[41];
-    o[49] = o[45] + o[44] + o[48];
-    t[10] = -(o[49]);
-    o[39] = o[50] + t[30] + t[4] + t[10];
-    o[41] = p[15] * t[17];
-    o[44] = -(p[18]);
-    o[45] = p[5] * t[29];
-    o[48] = -(p[8]);
-    o[49] = t[2] + t[27];
-    o[50] = -(p[3]);
-    o[2] = p[18];
-    o[4] = p[8];
-    o[5] = p[3];
-    o[8] = p[19];
-    o[10] = p[9];
-    o[11] = p[4];
-    o[14] = p[16];
-    o[16] = p[6];
-    o[17] = p[1];
-    o[20] = p[15];
-    o[22] = p[16];
-    o[23] = p[5];
-    o[25] = p[6];
-    o[27] = p[1];
-    o[29] = p[36];
-    o[31] = o[1];
-    o[33] = p[18];
-    o[35] = o[3];
-    o[37] = p[8];
-    o[40] = p[37];
-    o[42] = o[30];
-    o[43] = p[17];
-    o[46] = o[34];
-    o[47] = p[7];
+    let kyy_m1 = p[0];
+    let kzz_m1 = p[1];
+    let kxy_m1 = p[2];
+    let kxz_m1 = p[3];
+    let kyz_m1 = p[4];
+    let kyy_m2 = p[5];
+    let kzz_m2 = p[6];
+    let kxy_m2 = p[7];
+    let kxz_m2 = p[8];
+    let kyz_m2 = p[9];
+    let kyy_m3 = p[10];
+    let kzz_m3 = p[11];
+    let kxy_m3 = p[12];
+    let kxz_m3 = p[13];
+    let kyz_m3 = p[14];
+    let kyy_m4 = p[15];
+    let kzz_m4 = p[16];
+    let kxy_m4 = p[17];
+    let kxz_m4 = p[18];
+    let kyz_m4 = p[19];
+    let kyy_m5 = p[20];
+    let kzz_m5 = p[21];
+    let kxy_m5 = p[22];
+    let kxz_m5 = p[23];
+    let kyz_m5 = p[24];
+    let rx_m1 = p[25];
+    let rz_m1 = p[26];
+    let rx_m2 = p[27];
+    let rx_m3 = p[28];
+    let ry_m3 = p[29];
+    let rz_m3 = p[30];
+    let rx_m4 = p[31];
+    let rx_m5 = p[32];
+    let ry_m5 = p[33];
+    let rz_m5 = p[34];
+    let ix_g1 = p[35];
+    let ixy_g1 = p[36];
+    let ixz_g1 = p[37];
+    let t0 = kxz_m3 * ry_m3;
+    let t1 = kxz_m5 * ry_m5;
+    let t2 = kxy_m1 * rz_m1;
+    let t3 = kxy_m3 * rz_m3;
+    let t4 = kxy_m5 * rz_m5;
+    let t5 = t2 + t3 + t4;
+    let t6 = -t5;
+    let c0_0 = t0 + t1 + t6;
+    let c0_1 = -kxy_m4;
+    let c0_3 = -kxy_m2;
+    let t7 = kyz_m3 * ry_m3;
+    let t8 = kyz_m5 * ry_m5;
+    let t9 = kyy_m1 * rz_m1;
+    let t10 = kyy_m3 * rz_m3;
+    let t11 = kyy_m5 * rz_m5;
+    let t12 = t9 + t10 + t11;
+    let t13 = -t12;
+    let c1_0 = t7 + t8 + t13;
+    let c1_1 = -kyy_m4;
+    let c1_3 = -kyy_m2;
+    let t14 = kzz_m3 * ry_m3;
+    let t15 = kzz_m5 * ry_m5;
+    let t16 = kyz_m1 * rz_m1;
+    let t17 = kyz_m3 * rz_m3;
+    let t18 = kyz_m5 * rz_m5;
+    let t19 = t16 + t17 + t18;
+    let t20 = -t19;
+    let c2_0 = t14 + t15 + t20;
+    let c2_1 = -kyz_m4;
+    let c2_3 = -kyz_m2;
+    let t21 = rz_m1 * rz_m1;
+    let t22 = kyy_m1 * t21;
+    let t23 = rz_m3 * rz_m3;
+    let t24 = kyy_m3 * t23;
+    let t25 = V::splat(-2.0) * t17;
+    let t26 = t14 + t25;
+    let t27 = ry_m3 * t26;
+    let t28 = ry_m5 * ry_m5;
+    let t29 = kzz_m5 * t28;
+    let t30 = V::splat(-2.0) * t8;
+    let t31 = t11 + t30;
+    let t32 = rz_m5 * t31;
+    let c3_0 = t22 + t24 + t27 + t29 + t32;
+    let c3_1 = -ix_g1;
+    let c3_3 = kyz_m4 * V::splat(-2.0);
+    let c3_6 = kyz_m2 * V::splat(-2.0);
+    let c3_8 = V::splat(-2.0) * t16;
+    let t33 = -t2;
+    let t34 = kyz_m1 * rx_m1;
+    let t35 = t33 + t34;
+    let t36 = rz_m1 * t35;
+    let t37 = -(kzz_m3 * rx_m3);
+    let t38 = kxz_m3 * rz_m3;
+    let t39 = t37 + t38;
+    let t40 = ry_m3 * t39;
+    let t41 = -t3;
+    let t42 = kyz_m3 * rx_m3;
+    let t43 = t41 + t42;
+    let t44 = rz_m3 * t43;
+    let t45 = -t15;
+    let t46 = t18 + t45;
+    let t47 = rx_m5 * t46;
+    let t48 = -t4;
+    let t49 = t1 + t48;
+    let t50 = rz_m5 * t49;
+    let c4_0 = t36 + t40 + t44 + t47 + t50;
+    let c4_2 = kyz_m4 * rx_m4;
+    let t51 = -rx_m4;
+    let c4_4 = kzz_m4 * t51;
+    let c4_6 = kyz_m2 * rx_m2;
+    let t52 = -rx_m2;
+    let c4_8 = kzz_m2 * t52;
+    let t53 = -(kzz_m1 * rx_m1);
+    let t54 = kxz_m1 * rz_m1;
+    let c4_10 = t53 + t54;
+    let t55 = -t0;
+    let t56 = t3 + t42 + t55;
+    let t57 = ry_m3 * t56;
+    let t58 = ry_m5 * t4;
+    let t59 = -t11;
+    let t60 = t8 + t59;
+    let t61 = rx_m5 * t60;
+    let t62 = rx_m1 * t9;
+    let t63 = rx_m3 * t10;
+    let t64 = kxz_m5 * t28;
+    let t65 = t62 + t63 + t64;
+    let t66 = -t65;
+    let c5_0 = t57 + t58 + t61 + t66;
+    let c5_2 = kyy_m4 * t51;
+    let c5_5 = -kxz_m4;
+    let c5_6 = kyy_m2 * t52;
+    let c5_9 = -kxz_m2;
+    let c5_10 = t2 + t34;
+    let c5_11 = -kxz_m1;
+    let o = [
+        // (17a): the coefficients of its 6 monomials
+        c0_0,
+        c0_1,
+        kxz_m4,
+        c0_3,
+        kxz_m2,
+        kxz_m1,
+        // (17b): the coefficients of its 6 monomials
+        c1_0,
+        c1_1,
+        kyz_m4,
+        c1_3,
+        kyz_m2,
+        kyz_m1,
+        // (17c): the coefficients of its 6 monomials
+        c2_0,
+        c2_1,
+        kzz_m4,
+        c2_3,
+        kzz_m2,
+        kzz_m1,
+        // (17d): the coefficients of its 10 monomials
+        c3_0,
+        c3_1,
+        kyy_m4,
+        c3_3,
+        kzz_m4,
+        kyy_m2,
+        c3_6,
+        kzz_m2,
+        c3_8,
+        kzz_m1,
+        // (17e): the coefficients of its 11 monomials
+        c4_0,
+        ixy_g1,
+        c4_2,
+        c0_1,
+        c4_4,
+        kxz_m4,
+        c4_6,
+        c0_3,
+        c4_8,
+        kxz_m2,
+        c4_10,
+        // (17f): the coefficients of its 12 monomials
+        c5_0,
+        ixz_g1,
+        c5_2,
+        c4_2,
+        kxy_m4,
+        c5_5,
+        c5_6,
+        c4_6,
+        kxy_m2,
+        c5_9,
+        c5_10,
+        c5_11,
+    ];
     o
 }
 pub(crate) fn cond_i_general_plane_n5_equation_jacobian(
@@ -9006,104 +9458,172 @@ impl TemplateLanes<35, 51> for FrameGeneralPlaneN4Lanes {
 }
 #[inline(always)]
 pub(crate) fn frame_general_plane_n4_coefficients<V: Lane>(p: &[V; 35]) -> [V; 51] {
-    let mut o = [V::splat(0.0); 51];
-    let mut t = [V::splat(0.0); 31];
-    o[45] = p[13] * p[24];
-    t[1] = p[2] * p[21];
-    o[48] = p[12] * p[25];
-    o[0] = t[1] + o[48];
-    o[0] = -(o[0]);
-    o[0] = o[45] + o[0];
-    o[1] = -(p[17]);
-    o[3] = -(p[7]);
-    o[6] = p[14] * p[24];
-    o[49] = p[0] * p[21];
-    o[39] = p[10] * p[25];
-    o[7] = o[49] + o[39];
-    o[7] = -(o[7]);
-    o[6] = p[30] + o[6] + o[7];
-    o[7] = -(p[15]);
-    o[9] = -(p[5]);
-    o[18] = p[11] * p[24];
-    o[26] = p[4] * p[21];
-    o[19] = p[14] * p[25];
-    o[12] = o[26] + o[19];
-    o[12] = -(o[12]);
-    o[12] = p[31] + o[18] + o[12];
-    o[13] = -(p[19]);
-    o[15] = -(p[9]);
-    o[21] = p[21] * p[21];
-    o[21] = p[0] * o[21];
-    o[24] = p[25] * p[25];
-    o[24] = p[10] * o[24];
-    o[19] = V::splat(-2.0) * o[19];
-    o[18] = o[18] + o[19];
-    o[19] = p[24] * o[18];
-    o[18] = p[32] + o[21] + o[24] + o[19];
-    o[19] = -(p[27]);
-    o[21] = p[19] * V::splat(-2.0);
-    o[24] = p[9] * V::splat(-2.0);
-    o[26] = V::splat(-2.0) * o[26];
-    o[28] = -(t[1]);
-    t[20] = p[4] * p[20];
-    o[28] = o[28] + t[20];
-    o[28] = p[21] * o[28];
-    o[30] = -(p[11] * p[23]);
-    o[50] = p[13] * p[25];
-    o[30] = o[30] + o[50];
-    o[50] = p[24] * o[30];
-    o[30] = -(o[48]);
-    o[41] = p[14] * p[23];
-    o[30] = o[30] + o[41];
-    o[30] = p[25] * o[30];
-    o[28] = p[33] + o[28] + o[50] + o[30];
-    o[30] = p[19] * p[26];
-    o[50] = -(p[26]);
-    o[32] = p[16] * o[50];
-    o[34] = p[9] * p[22];
-    t[26] = -(p[22]);
-    o[36] = p[6] * t[26];
-    o[38] = -(p[1] * p[20]);
-    o[44] = p[3] * p[21];
-    o[38] = o[38] + o[44];
-    o[44] = -(o[45]);
-    o[45] = o[48] + o[41] + o[44];
-    o[48] = p[24] * o[45];
-    o[41] = p[20] * o[49];
-    o[44] = p[23] * o[39];
-    o[45] = o[41] + o[44];
-    o[49] = -(o[45]);
-    o[39] = p[34] + o[48] + o[49];
-    o[41] = p[15] * o[50];
-    o[44] = -(p[18]);
-    o[45] = p[5] * t[26];
-    o[48] = -(p[8]);
-    o[49] = t[1] + t[20];
-    o[50] = -(p[3]);
-    o[2] = p[18];
-    o[4] = p[8];
-    o[5] = p[3];
-    o[8] = p[19];
-    o[10] = p[9];
-    o[11] = p[4];
-    o[14] = p[16];
-    o[16] = p[6];
-    o[17] = p[1];
-    o[20] = p[15];
-    o[22] = p[16];
-    o[23] = p[5];
-    o[25] = p[6];
-    o[27] = p[1];
-    o[29] = p[28];
-    o[31] = o[1];
-    o[33] = p[18];
-    o[35] = o[3];
-    o[37] = p[8];
-    o[40] = p[29];
-    o[42] = o[30];
-    o[43] = p[17];
-    o[46] = o[34];
-    o[47] = p[7];
+    let kyy_b1 = p[0];
+    let kzz_b1 = p[1];
+    let kxy_b1 = p[2];
+    let kxz_b1 = p[3];
+    let kyz_b1 = p[4];
+    let kyy_b2 = p[5];
+    let kzz_b2 = p[6];
+    let kxy_b2 = p[7];
+    let kxz_b2 = p[8];
+    let kyz_b2 = p[9];
+    let kyy_b3 = p[10];
+    let kzz_b3 = p[11];
+    let kxy_b3 = p[12];
+    let kxz_b3 = p[13];
+    let kyz_b3 = p[14];
+    let kyy_b4 = p[15];
+    let kzz_b4 = p[16];
+    let kxy_b4 = p[17];
+    let kxz_b4 = p[18];
+    let kyz_b4 = p[19];
+    let rx_b1 = p[20];
+    let rz_b1 = p[21];
+    let rx_b2 = p[22];
+    let rx_b3 = p[23];
+    let ry_b3 = p[24];
+    let rz_b3 = p[25];
+    let rx_b4 = p[26];
+    let ix_g2 = p[27];
+    let ixy_g2 = p[28];
+    let ixz_g2 = p[29];
+    let k24_g2m = p[30];
+    let k34_g2m = p[31];
+    let k44_g2m = p[32];
+    let k54_g2m = p[33];
+    let k64_g2m = p[34];
+    let t0 = kxz_b3 * ry_b3;
+    let t1 = kxy_b1 * rz_b1;
+    let t2 = kxy_b3 * rz_b3;
+    let t3 = t1 + t2;
+    let t4 = -t3;
+    let c0_0 = t0 + t4;
+    let c0_1 = -kxy_b4;
+    let c0_3 = -kxy_b2;
+    let t5 = kyz_b3 * ry_b3;
+    let t6 = kyy_b1 * rz_b1;
+    let t7 = kyy_b3 * rz_b3;
+    let t8 = t6 + t7;
+    let t9 = -t8;
+    let c1_0 = k24_g2m + t5 + t9;
+    let c1_1 = -kyy_b4;
+    let c1_3 = -kyy_b2;
+    let t10 = kzz_b3 * ry_b3;
+    let t11 = kyz_b1 * rz_b1;
+    let t12 = kyz_b3 * rz_b3;
+    let t13 = t11 + t12;
+    let t14 = -t13;
+    let c2_0 = k34_g2m + t10 + t14;
+    let c2_1 = -kyz_b4;
+    let c2_3 = -kyz_b2;
+    let t15 = rz_b1 * rz_b1;
+    let t16 = kyy_b1 * t15;
+    let t17 = rz_b3 * rz_b3;
+    let t18 = kyy_b3 * t17;
+    let t19 = V::splat(-2.0) * t12;
+    let t20 = t10 + t19;
+    let t21 = ry_b3 * t20;
+    let c3_0 = k44_g2m + t16 + t18 + t21;
+    let c3_1 = -ix_g2;
+    let c3_3 = kyz_b4 * V::splat(-2.0);
+    let c3_6 = kyz_b2 * V::splat(-2.0);
+    let c3_8 = V::splat(-2.0) * t11;
+    let t22 = -t1;
+    let t23 = kyz_b1 * rx_b1;
+    let t24 = t22 + t23;
+    let t25 = rz_b1 * t24;
+    let t26 = -(kzz_b3 * rx_b3);
+    let t27 = kxz_b3 * rz_b3;
+    let t28 = t26 + t27;
+    let t29 = ry_b3 * t28;
+    let t30 = -t2;
+    let t31 = kyz_b3 * rx_b3;
+    let t32 = t30 + t31;
+    let t33 = rz_b3 * t32;
+    let c4_0 = k54_g2m + t25 + t29 + t33;
+    let c4_2 = kyz_b4 * rx_b4;
+    let t34 = -rx_b4;
+    let c4_4 = kzz_b4 * t34;
+    let c4_6 = kyz_b2 * rx_b2;
+    let t35 = -rx_b2;
+    let c4_8 = kzz_b2 * t35;
+    let t36 = -(kzz_b1 * rx_b1);
+    let t37 = kxz_b1 * rz_b1;
+    let c4_10 = t36 + t37;
+    let t38 = -t0;
+    let t39 = t2 + t31 + t38;
+    let t40 = ry_b3 * t39;
+    let t41 = rx_b1 * t6;
+    let t42 = rx_b3 * t7;
+    let t43 = t41 + t42;
+    let t44 = -t43;
+    let c5_0 = k64_g2m + t40 + t44;
+    let c5_2 = kyy_b4 * t34;
+    let c5_5 = -kxz_b4;
+    let c5_6 = kyy_b2 * t35;
+    let c5_9 = -kxz_b2;
+    let c5_10 = t1 + t23;
+    let c5_11 = -kxz_b1;
+    let o = [
+        // (31) row 1: the coefficients of its 6 monomials
+        c0_0,
+        c0_1,
+        kxz_b4,
+        c0_3,
+        kxz_b2,
+        kxz_b1,
+        // (31a): the coefficients of its 6 monomials
+        c1_0,
+        c1_1,
+        kyz_b4,
+        c1_3,
+        kyz_b2,
+        kyz_b1,
+        // (31b): the coefficients of its 6 monomials
+        c2_0,
+        c2_1,
+        kzz_b4,
+        c2_3,
+        kzz_b2,
+        kzz_b1,
+        // (31c): the coefficients of its 10 monomials
+        c3_0,
+        c3_1,
+        kyy_b4,
+        c3_3,
+        kzz_b4,
+        kyy_b2,
+        c3_6,
+        kzz_b2,
+        c3_8,
+        kzz_b1,
+        // (31d): the coefficients of its 11 monomials
+        c4_0,
+        ixy_g2,
+        c4_2,
+        c0_1,
+        c4_4,
+        kxz_b4,
+        c4_6,
+        c0_3,
+        c4_8,
+        kxz_b2,
+        c4_10,
+        // (31e): the coefficients of its 12 monomials
+        c5_0,
+        ixz_g2,
+        c5_2,
+        c4_2,
+        kxy_b4,
+        c5_5,
+        c5_6,
+        c4_6,
+        kxy_b2,
+        c5_9,
+        c5_10,
+        c5_11,
+    ];
     o
 }
 pub(crate) fn frame_general_plane_n4_equation_jacobian(

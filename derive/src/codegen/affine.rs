@@ -7,7 +7,8 @@
 use proc_macro2::TokenStream;
 use quote::quote;
 
-use super::evaluator::{Numbers, emit_in, index};
+use super::count;
+use super::evaluator::{Numbers, emit_outputs, index};
 use super::final_row::push_final_row;
 use super::lu;
 use super::meta::{Input, ident};
@@ -20,10 +21,8 @@ fn linear_residuals(
     a: &[Vec<Option<usize>>],
     b0: &[Option<usize>],
     b1: &[Option<usize>],
-) -> (Vec<TokenStream>, Ops) {
-    let mut ops = Ops::default();
-    let rows = a
-        .iter()
+) -> Vec<TokenStream> {
+    a.iter()
         .zip(b0.iter().zip(b1))
         .map(|(row, (c, l))| {
             let mut sum = Sum::new(Numbers::Lanes);
@@ -38,11 +37,9 @@ fn linear_residuals(
             if let Some(s) = l {
                 sum.push_negated(vec![quote!(l), output(*s)]);
             }
-            ops += sum.ops;
             sum.tokens()
         })
-        .collect();
-    (rows, ops)
+        .collect()
 }
 
 /// `<name>_lanes<V: Lane>(p) -> AffineRoots<V, N>` (the kernel for one design or a block),
@@ -56,17 +53,35 @@ pub fn core(
     let n = plan.solved.len();
     let numbers = Numbers::Lanes;
     let mut out = Outputs::default();
+    let rows = &plan.linear_rows;
     let a: Vec<Vec<Option<usize>>> = plan
         .matrix
         .iter()
-        .map(|row| row.iter().map(|e| out.push(e)).collect())
+        .enumerate()
+        .map(|(i, row)| {
+            out.comment(format!("{}: row {} of A", rows[i], i + 1));
+            row.iter()
+                .enumerate()
+                .map(|(j, e)| out.push(e, format!("a{i}_{j}")))
+                .collect()
+        })
         .collect();
-    let b0: Vec<Option<usize>> = plan.rhs_constant.iter().map(|e| out.push(e)).collect();
-    let b1: Vec<Option<usize>> = plan.rhs_lambda.iter().map(|e| out.push(e)).collect();
+    let rhs = |out: &mut Outputs, b: &[symbolica::prelude::Atom], name: &str| {
+        out.comment(format!(
+            "{name} of A x = b0 + λ b1, rows {}",
+            rows.join(", ")
+        ));
+        b.iter()
+            .enumerate()
+            .map(|(i, e)| out.push(e, format!("{name}_{i}")))
+            .collect::<Vec<_>>()
+    };
+    let b0 = rhs(&mut out, &plan.rhs_constant, "b0");
+    let b1 = rhs(&mut out, &plan.rhs_lambda, "b1");
     let fin = push_final_row(&mut out, &plan.final_row);
 
     let params = check_symbols(out.exprs(), inputs)?;
-    let emitted = emit_in(out.exprs(), &params, numbers)?;
+    let emitted = emit_outputs(&out, &params, numbers)?;
     let statements = &emitted.statements;
 
     let a_rows: Vec<TokenStream> = a
@@ -78,9 +93,9 @@ pub fn core(
         .collect();
     let b0_values: Vec<TokenStream> = b0.iter().map(|s| value_in(*s, numbers)).collect();
     let b1_values: Vec<TokenStream> = b1.iter().map(|s| value_in(*s, numbers)).collect();
-    let (quadratic, q_ops) = fin.quadratic_coefficients(numbers);
-    let (linear, linear_ops) = linear_residuals(&a, &b0, &b1);
-    let (f, gradient, d_lambda, f_ops) = fin.value_and_gradient(n);
+    let quadratic = fin.quadratic_coefficients(numbers);
+    let linear = linear_residuals(&a, &b0, &b1);
+    let (f, gradient, d_lambda) = fin.value_and_gradient(n);
     let n_lit = index(n);
     let np = index(inputs.len());
     let no = index(emitted.outputs);
@@ -92,13 +107,28 @@ pub fn core(
     let factor = lu::factor_ident(n);
     let solve = lu::solve_ident(n);
 
-    let tokens = quote! {
+    let entries_fn = quote! {
         /// The entries of A, b0, b1 and of the final row from the inputs.
         #[inline(always)]
         fn #entries<V: Lane>(p: &[V; #np]) -> [V; #no] {
             #statements
             o
         }
+    };
+    let residuals_fn = quote! {
+        /// The kernel's equations at (x, λ), from the derived entries `o`.
+        #[inline(always)]
+        fn #residuals<V: Lane>(o: &[V; #no], x: &[V; #n_lit], l: V) -> Residuals<V, #n_lit> {
+            Residuals {
+                linear: [#(#linear),*],
+                f: #f,
+                gradient: [#(#gradient),*],
+                d_lambda: #d_lambda,
+            }
+        }
+    };
+    let tokens = quote! {
+        #entries_fn
 
         /// The kernel for one design (`V = f64`) or a block of designs (`V = F64x2` …).
         #[inline(always)]
@@ -120,16 +150,7 @@ pub fn core(
             refine_roots(&lu, &x1, start, at_roots, corrections)
         }
 
-        /// The kernel's equations at (x, λ), from the derived entries `o`.
-        #[inline(always)]
-        fn #residuals<V: Lane>(o: &[V; #no], x: &[V; #n_lit], l: V) -> Residuals<V, #n_lit> {
-            Residuals {
-                linear: [#(#linear),*],
-                f: #f,
-                gradient: [#(#gradient),*],
-                d_lambda: #d_lambda,
-            }
-        }
+        #residuals_fn
 
         fn #scalar(p: &[f64; #np]) -> Solution {
             #lanes::<f64>(p).to_solution()
@@ -143,18 +164,22 @@ pub fn core(
             affine_jacobian(inputs, solved, lambda, #entries::<Dual>, #residuals::<Dual>)
         }
     };
-    let factor = lu::factor_ops(n);
-    let solves = lu::solve_ops(n) + lu::solve_ops(n);
+    // Counted on the emitted text, but for the support code's roots and Newton update.
+    let entries_ops = count::ops(&entries_fn)?;
+    let factor = lu::factor_counts(n).ops;
+    let solve = lu::solve_counts(n).ops;
+    let solves = solve + solve;
+    let q_ops = count::ops(&quadratic)?;
     let roots = Ops::quadratic_roots();
-    let newton = Ops::newton_step(n) + lu::solve_ops(n) + linear_ops + f_ops;
-    let ops = emitted.ops + factor + solves + q_ops + roots + newton + newton;
+    let newton = Ops::newton_step(n) + solve + count::ops(&residuals_fn)?;
+    let ops = entries_ops + factor + solves + q_ops + roots + newton + newton;
     let breakdown = format!(
         "{} for the {} entries of A, b0, b1 and the final row (Symbolica-optimised), {} for the \
          LU of the {n}×{n} matrix and {} for the two solves giving x0 and x1, {} for the \
          quadratic coefficients, {} for the roots, and {} per root for the Newton step \
          (residuals of the linear rows and of the final row from the derived entries, one more \
          solve with the LU, the update)",
-        emitted.ops.total(),
+        entries_ops.total(),
         emitted.outputs,
         factor.total(),
         solves.total(),

@@ -5,7 +5,8 @@ use proc_macro2::TokenStream;
 use quote::quote;
 use symbolica::prelude::*;
 
-use super::evaluator::{Numbers, emit, emit_in, index};
+use super::count;
+use super::evaluator::{Numbers, emit_outputs, index};
 use super::meta::{Input, ident};
 use super::ops::Ops;
 use super::terms::{Outputs, check_symbols, value};
@@ -34,11 +35,19 @@ pub fn kernel(
     // evaluator, and one division per value in the generated code.
     let mut out = Outputs::default();
     let mut slots: Vec<Vec<(Option<usize>, Option<usize>)>> = Vec::new();
-    for b in &solution.branches {
+    for (b, branch) in solution.branches.iter().enumerate() {
+        out.comment(format!(
+            "branch {}: numerator and denominator of {}",
+            b + 1,
+            solution.unknowns.join(", ")
+        ));
         let mut row = Vec::new();
-        for e in &b.values {
+        for (k, e) in branch.values.iter().enumerate() {
             let (num, den) = split_fraction(e);
-            row.push((out.push(&num), out.push(&den)));
+            row.push((
+                out.push(&num, format!("num{b}_{k}")),
+                out.push(&den, format!("den{b}_{k}")),
+            ));
         }
         slots.push(row);
     }
@@ -55,16 +64,14 @@ pub fn kernel(
         })
         .collect();
     let params = check_symbols(out.exprs(), &inputs)?;
-    let emitted = emit(out.exprs(), &params)?;
+    let emitted = emit_outputs(&out, &params, Numbers::F64)?;
     let statements = &emitted.statements;
     let mut pushes = TokenStream::new();
-    let mut divisions = 0;
     for row in &slots {
         let v: Vec<TokenStream> = row
             .iter()
             .map(|(num, den)| {
                 let (n, d) = (value(*num), value(*den));
-                divisions += 1;
                 quote!(#n / #d)
             })
             .collect();
@@ -76,11 +83,15 @@ pub fn kernel(
     let core = ident(&format!("{name}_core"));
     let unknowns = &solution.unknowns;
     let input_names: Vec<&String> = inputs.iter().map(|i| &i.name).collect();
-    let ops = emitted.ops
-        + Ops {
-            divisions,
-            ..Ops::default()
-        };
+    let core_fn = quote! {
+        fn #core(p: &[f64; #n]) -> AlignmentSolution {
+            #statements
+            let mut s = AlignmentSolution::empty();
+            #pushes
+            s
+        }
+    };
+    let ops = count::ops(&core_fn)?;
     let doc = format!(
         " TRA alignment (30a–c) = (B7–B9) solved for {} — {note}. Inputs in order (inertial \
          coordinates, kg·m²): {}. {} solution branch(es), exact; a branch is reported when it is \
@@ -113,15 +124,26 @@ pub fn kernel(
             },
         }))
         .collect();
-    let conditions = alignment_conditions();
-    let equation_params = check_symbols(&conditions, &point)?;
-    let equation_code = emit_in(&conditions, &equation_params, Numbers::Lanes)?;
+    let mut conditions = Outputs::as_is(&alignment_conditions(), |i| {
+        format!("eq30{}", ["a", "b", "c"][i])
+    });
+    conditions.comment_at(0, "(30a–c): ρ'_n1,g1 det M'_g1 − τ ρ'_n1,g2 det M'_g2");
+    let equation_params = check_symbols(conditions.exprs(), &point)?;
+    let equation_code = emit_outputs(&conditions, &equation_params, Numbers::Lanes)?;
     let equation_statements = &equation_code.statements;
     let nq = index(point.len());
     let n_rows = index(equation_code.outputs);
     let n_unknowns = index(unknowns.len());
     let equations_fn = ident(&format!("{name}_equations"));
     let jacobian_fn = ident(&super::sensitivity::jacobian_name(name));
+    let equation_fn = quote! {
+        /// (30a–c), ρ'_n1,g1 det M'_g1 − τ ρ'_n1,g2 det M'_g2, at (inputs, unknowns).
+        #[inline(always)]
+        fn #equations_fn<V: Lane>(p: &[V; #nq]) -> [V; #n_rows] {
+            #equation_statements
+            o
+        }
+    };
     let tokens = quote! {
         #[doc = #doc]
         pub fn #fn_ident(inputs: &[f64; #n]) -> AlignmentSolution {
@@ -133,19 +155,9 @@ pub fn kernel(
             Ok(#core(&check_inputs::<#n>(inputs)?))
         }
 
-        fn #core(p: &[f64; #n]) -> AlignmentSolution {
-            #statements
-            let mut s = AlignmentSolution::empty();
-            #pushes
-            s
-        }
+        #core_fn
 
-        /// (30a–c), ρ'_n1,g1 det M'_g1 − τ ρ'_n1,g2 det M'_g2, at (inputs, unknowns).
-        #[inline(always)]
-        fn #equations_fn<V: Lane>(p: &[V; #nq]) -> [V; #n_rows] {
-            #equation_statements
-            o
-        }
+        #equation_fn
 
         fn #jacobian_fn(inputs: &[f64], solved: &[f64]) -> Result<EquationJacobian, JacobianError> {
             alignment_jacobian::<#n, #n_unknowns, #nq>(inputs, solved, #equations_fn)
@@ -171,7 +183,7 @@ pub fn kernel(
         solution,
         inputs,
         ops,
-        equation_ops: equation_code.ops,
+        equation_ops: count::ops(&equation_fn)?,
         tokens,
         registry_entry,
     })

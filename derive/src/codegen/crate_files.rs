@@ -56,6 +56,7 @@ pub fn lib_file(modules: &[&str], internal: &[&str]) -> String {
     clippy::many_single_char_names,
     clippy::float_cmp,
     clippy::assign_op_pattern,
+    clippy::let_and_return,
     unused_mut
 )]
 
@@ -107,7 +108,7 @@ pub fn family_file(doc: &str, tokens: TokenStream) -> Result<String, String> {
         "{}\n{}\n{}",
         crate::preamble::rust(),
         doc_lines(doc),
-        prettyplease::unparse(&parsed)
+        super::comments::insert(&prettyplease::unparse(&parsed))?
     ))
 }
 

@@ -6,7 +6,6 @@ use proc_macro2::TokenStream;
 use quote::quote;
 
 use super::evaluator::Numbers;
-use super::ops::Ops;
 use super::terms::{Outputs, Sum, element, output};
 use crate::closed_form::QuadraticRow;
 
@@ -19,22 +18,32 @@ pub struct FinalRowSlots {
     pub d: Option<usize>,
 }
 
+/// The coefficients among the outputs, named `f_c`, `f_g<j>`, `f_h<j>_<k>` and `f_d`.
 pub fn push_final_row(out: &mut Outputs, row: &QuadraticRow) -> FinalRowSlots {
+    out.comment(format!(
+        "{}: F = c + g·x + Σ h_jk x_j x_k + d λ, its coefficients",
+        row.label
+    ));
     FinalRowSlots {
-        c: out.push(&row.constant),
-        g: row.linear.iter().map(|e| out.push(e)).collect(),
+        c: out.push(&row.constant, "f_c"),
+        g: row
+            .linear
+            .iter()
+            .enumerate()
+            .map(|(j, e)| out.push(e, format!("f_g{j}")))
+            .collect(),
         h: row
             .quadratic
             .iter()
-            .map(|(j, k, e)| (*j, *k, out.push(e)))
+            .map(|(j, k, e)| (*j, *k, out.push(e, format!("f_h{j}_{k}"))))
             .collect(),
-        d: out.push(&row.lambda),
+        d: out.push(&row.lambda, "f_d"),
     }
 }
 
 impl FinalRowSlots {
     /// `let qa; let qb; let qc;`: the coefficients of F(x0 + λ x1) = qa λ² + qb λ + qc.
-    pub fn quadratic_coefficients(&self, numbers: Numbers) -> (TokenStream, Ops) {
+    pub fn quadratic_coefficients(&self, numbers: Numbers) -> TokenStream {
         let x = element;
         let two = numbers.constant(2.0);
         let (mut qa, mut qb, mut qc) = (Sum::new(numbers), Sum::new(numbers), Sum::new(numbers));
@@ -63,20 +72,16 @@ impl FinalRowSlots {
             }
         }
         let (ta, tb, tc) = (qa.tokens(), qb.tokens(), qc.tokens());
-        let tokens = quote! {
+        quote! {
             let qa = #ta;
             let qb = #tb;
             let qc = #tc;
-        };
-        (tokens, qa.ops + qb.ops + qc.ops)
+        }
     }
 
     /// F(x, λ) at the root `x`, `l` (tokens of the lane type) from the derived coefficients,
     /// its gradient in x (one entry per solved location) and its coefficient of λ.
-    pub fn value_and_gradient(
-        &self,
-        n: usize,
-    ) -> (TokenStream, Vec<TokenStream>, TokenStream, Ops) {
+    pub fn value_and_gradient(&self, n: usize) -> (TokenStream, Vec<TokenStream>, TokenStream) {
         let numbers = Numbers::Lanes;
         let x = |j: usize| element("x", j);
         let mut f = Sum::new(numbers);
@@ -107,12 +112,10 @@ impl FinalRowSlots {
             Some(d) => output(d),
             None => numbers.constant(0.0),
         };
-        let ops = gradient.iter().fold(f.ops, |acc, g| acc + g.ops);
         (
             f.tokens(),
             gradient.iter().map(Sum::tokens).collect(),
             d_lambda,
-            ops,
         )
     }
 }

@@ -6,7 +6,8 @@ use proc_macro2::TokenStream;
 use quote::quote;
 use symbolica::prelude::*;
 
-use super::evaluator::{Numbers, emit, emit_in, index};
+use super::count;
+use super::evaluator::{Numbers, emit_outputs, index};
 use super::final_row::push_final_row;
 use super::lu;
 use super::meta::{Input, ident};
@@ -50,54 +51,64 @@ pub fn core(name: &str, ls: &LeastSquares, inputs: &[Input]) -> Result<Core, Str
     // G = L^T L and h = −L^T c(λ).
     let g: Vec<Vec<Option<usize>>> = (0..m)
         .map(|i| {
+            out.comment(format!(
+                "L^T L p = −L^T (c0 + λ c1), the reduced normal equations: row {} of L^T L",
+                i + 1
+            ));
             (0..m)
                 .map(|j| {
                     let e =
                         ls.l.iter()
                             .fold(Atom::num(0), |acc, row| acc + &row[i] * &row[j]);
-                    out.push(&e)
+                    out.push(&e, format!("g{i}_{j}"))
                 })
                 .collect()
         })
         .collect();
-    let h = |c: &[Atom], out: &mut Outputs| -> Vec<Option<usize>> {
+    let h = |c: &[Atom], out: &mut Outputs, name: &str| -> Vec<Option<usize>> {
+        out.comment(format!("{name} = −L^T {}", name.replace('h', "c")));
         (0..m)
             .map(|i| {
                 let e =
                     ls.l.iter()
                         .zip(c)
                         .fold(Atom::num(0), |acc, (row, ck)| acc - &row[i] * ck);
-                out.push(&e)
+                out.push(&e, format!("{name}_{i}"))
             })
             .collect()
     };
-    let h0 = h(&ls.c0, &mut out);
-    let h1 = h(&ls.c1, &mut out);
+    let h0 = h(&ls.c0, &mut out, "h0");
+    let h1 = h(&ls.c1, &mut out, "h1");
     // D_γ = D S and p at x = 0.
     let scales: Vec<Atom> = ls.solved.iter().map(|s| var(&scale_name(s))).collect();
     let dg: Vec<Vec<Option<usize>>> =
         ls.d.iter()
-            .map(|row| {
+            .enumerate()
+            .map(|(i, row)| {
+                out.comment(format!("D_γ = D S, row {}", i + 1));
                 row.iter()
                     .zip(&scales)
-                    .map(|(e, s)| out.push(&(e * s)))
+                    .enumerate()
+                    .map(|(j, (e, s))| out.push(&(e * s), format!("dg{i}_{j}")))
                     .collect()
             })
             .collect();
     let x: Vec<Atom> = ls.solved.iter().map(|s| var(s)).collect();
+    out.comment("p_fixed: (P2, P3, P5, P6) at x = 0");
     let p_fixed: Vec<Option<usize>> =
         ls.p.iter()
-            .map(|e| {
+            .enumerate()
+            .map(|(i, e)| {
                 let z = x.iter().fold(e.clone(), |acc, v| {
                     acc.replace(v.clone()).with(Atom::num(0))
                 });
-                out.push(&z)
+                out.push(&z, format!("p_fixed{i}"))
             })
             .collect();
     let fin = push_final_row(&mut out, &ls.final_row);
 
     let params = check_symbols(out.exprs(), inputs)?;
-    let emitted = emit_in(out.exprs(), &params, LANES)?;
+    let emitted = emit_outputs(&out, &params, LANES)?;
     let statements = &emitted.statements;
     let g_rows = lit_rows(&g);
     let h_rows: Vec<TokenStream> = h0
@@ -137,8 +148,8 @@ pub fn core(name: &str, ls: &LeastSquares, inputs: &[Input]) -> Result<Core, Str
     let n_lit = index(n);
     let np = index(inputs.len());
     let no = index(emitted.outputs);
-    let (quadratic, q_ops) = fin.quadratic_coefficients(LANES);
-    let (f, _, _, _) = fin.value_and_gradient(n);
+    let quadratic = fin.quadratic_coefficients(LANES);
+    let (f, _, _) = fin.value_and_gradient(n);
     let affine = ident(&format!("{name}_affine"));
     let lanes = ident(&format!("{name}_lanes"));
     let scalar = ident(&format!("{name}_core"));
@@ -150,7 +161,7 @@ pub fn core(name: &str, ls: &LeastSquares, inputs: &[Input]) -> Result<Core, Str
     let roots = ident(&format!("{name}_roots"));
     let block_lanes = ident(&format!("{name}_block_lanes"));
     let ml = index(m);
-    let tokens = quote! {
+    let system_fn = quote! {
         /// The entries and the reduced normal equations L^T L p = −L^T (c0 + λ c1): the matrix
         /// and the two right-hand sides.
         #[inline(always)]
@@ -160,7 +171,8 @@ pub fn core(name: &str, ls: &LeastSquares, inputs: &[Input]) -> Result<Core, Str
             let h = [#(#h_rows),*];
             (o, g, h)
         }
-
+    };
+    let minimum_norm_fn = quote! {
         /// The minimum-norm locations x0 + λ x1 from the entries and the solution `h` of the
         /// reduced normal equations (`reduced`: that solve was regular).
         #[inline(always)]
@@ -181,6 +193,11 @@ pub fn core(name: &str, ls: &LeastSquares, inputs: &[Input]) -> Result<Core, Str
                 regular: reduced & minimum_norm,
             }
         }
+    };
+    let tokens = quote! {
+        #system_fn
+
+        #minimum_norm_fn
 
         /// The entries and the minimum-norm locations x0 + λ x1 of the normal equations at λ.
         #[inline(always)]
@@ -244,25 +261,18 @@ pub fn core(name: &str, ls: &LeastSquares, inputs: &[Input]) -> Result<Core, Str
             least_squares_jacobian(inputs, solved, lambda, #affine::<Dual>, #final_row::<Dual>)
         }
     };
-    let reduced = Ops::solve(m, 2);
-    let min_norm = Ops::gram(m, n)
-        + Ops {
-            additions: m,
-            ..Ops::default()
-        }
-        + Ops::solve(m, 2)
-        + Ops {
-            multiplications: 2 * n * (m + 1),
-            additions: 2 * n * (m - 1),
-            ..Ops::default()
-        };
+    // Counted on the emitted text, but for the support code's Gram matrix and roots.
+    let entries_ops = count::ops(&system_fn)?;
+    let reduced = lu::pivoted_solve_ops(m, 2);
+    let min_norm = Ops::gram(m, n) + count::ops(&minimum_norm_fn)? + reduced;
+    let q_ops = count::ops(&quadratic)?;
     let roots = Ops::quadratic_and_locations(n);
-    let ops = emitted.ops + reduced + min_norm + q_ops + roots;
+    let ops = entries_ops + reduced + min_norm + q_ops + roots;
     let breakdown = format!(
         "{} for the {} entries of L^T L, −L^T c, D_γ, p_fixed and (17d) (Symbolica-optimised), {} \
          for the reduced {m}×{m} normal equations, {} for the minimum-norm locations (Gram matrix \
          and a {m}×{m} solve), {} for the quadratic coefficients, {} for the roots and locations",
-        emitted.ops.total(),
+        entries_ops.total(),
         emitted.outputs,
         reduced.total(),
         min_norm.total(),
@@ -302,10 +312,17 @@ pub fn null_space(
     let mut out = Outputs::default();
     let d: Vec<Vec<Option<usize>>> =
         ls.d.iter()
-            .map(|row| row.iter().map(|e| out.push(e)).collect())
+            .enumerate()
+            .map(|(i, row)| {
+                out.comment(format!("D, row {}", i + 1));
+                row.iter()
+                    .enumerate()
+                    .map(|(j, e)| out.push(e, format!("d{i}_{j}")))
+                    .collect()
+            })
             .collect();
     let params = check_symbols(out.exprs(), inputs)?;
-    let emitted = emit(out.exprs(), &params)?;
+    let emitted = emit_outputs(&out, &params, Numbers::F64)?;
     let statements = &emitted.statements;
     let a_rows: Vec<TokenStream> = d
         .iter()
@@ -349,5 +366,6 @@ pub fn null_space(
         #assigns
         Ok(true)
     };
-    Ok((tokens, emitted.ops + Ops::solve(size.0, size.1), size))
+    let ops = count::ops(&tokens)? + lu::pivoted_solve_ops(size.0, size.1);
+    Ok((tokens, ops, size))
 }

@@ -10,9 +10,9 @@
 use proc_macro2::{Ident, TokenStream};
 use quote::quote;
 
+use super::count::{self, Counts};
 use super::evaluator::index;
 use super::meta::ident;
-use super::ops::{Decisions, Ops};
 
 pub fn factor_ident(n: usize) -> Ident {
     ident(&format!("lu_factor_{n}"))
@@ -64,9 +64,14 @@ fn equilibrate(n: usize, i: usize, rows: bool) -> TokenStream {
 
 /// `lu_factor_<n>` and `lu_solve_<n>` for the support code's `Lu<V, n>`.
 pub fn functions(n: usize) -> TokenStream {
+    let (factor, solve) = (factor_function(n), solve_function(n));
+    quote!(#factor #solve)
+}
+
+/// `lu_factor_<n>`.
+fn factor_function(n: usize) -> TokenStream {
     let nl = index(n);
     let factor = factor_ident(n);
-    let solve = solve_ident(n);
     let rows: Vec<TokenStream> = (0..n).map(|i| equilibrate(n, i, true)).collect();
     let columns: Vec<TokenStream> = (0..n).map(|j| equilibrate(n, j, false)).collect();
     let mut elimination = TokenStream::new();
@@ -116,6 +121,35 @@ pub fn functions(n: usize) -> TokenStream {
         }
     }
 
+    let factor_doc = format!(
+        " The LU of an equilibrated {n}×{n} matrix with partial pivoting, one per lane; a zero \
+         row or column or a pivot below [`PIVOT_TOLERANCE`] clears `regular`, and the offending \
+         scale is replaced by 1 so that every lane stays finite."
+    );
+    quote! {
+        #[doc = #factor_doc]
+        #[inline(always)]
+        fn #factor<V: Lane>(a: [[V; #nl]; #nl]) -> Lu<V, #nl> {
+            let zero = V::splat(0.0);
+            let one = V::splat(1.0);
+            let mut m = a;
+            let mut regular = V::mask(true);
+            let mut swaps = [[V::mask(false); #nl]; #nl];
+            let mut row_inv = [one; #nl];
+            let mut col_inv = [one; #nl];
+            #(#rows)*
+            #(#columns)*
+            #elimination
+            Lu { lu: m, swaps, row_inv, col_inv, regular }
+        }
+    }
+}
+
+/// `lu_solve_<n>`.
+fn solve_function(n: usize) -> TokenStream {
+    let nl = index(n);
+    let factor = factor_ident(n);
+    let solve = solve_ident(n);
     let y = |i: usize| {
         let i = index(i);
         quote!(y[#i])
@@ -160,29 +194,8 @@ pub fn functions(n: usize) -> TokenStream {
         substitution.extend(quote!(#yj = #yj * lu.col_inv[#jl];));
     }
 
-    let factor_doc = format!(
-        " The LU of an equilibrated {n}×{n} matrix with partial pivoting, one per lane; a zero \
-         row or column or a pivot below [`PIVOT_TOLERANCE`] clears `regular`, and the offending \
-         scale is replaced by 1 so that every lane stays finite."
-    );
     let solve_doc = format!(" x with A x = b for A factored by [`{factor}`].");
     quote! {
-        #[doc = #factor_doc]
-        #[inline(always)]
-        fn #factor<V: Lane>(a: [[V; #nl]; #nl]) -> Lu<V, #nl> {
-            let zero = V::splat(0.0);
-            let one = V::splat(1.0);
-            let mut m = a;
-            let mut regular = V::mask(true);
-            let mut swaps = [[V::mask(false); #nl]; #nl];
-            let mut row_inv = [one; #nl];
-            let mut col_inv = [one; #nl];
-            #(#rows)*
-            #(#columns)*
-            #elimination
-            Lu { lu: m, swaps, row_inv, col_inv, regular }
-        }
-
         #[doc = #solve_doc]
         #[inline(always)]
         fn #solve<V: Lane>(lu: &Lu<V, #nl>, b: &[V; #nl]) -> [V; #nl] {
@@ -193,54 +206,14 @@ pub fn functions(n: usize) -> TokenStream {
     }
 }
 
-/// Operations of `lu_factor_<n>`: a division per scale and per pivot, the scaling, the
-/// elimination.
-pub fn factor_ops(n: usize) -> Ops {
-    let mut ops = Ops {
-        divisions: 3 * n,
-        multiplications: 2 * n * n,
-        ..Ops::default()
-    };
-    for k in 0..n {
-        let below = n - k - 1;
-        ops.multiplications += below + below * below;
-        ops.additions += below * below;
-    }
-    ops
+/// Operations and decisions of `lu_factor_<n>`, counted on its text.
+pub fn factor_counts(n: usize) -> Counts {
+    count::of(&factor_function(n)).expect("the emitted LU parses")
 }
 
-/// Operations of `lu_solve_<n>`: row scaling, forward and back substitution (multiplying by
-/// the inverted pivots), column scaling.
-pub fn solve_ops(n: usize) -> Ops {
-    Ops {
-        multiplications: 3 * n + n * (n - 1),
-        additions: n * (n - 1),
-        ..Ops::default()
-    }
-}
-
-/// Selects and comparisons of `lu_factor_<n>`: the running maximum of each of the 2n lines
-/// (a comparison and a select per entry after the first, one of each for the zero test), the
-/// compare-and-swap of every row below each pivot over columns k.. and the pivot test.
-pub fn factor_decisions(n: usize) -> Decisions {
-    let mut d = Decisions {
-        selects: 2 * n * n + n,
-        comparisons: 2 * n * n + n,
-    };
-    for k in 0..n {
-        let below = n - k - 1;
-        d.comparisons += below;
-        d.selects += 2 * below * (n - k);
-    }
-    d
-}
-
-/// Selects of `lu_solve_<n>`: the factorisation's interchanges replayed on the right-hand side.
-pub fn solve_decisions(n: usize) -> Decisions {
-    Decisions {
-        selects: n * (n - 1),
-        comparisons: 0,
-    }
+/// Operations and decisions of `lu_solve_<n>`, counted on its text.
+pub fn solve_counts(n: usize) -> Counts {
+    count::of(&solve_function(n)).expect("the emitted LU solve parses")
 }
 
 pub fn pivoted_solve_ident(n: usize, m: usize) -> Ident {
@@ -398,35 +371,77 @@ pub fn pivoted_solve(n: usize, m: usize) -> TokenStream {
     }
 }
 
+/// Operations of `pivoted_solve_<n>_<m>`, counted on its text.
+pub fn pivoted_solve_ops(n: usize, m: usize) -> super::ops::Ops {
+    count::ops(&pivoted_solve(n, m)).expect("the emitted pivoted solve parses")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::codegen::ops::{Decisions, Ops};
 
-    /// The emitted factorisation and solve are straight-line code, so each select and
-    /// comparison in their text runs once per call: the counts the bound of DERIVATION.md §7
-    /// uses must be those of the text.
+    /// The counts on the emitted text against the textbook count of the algorithm: a division
+    /// per scale and per pivot, the scaling, (n − k − 1) multipliers and (n − k − 1)² updates
+    /// at step k; the solve's row scaling, substitutions and column scaling; the running
+    /// maxima, compare-and-swaps and pivot tests of the factor and the replayed interchanges.
     #[test]
-    fn decision_counts_are_those_of_the_emitted_lu() {
+    fn lu_counts_are_the_textbook_counts() {
         for n in 2..=6 {
-            let text = functions(n).to_string();
-            let solve = format!("fn {}", solve_ident(n));
-            let (factor, solve) = text
-                .split_once(&solve)
-                .expect("the solve follows the factor");
-            let selects = |t: &str| t.matches("V :: select").count();
-            let comparisons = |t: &str| t.matches(". gt (").count();
-            assert_eq!(selects(factor), factor_decisions(n).selects, "n = {n}");
-            assert_eq!(
-                comparisons(factor),
-                factor_decisions(n).comparisons,
-                "n = {n}"
-            );
-            assert_eq!(selects(solve), solve_decisions(n).selects, "n = {n}");
-            assert_eq!(
-                comparisons(solve),
-                solve_decisions(n).comparisons,
-                "n = {n}"
-            );
+            let mut factor = Ops {
+                divisions: 3 * n,
+                multiplications: 2 * n * n,
+                ..Ops::default()
+            };
+            let mut decisions = Decisions {
+                selects: 2 * n * n + n,
+                comparisons: 2 * n * n + n,
+            };
+            for k in 0..n {
+                let below = n - k - 1;
+                factor.multiplications += below + below * below;
+                factor.additions += below * below;
+                decisions.comparisons += below;
+                decisions.selects += 2 * below * (n - k);
+            }
+            assert_eq!(factor_counts(n).ops, factor, "n = {n}");
+            assert_eq!(factor_counts(n).decisions, decisions, "n = {n}");
+            let solve = Ops {
+                multiplications: 3 * n + n * (n - 1),
+                additions: n * (n - 1),
+                ..Ops::default()
+            };
+            assert_eq!(solve_counts(n).ops, solve, "n = {n}");
+            let replayed = Decisions {
+                selects: n * (n - 1),
+                comparisons: 0,
+            };
+            assert_eq!(solve_counts(n).decisions, replayed, "n = {n}");
+        }
+    }
+
+    /// The pivoted solve's count against the textbook elimination: 2n scale divisions, the
+    /// scaling of A and B, at step k (n − k − 1) multipliers by division and their updates of
+    /// the rows below over the columns right of k and the m right-hand sides, the back
+    /// substitution with a division per entry, the unscaling.
+    #[test]
+    fn pivoted_solve_count_is_the_textbook_count() {
+        for (n, m) in [(2, 1), (3, 2), (4, 2), (5, 3)] {
+            let mut ops = Ops {
+                divisions: 2 * n,
+                multiplications: n * (n + m) + n * n + n * m,
+                ..Ops::default()
+            };
+            for k in 0..n {
+                let below = n - k - 1;
+                ops.divisions += below;
+                ops.multiplications += below * (below + m);
+                ops.additions += below * (below + m);
+                ops.multiplications += m * below;
+                ops.additions += m * below;
+                ops.divisions += m;
+            }
+            assert_eq!(pivoted_solve_ops(n, m), ops, "n = {n}, m = {m}");
         }
     }
 }

@@ -3,6 +3,8 @@
 
 pub mod affine;
 pub mod alignment;
+pub mod comments;
+pub mod count;
 mod crate_files;
 pub mod evaluator;
 pub mod final_row;

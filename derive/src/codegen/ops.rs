@@ -1,5 +1,7 @@
-//! Operation counts of generated code, kept next to the code that emits it so that the count in
-//! each kernel's documentation is the count of what the kernel executes.
+//! Operation counts. The emitted code is counted on its text (`super::count`); the constants
+//! here are those of the hand-written support code the kernels call (`*.rs.in`: the roots of
+//! the quadratic, the Newton update, the Gram matrix), which is not emitted and so cannot be
+//! counted from the emission.
 
 use std::ops::{Add, AddAssign};
 
@@ -14,26 +16,6 @@ pub struct Ops {
 impl Ops {
     pub fn total(&self) -> usize {
         self.additions + self.multiplications + self.divisions + self.square_roots
-    }
-
-    /// `pivoted_solve_<n>_<m>` (`super::lu::pivoted_solve`): equilibration, elimination with
-    /// partial pivoting, back substitution and unscaling.
-    pub fn solve(n: usize, m: usize) -> Ops {
-        let mut ops = Ops {
-            divisions: 2 * n,
-            multiplications: n * (n + m) + n * n + n * m,
-            ..Ops::default()
-        };
-        for k in 0..n {
-            let below = n - k - 1;
-            ops.divisions += below;
-            ops.multiplications += below * (below + m);
-            ops.additions += below * (below + m);
-            ops.multiplications += m * below;
-            ops.additions += m * below;
-            ops.divisions += m;
-        }
-        ops
     }
 
     /// `quadratic_roots` of the lane-generic support code, and the half gap between the roots

@@ -10,10 +10,11 @@ use std::collections::{BTreeMap, BTreeSet};
 use proc_macro2::TokenStream;
 use quote::quote;
 
-use super::evaluator::{Numbers, emit_in, index};
+use super::evaluator::{Numbers, emit_outputs, index};
 use super::meta::{Input, ident};
 use super::template_elim::elimination_body;
 use super::template_residuals::{relative_residual_body, residuals_body};
+use super::terms::Outputs;
 use crate::template::TemplatePlan;
 use crate::template::build::times;
 use crate::template::fixed_order::FixedOrder;
@@ -110,7 +111,20 @@ pub fn kernel(plan: &TemplatePlan, meta: &TemplateMeta) -> Result<TemplateKernel
         .collect();
     // Generic over the support code's `Lane`: `f64` in the kernel, forward mode in its
     // linearisation.
-    let emitted = emit_in(&coefficients, &params, Numbers::Lanes)?;
+    let mut names = Vec::new();
+    let mut first = Vec::new();
+    for (e, eq) in system.equations.iter().enumerate() {
+        first.push((names.len(), eq.label.clone(), eq.terms.len()));
+        names.extend((0..eq.terms.len()).map(|k| format!("c{e}_{k}")));
+    }
+    let mut outputs = Outputs::as_is(&coefficients, |i| names[i].clone());
+    for (i, label) in first
+        .into_iter()
+        .map(|(i, label, n)| (i, format!("{label}: the coefficients of its {n} monomials")))
+    {
+        outputs.comment_at(i, label);
+    }
+    let emitted = emit_outputs(&outputs, &params, Numbers::Lanes)?;
     let columns = t.columns();
     let template_terms = plan.template_terms();
     let mut template_first = Vec::new();

@@ -1,5 +1,5 @@
 //! Building blocks of generated expressions: the list of derived expressions handed to the
-//! evaluator, references to its outputs, and sums of products with their operation counts.
+//! evaluator with their names and comments, references to its outputs, and sums of products.
 
 use proc_macro2::TokenStream;
 use quote::quote;
@@ -7,28 +7,78 @@ use symbolica::prelude::*;
 
 use super::evaluator::{Numbers, index, join};
 use super::meta::Input;
-use super::ops::Ops;
 use crate::symbols::var;
 
-/// Collects the expressions to evaluate, leaving out those that are identically zero.
+/// Collects the expressions to evaluate, leaving out those that are identically zero, each
+/// with the name its value is bound to in the generated code and, for the first of a block,
+/// the comment that says what the block is.
 #[derive(Default)]
 pub struct Outputs {
     exprs: Vec<Atom>,
+    names: Vec<String>,
+    comments: Vec<(usize, String)>,
 }
 
 impl Outputs {
-    /// The output index of `e`, or `None` when `e` expands to zero.
-    pub fn push(&mut self, e: &Atom) -> Option<usize> {
+    /// `exprs` as they are (not expanded, zeros kept), named `o<i>`, without comments.
+    pub fn unnamed(exprs: &[Atom]) -> Self {
+        Self::as_is(exprs, |i| format!("o{i}"))
+    }
+
+    /// `exprs` as they are, output i named `name(i)`.
+    pub fn as_is(exprs: &[Atom], name: impl Fn(usize) -> String) -> Self {
+        Self {
+            exprs: exprs.to_vec(),
+            names: (0..exprs.len()).map(name).collect(),
+            comments: Vec::new(),
+        }
+    }
+
+    /// The comment before output `i` and the outputs after it.
+    pub fn comment_at(&mut self, i: usize, text: impl Into<String>) {
+        self.comments.push((i, text.into()));
+    }
+
+    /// The output index of `e`, bound to `name`, or `None` when `e` expands to zero.
+    pub fn push(&mut self, e: &Atom, name: impl Into<String>) -> Option<usize> {
         let e = e.expand();
         if e.is_zero() {
             return None;
         }
         self.exprs.push(e);
+        self.names.push(name.into());
         Some(self.exprs.len() - 1)
+    }
+
+    /// The comment before the outputs pushed next (dropped if none is).
+    pub fn comment(&mut self, text: impl Into<String>) {
+        self.comment_at(self.exprs.len(), text);
     }
 
     pub fn exprs(&self) -> &[Atom] {
         &self.exprs
+    }
+
+    pub fn names(&self) -> &[String] {
+        &self.names
+    }
+
+    /// (first output, comment) of every block with outputs; of comments before the same
+    /// output the last.
+    pub fn comments(&self) -> Vec<(usize, String)> {
+        let mut sorted = self.comments.clone();
+        sorted.sort_by_key(|(i, _)| *i);
+        let mut kept: Vec<(usize, String)> = Vec::new();
+        for (i, text) in &sorted {
+            if *i >= self.exprs.len() {
+                continue;
+            }
+            if kept.last().is_some_and(|(j, _)| j == i) {
+                kept.pop();
+            }
+            kept.push((*i, text.clone()));
+        }
+        kept
     }
 }
 
@@ -73,11 +123,10 @@ pub fn check_symbols(outputs: &[Atom], inputs: &[Input]) -> Result<Vec<Atom>, St
     Ok(inputs.iter().map(|i| var(&i.name)).collect())
 }
 
-/// A signed sum of products of tokens, counting its operations (negations are not counted).
+/// A signed sum of products of tokens.
 pub struct Sum {
     numbers: Numbers,
     terms: Vec<(bool, TokenStream)>,
-    pub ops: Ops,
 }
 
 impl Sum {
@@ -85,7 +134,6 @@ impl Sum {
         Self {
             numbers,
             terms: Vec::new(),
-            ops: Ops::default(),
         }
     }
 
@@ -100,10 +148,6 @@ impl Sum {
     }
 
     fn push_signed(&mut self, negated: bool, factors: Vec<TokenStream>) {
-        if !self.terms.is_empty() {
-            self.ops.additions += 1;
-        }
-        self.ops.multiplications += factors.len().saturating_sub(1);
         self.terms.push((negated, join(&factors, quote!(*))));
     }
 
