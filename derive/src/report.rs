@@ -699,8 +699,8 @@ fn section_templates(out: &mut String, templates: &[TemplateSelection]) {
          unknown not in the basis) are pivots after the excessive ones; rows are pruned greedily \
          and the result is checked on the other instances. The action matrix is a fixed linear form of \
          the multiplication matrices of two unknowns: a single action unknown fails on designs \
-         where it takes one value at every solution (the mirrored tilted mounts of issue 9 fix \
-         ry_m1). Where the reduced equations are three rows a λ + q(x, y) = 0 in two kept \
+         where it takes one value at every solution (mounts 1 and 3 tilted by the Euler angles (30°, 12°, 5°), 2 and 4 by the \
+         mirrored angles, fix ry_m1). Where the reduced equations are three rows a λ + q(x, y) = 0 in two kept \
          locations and λ (a a number: λ multiplies inertia entries only and the linear rows have \
          no λ, so no product of λ survives the substitution; q of degree ≤ 2), the kernel skips \
          the template on a fast path (\"quartic\"): the row with the largest |a| gives λ, the other \

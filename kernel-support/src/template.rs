@@ -333,8 +333,8 @@ pub(crate) const MAX_SCHUR_ITERATIONS: usize = 1000;
 
 /// Weights of the action form w₀ u_a + w₁ u_b over the two (non-dimensional) action unknowns: of
 /// order one, no small integer ratio, so that solutions that differ in u_a or u_b get distinct
-/// eigenvalues. One unknown alone is not enough: the mirrored tilted mounts of issue 9 give
-/// ry_m1 one value at all four solutions, a fourfold eigenvalue whose eigenvectors (and
+/// eigenvalues. One unknown alone is not enough: mounts 1 and 3
+/// tilted by the Euler angles (30°, 12°, 5°), 2 and 4 by the mirrored angles, give ry_m1 one value at all four solutions, a fourfold eigenvalue whose eigenvectors (and
 /// nalgebra's Schur iteration) say nothing.
 pub(crate) const ACTION_WEIGHTS: [f64; 2] = [0.754_877_666_2, -0.569_840_291_0];
 

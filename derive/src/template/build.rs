@@ -6,7 +6,8 @@
 //! the template fails without it), checked on instances over the other primes.
 //!
 //! Why two action unknowns and not one: a design may give one unknown the same value at every
-//! solution (the mirrored tilted mounts of issue 9 fix ry_m1 at all four), and then the
+//! solution (mounts 1 and 3 tilted by the Euler angles
+//! (30°, 12°, 5°), 2 and 4 by the mirrored angles, fix ry_m1 at all four), and then the
 //! multiplication matrix of that unknown is a multiple of the identity, whose eigenvectors say
 //! nothing. The kernel acts with a fixed linear form of two unknowns instead (the pair with the
 //! smallest template), which separates the solutions unless both unknowns coincide at two of
