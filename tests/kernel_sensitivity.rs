@@ -12,14 +12,14 @@
 
 use nalgebra::{DMatrix, DVector};
 use rollaxis::design::kernel::{self, condition_of};
-use rollaxis::design::kernel_input::{InertiaEntry, KernelInput};
 use rollaxis::design::kernel_sensitivity::{self, KernelEquations};
 use rollaxis::design::numeric::{Selection, Solution};
 use rollaxis::design::parameters::GammaDesign;
 use rollaxis::design::perturb;
 use rollaxis::design::presets;
 use rollaxis::design::sensitivity::{self, LinearisedRoot};
-use rollaxis::kernels::{self, Problem};
+use rollaxis::kernels::input::InertiaEntry;
+use rollaxis::kernels::{self, KernelInput, Problem};
 use rollaxis::sweep::parameter::SweepParameter;
 use rollaxis::sweep::random;
 
@@ -36,8 +36,10 @@ const DESIGNS: u64 = 40;
 /// difference step).
 fn typical(input: KernelInput) -> f64 {
     match input {
-        KernelInput::Stiffness(_) | KernelInput::PrincipalStiffness(_) => 5e5,
-        KernelInput::Position(_) | KernelInput::Offset(_) | KernelInput::MetresPerGamma(_) => 0.3,
+        KernelInput::Stiffness { .. } | KernelInput::PrincipalStiffness { .. } => 5e5,
+        KernelInput::Position { .. }
+        | KernelInput::Offset { .. }
+        | KernelInput::MetresPerGamma { .. } => 0.3,
         KernelInput::Inertia { .. } => 2.0,
         KernelInput::KnownColumn { .. } => 1e5,
         KernelInput::PrincipalDirection { .. } => 0.5,
@@ -49,15 +51,15 @@ fn typical(input: KernelInput) -> f64 {
 fn random_input(input: KernelInput, u: f64) -> f64 {
     let t = typical(input);
     let positive = match input {
-        KernelInput::Stiffness(e) => e.row == e.col,
-        KernelInput::PrincipalStiffness(_) => true,
+        KernelInput::Stiffness { row, col, .. } => row == col,
+        KernelInput::PrincipalStiffness { .. } => true,
         KernelInput::Inertia { entry, .. } => {
             matches!(
                 entry,
                 InertiaEntry::Ix | InertiaEntry::Iy | InertiaEntry::Iz
             )
         }
-        KernelInput::PrincipalDirection { entry, .. } => entry.row == entry.col,
+        KernelInput::PrincipalDirection { row, col, .. } => row == col,
         _ => false,
     };
     if positive {
@@ -65,7 +67,7 @@ fn random_input(input: KernelInput, u: f64) -> f64 {
     } else {
         let small = matches!(
             input,
-            KernelInput::Stiffness(_) | KernelInput::Inertia { .. }
+            KernelInput::Stiffness { .. } | KernelInput::Inertia { .. }
         );
         t * (2.0 * u - 1.0) * if small { 0.2 } else { 1.0 }
     }
@@ -81,6 +83,7 @@ struct Kernel {
     name: &'static str,
     problem: Problem,
     inputs: &'static [&'static str],
+    input_kinds: &'static [KernelInput],
     eval: Eval,
 }
 
@@ -89,6 +92,7 @@ fn closed_form(info: &'static kernels::KernelInfo) -> Kernel {
         name: info.name,
         problem: info.problem,
         inputs: info.inputs,
+        input_kinds: info.input_kinds,
         eval: Box::new(move |p| match (info.eval)(p) {
             Ok(s) if !s.singular => s.roots().map(|(l, u)| (l, u.to_vec())).collect(),
             _ => Vec::new(),
@@ -101,6 +105,7 @@ fn template(info: &'static kernels::TemplateInfo) -> Kernel {
         name: info.name,
         problem: info.problem,
         inputs: info.inputs,
+        input_kinds: info.input_kinds,
         eval: Box::new(move |p| match (info.eval)(p) {
             Ok(s) if !s.singular => s.roots().map(|(l, u)| (l, u.to_vec())).collect(),
             _ => Vec::new(),
@@ -141,11 +146,7 @@ struct Tally {
 /// The generated derivatives of every well-conditioned root of `k` on random inputs against
 /// the kernel's own central differences; returns the tally.
 fn check(k: &Kernel, seed: u64) -> Tally {
-    let plan: Vec<KernelInput> = k
-        .inputs
-        .iter()
-        .map(|n| KernelInput::parse(n).unwrap_or_else(|| panic!("{}: input {n}", k.name)))
-        .collect();
+    let plan = k.input_kinds;
     let jacobian = kernels::find_jacobian(k.name)
         .unwrap_or_else(|| panic!("{} has a generated linearisation", k.name))
         .jacobian;
@@ -322,8 +323,7 @@ fn every_kernel_has_exactly_one_linearisation() {
 /// The kernel path and the model path on the same root: ∂λ/∂q and ∂γ/∂q for every fixed
 /// parameter, relative to the root's largest derivative in scaled units.
 fn compare_paths(design: &GammaDesign, info: &'static kernels::KernelInfo) -> usize {
-    let equations = KernelEquations::new(info.name, info.problem, info.inputs, info.solved)
-        .expect("a linearisation");
+    let equations = KernelEquations::of_kernel(info).expect("a linearisation");
     let roots = kernel::solve(design, info).expect("roots");
     compare_roots(design, &kernel::selection_of(info), &equations, roots)
 }
@@ -439,8 +439,7 @@ fn kernel_and_model_paths_agree_on_a_template_kernel() {
         .design
         .clone();
     let info = kernels::find_template("cond_i_stiffness_m2_m4_n4").unwrap();
-    let equations =
-        KernelEquations::new(info.name, info.problem, info.inputs, info.solved).unwrap();
+    let equations = KernelEquations::of_template(info).unwrap();
     let roots = kernel::template_roots(&decoupled, info)
         .expect("roots")
         .solutions;

@@ -32,7 +32,7 @@ pub fn template_kernel(spec: &KernelSpec, refusal: Refusal) -> Result<TemplateSe
         .iter()
         .flat_map(|e| e.terms.iter().map(|(_, c)| c.clone()))
         .collect();
-    let inputs = selection.inputs(&coefficients, &[]);
+    let inputs = selection.inputs(&coefficients, false);
     let (variant, what, body) = problem_words(spec);
     let t = &plan.template;
     let doc = vec![
@@ -135,7 +135,7 @@ pub fn affine_kernel(spec: &KernelSpec) -> Result<AffineKernel, String> {
     let plan = selection
         .closed_form()
         .map_err(|r| format!("kernel `{}` has no closed form: {r}", spec.name))?;
-    let inputs = selection.inputs(&plan_expressions(&plan), &[]);
+    let inputs = selection.inputs(&plan_expressions(&plan), false);
     let (core, ops, breakdown) = affine::core(&spec.name, &plan, &inputs)?;
     let (variant, what, body) = problem_words(spec);
     let mut doc = vec![format!(
@@ -201,12 +201,7 @@ pub fn least_squares_kernel(spec: &KernelSpec) -> Result<LeastSquaresKernel, Str
     );
     used.push(derivation.final_row.lambda.clone());
     used.extend(derivation.null_basis.iter().flatten().cloned());
-    let scales: Vec<String> = spec
-        .solved
-        .iter()
-        .map(|s| crate::symbols::scale_name(s))
-        .collect();
-    let inputs = selection.inputs(&used, &scales);
+    let inputs = selection.inputs(&used, true);
     let core = crate::codegen::least_squares::core(&spec.name, &derivation, &inputs)?;
     let (null_body, _, null_solve) =
         crate::codegen::least_squares::null_space(&derivation, &inputs)?;

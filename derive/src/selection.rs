@@ -11,9 +11,11 @@ use crate::problem::{
 };
 use crate::spec::{KernelSpec, ProblemKind};
 use crate::symbols::{
-    Axis, Body, InertiaEntry, STIFFNESS_ENTRIES, coupling_column_name, inertia_name, offset_name,
-    principal_direction_name, principal_name, stiffness_name,
+    Axis, Body, InertiaEntry, MountSet, STIFFNESS_ENTRIES, coupling_column_name, inertia_name,
+    offset_name, position_name, principal_direction_name, principal_name, scale_name,
+    stiffness_name,
 };
+use rollaxis_kernel_support::{KernelInput, input};
 
 /// A spec resolved against its derived equations.
 pub struct Selection {
@@ -92,9 +94,11 @@ impl Selection {
     }
 
     /// Kernel inputs in a fixed order: stiffness entries (mount-major), every fixed location,
-    /// inertia entries, r_g1,g2, the known column of K_g2,m, then `extra` — each only if some
-    /// expression in `used` contains it, except the fixed locations, which are always inputs.
-    pub fn inputs(&self, used: &[Atom], extra: &[String]) -> Vec<Input> {
+    /// inertia entries, r_g1,g2, the known column of K_g2,m, then (with `scales`) the metres
+    /// per unit γ of each solved location — each only if some expression in `used` contains
+    /// it, except the fixed locations and the scales, which are always inputs. Each input's
+    /// descriptor is what its name is built from.
+    pub fn inputs(&self, used: &[Atom], scales: bool) -> Vec<Input> {
         let appears = |name: &str| {
             let s = crate::symbols::sym(name);
             used.iter().any(|e| e.contains_symbol(s))
@@ -103,49 +107,147 @@ impl Selection {
             ProblemKind::Frame | ProblemKind::FramePrinted => Body::Frame,
             _ => Body::Powertrain,
         };
-        let mut names: Vec<String> = Vec::new();
+        let mut inputs: Vec<Input> = Vec::new();
         for m in &self.system.mounts {
-            for e in STIFFNESS_ENTRIES {
+            let (set, mount) = (descriptor_set(m.set), m.index - 1);
+            for (e, (row, col)) in STIFFNESS_ENTRIES.iter().zip(STIFFNESS_AXES) {
                 let n = stiffness_name(e, m.set, m.index);
                 if appears(&n) {
-                    names.push(n);
+                    let (row, col) = (descriptor_axis(row), descriptor_axis(col));
+                    let kind = KernelInput::Stiffness {
+                        set,
+                        mount,
+                        row,
+                        col,
+                    };
+                    inputs.push(Input::of_kind(n, kind));
                 }
             }
             // A mount written in its principal stiffnesses: the fixed ones and the directions.
             for a in Axis::ALL {
                 let n = principal_name(a, m.set, m.index);
+                let axis = descriptor_axis(a);
                 if appears(&n) && !self.spec.solved.contains(&n) {
-                    names.push(n);
+                    let kind = KernelInput::PrincipalStiffness { set, mount, axis };
+                    inputs.push(Input::of_kind(n, kind));
                 }
-                for e in STIFFNESS_ENTRIES {
+                for (e, (row, col)) in STIFFNESS_ENTRIES.iter().zip(STIFFNESS_AXES) {
                     let n = principal_direction_name(e, a, m.set, m.index);
                     if appears(&n) {
-                        names.push(n);
+                        let kind = KernelInput::PrincipalDirection {
+                            set,
+                            mount,
+                            row: descriptor_axis(row),
+                            col: descriptor_axis(col),
+                            principal: axis,
+                        };
+                        inputs.push(Input::of_kind(n, kind));
                     }
                 }
             }
         }
-        names.extend(self.fixed.iter().cloned());
+        // The fixed locations in the order of `fixed` (mount-major, x, y, z).
+        for m in &self.system.mounts {
+            for a in Axis::ALL {
+                let n = position_name(a, m.set, m.index);
+                if self.fixed.contains(&n) {
+                    let kind = KernelInput::Position {
+                        set: descriptor_set(m.set),
+                        mount: m.index - 1,
+                        axis: descriptor_axis(a),
+                    };
+                    inputs.push(Input::of_kind(n, kind));
+                }
+            }
+        }
         for e in InertiaEntry::ALL {
             let n = inertia_name(e, body);
             if appears(&n) {
-                names.push(n);
+                let kind = KernelInput::Inertia {
+                    body: descriptor_body(body),
+                    entry: descriptor_inertia(e),
+                };
+                inputs.push(Input::of_kind(n, kind));
             }
         }
         for a in Axis::ALL {
             let n = offset_name(a);
             if appears(&n) {
-                names.push(n);
+                let kind = KernelInput::Offset {
+                    axis: descriptor_axis(a),
+                };
+                inputs.push(Input::of_kind(n, kind));
             }
         }
         for r in 1..=6 {
             let n = coupling_column_name(r);
             if appears(&n) {
-                names.push(n);
+                inputs.push(Input::of_kind(n, KernelInput::KnownColumn { row: r - 1 }));
             }
         }
-        names.extend(extra.iter().cloned());
-        names.iter().map(|n| Input::for_symbol(n)).collect()
+        if scales {
+            // In the order of the solved locations.
+            for s in &self.spec.solved {
+                let location = self.system.mounts.iter().find_map(|m| {
+                    Axis::ALL
+                        .into_iter()
+                        .find(|a| position_name(*a, m.set, m.index) == *s)
+                        .map(|a| (m, a))
+                });
+                if let Some((m, a)) = location {
+                    let kind = KernelInput::MetresPerGamma {
+                        set: descriptor_set(m.set),
+                        mount: m.index - 1,
+                        axis: descriptor_axis(a),
+                    };
+                    inputs.push(Input::of_kind(scale_name(s), kind));
+                }
+            }
+        }
+        inputs
+    }
+}
+
+/// Row and column of each of [`STIFFNESS_ENTRIES`] in K_mi.
+const STIFFNESS_AXES: [(Axis, Axis); 6] = [
+    (Axis::X, Axis::X),
+    (Axis::Y, Axis::Y),
+    (Axis::Z, Axis::Z),
+    (Axis::X, Axis::Y),
+    (Axis::X, Axis::Z),
+    (Axis::Y, Axis::Z),
+];
+
+fn descriptor_axis(a: Axis) -> input::Axis {
+    match a {
+        Axis::X => input::Axis::X,
+        Axis::Y => input::Axis::Y,
+        Axis::Z => input::Axis::Z,
+    }
+}
+
+fn descriptor_set(s: MountSet) -> input::MountSet {
+    match s {
+        MountSet::Powertrain => input::MountSet::Powertrain,
+        MountSet::Frame => input::MountSet::Frame,
+    }
+}
+
+fn descriptor_body(b: Body) -> input::Body {
+    match b {
+        Body::Powertrain => input::Body::Powertrain,
+        Body::Frame => input::Body::Frame,
+    }
+}
+
+fn descriptor_inertia(e: InertiaEntry) -> input::InertiaEntry {
+    match e {
+        InertiaEntry::Ix => input::InertiaEntry::Ix,
+        InertiaEntry::Iy => input::InertiaEntry::Iy,
+        InertiaEntry::Iz => input::InertiaEntry::Iz,
+        InertiaEntry::Ixy => input::InertiaEntry::Ixy,
+        InertiaEntry::Ixz => input::InertiaEntry::Ixz,
+        InertiaEntry::Iyz => input::InertiaEntry::Iyz,
     }
 }
 

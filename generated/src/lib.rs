@@ -23,7 +23,9 @@
 //!   Eq. (2b) layout in Γ_TRA (`ixy_g1` is I_xy with M_12 = −I_xy), r_g1,g2 (least
 //!   squares), the known column K_g2,m q_TRA rows 2–6 (`k24_g2m` …, frame problem) and
 //!   the γ scales `s_ry_m1` … (metres per unit γ, least squares). The order is
-//!   `KernelInfo::inputs`; typed `…Input` structs carry the same values with units.
+//!   `KernelInfo::inputs`; `KernelInfo::input_kinds` says what each is (a `KernelInput`:
+//!   the quantity, its mount, body, axes or row, and its unit), and typed `…Input` structs
+//!   carry the same values with units.
 //! - Output: `Solution` with every real root λ (ascending) and the solved locations in
 //!   `KernelInfo::solved` order, `complex_roots` when the quadratic has none, `singular`
 //!   when the linear system is singular; never NaN. Positive roots are Ω² = λ.
@@ -36,7 +38,7 @@
 //!   blocks of 2, 4 or 8 designs (SSE2, AVX2+FMA, AVX-512F, detected at run time; the
 //!   binary needs only baseline x86-64), so every design gets the scalar result bit for
 //!   bit. `eval_batch_on` picks the instruction set.
-//! - `KERNELS` lists name, problem, equations, mount count, fixed/solved/input names,
+//! - `KERNELS` lists name, problem, equations, mount count, fixed/solved/input names and kinds,
 //!   rank/nullity and operation count; `eval` is the flat entry point, `find` looks up.
 //! - Least squares: A_γ is rank deficient (see `rank`, `nullity`); the kernel solves the
 //!   reduced 4×4 normal equations in (P2, P3, P5, P6), returns the minimum-norm locations

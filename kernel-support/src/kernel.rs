@@ -147,6 +147,8 @@ pub struct KernelInfo {
     /// K_mi in Γ_TRA in N/m, positions in m, inertia entries of Eq. (2b) in kg·m², entries of
     /// the known column K_g2,m q_TRA in N (rows 2–3) and N·m (rows 4–6), γ scales s_· in m.
     pub inputs: &'static [&'static str],
+    /// What each input is, in the order of [`KernelInfo::inputs`], with its unit.
+    pub input_kinds: &'static [KernelInput],
     pub operation_count: OperationCount,
     /// Generic rank of the derived linear system and its nullity.
     pub rank: usize,

@@ -14,6 +14,7 @@
 mod affine;
 mod alignment;
 mod batch;
+pub mod input;
 mod kernel;
 mod lanes;
 mod least_squares;
@@ -23,6 +24,7 @@ mod template;
 pub use affine::*;
 pub use alignment::*;
 pub use batch::*;
+pub use input::KernelInput;
 pub use kernel::*;
 pub use lanes::*;
 pub use least_squares::*;

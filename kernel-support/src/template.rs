@@ -276,6 +276,8 @@ pub struct TemplateInfo {
     pub fixed: &'static [&'static str],
     pub solved: &'static [&'static str],
     pub inputs: &'static [&'static str],
+    /// What each input is, in the order of [`TemplateInfo::inputs`], with its unit.
+    pub input_kinds: &'static [KernelInput],
     /// Generic number of solutions over C (the size of the action matrix).
     pub solutions: usize,
     /// Template rows × columns.

@@ -1,7 +1,7 @@
 //! The generated closed-form kernels (`generated/kernels.rs`) applied to a `GammaDesign`.
 //!
-//! Every kernel input is read from the assembled model through its typed descriptor
-//! (`design::kernel_input`, parsed once per kernel from the generated names), so the kernel sees
+//! Every kernel input is read from the assembled model through the typed descriptor generated
+//! with it (`KernelInfo::input_kinds`, read in `design::kernel_input`), so the kernel sees
 //! exactly the numbers the numeric path sees; every root is then put back into the design and
 //! judged by the residuals of the assembled model, not by the kernel.
 
@@ -9,7 +9,7 @@ use crate::assembly::{Assembled, Located, assemble, locate};
 use crate::design::conditions::{
     condition_i, condition_i_scale, frame_condition, frame_condition_scale, least_squares_residuals,
 };
-use crate::design::kernel_input::{self, KernelPlan, designed_set};
+use crate::design::kernel_input::{KernelPlan, designed_set};
 use crate::design::null_space;
 use crate::design::numeric::{Condition, Discarded, FrameCondition, Roots, Selection, Solution};
 use crate::design::parameters::{
@@ -17,9 +17,9 @@ use crate::design::parameters::{
 };
 use crate::design::printed_frame::{self, PrintedFrameError};
 use crate::kernels::{
-    self, KernelError, KernelInfo, MAX_NULLITY, MAX_SOLVED, Problem, TemplateInfo, TemplateSolution,
+    self, KernelError, KernelInfo, KernelInput, MAX_NULLITY, MAX_SOLVED, Problem, TemplateInfo,
+    TemplateSolution,
 };
-use crate::model::Axis;
 
 /// Why a kernel cannot be applied to a design.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -55,7 +55,7 @@ pub enum KernelApplyError {
         kernel: &'static str,
         reason: PrintedFrameError,
     },
-    #[error("kernel input `{0}` is not produced by the model")]
+    #[error("kernel input `{0}` has no value for this design (it lacks the mount)")]
     UnknownInput(&'static str),
     #[error("kernel `{kernel}`: {reason}")]
     Kernel {
@@ -97,41 +97,6 @@ pub fn location_parameter(name: &str) -> Option<GammaParameter> {
     g.parse().ok()
 }
 
-/// An entry of one mount's K_mi (or K_bi) in Γ_TRA, as kernels name it (`kyz_m3`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct StiffnessEntry {
-    pub set: MountSet,
-    /// 0-based.
-    pub mount: usize,
-    /// Row and column in K_mi.
-    pub row: Axis,
-    pub col: Axis,
-}
-
-/// `kyz_m3` as the entry (y, z) of K_m3; `None` for every other name.
-pub fn stiffness_entry(name: &str) -> Option<StiffnessEntry> {
-    let (stem, suffix) = name.rsplit_once('_')?;
-    let mut chars = stem.strip_prefix('k')?.chars();
-    let (row, col) = match (chars.next(), chars.next(), chars.next()) {
-        (Some(r), Some(c), None) => (Axis::from_name(r)?, Axis::from_name(c)?),
-        _ => return None,
-    };
-    let (set, mount) = MountSet::parse_mount(suffix)?;
-    Some(StiffnessEntry {
-        set,
-        mount,
-        row,
-        col,
-    })
-}
-
-/// Whether a kernel input is an entry of the known column K_g2,m q_TRA (`k24_g2m`): Eq. (11)
-/// sums it over the powertrain mounts, so it moves with every powertrain mount's element and
-/// location.
-pub fn is_known_column(name: &str) -> bool {
-    name.ends_with("_g2m")
-}
-
 /// What the structure check and the input look-up need to know of a kernel, closed-form or
 /// template.
 #[derive(Debug, Clone, Copy)]
@@ -140,6 +105,7 @@ struct Shape {
     problem: Problem,
     n_mounts: usize,
     inputs: &'static [&'static str],
+    input_kinds: &'static [KernelInput],
 }
 
 impl Shape {
@@ -149,6 +115,7 @@ impl Shape {
             problem: info.problem,
             n_mounts: info.n_mounts,
             inputs: info.inputs,
+            input_kinds: info.input_kinds,
         }
     }
 
@@ -158,6 +125,7 @@ impl Shape {
             problem: info.problem,
             n_mounts: info.n_mounts,
             inputs: info.inputs,
+            input_kinds: info.input_kinds,
         }
     }
 }
@@ -238,13 +206,10 @@ pub struct MountPlaneCheck {
 
 impl MountPlaneCheck {
     pub fn new(info: &'static KernelInfo, set: MountSet, mount: usize) -> Self {
-        let designed = designed_set(info.problem);
-        // A kernel whose names do not parse takes no inputs at all (`inputs_for` refuses it),
-        // so it exempts no mount either.
         let takes_off_plane =
-            kernel_input::plan(info.inputs, designed).is_ok_and(|plan| plan.takes_off_plane(mount));
+            KernelPlan::new(info.input_kinds, info.problem).takes_off_plane(mount);
         Self {
-            designed,
+            designed: designed_set(info.problem),
             takes_off_plane,
             set,
         }
@@ -335,7 +300,7 @@ pub fn inputs_for(
 }
 
 fn shape_inputs(design: &GammaDesign, info: Shape) -> Result<Vec<f64>, KernelApplyError> {
-    let plan = kernel_input::plan(info.inputs, designed_set(info.problem))?;
+    let plan = KernelPlan::new(info.input_kinds, info.problem);
     // The inputs need the located model only, not the matrices of Eq. (15).
     let a = locate(&design.system());
     check_applicable(design, &a, info, &plan)?;

@@ -19,7 +19,7 @@ use nalgebra::{DMatrix, DVector};
 
 use crate::assembly::locate;
 use crate::design::kernel::{condition_of, selection_for};
-use crate::design::kernel_input::{self, KernelPlan, designed_set};
+use crate::design::kernel_input::KernelPlan;
 use crate::design::numeric::Selection;
 use crate::design::parameters::{GammaDesign, Unknown};
 use crate::design::perturb;
@@ -27,7 +27,10 @@ use crate::design::sensitivity::{
     LinearisedRoot, ParameterSensitivity, RootSensitivity, SensitivityError, as_parameter,
     difference, method_for, sorted,
 };
-use crate::kernels::{JacobianInfo, KERNELS, Problem, TEMPLATE_KERNELS, find_jacobian};
+use crate::kernels::{
+    JacobianInfo, KERNELS, KernelInfo, KernelInput, Problem, TEMPLATE_KERNELS, TemplateInfo,
+    find_jacobian,
+};
 use crate::sweep::parameter::SweepParameter;
 
 /// A generated kernel's equations: what the kernel path needs of a kernel.
@@ -36,23 +39,47 @@ pub struct KernelEquations {
     pub name: &'static str,
     pub problem: Problem,
     pub inputs: &'static [&'static str],
+    /// What each input is, in the order of `inputs`.
+    pub input_kinds: &'static [KernelInput],
     pub solved: &'static [&'static str],
     pub jacobian: &'static JacobianInfo,
 }
 
 impl KernelEquations {
-    /// The linearisation of kernel `name` (closed-form, least-squares or template) with its
-    /// input and solved names; `None` when no kernel of that name has one.
-    pub fn new(
+    /// The linearisation of closed-form or least-squares kernel `info`; `None` when it has none.
+    pub fn of_kernel(info: &'static KernelInfo) -> Option<Self> {
+        Self::new(
+            info.name,
+            info.problem,
+            info.inputs,
+            info.input_kinds,
+            info.solved,
+        )
+    }
+
+    /// The linearisation of template kernel `info`; `None` when it has none.
+    pub fn of_template(info: &'static TemplateInfo) -> Option<Self> {
+        Self::new(
+            info.name,
+            info.problem,
+            info.inputs,
+            info.input_kinds,
+            info.solved,
+        )
+    }
+
+    fn new(
         name: &'static str,
         problem: Problem,
         inputs: &'static [&'static str],
+        input_kinds: &'static [KernelInput],
         solved: &'static [&'static str],
     ) -> Option<Self> {
         find_jacobian(name).map(|jacobian| Self {
             name,
             problem,
             inputs,
+            input_kinds,
             solved,
             jacobian,
         })
@@ -62,10 +89,9 @@ impl KernelEquations {
     /// (e.g. a sweep evaluator's kernel); `None` for any other name ("numeric").
     pub fn named(name: &str) -> Option<Self> {
         if let Some(k) = KERNELS.iter().find(|k| k.name == name) {
-            return Self::new(k.name, k.problem, k.inputs, k.solved);
+            return Self::of_kernel(k);
         }
-        let k = TEMPLATE_KERNELS.iter().find(|k| k.name == name)?;
-        Self::new(k.name, k.problem, k.inputs, k.solved)
+        Self::of_template(TEMPLATE_KERNELS.iter().find(|k| k.name == name)?)
     }
 }
 
@@ -99,8 +125,7 @@ pub fn at_root(
     parameters: &[SweepParameter],
     kernel: &KernelEquations,
 ) -> Result<RootSensitivity, SensitivityError> {
-    let plan = kernel_input::plan(kernel.inputs, designed_set(kernel.problem))
-        .map_err(|e| kernel_error(kernel, e))?;
+    let plan = KernelPlan::new(kernel.input_kinds, kernel.problem);
     // The kernel's unknowns in its own order; the report's are the selection's.
     let unknowns = selection_for(kernel.problem, kernel.solved).solved;
     let order: Vec<usize> = selection

@@ -44,8 +44,8 @@ fn kernel_method(k: &KernelEquations) -> String {
 /// The kernel whose equations give the sensitivities of roots found by `backend`.
 fn kernel_of(backend: &Backend) -> Option<KernelEquations> {
     match backend {
-        Backend::Kernel(k) => KernelEquations::new(k.name, k.problem, k.inputs, k.solved),
-        Backend::Template(k) => KernelEquations::new(k.name, k.problem, k.inputs, k.solved),
+        Backend::Kernel(k) => KernelEquations::of_kernel(k),
+        Backend::Template(k) => KernelEquations::of_template(k),
         Backend::Numeric => None,
     }
 }

@@ -18,8 +18,9 @@ use std::ops::Range;
 
 use crate::assembly::mount_stiffness_tra;
 use crate::design::kernel::{self, KernelApplyError, MountPlaneCheck};
+use crate::design::kernel_input;
 use crate::design::parameters::{GammaParameter, MountSet, Unknown};
-use crate::kernels::KernelInfo;
+use crate::kernels::{KernelInfo, KernelInput};
 use crate::model::MountElement;
 use crate::sweep::evaluator::{
     DesignEvaluator, MAX_SOLVED, Record, RecordBlock, Root, Status, SweptSolved, check_swept,
@@ -88,7 +89,12 @@ impl Direct {
     ) -> Option<Self> {
         let design = variation.base();
         let swept = variation.swept();
-        let known_column = kernel.inputs.iter().any(|n| kernel::is_known_column(n));
+        // Eq. (11) sums K_g2,m q_TRA over the powertrain mounts: it moves with every powertrain
+        // mount's element and location.
+        let known_column = kernel
+            .input_kinds
+            .iter()
+            .any(|i| matches!(i, KernelInput::KnownColumn { .. }));
         let moves_powertrain = swept.iter().any(|p| {
             p.gamma().map(|g| g.set).or(p.mount().map(|(set, _)| set)) == Some(MountSet::Powertrain)
         });
@@ -105,9 +111,9 @@ impl Direct {
             .filter_map(|(i, p)| {
                 let g = p.gamma()?;
                 let input = kernel
-                    .inputs
+                    .input_kinds
                     .iter()
-                    .position(|n| kernel::location_parameter(n) == Some(g))?;
+                    .position(|i| kernel_input::location(*i) == Some(g))?;
                 Some((i, input, design.metres_per_gamma(g)))
             })
             .collect();
@@ -127,16 +133,12 @@ impl Direct {
             // `Variation::new` checked that the mount exists.
             let Some(element) = element else { continue };
             let entries = kernel
-                .inputs
+                .input_kinds
                 .iter()
                 .enumerate()
-                .filter_map(|(input, n)| {
-                    let e = kernel::stiffness_entry(n)?;
-                    ((e.set, e.mount) == (set, mount)).then_some((
-                        input,
-                        e.row.index(),
-                        e.col.index(),
-                    ))
+                .filter_map(|(input, i)| {
+                    let (s, m, row, col) = kernel_input::stiffness_entry(*i)?;
+                    ((s, m) == (set, mount)).then_some((input, row.index(), col.index()))
                 })
                 .collect();
             mounts.push(MountInputs {

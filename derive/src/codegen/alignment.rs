@@ -58,10 +58,7 @@ pub fn kernel(
             used.iter()
                 .any(|e| e.contains_symbol(crate::symbols::sym(n)))
         })
-        .map(|n| Input {
-            name: n.clone(),
-            unit: "kg_m2",
-        })
+        .map(|n| Input::other(n.clone(), "kg·m²"))
         .collect();
     let params = check_symbols(out.exprs(), &inputs)?;
     let emitted = emit_outputs(&out, &params, Numbers::F64)?;
@@ -115,13 +112,13 @@ pub fn kernel(
     let point: Vec<Input> = inputs
         .iter()
         .cloned()
-        .chain(unknowns.iter().map(|u| Input {
-            name: u.clone(),
-            unit: if u == crate::alignment::TAU {
+        .chain(unknowns.iter().map(|u| {
+            let unit = if u == crate::alignment::TAU {
                 ""
             } else {
-                "kg_m2"
-            },
+                "kg·m²"
+            };
+            Input::other(u.clone(), unit)
         }))
         .collect();
     let mut conditions = Outputs::as_is(&alignment_conditions(), |i| {

@@ -4,57 +4,136 @@
 use proc_macro2::{Ident, Span, TokenStream};
 use quote::quote;
 
+use rollaxis_kernel_support::KernelInput;
+use rollaxis_kernel_support::input::{Axis, MountSet};
+
 use super::evaluator::index;
 use super::ops::Ops;
 
-/// One kernel input: its registry name and the unit suffix of its typed field.
+/// One kernel input: its registry name, what it is (for the closed-form, least-squares and
+/// template kernels) and its SI unit.
 #[derive(Debug, Clone)]
 pub struct Input {
     pub name: String,
+    pub kind: Option<KernelInput>,
+    /// Readable SI unit (`N/m`, `kg·m²`, …).
     pub unit: &'static str,
 }
 
 impl Input {
-    /// The unit suffix and a readable unit of the symbol `name`.
-    pub fn for_symbol(name: &str) -> Input {
-        let unit = if name.starts_with("dk") {
-            "1"
-        } else if name.starts_with("s_") || name.starts_with('r') {
-            "m"
-        } else if name.starts_with('i') {
-            "kg_m2"
-        } else if let Some(rest) = name.strip_prefix('k').filter(|r| r.ends_with("4_g2m")) {
-            if rest.starts_with('2') || rest.starts_with('3') {
-                "n"
-            } else {
-                "n_m"
-            }
-        } else if name.starts_with('k') {
-            "n_per_m"
-        } else {
-            "si"
-        };
+    /// The input `name` that is `kind`, in the descriptor's unit.
+    pub fn of_kind(name: String, kind: KernelInput) -> Input {
         Input {
-            name: name.to_string(),
+            name,
+            kind: Some(kind),
+            unit: kind.unit(),
+        }
+    }
+
+    /// An input no descriptor covers (the alignment kernels' inertial entries), in `unit`.
+    pub fn other(name: String, unit: &'static str) -> Input {
+        Input {
+            name,
+            kind: None,
             unit,
         }
     }
 
     pub fn readable_unit(&self) -> &'static str {
-        match self.unit {
-            "m" => "m",
-            "kg_m2" => "kg·m²",
-            "n" => "N",
-            "n_m" => "N·m",
-            "n_per_m" => "N/m",
-            "1" => "1",
-            _ => "SI",
-        }
+        self.unit
     }
 
+    /// The typed field: the name with its unit as a suffix (`kyy_m1_n_per_m`).
     pub fn field(&self) -> Ident {
-        ident(&format!("{}_{}", self.name, self.unit))
+        let suffix = match self.unit {
+            "N/m" => "n_per_m",
+            "kg·m²" => "kg_m2",
+            "N" => "n",
+            "N·m" => "n_m",
+            other => other,
+        };
+        ident(&format!("{}_{suffix}", self.name))
     }
+
+    /// The descriptor as a `KernelInput` literal of the generated registry.
+    pub fn kind_tokens(&self) -> Result<TokenStream, String> {
+        let kind = self
+            .kind
+            .ok_or_else(|| format!("kernel input `{}` has no descriptor", self.name))?;
+        let axis = |a: Axis| {
+            let v = ident(&format!("{a:?}"));
+            quote!(input::Axis::#v)
+        };
+        let set = |s: MountSet| {
+            let v = ident(&format!("{s:?}"));
+            quote!(input::MountSet::#v)
+        };
+        Ok(match kind {
+            KernelInput::Stiffness {
+                set: s,
+                mount,
+                row,
+                col,
+            } => {
+                let (s, m, r, c) = (set(s), index(mount), axis(row), axis(col));
+                quote!(KernelInput::Stiffness { set: #s, mount: #m, row: #r, col: #c })
+            }
+            KernelInput::Position {
+                set: s,
+                mount,
+                axis: a,
+            } => {
+                let (s, m, a) = (set(s), index(mount), axis(a));
+                quote!(KernelInput::Position { set: #s, mount: #m, axis: #a })
+            }
+            KernelInput::MetresPerGamma {
+                set: s,
+                mount,
+                axis: a,
+            } => {
+                let (s, m, a) = (set(s), index(mount), axis(a));
+                quote!(KernelInput::MetresPerGamma { set: #s, mount: #m, axis: #a })
+            }
+            KernelInput::Inertia { body, entry } => {
+                let b = ident(&format!("{body:?}"));
+                let e = ident(&format!("{entry:?}"));
+                quote!(KernelInput::Inertia { body: input::Body::#b, entry: input::InertiaEntry::#e })
+            }
+            KernelInput::KnownColumn { row } => {
+                let r = index(row);
+                quote!(KernelInput::KnownColumn { row: #r })
+            }
+            KernelInput::Offset { axis: a } => {
+                let a = axis(a);
+                quote!(KernelInput::Offset { axis: #a })
+            }
+            KernelInput::PrincipalStiffness {
+                set: s,
+                mount,
+                axis: a,
+            } => {
+                let (s, m, a) = (set(s), index(mount), axis(a));
+                quote!(KernelInput::PrincipalStiffness { set: #s, mount: #m, axis: #a })
+            }
+            KernelInput::PrincipalDirection {
+                set: s,
+                mount,
+                row,
+                col,
+                principal,
+            } => {
+                let (s, m, r, c, p) = (set(s), index(mount), axis(row), axis(col), axis(principal));
+                quote!(KernelInput::PrincipalDirection {
+                    set: #s, mount: #m, row: #r, col: #c, principal: #p
+                })
+            }
+        })
+    }
+}
+
+/// The `input_kinds` of a registry entry.
+pub fn kinds_tokens(inputs: &[Input]) -> Result<Vec<TokenStream>, String> {
+    inputs.iter().map(Input::kind_tokens).collect()
 }
 
 pub fn ident(s: &str) -> Ident {
@@ -325,8 +404,9 @@ impl KernelMeta {
     }
 
     /// The `KernelInfo` literal of this kernel.
-    pub fn registry_entry(&self) -> TokenStream {
+    pub fn registry_entry(&self) -> Result<TokenStream, String> {
         let name = &self.name;
+        let input_kinds = kinds_tokens(&self.inputs)?;
         let problem = ident(self.problem);
         let equations = &self.equations;
         let n_mounts = index(self.n_mounts);
@@ -349,7 +429,7 @@ impl KernelMeta {
             quote!(None)
         };
         let (eval_batch, eval_batch_on) = (self.batch_flat_ident(), self.batch_on_ident());
-        quote! {
+        Ok(quote! {
             KernelInfo {
                 name: #name,
                 problem: Problem::#problem,
@@ -358,6 +438,7 @@ impl KernelMeta {
                 fixed: &[#(#fixed),*],
                 solved: &[#(#solved),*],
                 inputs: &[#(#inputs),*],
+                input_kinds: &[#(#input_kinds),*],
                 operation_count: OperationCount {
                     additions: #a,
                     multiplications: #m,
@@ -371,6 +452,6 @@ impl KernelMeta {
                 eval_batch: #eval_batch,
                 eval_batch_on: #eval_batch_on,
             }
-        }
+        })
     }
 }

@@ -34,7 +34,10 @@ pub fn kernel_crate(
     let template_entries: Vec<&TokenStream> =
         templates.iter().map(|t| &t.kernel.registry_entry).collect();
     let template_bodies: Vec<&TokenStream> = templates.iter().map(|t| &t.kernel.tokens).collect();
-    let entries: Vec<TokenStream> = kernels.iter().map(|(m, _)| m.registry_entry()).collect();
+    let entries: Vec<TokenStream> = kernels
+        .iter()
+        .map(|(m, _)| m.registry_entry())
+        .collect::<Result<_, _>>()?;
     let alignment_entries: Vec<&TokenStream> =
         alignment.iter().map(|k| &k.registry_entry).collect();
     let alignment_bodies: Vec<&TokenStream> = alignment.iter().map(|k| &k.tokens).collect();

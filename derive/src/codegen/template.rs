@@ -364,6 +364,7 @@ pub fn kernel(plan: &TemplatePlan, meta: &TemplateMeta) -> Result<TemplateKernel
     let fixed = meta.fixed;
     let solved = meta.solved;
     let inputs: Vec<&String> = meta.inputs.iter().map(|i| &i.name).collect();
+    let input_kinds = super::meta::kinds_tokens(meta.inputs)?;
     let solutions = index(plan.solutions());
     let registry_entry = quote! {
         TemplateInfo {
@@ -374,6 +375,7 @@ pub fn kernel(plan: &TemplatePlan, meta: &TemplateMeta) -> Result<TemplateKernel
             fixed: &[#(#fixed),*],
             solved: &[#(#solved),*],
             inputs: &[#(#inputs),*],
+            input_kinds: &[#(#input_kinds),*],
             solutions: #solutions,
             template_size: (#n_rows, #n_cols),
             actions: &[#(#action_names),*],
