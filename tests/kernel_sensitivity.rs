@@ -40,7 +40,7 @@ fn typical(input: KernelInput) -> f64 {
         KernelInput::Position { .. }
         | KernelInput::Offset { .. }
         | KernelInput::MetresPerGamma { .. } => 0.3,
-        KernelInput::Inertia { .. } => 2.0,
+        KernelInput::Inertia { .. } | KernelInput::InertialInertia { .. } => 2.0,
         KernelInput::KnownColumn { .. } => 1e5,
         KernelInput::PrincipalDirection { .. } => 0.5,
     }

@@ -314,15 +314,21 @@ pub fn generate(spec_text: &str) -> Result<Vec<GeneratedFile>, String> {
     for a in &spec.alignment {
         let solution = crate::alignment::solve(&a.unknowns)
             .map_err(|e| format!("alignment `{}`: {e}", a.name))?;
-        let inputs: Vec<String> = [
+        let inputs: Vec<crate::codegen::meta::Input> = [
             crate::symbols::Body::Powertrain,
             crate::symbols::Body::Frame,
         ]
-        .iter()
-        .flat_map(|b| {
-            crate::symbols::InertiaEntry::ALL.map(|e| crate::alignment::inertial_name(e, *b))
+        .into_iter()
+        .flat_map(|b| crate::symbols::InertiaEntry::ALL.map(|e| (b, e)))
+        .map(|(body, entry)| {
+            let kind = rollaxis_kernel_support::KernelInput::InertialInertia {
+                body: crate::selection::descriptor_body(body),
+                entry: crate::selection::descriptor_inertia(entry),
+            };
+            let name = crate::alignment::inertial_name(entry, body);
+            crate::codegen::meta::Input::of_kind(name, kind)
         })
-        .filter(|n| !a.unknowns.contains(n))
+        .filter(|i| !a.unknowns.contains(&i.name))
         .collect();
         alignment.push(crate::codegen::alignment::kernel(
             &a.name, &a.note, solution, &inputs,

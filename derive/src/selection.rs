@@ -233,14 +233,16 @@ fn descriptor_set(s: MountSet) -> input::MountSet {
     }
 }
 
-fn descriptor_body(b: Body) -> input::Body {
+/// The registry's body for the derivation's.
+pub fn descriptor_body(b: Body) -> input::Body {
     match b {
         Body::Powertrain => input::Body::Powertrain,
         Body::Frame => input::Body::Frame,
     }
 }
 
-fn descriptor_inertia(e: InertiaEntry) -> input::InertiaEntry {
+/// The registry's inertia entry for the derivation's.
+pub fn descriptor_inertia(e: InertiaEntry) -> input::InertiaEntry {
     match e {
         InertiaEntry::Ix => input::InertiaEntry::Ix,
         InertiaEntry::Iy => input::InertiaEntry::Iy,

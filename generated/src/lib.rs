@@ -50,6 +50,8 @@
 //!   a root are ∂(u, λ)/∂p = −[∂F/∂u ∂F/∂λ]⁻¹ ∂F/∂p.
 //! - `ALIGNMENT_KERNELS`: the TRA alignment conditions (30a–c) for three unknowns among
 //!   τ and the frame inertia in inertial coordinates; τ < 0 means antiparallel axes.
+//!   Their inputs are the other inertia entries in inertial coordinates
+//!   (`AlignmentInfo::input_kinds`: `KernelInput::InertialInertia`).
 //!   `AlignmentInfo::jacobian` linearises (30a–c) at a solution in the same way (their
 //!   code in forward mode; no λ), for ∂u/∂p = −(∂F/∂u)⁻¹ ∂F/∂p.
 //! - `TEMPLATE_KERNELS`: selections with finitely many solutions but no closed form,

@@ -3824,6 +3824,40 @@ pub static ALIGNMENT_KERNELS: &[AlignmentInfo] = &[
             "iz_g2_inertial",
             "iyz_g2_inertial",
         ],
+        input_kinds: &[
+            KernelInput::InertialInertia {
+                body: input::Body::Powertrain,
+                entry: input::InertiaEntry::Iy,
+            },
+            KernelInput::InertialInertia {
+                body: input::Body::Powertrain,
+                entry: input::InertiaEntry::Iz,
+            },
+            KernelInput::InertialInertia {
+                body: input::Body::Powertrain,
+                entry: input::InertiaEntry::Ixy,
+            },
+            KernelInput::InertialInertia {
+                body: input::Body::Powertrain,
+                entry: input::InertiaEntry::Ixz,
+            },
+            KernelInput::InertialInertia {
+                body: input::Body::Powertrain,
+                entry: input::InertiaEntry::Iyz,
+            },
+            KernelInput::InertialInertia {
+                body: input::Body::Frame,
+                entry: input::InertiaEntry::Iy,
+            },
+            KernelInput::InertialInertia {
+                body: input::Body::Frame,
+                entry: input::InertiaEntry::Iz,
+            },
+            KernelInput::InertialInertia {
+                body: input::Body::Frame,
+                entry: input::InertiaEntry::Iyz,
+            },
+        ],
         operation_count: OperationCount {
             additions: 8,
             multiplications: 16,
@@ -3845,6 +3879,40 @@ pub static ALIGNMENT_KERNELS: &[AlignmentInfo] = &[
             "iy_g2_inertial",
             "iz_g2_inertial",
             "ixy_g2_inertial",
+        ],
+        input_kinds: &[
+            KernelInput::InertialInertia {
+                body: input::Body::Powertrain,
+                entry: input::InertiaEntry::Iy,
+            },
+            KernelInput::InertialInertia {
+                body: input::Body::Powertrain,
+                entry: input::InertiaEntry::Iz,
+            },
+            KernelInput::InertialInertia {
+                body: input::Body::Powertrain,
+                entry: input::InertiaEntry::Ixy,
+            },
+            KernelInput::InertialInertia {
+                body: input::Body::Powertrain,
+                entry: input::InertiaEntry::Ixz,
+            },
+            KernelInput::InertialInertia {
+                body: input::Body::Powertrain,
+                entry: input::InertiaEntry::Iyz,
+            },
+            KernelInput::InertialInertia {
+                body: input::Body::Frame,
+                entry: input::InertiaEntry::Iy,
+            },
+            KernelInput::InertialInertia {
+                body: input::Body::Frame,
+                entry: input::InertiaEntry::Iz,
+            },
+            KernelInput::InertialInertia {
+                body: input::Body::Frame,
+                entry: input::InertiaEntry::Ixy,
+            },
         ],
         operation_count: OperationCount {
             additions: 33,
@@ -3868,6 +3936,40 @@ pub static ALIGNMENT_KERNELS: &[AlignmentInfo] = &[
             "iz_g2_inertial",
             "ixy_g2_inertial",
         ],
+        input_kinds: &[
+            KernelInput::InertialInertia {
+                body: input::Body::Powertrain,
+                entry: input::InertiaEntry::Iy,
+            },
+            KernelInput::InertialInertia {
+                body: input::Body::Powertrain,
+                entry: input::InertiaEntry::Iz,
+            },
+            KernelInput::InertialInertia {
+                body: input::Body::Powertrain,
+                entry: input::InertiaEntry::Ixy,
+            },
+            KernelInput::InertialInertia {
+                body: input::Body::Powertrain,
+                entry: input::InertiaEntry::Ixz,
+            },
+            KernelInput::InertialInertia {
+                body: input::Body::Powertrain,
+                entry: input::InertiaEntry::Iyz,
+            },
+            KernelInput::InertialInertia {
+                body: input::Body::Frame,
+                entry: input::InertiaEntry::Iy,
+            },
+            KernelInput::InertialInertia {
+                body: input::Body::Frame,
+                entry: input::InertiaEntry::Iz,
+            },
+            KernelInput::InertialInertia {
+                body: input::Body::Frame,
+                entry: input::InertiaEntry::Ixy,
+            },
+        ],
         operation_count: OperationCount {
             additions: 33,
             multiplications: 72,
@@ -3889,6 +3991,40 @@ pub static ALIGNMENT_KERNELS: &[AlignmentInfo] = &[
             "ixy_g2_inertial",
             "ixz_g2_inertial",
             "iyz_g2_inertial",
+        ],
+        input_kinds: &[
+            KernelInput::InertialInertia {
+                body: input::Body::Powertrain,
+                entry: input::InertiaEntry::Iy,
+            },
+            KernelInput::InertialInertia {
+                body: input::Body::Powertrain,
+                entry: input::InertiaEntry::Iz,
+            },
+            KernelInput::InertialInertia {
+                body: input::Body::Powertrain,
+                entry: input::InertiaEntry::Ixy,
+            },
+            KernelInput::InertialInertia {
+                body: input::Body::Powertrain,
+                entry: input::InertiaEntry::Ixz,
+            },
+            KernelInput::InertialInertia {
+                body: input::Body::Powertrain,
+                entry: input::InertiaEntry::Iyz,
+            },
+            KernelInput::InertialInertia {
+                body: input::Body::Frame,
+                entry: input::InertiaEntry::Ixy,
+            },
+            KernelInput::InertialInertia {
+                body: input::Body::Frame,
+                entry: input::InertiaEntry::Ixz,
+            },
+            KernelInput::InertialInertia {
+                body: input::Body::Frame,
+                entry: input::InertiaEntry::Iyz,
+            },
         ],
         operation_count: OperationCount {
             additions: 12,

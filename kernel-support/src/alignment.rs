@@ -48,6 +48,8 @@ pub struct AlignmentInfo {
     pub unknowns: &'static [&'static str],
     /// Input names in the order of the flat entry point (inertial coordinates, kg·m²).
     pub inputs: &'static [&'static str],
+    /// What each of `inputs` is (`KernelInput::InertialInertia`).
+    pub input_kinds: &'static [KernelInput],
     pub operation_count: OperationCount,
     pub eval: fn(&[f64]) -> Result<AlignmentSolution, KernelError>,
     /// (30a–c) linearised at a solution: (inputs, the unknowns in `unknowns` order) → F,

@@ -1,7 +1,7 @@
-//! What each input of a closed-form, least-squares or template kernel is: a typed descriptor
-//! the derivation emits next to every input name (`KernelInfo::input_kinds`,
-//! `TemplateInfo::input_kinds`), so that a caller maps a design to a kernel's inputs by
-//! matching on the quantity, never by taking the name apart.
+//! What each input of a closed-form, least-squares, template or alignment kernel is: a typed
+//! descriptor the derivation emits next to every input name (`KernelInfo::input_kinds`,
+//! `TemplateInfo::input_kinds`, `AlignmentInfo::input_kinds`), so that a caller maps a design
+//! to a kernel's inputs by matching on the quantity, never by taking the name apart.
 
 /// A Cartesian axis of Γ_TRA.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -86,6 +86,9 @@ pub enum KernelInput {
     },
     /// An inertia entry of the Eq. (2b) layout in Γ_TRA, kg·m²: `ixy_g1`.
     Inertia { body: Body, entry: InertiaEntry },
+    /// An inertia entry of M'_θ,gj in the body's own inertial coordinates Γ'_gj (Eq. 2b
+    /// layout), kg·m²: `ixy_g2_inertial`, an input of the alignment kernels (30a–c).
+    InertialInertia { body: Body, entry: InertiaEntry },
     /// Entry `row` (0-based) of the known column K_g2,m q_TRA (Eq. 11), column 4 of K_g2,m:
     /// N in the translational rows 0–2, N·m in the rotational rows 3–5: `k24_g2m` is row 1.
     KnownColumn { row: usize },
@@ -116,7 +119,7 @@ impl KernelInput {
             KernelInput::Position { .. }
             | KernelInput::MetresPerGamma { .. }
             | KernelInput::Offset { .. } => "m",
-            KernelInput::Inertia { .. } => "kg·m²",
+            KernelInput::Inertia { .. } | KernelInput::InertialInertia { .. } => "kg·m²",
             KernelInput::KnownColumn { row } if *row < 3 => "N",
             KernelInput::KnownColumn { .. } => "N·m",
             KernelInput::PrincipalDirection { .. } => "1",

@@ -17,8 +17,9 @@
 use nalgebra::{DMatrix, DVector};
 
 use crate::design::alignment::{AlignedFrame, Alignment, AlignmentUnknown, Inertia};
+use crate::design::kernel_input::axis;
 use crate::design::sensitivity::LinearisedRoot;
-use crate::kernels::{ALIGNMENT_KERNELS, AlignmentInfo, JacobianError};
+use crate::kernels::{ALIGNMENT_KERNELS, AlignmentInfo, JacobianError, KernelInput, input};
 use crate::model::Axis;
 use crate::sweep::parameter::{Body, InertiaEntry, SweepParameter};
 
@@ -109,30 +110,22 @@ pub fn linearised_kernel(
     })
 }
 
-/// The design parameter and the body for an entry stem (`iy`, `ixy`) of body `body`.
-fn entry(stem: &str, body: Body) -> Option<InertiaEntry> {
-    let axes: Vec<Axis> = stem
-        .strip_prefix('i')?
-        .chars()
-        .map(Axis::from_name)
-        .collect::<Option<_>>()?;
-    let (row, col) = match axes[..] {
-        [k] => (k, k),
-        [r, c] if r < c => (r, c),
-        _ => return None,
-    };
-    Some(InertiaEntry { body, row, col })
-}
-
-/// The kernel input `iy_g1_inertial` as a design parameter.
-fn parameter_of(name: &str) -> Option<InertiaEntry> {
-    let (stem, body) = name.strip_suffix("_inertial")?.rsplit_once('_')?;
-    let body = match body {
-        "g1" => Body::Powertrain,
-        "g2" => Body::Frame,
-        _ => return None,
-    };
-    entry(stem, body)
+/// The design parameter a [`KernelInput::InertialInertia`] is; `None` for any other input.
+fn parameter_of(input: KernelInput) -> Option<InertiaEntry> {
+    match input {
+        KernelInput::InertialInertia { body, entry } => {
+            let (row, col) = entry.position();
+            Some(InertiaEntry {
+                body: match body {
+                    input::Body::Powertrain => Body::Powertrain,
+                    input::Body::Frame => Body::Frame,
+                },
+                row: axis(row),
+                col: axis(col),
+            })
+        }
+        _ => None,
+    }
 }
 
 /// The value of `e` (kg·m², physical products of inertia).
@@ -178,9 +171,9 @@ pub fn at_solution(
     };
     let powertrain = Inertia::from_matrix(&alignment.powertrain_inertia_kg_m2);
     let inputs: Vec<InertiaEntry> = kernel
-        .inputs
+        .input_kinds
         .iter()
-        .map(|n| parameter_of(n).expect("alignment kernel inputs are inertia entries"))
+        .map(|k| parameter_of(*k).expect("alignment kernel inputs are inertial inertia entries"))
         .collect();
     let p: Vec<f64> = inputs
         .iter()

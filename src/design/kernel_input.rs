@@ -78,6 +78,16 @@ pub fn value(input: KernelInput, design: &GammaDesign, a: &Located) -> Option<f6
             // Eq. (2b): the products of inertia enter Θ negated.
             Some(if i == j { value } else { -value })
         }
+        // M'_θ in the body's own inertial coordinates, as the design gives it.
+        KernelInput::InertialInertia { body, entry } => {
+            let m = match body {
+                Body::Powertrain => &design.base.powertrain.inertia_kg_m2,
+                Body::Frame => &design.base.frame.inertia_kg_m2,
+            };
+            let (i, j) = entry.position();
+            let value = m[(i.index(), j.index())];
+            Some(if i == j { value } else { -value })
+        }
         KernelInput::Offset { axis: o } => Some(a.r_g1_g2_m[axis(o).index()]),
         // Column 4 of K_g2,m is K_g2,m q_TRA (Eq. 11).
         KernelInput::KnownColumn { row } => (row < 6).then(|| a.k_g2_m[(row, 3)]),
@@ -202,7 +212,7 @@ pub fn designed_set(problem: Problem) -> MountSet {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::kernels::{KERNELS, TEMPLATE_KERNELS};
+    use crate::kernels::{ALIGNMENT_KERNELS, KERNELS, TEMPLATE_KERNELS};
 
     /// Every input of every shipped kernel: its descriptor, written out in the naming
     /// convention independently of the derivation, is its name, and its unit is the unit the
@@ -214,6 +224,11 @@ mod tests {
             .map(|k| (k.name, k.inputs, k.input_kinds))
             .chain(
                 TEMPLATE_KERNELS
+                    .iter()
+                    .map(|k| (k.name, k.inputs, k.input_kinds)),
+            )
+            .chain(
+                ALIGNMENT_KERNELS
                     .iter()
                     .map(|k| (k.name, k.inputs, k.input_kinds)),
             );
@@ -255,18 +270,9 @@ mod tests {
             } => {
                 format!("s_r{}_{}", a(axis), mount(set, m))
             }
-            KernelInput::Inertia { body, entry } => {
-                let (i, j) = entry.position();
-                let which = if i == j {
-                    a(i).to_string()
-                } else {
-                    format!("{}{}", a(i), a(j))
-                };
-                let body = match body {
-                    Body::Powertrain => 1,
-                    Body::Frame => 2,
-                };
-                format!("i{which}_g{body}")
+            KernelInput::Inertia { body, entry } => inertia_name(body, entry),
+            KernelInput::InertialInertia { body, entry } => {
+                format!("{}_inertial", inertia_name(body, entry))
             }
             KernelInput::KnownColumn { row } => format!("k{}4_g2m", row + 1),
             KernelInput::Offset { axis } => format!("r{}_g1g2", a(axis)),
@@ -291,6 +297,21 @@ mod tests {
                 mount(set, m)
             ),
         }
+    }
+
+    /// `ixy_g1`: I_xy of body g1.
+    fn inertia_name(body: Body, entry: input::InertiaEntry) -> String {
+        let (i, j) = entry.position();
+        let which = if i == j {
+            axis(i).name().to_string()
+        } else {
+            format!("{}{}", axis(i).name(), axis(j).name())
+        };
+        let body = match body {
+            Body::Powertrain => 1,
+            Body::Frame => 2,
+        };
+        format!("i{which}_g{body}")
     }
 
     /// The unit of the quantity a name stands for, from the paper's symbols: k_·· stiffness,

@@ -24,12 +24,13 @@ pub struct AlignmentKernel {
     pub registry_entry: TokenStream,
 }
 
-/// Builds the kernel `name` for `solution`; inputs are the other inertia entries, in order.
+/// Builds the kernel `name` for `solution`; `candidates` are the other inertia entries, in
+/// order, of which those (30a–c) depend on become the inputs.
 pub fn kernel(
     name: &str,
     note: &str,
     solution: AlignmentSolution,
-    input_names: &[String],
+    candidates: &[Input],
 ) -> Result<AlignmentKernel, String> {
     // Numerator and denominator as separate polynomials: shallow expressions for the
     // evaluator, and one division per value in the generated code.
@@ -52,13 +53,13 @@ pub fn kernel(
         slots.push(row);
     }
     let used: Vec<Atom> = out.exprs().to_vec();
-    let inputs: Vec<Input> = input_names
+    let inputs: Vec<Input> = candidates
         .iter()
-        .filter(|n| {
+        .filter(|i| {
             used.iter()
-                .any(|e| e.contains_symbol(crate::symbols::sym(n)))
+                .any(|e| e.contains_symbol(crate::symbols::sym(&i.name)))
         })
-        .map(|n| Input::other(n.clone(), "kg·m²"))
+        .cloned()
         .collect();
     let params = check_symbols(out.exprs(), &inputs)?;
     let emitted = emit_outputs(&out, &params, Numbers::F64)?;
@@ -165,11 +166,13 @@ pub fn kernel(
         index(ops.multiplications),
         index(ops.divisions),
     );
+    let input_kinds = super::meta::kinds_tokens(&inputs)?;
     let registry_entry = quote! {
         AlignmentInfo {
             name: #name,
             unknowns: &[#(#unknowns),*],
             inputs: &[#(#input_names),*],
+            input_kinds: &[#(#input_kinds),*],
             operation_count: OperationCount { additions: #a, multiplications: #m, divisions: #d, square_roots: 0 },
             eval: #flat,
             jacobian: #jacobian_fn,

@@ -30,7 +30,8 @@ impl Input {
         }
     }
 
-    /// An input no descriptor covers (the alignment kernels' inertial entries), in `unit`.
+    /// A value no descriptor covers (the unknowns of (30a–c) the alignment kernels'
+    /// linearisation takes after their inputs), in `unit`.
     pub fn other(name: String, unit: &'static str) -> Input {
         Input {
             name,
@@ -98,6 +99,13 @@ impl Input {
                 let b = ident(&format!("{body:?}"));
                 let e = ident(&format!("{entry:?}"));
                 quote!(KernelInput::Inertia { body: input::Body::#b, entry: input::InertiaEntry::#e })
+            }
+            KernelInput::InertialInertia { body, entry } => {
+                let b = ident(&format!("{body:?}"));
+                let e = ident(&format!("{entry:?}"));
+                quote!(KernelInput::InertialInertia {
+                    body: input::Body::#b, entry: input::InertiaEntry::#e
+                })
             }
             KernelInput::KnownColumn { row } => {
                 let r = index(row);
