@@ -471,8 +471,9 @@ fn batched_bound(out: &mut String, meta: &crate::codegen::meta::KernelMeta) {
     };
     let _ = writeln!(
         out,
-        "Lower bound of the batched `{name}` on the CPU it is measured on: AMD Zen 3 (EPYC) with \
-         AVX2 + FMA, four f64 lanes per register and no AVX-512 (the 8-lane AVX-512F path is \
+        "Lower bound of the batched `{name}` on the CPU whose figures it uses (the machine \
+         figures are constants of the report, measured once; on another CPU `cargo bench --bench \
+         pipes` measures them, DEVELOPERS.md): AMD Zen 3 (EPYC) with AVX2 + FMA, four f64 lanes per register and no AVX-512 (the 8-lane AVX-512F path is \
          compiled but not taken there). In a block of {l} designs every operation, select and \
          comparison of the lane-generic code is one vector instruction. Zen 3 has four 256-bit \
          FP pipes: multiplications and fused multiply-adds on pipes 0 and 1, additions on pipes \
