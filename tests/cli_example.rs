@@ -183,7 +183,7 @@ fn the_tour_solves_example_ii_and_writes_the_spectra_of_both_designs() {
         let mode = &sub["modes"][sub["tra_roll_mode"].as_u64().expect("roll mode") as usize];
         (
             mode["frequency_hz"].as_f64().expect("f"),
-            mode["energy_distribution"]["g1.theta_x"]
+            mode["energy_distribution_percent"]["g1.theta_x"]
                 .as_f64()
                 .expect("θx"),
         )

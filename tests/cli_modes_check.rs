@@ -22,7 +22,9 @@ fn assert_modal_block(block: &Value, dof: usize, label_prefix: &str) {
         let lambda = m["eigenvalue_rad2_per_s2"].as_f64().expect("eigenvalue");
         let omega = std::f64::consts::TAU * f;
         assert!((omega * omega - lambda).abs() <= 1e-9 * lambda, "ω² = λ");
-        let energy = m["energy_distribution"].as_object().expect("energy map");
+        let energy = m["energy_distribution_percent"]
+            .as_object()
+            .expect("energy map");
         assert_eq!(energy.len(), dof);
         assert!(energy.keys().all(|k| k.starts_with(label_prefix)));
         let total: f64 = energy.values().map(|v| v.as_f64().expect("share")).sum();
@@ -39,7 +41,7 @@ fn modes_json_has_the_contract_fields_and_consistent_physics() {
     let dir = tempfile::tempdir().expect("tempdir");
     let v = json(dir.path(), &["modes", "--json"]);
     assert_modal_block(&v, 12, "g");
-    let coupled_keys: Vec<&String> = v["modes"][0]["energy_distribution"]
+    let coupled_keys: Vec<&String> = v["modes"][0]["energy_distribution_percent"]
         .as_object()
         .expect("map")
         .keys()
@@ -52,7 +54,7 @@ fn modes_json_has_the_contract_fields_and_consistent_physics() {
     // The TRA roll mode is the one that rolls the powertrain about the TRA the most.
     let roll = v["tra_roll_mode"].as_u64().expect("a roll mode") as usize;
     let roll_share = |m: &Value| {
-        m["energy_distribution"]["g1.theta_x"]
+        m["energy_distribution_percent"]["g1.theta_x"]
             .as_f64()
             .expect("share")
     };

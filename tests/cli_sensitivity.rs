@@ -16,7 +16,11 @@ fn assert_saved_share(d: &Path, objective: f64) {
         .as_array()
         .unwrap()
         .iter()
-        .map(|m| m["energy_distribution"]["g1.theta_x"].as_f64().unwrap())
+        .map(|m| {
+            m["energy_distribution_percent"]["g1.theta_x"]
+                .as_f64()
+                .unwrap()
+        })
         .fold(0.0, f64::max);
     assert!(
         (share / 100.0 - objective).abs() <= 1e-6,

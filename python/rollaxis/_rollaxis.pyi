@@ -57,7 +57,7 @@ class Kernel:
         out: the dict of an earlier call for n designs, overwritten in place and returned."""
 
 def modes(design: Optional[Design] = None) -> Dict[str, Any]:
-    """frequencies_hz (12,), energy_distribution (12, 12) in %, shapes (12, 12), dof,
+    """frequencies_hz (12,), energy_distribution_percent (12, 12) in %, shapes (12, 12), dof,
     dominant_dof, tra_roll_mode and subsystems (the same keys, 6 modes each)."""
 
 def frf(

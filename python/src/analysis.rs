@@ -27,7 +27,7 @@ fn modal<'py>(py: Python<'py>, r: &ModalReport) -> PyResult<Bound<'py, PyDict>> 
         .modes
         .first()
         .map(|m| {
-            m.energy_distribution
+            m.energy_distribution_percent
                 .0
                 .iter()
                 .map(|(l, _)| l.as_str())
@@ -38,9 +38,15 @@ fn modal<'py>(py: Python<'py>, r: &ModalReport) -> PyResult<Bound<'py, PyDict>> 
     let energy = r
         .modes
         .iter()
-        .map(|m| m.energy_distribution.0.iter().map(|(_, v)| *v).collect())
+        .map(|m| {
+            m.energy_distribution_percent
+                .0
+                .iter()
+                .map(|(_, v)| *v)
+                .collect()
+        })
         .collect();
-    d.set_item("energy_distribution", matrix(py, energy)?)?;
+    d.set_item("energy_distribution_percent", matrix(py, energy)?)?;
     let shapes = r.modes.iter().map(|m| m.shape.clone()).collect();
     d.set_item("shapes", matrix(py, shapes)?)?;
     let dominant: Vec<&str> = r.modes.iter().map(|m| m.dominant_dof.as_str()).collect();
@@ -52,7 +58,7 @@ fn modal<'py>(py: Python<'py>, r: &ModalReport) -> PyResult<Bound<'py, PyDict>> 
 /// Natural modes of the coupled 12-DOF system and of its two decoupled sub-systems.
 ///
 /// Returns a dict: `frequencies_hz` (12,), `eigenvalues_rad2_per_s2` (12,), `dof` (the 12 DOF
-/// labels), `energy_distribution` (12 modes × 12 DOF, kinetic energy in %), `shapes` (12 modes ×
+/// labels), `energy_distribution_percent` (12 modes × 12 DOF, kinetic energy in %), `shapes` (12 modes ×
 /// 12 DOF, mass-normalised, m and rad in Γ_TRA), `dominant_dof`, `tra_roll_mode` (0-based index or
 /// None), `design` (its name) and `subsystems` with `powertrain_on_rigid_frame` and
 /// `frame_with_powertrain_blocked` (the same keys, 6 modes). The numbers are `rollaxis modes --json`'s.

@@ -25,8 +25,8 @@ def same_modal(py, js):
     assert py["tra_roll_mode"] == js["tra_roll_mode"]
     for i, mode in enumerate(js["modes"]):
         assert py["eigenvalues_rad2_per_s2"][i] == mode["eigenvalue_rad2_per_s2"]
-        assert list(mode["energy_distribution"]) == py["dof"]
-        assert np.array_equal(py["energy_distribution"][i], list(mode["energy_distribution"].values()))
+        assert list(mode["energy_distribution_percent"]) == py["dof"]
+        assert np.array_equal(py["energy_distribution_percent"][i], list(mode["energy_distribution_percent"].values()))
         assert np.array_equal(py["shapes"][i], mode["shape"])
         assert py["dominant_dof"][i] == mode["dominant_dof"]
 
@@ -37,10 +37,10 @@ def test_modes_equal_the_cli(design, cli_json):
     js = cli_json("modes", *args)
     assert py["design"] == js["design"]
     assert py["frequencies_hz"].shape == (12,)
-    assert py["energy_distribution"].shape == (12, 12)
+    assert py["energy_distribution_percent"].shape == (12, 12)
     assert py["shapes"].shape == (12, 12)
     # Each mode's kinetic energy shares add up to 100 %.
-    assert np.allclose(py["energy_distribution"].sum(axis=1), 100.0, rtol=1e-12)
+    assert np.allclose(py["energy_distribution_percent"].sum(axis=1), 100.0, rtol=1e-12)
     same_modal(py, js)
     for name in ("powertrain_on_rigid_frame", "frame_with_powertrain_blocked"):
         assert py["subsystems"][name]["frequencies_hz"].shape == (6,)

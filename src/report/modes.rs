@@ -45,7 +45,7 @@ pub struct ModeReport {
     /// The DOF holding the largest share of the mode's kinetic energy.
     pub dominant_dof: String,
     /// Kinetic energy per DOF in percent of the mode's total, keyed by DOF label (`g1.eps_x`, ...).
-    pub energy_distribution: OrderedMap<f64>,
+    pub energy_distribution_percent: OrderedMap<f64>,
     /// Mass-normalised mode shape in Γ_TRA, in the order of the DOF labels (m and rad).
     pub shape: Vec<f64>,
 }
@@ -99,7 +99,7 @@ fn modal_report(
             frequency_hz,
             eigenvalue_rad2_per_s2: eigenvalue,
             dominant_dof,
-            energy_distribution: OrderedMap(energy),
+            energy_distribution_percent: OrderedMap(energy),
             shape: mode.shape.iter().copied().collect(),
         });
     }
@@ -139,7 +139,7 @@ fn render_modal(modal: &ModalReport) -> String {
         .modes
         .first()
         .map(|m| {
-            m.energy_distribution
+            m.energy_distribution_percent
                 .0
                 .iter()
                 .map(|(k, _)| k.clone())
@@ -163,7 +163,12 @@ fn render_modal(modal: &ModalReport) -> String {
                 format!("{:.3}", m.frequency_hz),
             ]
             .into_iter()
-            .chain(m.energy_distribution.0.iter().map(|(_, e)| fixed(*e, 1))),
+            .chain(
+                m.energy_distribution_percent
+                    .0
+                    .iter()
+                    .map(|(_, e)| fixed(*e, 1)),
+            ),
         );
     }
     let mut out = table.to_string();
