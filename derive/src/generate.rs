@@ -321,10 +321,7 @@ pub fn generate(spec_text: &str) -> Result<Vec<GeneratedFile>, String> {
         .into_iter()
         .flat_map(|b| crate::symbols::InertiaEntry::ALL.map(|e| (b, e)))
         .map(|(body, entry)| {
-            let kind = rollaxis_kernel_support::KernelInput::InertialInertia {
-                body: crate::selection::descriptor_body(body),
-                entry: crate::selection::descriptor_inertia(entry),
-            };
+            let kind = rollaxis_kernel_support::KernelInput::InertialInertia { body, entry };
             let name = crate::alignment::inertial_name(entry, body);
             crate::codegen::meta::Input::of_kind(name, kind)
         })

@@ -11,11 +11,10 @@ use crate::problem::{
 };
 use crate::spec::{KernelSpec, ProblemKind};
 use crate::symbols::{
-    Axis, Body, InertiaEntry, MountSet, STIFFNESS_ENTRIES, coupling_column_name, inertia_name,
-    offset_name, position_name, principal_direction_name, principal_name, scale_name,
-    stiffness_name,
+    Axis, Body, InertiaEntry, STIFFNESS_ENTRIES, coupling_column_name, inertia_name, offset_name,
+    position_name, principal_direction_name, principal_name, scale_name, stiffness_name,
 };
-use rollaxis_kernel_support::{KernelInput, input};
+use rollaxis_kernel_support::KernelInput;
 
 /// A spec resolved against its derived equations.
 pub struct Selection {
@@ -109,11 +108,11 @@ impl Selection {
         };
         let mut inputs: Vec<Input> = Vec::new();
         for m in &self.system.mounts {
-            let (set, mount) = (descriptor_set(m.set), m.index - 1);
+            let (set, mount) = (m.set, m.index - 1);
             for (e, (row, col)) in STIFFNESS_ENTRIES.iter().zip(STIFFNESS_AXES) {
                 let n = stiffness_name(e, m.set, m.index);
                 if appears(&n) {
-                    let (row, col) = (descriptor_axis(row), descriptor_axis(col));
+                    let (row, col) = (row, col);
                     let kind = KernelInput::Stiffness {
                         set,
                         mount,
@@ -126,7 +125,7 @@ impl Selection {
             // A mount written in its principal stiffnesses: the fixed ones and the directions.
             for a in Axis::ALL {
                 let n = principal_name(a, m.set, m.index);
-                let axis = descriptor_axis(a);
+                let axis = a;
                 if appears(&n) && !self.spec.solved.contains(&n) {
                     let kind = KernelInput::PrincipalStiffness { set, mount, axis };
                     inputs.push(Input::of_kind(n, kind));
@@ -137,8 +136,8 @@ impl Selection {
                         let kind = KernelInput::PrincipalDirection {
                             set,
                             mount,
-                            row: descriptor_axis(row),
-                            col: descriptor_axis(col),
+                            row,
+                            col,
                             principal: axis,
                         };
                         inputs.push(Input::of_kind(n, kind));
@@ -152,9 +151,9 @@ impl Selection {
                 let n = position_name(a, m.set, m.index);
                 if self.fixed.contains(&n) {
                     let kind = KernelInput::Position {
-                        set: descriptor_set(m.set),
+                        set: m.set,
                         mount: m.index - 1,
-                        axis: descriptor_axis(a),
+                        axis: a,
                     };
                     inputs.push(Input::of_kind(n, kind));
                 }
@@ -163,19 +162,14 @@ impl Selection {
         for e in InertiaEntry::ALL {
             let n = inertia_name(e, body);
             if appears(&n) {
-                let kind = KernelInput::Inertia {
-                    body: descriptor_body(body),
-                    entry: descriptor_inertia(e),
-                };
+                let kind = KernelInput::Inertia { body, entry: e };
                 inputs.push(Input::of_kind(n, kind));
             }
         }
         for a in Axis::ALL {
             let n = offset_name(a);
             if appears(&n) {
-                let kind = KernelInput::Offset {
-                    axis: descriptor_axis(a),
-                };
+                let kind = KernelInput::Offset { axis: a };
                 inputs.push(Input::of_kind(n, kind));
             }
         }
@@ -196,9 +190,9 @@ impl Selection {
                 });
                 if let Some((m, a)) = location {
                     let kind = KernelInput::MetresPerGamma {
-                        set: descriptor_set(m.set),
+                        set: m.set,
                         mount: m.index - 1,
-                        axis: descriptor_axis(a),
+                        axis: a,
                     };
                     inputs.push(Input::of_kind(scale_name(s), kind));
                 }
@@ -217,41 +211,6 @@ const STIFFNESS_AXES: [(Axis, Axis); 6] = [
     (Axis::X, Axis::Z),
     (Axis::Y, Axis::Z),
 ];
-
-fn descriptor_axis(a: Axis) -> input::Axis {
-    match a {
-        Axis::X => input::Axis::X,
-        Axis::Y => input::Axis::Y,
-        Axis::Z => input::Axis::Z,
-    }
-}
-
-fn descriptor_set(s: MountSet) -> input::MountSet {
-    match s {
-        MountSet::Powertrain => input::MountSet::Powertrain,
-        MountSet::Frame => input::MountSet::Frame,
-    }
-}
-
-/// The registry's body for the derivation's.
-pub fn descriptor_body(b: Body) -> input::Body {
-    match b {
-        Body::Powertrain => input::Body::Powertrain,
-        Body::Frame => input::Body::Frame,
-    }
-}
-
-/// The registry's inertia entry for the derivation's.
-pub fn descriptor_inertia(e: InertiaEntry) -> input::InertiaEntry {
-    match e {
-        InertiaEntry::Ix => input::InertiaEntry::Ix,
-        InertiaEntry::Iy => input::InertiaEntry::Iy,
-        InertiaEntry::Iz => input::InertiaEntry::Iz,
-        InertiaEntry::Ixy => input::InertiaEntry::Ixy,
-        InertiaEntry::Ixz => input::InertiaEntry::Ixz,
-        InertiaEntry::Iyz => input::InertiaEntry::Iyz,
-    }
-}
 
 /// Every expression of a closed-form plan, to decide which inputs it needs.
 pub fn plan_expressions(plan: &AffineSystem) -> Vec<Atom> {

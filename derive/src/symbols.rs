@@ -27,67 +27,9 @@ pub fn parse_expr(text: &str) -> Atom {
 /// The eigenvalue λ_TRA of Eq. (1), in rad²/s².
 pub const LAMBDA: &str = "lambda";
 
-/// Which set of mounts a symbol belongs to: the powertrain mounts m_i (between g1 and g2) or the
-/// frame mounts b_i (between g2 and ground).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum MountSet {
-    Powertrain,
-    Frame,
-}
-
-impl MountSet {
-    /// `m` or `b`, as in the paper's subscripts m_i and b_i.
-    pub fn letter(self) -> char {
-        match self {
-            MountSet::Powertrain => 'm',
-            MountSet::Frame => 'b',
-        }
-    }
-}
-
-/// The two rigid bodies: powertrain g1 and frame g2.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum Body {
-    Powertrain,
-    Frame,
-}
-
-impl Body {
-    pub fn tag(self) -> &'static str {
-        match self {
-            Body::Powertrain => "g1",
-            Body::Frame => "g2",
-        }
-    }
-}
-
-/// Cartesian axis of Γ_TRA.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum Axis {
-    X,
-    Y,
-    Z,
-}
-
-impl Axis {
-    pub const ALL: [Axis; 3] = [Axis::X, Axis::Y, Axis::Z];
-
-    pub fn letter(self) -> char {
-        match self {
-            Axis::X => 'x',
-            Axis::Y => 'y',
-            Axis::Z => 'z',
-        }
-    }
-
-    pub fn index(self) -> usize {
-        match self {
-            Axis::X => 0,
-            Axis::Y => 1,
-            Axis::Z => 2,
-        }
-    }
-}
+// The mount sets, bodies, axes and inertia entries are the registry's own descriptor types, so
+// that the derivation writes them into the generated tables as they are.
+pub use rollaxis_kernel_support::input::{Axis, Body, InertiaEntry, MountSet};
 
 /// The six independent entries of a symmetric stiffness matrix K_mi, in the order used for
 /// kernel inputs.
@@ -127,40 +69,6 @@ pub fn offset_name(axis: Axis) -> String {
 /// Inertia entry names in the Eq. (2b) layout: `ix_g1`, …, `iyz_g1`.
 pub fn inertia_name(entry: InertiaEntry, body: Body) -> String {
     format!("{}_{}", entry.stem(), body.tag())
-}
-
-/// Moments and products of inertia as they enter Eq. (2b):
-/// M = [[Ix, −Ixy, −Ixz], [−Ixy, Iy, −Iyz], [−Ixz, −Iyz, Iz]].
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum InertiaEntry {
-    Ix,
-    Iy,
-    Iz,
-    Ixy,
-    Ixz,
-    Iyz,
-}
-
-impl InertiaEntry {
-    pub const ALL: [InertiaEntry; 6] = [
-        InertiaEntry::Ix,
-        InertiaEntry::Iy,
-        InertiaEntry::Iz,
-        InertiaEntry::Ixy,
-        InertiaEntry::Ixz,
-        InertiaEntry::Iyz,
-    ];
-
-    pub fn stem(self) -> &'static str {
-        match self {
-            InertiaEntry::Ix => "ix",
-            InertiaEntry::Iy => "iy",
-            InertiaEntry::Iz => "iz",
-            InertiaEntry::Ixy => "ixy",
-            InertiaEntry::Ixz => "ixz",
-            InertiaEntry::Iyz => "iyz",
-        }
-    }
 }
 
 /// `k24_g2m`: entry (row, 4) of K_g2,m (Eq. 11), the known input of the frame conditions (31).

@@ -12,6 +12,17 @@ pub enum Axis {
 }
 
 impl Axis {
+    pub const ALL: [Axis; 3] = [Axis::X, Axis::Y, Axis::Z];
+
+    /// The letter the input names use (`ry_m2`, `kyz_m3`).
+    pub const fn letter(self) -> char {
+        match self {
+            Axis::X => 'x',
+            Axis::Y => 'y',
+            Axis::Z => 'z',
+        }
+    }
+
     /// 0, 1, 2 for x, y, z.
     pub const fn index(self) -> usize {
         match self {
@@ -29,11 +40,31 @@ pub enum MountSet {
     Frame,
 }
 
+impl MountSet {
+    /// `m` or `b`, as in the paper's subscripts m_i and b_i and the input names.
+    pub const fn letter(self) -> char {
+        match self {
+            MountSet::Powertrain => 'm',
+            MountSet::Frame => 'b',
+        }
+    }
+}
+
 /// One of the two rigid bodies: g1 the powertrain, g2 the frame.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Body {
     Powertrain,
     Frame,
+}
+
+impl Body {
+    /// The tag the input names use (`ix_g1`).
+    pub const fn tag(self) -> &'static str {
+        match self {
+            Body::Powertrain => "g1",
+            Body::Frame => "g2",
+        }
+    }
 }
 
 /// An entry of the Eq. (2b) inertia layout in Γ_TRA,
@@ -49,6 +80,27 @@ pub enum InertiaEntry {
 }
 
 impl InertiaEntry {
+    pub const ALL: [InertiaEntry; 6] = [
+        InertiaEntry::Ix,
+        InertiaEntry::Iy,
+        InertiaEntry::Iz,
+        InertiaEntry::Ixy,
+        InertiaEntry::Ixz,
+        InertiaEntry::Iyz,
+    ];
+
+    /// The stem the input names use (`ixy_g1`).
+    pub const fn stem(self) -> &'static str {
+        match self {
+            InertiaEntry::Ix => "ix",
+            InertiaEntry::Iy => "iy",
+            InertiaEntry::Iz => "iz",
+            InertiaEntry::Ixy => "ixy",
+            InertiaEntry::Ixz => "ixz",
+            InertiaEntry::Iyz => "iyz",
+        }
+    }
+
     /// Row and column in the rotational block Θ of the body's mass matrix.
     pub const fn position(self) -> (Axis, Axis) {
         match self {
